@@ -1,0 +1,11 @@
+"""hapamp-sim: a MuJoCo testbed for surface-texture amplification by bilateral control.
+
+Python API (the CLI is a thin layer over it)::
+
+    import hapamp_sim as hs
+    sc = hs.load_scenario("scenarios/paper/sbc_surface1.yaml", overrides={"duration": 8})
+    res = hs.run(sc)                 # in memory; hs.run(sc, out="runs/x") also writes a run folder
+    res.summary["position_scale_realized"]
+    res.signals["x_m"]
+"""
+__version__ = "0.1.0"

@@ -1,0 +1,209 @@
+"""The scenario schema: every key, its type, unit, default and allowed range.
+
+This table is the single source of truth for scenario keys. `scenario.py`
+validates against it, `hapamp validate` reports against it, and
+`scenarios/README.md` is generated from it (`python -m hapamp_sim.schema`).
+
+A key is `required` when the scenario file (after `--set` overrides) must give
+it; every other key has a default that is written out in the resolved
+`scenario.yaml`. A default of `None` with `auto` text means "derived at
+resolution time" (for example, a model parameter that defaults to the true
+value), and the derived number is what the resolved scenario stores.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any, Optional, Tuple
+
+
+@dataclass(frozen=True)
+class Key:
+    """One scenario key.
+
+    path: dotted key, e.g. ``controller.kp``.
+    type: one of ``str``, ``float``, ``int``, ``bool``, ``choice``.
+    default: default value (ignored when required); None with ``auto`` set
+        means derived at resolution time.
+    unit: SI unit text ("" when dimensionless).
+    doc: one-line description.
+    required: the file must give it.
+    choices: allowed values for ``choice``.
+    gt, ge, le: numeric bounds (exclusive lower, inclusive lower, inclusive upper).
+    auto: how a ``None`` default is derived (text for the docs).
+    """
+
+    path: str
+    type: str
+    default: Any
+    unit: str
+    doc: str
+    required: bool = False
+    choices: Tuple[str, ...] = ()
+    gt: Optional[float] = None
+    ge: Optional[float] = None
+    le: Optional[float] = None
+    auto: str = ""
+
+
+def _k(path, type_, default, unit, doc, **kw):
+    return Key(path, type_, default, unit, doc, **kw)
+
+
+KEYS: Tuple[Key, ...] = (
+    # --- run ---------------------------------------------------------------
+    _k("name", "str", None, "", "scenario name, copied into summary.json", required=True),
+    _k("description", "str", "", "", "free text"),
+    _k("duration", "float", None, "s", "simulated time", required=True, gt=0.0),
+    _k("timestep", "float", None, "s", "MuJoCo physics step; control_period must be an integer multiple",
+       required=True, gt=0.0, le=1e-3),
+    _k("control_period", "float", 35e-6, "s", "controller sampling period dt (Table I: 35 us)", gt=0.0, le=1e-2),
+    _k("seed", "int", None, "", "seed of every random stream (sensor noise)", required=True, ge=0),
+    # --- controller --------------------------------------------------------
+    _k("controller.kind", "choice", None, "", "position (5), force (3)(4) or sbc (8)-(17)", required=True,
+       choices=("position", "force", "sbc")),
+    _k("controller.position_scale", "float", None, "", "s_x, the intended x_m / x_r "
+       "(alpha = s_x for position, alpha = s_x*gamma for sbc)", required=True, gt=0.0),
+    _k("controller.force_scale", "float", None, "", "beta, the intended -f_m / f_r", required=True, gt=0.0),
+    _k("controller.kp", "float", None, "1/s^2", "PD position gain K_p of C_p(s)", required=True, ge=0.0),
+    _k("controller.kd", "float", None, "1/s", "PD velocity gain K_d of C_p(s)", required=True, ge=0.0),
+    _k("controller.cf", "float", None, "m/(s^2 N)", "force gain C_f", required=True, ge=0.0),
+    _k("controller.replica_force_reference", "float", None, "N",
+       "F_r^ref of (3), used by the force and position controllers", required=True, ge=0.0),
+    _k("controller.sbc_inverse", "choice", "exact", "",
+       "exact: inverse of S_2 computed in code; as_printed: eqs. (15)(16) as printed (1/mu replica force term)",
+       choices=("exact", "as_printed")),
+    _k("controller.computation_delay", "bool", False, "",
+       "apply each current reference one control period late (one-sample computation delay)"),
+    # --- observers ---------------------------------------------------------
+    _k("observer.dob_cutoff", "float", 300.0, "rad/s", "g_d of the disturbance observer (1)", gt=0.0),
+    _k("observer.rfob_cutoff", "float", 300.0, "rad/s", "g_r of the reaction force observer (2)", gt=0.0),
+    _k("observer.velocity_cutoff", "float", 250.0, "rad/s", "g_pd of the pseudo-derivative velocity", gt=0.0),
+    # --- master ------------------------------------------------------------
+    _k("master.mass", "float", 0.643, "kg", "true moving mass m_m", required=True, gt=0.0),
+    _k("master.nominal_mass", "float", 0.643, "kg", "M_nm used by the observers and gamma", gt=0.0),
+    _k("master.force_constant", "float", None, "N/A", "true force constant K_f,m", gt=0.0,
+       auto="nominal_force_constant"),
+    _k("master.nominal_force_constant", "float", 24.0, "N/A", "K_fn,m (Table I)", gt=0.0),
+    _k("master.viscous_friction", "float", 0.0, "N s/m", "true viscous friction", ge=0.0),
+    _k("master.coulomb_friction", "float", 0.0, "N", "true Coulomb friction (MuJoCo frictionloss)", ge=0.0),
+    _k("master.model_viscous_friction", "float", None, "N s/m", "viscous term of the RFOB f_error model",
+       ge=0.0, auto="viscous_friction (identified)"),
+    _k("master.model_coulomb_friction", "float", None, "N", "Coulomb term of the RFOB f_error model",
+       ge=0.0, auto="coulomb_friction (identified)"),
+    _k("master.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
+    _k("master.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
+       ge=0.0),
+    _k("master.encoder_resolution", "float", 1e-7, "m/count", "linear encoder resolution", gt=0.0),
+    _k("master.position_noise", "float", 0.0, "m", "rms of white noise added before quantisation", ge=0.0),
+    _k("master.travel_limit", "float", 0.05, "m", "|x_m| beyond this stops the run as diverged", gt=0.0),
+    # --- replica -----------------------------------------------------------
+    _k("replica.mass", "float", 0.106, "kg", "true equivalent mass at the tip, J = m r^2", required=True,
+       gt=0.0),
+    _k("replica.nominal_mass", "float", 0.106, "kg", "M_nr used by the observers and gamma", gt=0.0),
+    _k("replica.arm_radius", "float", 0.05, "m", "r, hinge to tip centre (assumed)", gt=0.0),
+    _k("replica.com_distance", "float", 0.025, "m", "arm centre of mass from the hinge (gravity torque "
+       "= mass g com_distance cos theta); 0 for a balanced arm", ge=0.0),
+    _k("replica.force_constant", "float", None, "N/A", "true K_t / r", gt=0.0, auto="nominal_force_constant"),
+    _k("replica.nominal_force_constant", "float", 8.87, "N/A", "K_fn,r = K_t / r (Table I)", gt=0.0),
+    _k("replica.viscous_friction", "float", 0.0, "N s/m", "true viscous friction, tip-equivalent", ge=0.0),
+    _k("replica.coulomb_friction", "float", 0.0, "N", "true Coulomb friction, tip-equivalent", ge=0.0),
+    _k("replica.model_viscous_friction", "float", None, "N s/m", "viscous term of the RFOB f_error model",
+       ge=0.0, auto="viscous_friction (identified)"),
+    _k("replica.model_coulomb_friction", "float", None, "N", "Coulomb term of the RFOB f_error model",
+       ge=0.0, auto="coulomb_friction (identified)"),
+    _k("replica.model_gravity_force", "float", None, "N", "arm-gravity term of the RFOB f_error model, "
+       "tip-equivalent at theta = 0", ge=0.0,
+       auto="nominal_mass * gravity * com_distance / arm_radius (identified)"),
+    _k("replica.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
+    _k("replica.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
+       ge=0.0),
+    _k("replica.encoder_resolution", "float", 2 * math.pi / 2**20, "rad/count",
+       "rotary encoder resolution (default 2^20 counts/rev)", gt=0.0),
+    _k("replica.position_noise", "float", 0.0, "rad", "rms of white noise added before quantisation", ge=0.0),
+    _k("replica.tip_radius", "float", 0.5e-3, "m", "read-head sphere radius", gt=0.0),
+    _k("replica.initial_gap", "float", 1e-3, "m", "tip-to-surface gap at t = 0", ge=0.0),
+    _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
+    # --- operator ----------------------------------------------------------
+    _k("operator.model", "choice", "impedance", "", "impedance: F_op - K_h (x_m - xbar_m) - B_h xd_m; "
+       "constant_force: F_op only", choices=("impedance", "constant_force")),
+    _k("operator.force", "float", 2.4, "N", "pressing force F_op after the ramp", ge=0.0),
+    _k("operator.ramp_time", "float", 0.5, "s", "linear ramp of F_op from 0", ge=0.0),
+    _k("operator.stiffness", "float", 300.0, "N/m", "hand stiffness K_h", ge=0.0),
+    _k("operator.damping", "float", 5.0, "N s/m", "hand damping B_h", ge=0.0),
+    _k("operator.mean_time_constant", "float", 5.0, "s", "tau_h of the slow mean xbar_m", gt=0.0),
+    # --- surface -----------------------------------------------------------
+    _k("surface.kind", "choice", None, "", "sinusoid or flat", required=True, choices=("sinusoid", "flat")),
+    _k("surface.amplitude", "float", None, "m", "A, half of peak-to-peak", required=True, ge=0.0),
+    _k("surface.wavelength", "float", None, "m", "spatial period lambda", required=True, gt=0.0),
+    _k("surface.phase", "float", 0.0, "rad", "phase of the profile under the tip at t = 0"),
+    _k("surface.width", "float", 0.02, "m", "extent across the travel direction (rendering, hfield)", gt=0.0),
+    # --- platform ----------------------------------------------------------
+    _k("platform.velocity", "float", None, "m/s", "constant drag velocity v", required=True, gt=0.0),
+    _k("platform.mass", "float", 2.0, "kg", "moving platform mass", gt=0.0),
+    _k("platform.servo_stiffness", "float", 2e5, "N/m", "position servo gain of the platform drive", gt=0.0),
+    _k("platform.servo_damping", "float", 1300.0, "N s/m", "velocity gain of the platform drive", ge=0.0),
+    _k("platform.start", "choice", "contact", "", "contact: start once the RFOB replica force has held "
+       "above the threshold; time: start at start_time", choices=("contact", "time")),
+    _k("platform.start_time", "float", 0.5, "s", "start time (time), earliest start (contact)", ge=0.0),
+    _k("platform.contact_force_threshold", "float", 0.2, "N", "RFOB replica force that counts as contact",
+       gt=0.0),
+    _k("platform.contact_hold_time", "float", 0.2, "s", "how long contact must hold before the start", ge=0.0),
+    # --- contact -----------------------------------------------------------
+    _k("contact.model", "choice", None, "", "analytic (compliant sphere on exact profile) or mujoco (hfield)",
+       required=True, choices=("analytic", "mujoco")),
+    _k("contact.stiffness", "float", 3e6, "N/m", "analytic contact stiffness", gt=0.0),
+    _k("contact.damping", "float", 150.0, "N s/m", "analytic contact damping", ge=0.0),
+    _k("contact.hfield_resolution", "float", 0.1e-3, "m", "hfield sample spacing along travel (mujoco)",
+       gt=0.0),
+    _k("contact.solref_timeconst", "float", None, "s", "MuJoCo contact solref time constant (mujoco)",
+       gt=0.0, auto="2 * timestep"),
+    _k("contact.solref_dampratio", "float", 1.0, "", "MuJoCo contact solref damping ratio (mujoco)", gt=0.0),
+    # --- physics -----------------------------------------------------------
+    _k("physics.gravity", "float", 9.81, "m/s^2", "gravity magnitude (acts on the replica arm)", ge=0.0),
+    _k("physics.integrator", "choice", "euler", "", "MuJoCo integrator", choices=("euler", "implicitfast")),
+    # --- analysis ----------------------------------------------------------
+    _k("analysis.settle_time", "float", 2.0, "s", "steady window starts this long after the platform start",
+       ge=0.0),
+    _k("analysis.min_peak_frequency", "float", 0.1, "Hz", "spectral peaks are searched above this", ge=0.0),
+    # --- log ---------------------------------------------------------------
+    _k("log.decimation", "int", 10, "", "control periods per logged sample (1: full 35 us rate)", ge=1),
+    _k("log.mat", "bool", False, "", "also write signals.mat for MATLAB"),
+)
+
+KEY_BY_PATH = {k.path: k for k in KEYS}
+SECTIONS = ("controller", "observer", "master", "replica", "operator", "surface", "platform", "contact",
+            "physics", "analysis", "log")
+
+
+def markdown_table() -> str:
+    """Markdown documentation of every key (used for scenarios/README.md)."""
+    lines = []
+    current = None
+    for k in KEYS:
+        section = k.path.split(".")[0] if "." in k.path else "(top level)"
+        if section != current:
+            current = section
+            lines += ["", f"### {section}", "", "| key | type | unit | default | range | meaning |",
+                      "| --- | --- | --- | --- | --- | --- |"]
+        if k.required:
+            default = "**required**"
+        elif k.default is None and k.auto:
+            default = f"auto: {k.auto}"
+        else:
+            default = f"`{k.default!r}`" if not isinstance(k.default, str) else f"`{k.default}`"
+        rng = []
+        if k.choices:
+            rng.append(" \\| ".join(k.choices))
+        if k.gt is not None:
+            rng.append(f"> {k.gt:g}")
+        if k.ge is not None:
+            rng.append(f">= {k.ge:g}")
+        if k.le is not None:
+            rng.append(f"<= {k.le:g}")
+        lines.append(f"| `{k.path}` | {k.type} | {k.unit or '-'} | {default} | {', '.join(rng) or '-'} | {k.doc} |")
+    return "\n".join(lines) + "\n"
+
+
+if __name__ == "__main__":
+    print(markdown_table())

@@ -1,0 +1,1 @@
+"""MJCF models of the three mechanisms (installed as hapamp_sim.models)."""
