@@ -1,0 +1,73 @@
+"""Analytic contact: the exact read-head sphere on the exact surface profile.
+
+The profile is extruded across the travel direction, so the problem lives in
+the x-z plane. The closest point of the curve z = z_s + h(u) to the sphere
+centre c is found by Newton iteration on
+    g(u) = (u - c_u) + (h(u) - c_z') h'(u) = 0,   c_z' = c_z - z_s,
+started at u = c_u. It is well posed while R A k^2 < 1 (the tip follows the
+troughs, checked at validation): then g'(u) = 1 + h'^2 + (h - c_z') h'' > 0.
+
+Penetration is delta = R - d (d: distance from the centre to the curve). The
+compliant law F = k delta + c d(delta)/dt acts along the outward normal and is
+never adhesive (F >= 0). Both bodies get it as generalised forces: the hinge
+(through the tip Jacobian) and, as reaction, the platform slide.
+"""
+from __future__ import annotations
+
+import math
+
+from .surface import height_derivatives
+
+NEWTON_MAX_ITER = 8
+NEWTON_TOL = 1e-14  # m; far below the 1e-7 m encoder resolution
+
+
+def closest_point(cu, cz, amplitude, wavenumber, phase):
+    """Closest point u* (m) of the profile curve to the point (cu, cz), cz relative to the mean level."""
+    u = cu
+    for _ in range(NEWTON_MAX_ITER):
+        h, hp, hpp = height_derivatives(u, amplitude, wavenumber, phase)
+        g = (u - cu) + (h - cz) * hp
+        gp = 1.0 + hp * hp + (h - cz) * hpp
+        du = g / gp
+        u -= du
+        if abs(du) < NEWTON_TOL:
+            break
+    return u
+
+
+def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffness, damping):
+    """Contact of a sphere (centre cu, cz; velocity vu, vz relative to the surface) with the profile.
+
+    Inputs in m, m/s; cz relative to the surface mean level; stiffness N/m, damping N s/m.
+    Returns (fn, nu, nz, pen): normal force magnitude (N, >= 0), outward unit normal
+    components (nu along travel, nz up) and penetration (m, negative when apart).
+    """
+    u = closest_point(cu, cz, amplitude, wavenumber, phase)
+    h, hp, _ = height_derivatives(u, amplitude, wavenumber, phase)
+    du = cu - u
+    dz = cz - h
+    d = math.sqrt(du * du + dz * dz)
+    if d > 0.0:
+        nu = du / d
+        nz = dz / d
+    else:  # centre exactly on the curve: use the curve normal
+        inv = 1.0 / math.sqrt(1.0 + hp * hp)
+        nu = -hp * inv
+        nz = inv
+    # A centre below the curve means the sphere has sunk more than its radius in;
+    # the normal then points from the centre to the curve and must be flipped.
+    h_at_centre, _, _ = height_derivatives(cu, amplitude, wavenumber, phase)
+    if cz < h_at_centre:
+        pen = radius + d
+        nu = -nu
+        nz = -nz
+    else:
+        pen = radius - d
+    if pen <= 0.0:
+        return 0.0, nu, nz, pen
+    pen_rate = -(vu * nu + vz * nz)
+    fn = stiffness * pen + damping * pen_rate
+    if fn < 0.0:
+        fn = 0.0
+    return fn, nu, nz, pen

@@ -1,0 +1,217 @@
+"""Model build: compose the three MJCF files into one MuJoCo model from a scenario.
+
+`models/master.xml`, `models/replica.xml` and `models/platform.xml` are loaded
+as MjSpec objects, parameterised from the resolved scenario (masses, inertia
+J = M_r r^2, force constants as actuator gears, friction, current limits,
+amplifier lag, gravity, contact settings) and attached into one spec. The
+surface hfield is generated from the profile parameters. Nothing is
+hand-edited per run.
+
+World geometry (fixed by this module, documented for users):
+- the replica hinge is at (0, -r, PIVOT_Z) with the arm along +y, so at
+  theta = 0 the tip centre is at (0, 0, PIVOT_Z);
+- the surface mean level is z_s = PIVOT_Z - R_tip - gap - h(0), so the tip
+  starts `replica.initial_gap` above the profile directly under it;
+- the platform slides along +x; the tip sits at profile coordinate u = -x_p.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from importlib import resources
+
+import mujoco
+import numpy as np
+
+from .surface import height, height_array
+
+PIVOT_Z = 0.1  # m, hinge height
+MASTER_OFFSET = (0.0, 0.15, PIVOT_Z)  # m, where the master stands (no interaction with the rest)
+SURFACE_MARGIN = 5e-3  # m of profile beyond the travel on each side
+
+
+@dataclass(frozen=True)
+class ModelInfo:
+    """Addresses and geometry of a composed model (all SI units).
+
+    qadr_* / dadr_*: qpos / qvel addresses of the master slide, replica hinge and
+    platform slide; act_*: actuator ids; arm_radius r; pivot_y, pivot_z: hinge
+    position; surface_z: world z of the surface mean level; tip_radius;
+    tip_geom, surface_geom: geom ids; hfield_dx: hfield spacing along x.
+    """
+
+    qadr_m: int
+    qadr_r: int
+    qadr_p: int
+    dadr_m: int
+    dadr_r: int
+    dadr_p: int
+    act_m: int
+    act_r: int
+    act_p: int
+    arm_radius: float
+    pivot_y: float
+    pivot_z: float
+    surface_z: float
+    tip_radius: float
+    tip_geom: int
+    surface_geom: int
+    hfield_dx: float
+
+
+def _load_part(name: str) -> mujoco.MjSpec:
+    path = resources.files("hapamp_sim.models").joinpath(f"{name}.xml")
+    return mujoco.MjSpec.from_file(str(path))
+
+
+def _data(scenario):
+    return scenario.data if hasattr(scenario, "data") else scenario
+
+
+def surface_level(d) -> float:
+    """World z of the surface mean level (m) for resolved scenario dict d."""
+    s, rep = d["surface"], d["replica"]
+    amp = s["amplitude"] if s["kind"] == "sinusoid" else 0.0
+    k = 2 * math.pi / s["wavelength"]
+    return PIVOT_Z - rep["tip_radius"] - rep["initial_gap"] - height(0.0, amp, k, s["phase"])
+
+
+def _configure_actuator(act, gear, limit, lag):
+    act.gear[0] = gear
+    act.ctrllimited = 1
+    act.ctrlrange[:] = [-limit, limit]
+    if lag > 0.0:
+        # Exact discretisation of the first-order amplifier: act' = (ctrl - act) / tau.
+        act.dyntype = mujoco.mjtDyn.mjDYN_FILTEREXACT
+        act.dynprm[0] = lag
+
+
+def build_spec(scenario) -> mujoco.MjSpec:
+    """The composed, parameterised MjSpec of a scenario (not compiled)."""
+    d = _data(scenario)
+    m, r, s, p, c = d["master"], d["replica"], d["surface"], d["platform"], d["contact"]
+    radius = r["arm_radius"]
+
+    master = _load_part("master")
+    body = master.body("carriage")
+    body.mass = m["mass"]
+    _set_joint_friction(master.joint("x"), m["viscous_friction"], m["coulomb_friction"])
+    _configure_actuator(master.actuator("motor"), m["force_constant"], m["current_limit"],
+                        m["amplifier_time_constant"])
+
+    replica = _load_part("replica")
+    arm = replica.body("arm")
+    arm.pos = [0.0, -radius, PIVOT_Z]
+    inertia = r["mass"] * radius * radius  # J = M_r r^2 about the hinge
+    lc = r["com_distance"]
+    i_com = inertia - r["mass"] * lc * lc  # parallel-axis: what is left about the COM
+    if i_com <= 0.0:
+        raise ValueError("replica.com_distance too large for J = M_r r^2")
+    arm.mass = r["mass"]
+    arm.ipos = [0.0, lc, 0.0]
+    arm.inertia = [i_com, 0.01 * inertia, i_com]
+    replica.geom("link").fromto = [0, 0, 0, 0, radius, 0]
+    tip = replica.geom("tip")
+    tip.pos = [0.0, radius, 0.0]
+    tip.size[0] = r["tip_radius"]
+    replica.site("tip").pos = [0.0, radius, 0.0]
+    # Viscous and Coulomb friction are given tip-equivalent (N s/m, N): scale to the hinge.
+    _set_joint_friction(replica.joint("theta"), r["viscous_friction"] * radius * radius,
+                        r["coulomb_friction"] * radius)
+    _configure_actuator(replica.actuator("motor"), r["force_constant"] * radius, r["current_limit"],
+                        r["amplifier_time_constant"])
+
+    platform = _load_part("platform")
+    stage = platform.body("stage")
+    stage.mass = p["mass"]
+    drive = platform.actuator("drive")
+    drive.gainprm[0] = p["servo_stiffness"]
+    drive.biasprm[:3] = [0.0, -p["servo_stiffness"], -p["servo_damping"]]
+    _configure_surface(platform, d)
+
+    spec = mujoco.MjSpec()
+    spec.modelname = f"hapamp {d['name']}"
+    spec.option.timestep = d["timestep"]
+    spec.option.gravity = [0.0, 0.0, -d["physics"]["gravity"]]
+    spec.option.integrator = (mujoco.mjtIntegrator.mjINT_EULER if d["physics"]["integrator"] == "euler"
+                              else mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
+    if c["model"] == "analytic":
+        # The analytic route applies contact as generalised forces; MuJoCo collision is off.
+        spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)
+    frame_m = spec.worldbody.add_frame(pos=list(MASTER_OFFSET))
+    spec.attach(master, frame=frame_m, prefix="master/")
+    spec.attach(replica, frame=spec.worldbody.add_frame(), prefix="replica/")
+    spec.attach(platform, frame=spec.worldbody.add_frame(), prefix="platform/")
+    light = spec.worldbody.add_light(pos=[0, 0, 0.6], dir=[0, 0, -1])
+    light.castshadow = False
+    return spec
+
+
+def _set_joint_friction(joint, viscous, coulomb):
+    joint.damping[0] = viscous
+    joint.frictionloss = coulomb
+
+
+def _configure_surface(platform: mujoco.MjSpec, d) -> None:
+    s, c = d["surface"], d["contact"]
+    amp = s["amplitude"] if s["kind"] == "sinusoid" else 0.0
+    k = 2 * math.pi / s["wavelength"]
+    travel = d["platform"]["velocity"] * d["duration"]
+    margin = max(SURFACE_MARGIN, s["wavelength"])
+    half_len = 0.5 * (travel + 2 * margin)
+    centre = -0.5 * travel  # the tip sees u from 0 down to -travel
+    ncol = int(math.ceil(2 * half_len / c["hfield_resolution"])) + 1
+    nrow = 3
+    u = centre + np.linspace(-half_len, half_len, ncol)
+    relief = max(2 * amp, 1e-6)  # MuJoCo needs a positive elevation range even when flat
+    elev = (height_array(u, amp, k, s["phase"]) + 0.5 * relief) / relief
+    hf = platform.hfield("surface")
+    hf.nrow = nrow
+    hf.ncol = ncol
+    hf.size = [half_len, 0.5 * s["width"], relief, 0.002]
+    hf.userdata = np.tile(elev, nrow).astype(np.float32).tolist()
+    z_s = surface_level(d)
+    geom = platform.geom("surface")
+    geom.pos = [centre, 0.0, z_s - 0.5 * relief]
+    platform.geom("table").pos = [centre, 0.0, z_s - 0.5 * relief - 0.002 - 0.01]
+    platform.geom("table").size = [half_len, 0.5 * s["width"] + 0.005, 0.01]
+    if c["model"] == "mujoco":
+        geom.contype = 0
+        geom.conaffinity = 1
+        geom.condim = 1  # frictionless: friction along the travel would drag the tip sideways
+    else:
+        geom.contype = 0
+        geom.conaffinity = 0
+
+
+def build(scenario):
+    """Compile a scenario's model. Returns (spec, model, info)."""
+    d = _data(scenario)
+    spec = build_spec(d)
+    if d["contact"]["model"] == "mujoco":
+        tip = spec.geom("replica/tip")
+        tip.contype = 1
+        tip.conaffinity = 0
+        tip.condim = 1
+        tip.solref = [d["contact"]["solref_timeconst"], d["contact"]["solref_dampratio"]]
+    model = spec.compile()
+    jm = model.joint("master/x")
+    jr = model.joint("replica/theta")
+    jp = model.joint("platform/x")
+    info = ModelInfo(
+        qadr_m=int(jm.qposadr[0]), qadr_r=int(jr.qposadr[0]), qadr_p=int(jp.qposadr[0]),
+        dadr_m=int(jm.dofadr[0]), dadr_r=int(jr.dofadr[0]), dadr_p=int(jp.dofadr[0]),
+        act_m=model.actuator("master/motor").id, act_r=model.actuator("replica/motor").id,
+        act_p=model.actuator("platform/drive").id,
+        arm_radius=d["replica"]["arm_radius"], pivot_y=-d["replica"]["arm_radius"], pivot_z=PIVOT_Z,
+        surface_z=surface_level(d), tip_radius=d["replica"]["tip_radius"],
+        tip_geom=model.geom("replica/tip").id, surface_geom=model.geom("platform/surface").id,
+        hfield_dx=d["contact"]["hfield_resolution"],
+    )
+    return spec, model, info
+
+
+def compose_xml(scenario) -> str:
+    """The composed MJCF of a scenario as XML text (`hapamp model`)."""
+    spec, _, _ = build(scenario)
+    return spec.to_xml()

@@ -1,0 +1,57 @@
+"""Operator: the hand on the master (spec section 3).
+
+impedance (default):  f_h = F_op(t) - K_h (x_m - xbar_m) - B_h xd_m
+constant_force:       f_h = F_op(t)
+F_op ramps linearly from 0 to the pressing force over `ramp_time`; xbar_m is a
+slow mean of x_m, d xbar/dt = (x_m - xbar) / tau_h, integrated exactly over each
+physics step. f_h acts on the master along +x (the push direction), so the
+master's reaction force is f_m^ext = -f_h. The hand is part of the plant: it
+uses the true master position and velocity.
+
+State: xbar_m (m), held by the caller.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+
+class OperatorParams(NamedTuple):
+    """impedance: 1 or 0; force (N), ramp_time (s), stiffness (N/m), damping (N s/m);
+    mean_gain = 1 - exp(-h / tau_h) for the physics step h."""
+
+    impedance: int
+    force: float
+    ramp_time: float
+    stiffness: float
+    damping: float
+    mean_gain: float
+
+
+def make_params(d) -> OperatorParams:
+    o = d["operator"]
+    return OperatorParams(
+        impedance=1 if o["model"] == "impedance" else 0, force=o["force"], ramp_time=o["ramp_time"],
+        stiffness=o["stiffness"], damping=o["damping"],
+        mean_gain=1.0 - math.exp(-d["timestep"] / o["mean_time_constant"]),
+    )
+
+
+def pressing_force(t, force, ramp_time):
+    """F_op(t) in N."""
+    if ramp_time <= 0.0 or t >= ramp_time:
+        return force
+    return force * t / ramp_time
+
+
+def hand_force(p, t, x_m, xd_m, xbar):
+    """f_h (N) on the master at time t (s), true position x_m (m), velocity xd_m (m/s)."""
+    f = pressing_force(t, p.force, p.ramp_time)
+    if p.impedance:
+        f -= p.stiffness * (x_m - xbar) + p.damping * xd_m
+    return f
+
+
+def mean_update(p, xbar, x_m):
+    """xbar_m after one physics step (exact for x_m held over the step)."""
+    return xbar + p.mean_gain * (x_m - xbar)

@@ -1,0 +1,33 @@
+"""Sensors: quantised encoders and the pseudo-derivative velocity.
+
+The controller sees only encoder counts. Sensor imperfections are declared
+here, apart from the physics:
+
+- quantisation: count = floor((x + n) / resolution), the transition-counting
+  behaviour of an incremental encoder (x in m or rad, n seeded white noise of
+  the scenario's rms, 0 by default);
+- velocity: the pseudo-derivative g_pd s / (s + g_pd) of the quantised
+  position, discretised with the bilinear (Tustin) transform at the control
+  period T:  v_k = a v_{k-1} + c (x_k - x_{k-1}),
+  a = (2 - g T) / (2 + g T),  c = 2 g / (2 + g T).
+  It never reads MuJoCo's qvel.
+"""
+from __future__ import annotations
+
+import math
+
+
+def encoder_count(x, resolution, noise):
+    """Encoder count (float holding an integer) of true position x plus noise."""
+    return math.floor((x + noise) / resolution)
+
+
+def pseudo_derivative_coeffs(cutoff, period):
+    """(a, c) of the Tustin pseudo-derivative; cutoff in rad/s, period in s."""
+    gt = cutoff * period
+    return (2.0 - gt) / (2.0 + gt), 2.0 * cutoff / (2.0 + gt)
+
+
+def pseudo_derivative(x, x_prev, v_prev, a, c):
+    """One step of the pseudo-derivative: velocity estimate (units of x per s)."""
+    return a * v_prev + c * (x - x_prev)
