@@ -9,3 +9,5 @@ Python API (the CLI is a thin layer over it)::
     res.signals["x_m"]
 """
 __version__ = "0.1.0"
+
+from .scenario import Scenario, load_scenario  # noqa: E402  (light: PyYAML and the schema only)

@@ -80,7 +80,7 @@ KEYS: Tuple[Key, ...] = (
     _k("observer.rfob_cutoff", "float", 300.0, "rad/s", "g_r of the reaction force observer (2)", gt=0.0),
     _k("observer.velocity_cutoff", "float", 250.0, "rad/s", "g_pd of the pseudo-derivative velocity", gt=0.0),
     # --- master ------------------------------------------------------------
-    _k("master.mass", "float", 0.643, "kg", "true moving mass m_m", required=True, gt=0.0),
+    _k("master.mass", "float", None, "kg", "true moving mass m_m", gt=0.0, auto="nominal_mass"),
     _k("master.nominal_mass", "float", 0.643, "kg", "M_nm used by the observers and gamma", gt=0.0),
     _k("master.force_constant", "float", None, "N/A", "true force constant K_f,m", gt=0.0,
        auto="nominal_force_constant"),
@@ -98,12 +98,13 @@ KEYS: Tuple[Key, ...] = (
     _k("master.position_noise", "float", 0.0, "m", "rms of white noise added before quantisation", ge=0.0),
     _k("master.travel_limit", "float", 0.05, "m", "|x_m| beyond this stops the run as diverged", gt=0.0),
     # --- replica -----------------------------------------------------------
-    _k("replica.mass", "float", 0.106, "kg", "true equivalent mass at the tip, J = m r^2", required=True,
-       gt=0.0),
+    _k("replica.mass", "float", None, "kg", "true equivalent mass at the tip, J = m r^2", gt=0.0,
+       auto="nominal_mass"),
     _k("replica.nominal_mass", "float", 0.106, "kg", "M_nr used by the observers and gamma", gt=0.0),
     _k("replica.arm_radius", "float", 0.05, "m", "r, hinge to tip centre (assumed)", gt=0.0),
-    _k("replica.com_distance", "float", 0.025, "m", "arm centre of mass from the hinge (gravity torque "
-       "= mass g com_distance cos theta); 0 for a balanced arm", ge=0.0),
+    _k("replica.com_distance", "float", 0.025, "m", "centre of mass of the arm from the hinge; the arm's "
+       "mass is taken as replica.mass, so gravity torque = mass g com_distance cos theta; 0 for a balanced arm",
+       ge=0.0),
     _k("replica.force_constant", "float", None, "N/A", "true K_t / r", gt=0.0, auto="nominal_force_constant"),
     _k("replica.nominal_force_constant", "float", 8.87, "N/A", "K_fn,r = K_t / r (Table I)", gt=0.0),
     _k("replica.viscous_friction", "float", 0.0, "N s/m", "true viscous friction, tip-equivalent", ge=0.0),
@@ -191,7 +192,8 @@ def markdown_table() -> str:
         elif k.default is None and k.auto:
             default = f"auto: {k.auto}"
         else:
-            default = f"`{k.default!r}`" if not isinstance(k.default, str) else f"`{k.default}`"
+            default = f"`{k.default!r}`" if not isinstance(k.default, str) else (f"`{k.default}`" if k.default
+                                                                                  else '""')
         rng = []
         if k.choices:
             rng.append(" \\| ".join(k.choices))

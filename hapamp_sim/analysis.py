@@ -1,0 +1,399 @@
+"""Spectral analysis of a run and its summary (spec section 5).
+
+Spectra
+-------
+Every spectral quantity here is computed the same way, on a uniformly
+sampled window of N samples at rate fs:
+
+1. remove the least-squares straight line (``scipy.signal.detrend``, linear);
+2. multiply by the periodic Hann window w[n] = 0.5 - 0.5 cos(2 pi n / N);
+3. X(f) = (2 / sum(w)) * sum_n w[n] x[n] exp(-j 2 pi f n / fs).
+
+Step 3 evaluated on the FFT grid f_k = k fs / N is :func:`amplitude_spectrum`
+(one-sided; the DC and Nyquist bins use 1/sum(w) so a constant would read its
+value); evaluated at any f it is :func:`dtft`. The 2/sum(w) correction makes a
+sine x = A cos(2 pi f0 t + phi) read X(f0) = A exp(j phi) (t measured from
+the window's first sample), up to leakage from its negative-frequency image,
+which for a Hann window over P periods is below 1/(2 pi P (4 P^2 - 1))
+relative (8e-5 at P = 8). :func:`find_peak` refines the peak between bins
+(parabola on the log magnitude, then golden-section maximisation of |X(f)|),
+so peak frequency and amplitude are not limited by the bin spacing fs / N.
+
+Summary
+-------
+:func:`summarize` measures what the paper measured: positions from the
+encoders (``x_m_enc``, ``x_r_enc``), forces from the RFOB estimates
+(``f_m``, ``f_r``), over the steady window from ``meta['t_steady_start']``
+to the end. A ``truth`` block repeats the scale and phase numbers from the
+true signals (``x_m``, ``x_r``, ``f_m_true``, ``f_r_true``). NaN (and inf)
+values mean "not defined" (e.g. scales on a flat surface) and become
+``null`` through :func:`to_jsonable`. :func:`flatten` turns the nested
+summary into ``{"master.position.peak_frequency_hz": ...}`` for CSV tables.
+"""
+from __future__ import annotations
+
+import math
+import platform
+from typing import Any, Dict, Mapping, Optional, Tuple
+
+import numpy as np
+from scipy.signal import detrend
+
+from .errors import ScenarioError, SimulationError
+
+__all__ = [
+    "amplitude_spectrum", "dtft", "find_peak", "relative_response", "wrap180", "rms",
+    "sample_rate", "summarize", "flatten", "to_jsonable", "versions",
+]
+
+#: Minimum number of surface periods the steady window must hold.
+MIN_SURFACE_PERIODS = 2.0
+#: Minimum number of samples of any analysis window.
+MIN_WINDOW_SAMPLES = 8
+
+
+# --------------------------------------------------------------------------- spectra
+def _prepare(x) -> Tuple[np.ndarray, float]:
+    """Detrended, Hann-windowed copy of x, and the amplitude correction 2/sum(w)."""
+    x = np.asarray(x, dtype=np.float64)
+    if x.ndim != 1:
+        raise ValueError(f"expected a 1-D signal, got shape {x.shape}")
+    n = x.size
+    if n < 4:
+        raise ValueError(f"a spectrum needs at least 4 samples, got {n}")
+    if not np.all(np.isfinite(x)):
+        raise ValueError("signal contains non-finite values")
+    w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)  # periodic Hann
+    return detrend(x, type="linear") * w, 2.0 / float(np.sum(w))
+
+
+def amplitude_spectrum(x, fs: float, oversample: int = 1) -> Tuple[np.ndarray, np.ndarray]:
+    """One-sided amplitude spectrum of the linearly detrended, Hann-windowed signal.
+
+    Parameters
+    ----------
+    x : array_like, shape (N,)
+        Uniformly sampled signal (any unit U).
+    fs : float
+        Sample rate (Hz).
+    oversample : int, optional
+        Evaluate on a grid ``oversample`` times finer than fs / N (zero
+        padding; the same |X(f)| as :func:`dtft` on that grid). Only for
+        display: it adds no resolution. Default 1: the plain FFT grid.
+
+    Returns
+    -------
+    freqs : ndarray, shape (M//2 + 1,), M = N * oversample
+        Bin frequencies k fs / M (Hz).
+    amps : ndarray, shape (M//2 + 1,)
+        Amplitudes (U): a sine of amplitude A centred on a bin reads A there
+        (off-bin it reads down to 0.85 A at the bin, the Hann scalloping loss;
+        use :func:`find_peak` or :func:`dtft` for exact values).
+    """
+    xw, corr = _prepare(x)
+    oversample = int(oversample)
+    if oversample < 1:
+        raise ValueError(f"oversample must be a positive integer, got {oversample}")
+    m = xw.size * oversample
+    amps = np.abs(np.fft.rfft(xw, n=m)) * corr
+    amps[0] *= 0.5
+    if m % 2 == 0:
+        amps[-1] *= 0.5
+    return np.fft.rfftfreq(m, d=1.0 / float(fs)), amps
+
+
+def _dtft_fn(x, fs: float):
+    """Return f -> complex amplitude X(f) of x (see module docstring); precomputes the window."""
+    xw, corr = _prepare(x)
+    n_over_fs = np.arange(xw.size) / float(fs)
+
+    def at(f: float) -> complex:
+        return complex(corr * np.dot(xw, np.exp(-2j * np.pi * float(f) * n_over_fs)))
+
+    return at
+
+
+def dtft(x, fs: float, f: float) -> complex:
+    """Complex amplitude of x at an arbitrary frequency f (Hz).
+
+    Same detrending, Hann window and 2/sum(w) correction as
+    :func:`amplitude_spectrum`, so for x = A cos(2 pi f t + phi) (t from the
+    first sample, over >= 8 periods) it returns A exp(j phi) to about 1e-4
+    relative. Units: those of x.
+    """
+    return _dtft_fn(x, fs)(f)
+
+
+def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
+    """Largest spectral peak at or above ``fmin`` (Hz), refined between bins.
+
+    The peak bin is the largest local maximum of :func:`amplitude_spectrum`
+    at f >= fmin (a rising skirt of a component below fmin is not a peak; if
+    there is no local maximum the largest bin is used). Its frequency is
+    refined by a parabola through the log magnitudes of the three bins around
+    it, then by golden-section maximisation of |dtft| within half a bin.
+
+    Returns
+    -------
+    (f_peak, amplitude) : (float, float)
+        Frequency (Hz) and |dtft(x, fs, f_peak)| (units of x).
+    """
+    freqs, amps = amplitude_spectrum(x, fs)
+    df = freqs[1] - freqs[0]
+    usable = np.flatnonzero((freqs >= fmin) & (np.arange(freqs.size) >= 1))
+    if usable.size == 0:
+        raise ValueError(f"no spectral bin at or above fmin = {fmin} Hz (Nyquist = {freqs[-1]} Hz)")
+    k_all = usable[usable < freqs.size - 1]
+    is_max = (amps[k_all] >= amps[k_all - 1]) & (amps[k_all] > amps[k_all + 1])
+    peaks = k_all[is_max]
+    k = int(peaks[np.argmax(amps[peaks])]) if peaks.size else int(usable[np.argmax(amps[usable])])
+    if amps[k] <= 0.0:
+        return float(freqs[k]), 0.0
+
+    f0 = float(freqs[k])
+    if 1 <= k < freqs.size - 1 and amps[k - 1] > 0 and amps[k + 1] > 0:
+        a, b, c = np.log(amps[k - 1:k + 2])
+        denom = a - 2.0 * b + c
+        if denom < 0:
+            f0 += float(np.clip(0.5 * (a - c) / denom, -0.5, 0.5)) * df
+
+    at = _dtft_fn(x, fs)
+    lo = max(f0 - 0.5 * df, freqs[max(k - 1, 0)])
+    hi = min(f0 + 0.5 * df, freqs[min(k + 1, freqs.size - 1)])
+    g = (math.sqrt(5.0) - 1.0) / 2.0
+    c1, c2 = hi - g * (hi - lo), lo + g * (hi - lo)
+    m1, m2 = abs(at(c1)), abs(at(c2))
+    while hi - lo > 1e-7 * df:
+        if m1 >= m2:
+            hi, c2, m2 = c2, c1, m1
+            c1 = hi - g * (hi - lo)
+            m1 = abs(at(c1))
+        else:
+            lo, c1, m1 = c1, c2, m2
+            c2 = lo + g * (hi - lo)
+            m2 = abs(at(c2))
+    f_peak = 0.5 * (lo + hi)
+    return float(f_peak), float(abs(at(f_peak)))
+
+
+def relative_response(num, den, fs: float, f: float) -> Tuple[float, float]:
+    """Magnitude ratio |N(f)|/|D(f)| and phase of N relative to D (deg, in [0, 360)).
+
+    ``num`` and ``den`` are signals on the same samples; N, D their
+    :func:`dtft` at f (Hz). Returns (NaN, NaN) when |D(f)| is zero.
+    """
+    n_, d_ = dtft(num, fs, f), dtft(den, fs, f)
+    if d_ == 0 or not np.isfinite(abs(d_)):
+        return math.nan, math.nan
+    r = n_ / d_
+    return float(abs(r)), float(np.mod(np.degrees(np.angle(r)), 360.0))
+
+
+def wrap180(deg: float) -> float:
+    """Wrap an angle in degrees into (-180, 180]."""
+    if not np.isfinite(deg):
+        return math.nan
+    w = float(np.mod(deg, 360.0))
+    return w - 360.0 if w > 180.0 else w
+
+
+def rms(x) -> float:
+    """Root mean square of x (no detrending)."""
+    x = np.asarray(x, dtype=np.float64)
+    return float(np.sqrt(np.mean(x * x)))
+
+
+def sample_rate(t) -> float:
+    """Sample rate (Hz) of a uniformly sampled time vector; ValueError if it is not uniform."""
+    t = np.asarray(t, dtype=np.float64)
+    if t.size < 2:
+        raise ValueError("need at least two samples for a sample rate")
+    dt = np.diff(t)
+    mean_dt = (t[-1] - t[0]) / (t.size - 1)
+    if np.max(np.abs(dt - mean_dt)) > 1e-6 * mean_dt + 1e-12:
+        raise ValueError("the analysis needs uniformly sampled t (the spacing varies by more than 1e-6)")
+    return 1.0 / mean_dt
+
+
+# --------------------------------------------------------------------------- summary
+def _get(d: Mapping, dotted: str, default: Any = KeyError):
+    cur: Any = d
+    for part in dotted.split("."):
+        if not isinstance(cur, Mapping) or part not in cur:
+            if default is KeyError:
+                raise ScenarioError(None, dotted, "needed by the analysis but missing from the scenario")
+            return default
+        cur = cur[part]
+    return cur
+
+
+def versions() -> Dict[str, Optional[str]]:
+    """Versions of the package and its main dependencies (None where not importable)."""
+    from . import __version__
+
+    out: Dict[str, Optional[str]] = {"package": __version__}
+    for mod in ("mujoco", "numpy", "scipy", "matplotlib"):
+        try:
+            out[mod] = str(__import__(mod).__version__)
+        except Exception:  # noqa: BLE001 - a missing or broken optional import is reported as None
+            out[mod] = None
+    out["python"] = platform.python_version()
+    return out
+
+
+def _require(signals, *names):
+    missing = [n for n in names if n not in signals]
+    if missing:
+        raise SimulationError(f"signals lack {', '.join(missing)}, needed by the analysis")
+
+
+def _block(x_m, x_r, f_m, f_r, fs, f_surf, s_x, beta, textured):
+    if textured:
+        ps, pp = relative_response(x_m, x_r, fs, f_surf)
+        fsc, fp = relative_response(f_m, f_r, fs, f_surf)
+        pp = wrap180(pp)
+    else:
+        ps = pp = fsc = fp = math.nan
+    return {
+        "position_scale_realized": ps,
+        "position_phase_deg": pp,
+        "force_scale_realized": fsc,
+        "force_phase_deg": fp,
+        "position_tracking_rms": rms(x_m - s_x * x_r),
+        "force_tracking_rms": rms(f_m + beta * f_r),
+    }
+
+
+def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
+    """Summary numbers of one run (the ``summary.json`` content, spec section 5).
+
+    Parameters
+    ----------
+    signals : Signals
+        The logged run; needs x_m_enc, x_r_enc, f_m, f_r, x_m, x_r, f_m_true,
+        f_r_true, f_contact and ``meta['t_steady_start']`` (s).
+    scenario_data : mapping
+        The resolved nested scenario: name, controller.kind,
+        controller.position_scale (s_x), controller.force_scale (beta),
+        platform.velocity (m/s), surface.wavelength (m), surface.kind,
+        analysis.min_peak_frequency (Hz, default 0.1).
+
+    Returns
+    -------
+    dict, nested (``summary["master"]["position"]["peak_frequency_hz"]``):
+    scenario, controller, surface_kind, surface_frequency_hz (Hz, v/lambda;
+    NaN on a flat surface), window_start (s), window_duration_s (s),
+    window_samples, sample_rate_hz, position_scale_target, force_scale_target,
+    {master,replica}.{position,force}.{peak_frequency_hz, peak_amplitude}
+    (Hz; m or N), position_scale_realized (|X_m|/|X_r| at the surface
+    frequency), position_phase_deg (X_m relative to X_r, in (-180, 180]),
+    force_scale_realized (|F_m|/|F_r|), force_phase_deg (F_m relative to F_r,
+    in [0, 360)), position_tracking_rms (m, rms of x_m - s_x x_r),
+    force_tracking_rms (N, rms of f_m + beta f_r), contact_lost_fraction
+    (share of window samples with f_contact <= 0), truth (the same scale,
+    phase and rms numbers from the true signals), versions.
+
+    Raises
+    ------
+    SimulationError
+        No steady window (t_steady_start missing or NaN: the platform never
+        started), a window shorter than 2 surface periods or 8 samples, or
+        missing signals.
+    ScenarioError
+        A needed scenario key is missing.
+    """
+    name = _get(scenario_data, "name")
+    kind = _get(scenario_data, "controller.kind")
+    s_x = float(_get(scenario_data, "controller.position_scale"))
+    beta = float(_get(scenario_data, "controller.force_scale"))
+    v = float(_get(scenario_data, "platform.velocity"))
+    lam = float(_get(scenario_data, "surface.wavelength"))
+    surface_kind = str(_get(scenario_data, "surface.kind"))
+    fmin = float(_get(scenario_data, "analysis.min_peak_frequency", 0.1))
+    textured = surface_kind != "flat"
+    f_surf = v / lam if textured else math.nan
+
+    t_start = signals.meta.get("t_steady_start")
+    if t_start is None or not isinstance(t_start, (int, float)) or not math.isfinite(t_start):
+        raise SimulationError(
+            f"scenario {name!r}: no steady window to analyse (t_steady_start = {t_start!r}); "
+            "the platform never started, so contact was probably never made")
+    if t_start > signals.t[-1]:
+        raise SimulationError(
+            f"scenario {name!r}: the steady window starts at {t_start:.6g} s, after the run ends "
+            f"({signals.t[-1]:.6g} s); lengthen duration")
+    _require(signals, "x_m_enc", "x_r_enc", "f_m", "f_r", "x_m", "x_r", "f_m_true", "f_r_true", "f_contact")
+    w = signals.window(t_start)
+    n = len(w)
+    duration = float(w.t[-1] - w.t[0]) if n > 1 else 0.0
+    if n < MIN_WINDOW_SAMPLES:
+        raise SimulationError(
+            f"scenario {name!r}: the steady window from {t_start:.6g} s holds {n} samples; "
+            f"at least {MIN_WINDOW_SAMPLES} are needed")
+    if textured and duration * f_surf < MIN_SURFACE_PERIODS:
+        raise SimulationError(
+            f"scenario {name!r}: the steady window ({duration:.4g} s from {t_start:.6g} s) holds "
+            f"{duration * f_surf:.3g} surface periods at {f_surf:.4g} Hz; at least "
+            f"{MIN_SURFACE_PERIODS:g} are needed (lengthen duration or shorten analysis.settle_time)")
+    fs = sample_rate(w.t)
+
+    def peaks(x):
+        f, a = find_peak(x, fs, fmin)
+        return {"peak_frequency_hz": f, "peak_amplitude": a}
+
+    meas = _block(w["x_m_enc"], w["x_r_enc"], w["f_m"], w["f_r"], fs, f_surf, s_x, beta, textured)
+    truth = _block(w["x_m"], w["x_r"], w["f_m_true"], w["f_r_true"], fs, f_surf, s_x, beta, textured)
+
+    return {
+        "scenario": name,
+        "controller": kind,
+        "surface_kind": surface_kind,
+        "surface_frequency_hz": f_surf,
+        "window_start": float(w.t[0]),
+        "window_duration_s": duration,
+        "window_samples": n,
+        "sample_rate_hz": fs,
+        "position_scale_target": s_x,
+        "force_scale_target": beta,
+        "master": {"position": peaks(w["x_m_enc"]), "force": peaks(w["f_m"])},
+        "replica": {"position": peaks(w["x_r_enc"]), "force": peaks(w["f_r"])},
+        **meas,
+        "contact_lost_fraction": float(np.mean(w["f_contact"] <= 0.0)),
+        "truth": truth,
+        "versions": versions(),
+    }
+
+
+# --------------------------------------------------------------------------- helpers
+def flatten(summary: Mapping, sep: str = ".", prefix: str = "") -> Dict[str, Any]:
+    """Nested dict -> flat ``{"a.b.c": leaf}`` in insertion order (for CSV rows)."""
+    out: Dict[str, Any] = {}
+    for k, v in summary.items():
+        key = f"{prefix}{sep}{k}" if prefix else str(k)
+        if isinstance(v, Mapping):
+            out.update(flatten(v, sep, key))
+        else:
+            out[key] = v
+    return out
+
+
+def to_jsonable(obj: Any) -> Any:
+    """Copy of a nested summary that ``json.dumps(allow_nan=False)`` accepts.
+
+    NaN and infinities become None (JSON null); NumPy scalars and arrays
+    become Python numbers and lists; tuples become lists.
+    """
+    if isinstance(obj, Mapping):
+        return {str(k): to_jsonable(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [to_jsonable(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return to_jsonable(obj.tolist())
+    if isinstance(obj, (bool, np.bool_)):
+        return bool(obj)
+    if isinstance(obj, (int, np.integer)):
+        return int(obj)
+    if isinstance(obj, (float, np.floating)):
+        f = float(obj)
+        return f if math.isfinite(f) else None
+    return obj

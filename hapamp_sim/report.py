@@ -1,0 +1,517 @@
+"""Figures, report.md and the run folder (spec section 5).
+
+A run folder, written atomically by :func:`write_run`::
+
+    DIR/
+      scenario.yaml        the fully resolved scenario (text as given)
+      summary.json         analysis.summarize() output, indent 2, NaN -> null
+      versions.json        package and dependency versions
+      signals.npz          Signals.to_npz (format: hapamp_sim.signals docstring)
+      signals.mat          optional, Signals.to_mat
+      figures/position.png (a) x_m and s_x x_r vs time, mm        (paper Figs. 9-11 a)
+      figures/force.png    (b) f_m and -beta f_r vs time, N       (paper Figs. 9-11 b)
+      figures/fft.png      (c) master-side amplitude spectra of position (mm) and force (N)
+      report.md            the figures and a table of the summary numbers
+
+:func:`compare_figure` overlays the master position spectra of several run
+folders (paper Fig. 12).
+
+Plots use what the paper measured (encoder positions, RFOB forces). The time
+plots run from shortly before the platform start to the end; the analysis
+window (from ``meta['t_steady_start']``) is shaded and the platform start is
+a dashed line. Matplotlib is used through its object API with the Agg canvas
+(no pyplot, no global backend change).
+"""
+from __future__ import annotations
+
+import json
+import math
+import os
+import re
+import shutil
+from pathlib import Path
+from typing import Any, Mapping, Optional, Sequence
+
+import numpy as np
+import yaml
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+from . import analysis
+from .errors import ScenarioError
+from .signals import Signals
+
+__all__ = [
+    "figure_position", "figure_force", "figure_fft", "compare_figure", "write_report_md", "write_run",
+    "load_yaml_text",
+]
+
+MAX_PLOT_POINTS = 20000
+#: Display-only zero padding of plotted spectra (smooth curves; the numbers come from find_peak).
+PLOT_OVERSAMPLE = 8
+_DPI = 120
+
+
+# --------------------------------------------------------------------------- small helpers
+class _Loader(yaml.SafeLoader):
+    """SafeLoader that also reads 5e-3 and 1E4 as floats (YAML 1.1 needs a dot)."""
+
+
+_Loader.add_implicit_resolver(
+    "tag:yaml.org,2002:float",
+    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
+                 |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
+                 |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
+                 |[-+]?\.(?:inf|Inf|INF)
+                 |\.(?:nan|NaN|NAN))$""", re.X),
+    list("-+0123456789."))
+
+
+def load_yaml_text(text: str) -> dict:
+    """Parse scenario YAML text to a dict, reading 5e-3-style numbers as floats."""
+    data = yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+    if not isinstance(data, dict):
+        raise ValueError("scenario YAML must be a mapping at the top level")
+    return data
+
+
+def _get(d: Mapping, dotted: str, default: Any = None) -> Any:
+    cur: Any = d
+    for part in dotted.split("."):
+        if not isinstance(cur, Mapping) or part not in cur:
+            return default
+        cur = cur[part]
+    return cur
+
+
+def _finite(x) -> bool:
+    return isinstance(x, (int, float)) and not isinstance(x, bool) and math.isfinite(x)
+
+
+def _decimate(t: np.ndarray, y: np.ndarray, max_points: int = MAX_PLOT_POINTS):
+    """Min/max decimation for plotting: keeps the envelope of fast vibration (no aliasing)."""
+    n = t.size
+    if n <= max_points:
+        return t, y
+    k = int(math.ceil(n / (max_points / 2)))
+    m = n // k
+    tb = t[: m * k].reshape(m, k)
+    yb = y[: m * k].reshape(m, k)
+    i_min, i_max = np.argmin(yb, axis=1), np.argmax(yb, axis=1)
+    first = np.minimum(i_min, i_max)
+    second = np.maximum(i_min, i_max)
+    rows = np.arange(m)
+    t_out = np.column_stack([tb[rows, first], tb[rows, second]]).ravel()
+    y_out = np.column_stack([yb[rows, first], yb[rows, second]]).ravel()
+    return np.concatenate([t_out, t[m * k:]]), np.concatenate([y_out, y[m * k:]])
+
+
+def _pick(signals: Signals, *names: str) -> np.ndarray:
+    for n in names:
+        if n in signals:
+            return signals[n]
+    raise KeyError(f"signals lack all of {', '.join(names)}")
+
+
+def _times(signals: Signals):
+    """(t_platform_start, t_steady_start), NaN where unknown."""
+    def m(key):
+        v = signals.meta.get(key)
+        return float(v) if _finite(v) else math.nan
+    return m("t_platform_start"), m("t_steady_start")
+
+
+def _plot_range(signals: Signals) -> Signals:
+    """Samples from a little before the platform start (whole run if it never started)."""
+    t_p, _ = _times(signals)
+    if not math.isfinite(t_p) or t_p > signals.t[-1]:
+        return signals
+    margin = 0.05 * (signals.t[-1] - t_p)
+    return signals.window(max(signals.t[0], t_p - margin))
+
+
+def _steady(signals: Signals) -> Optional[Signals]:
+    _, t_s = _times(signals)
+    if not math.isfinite(t_s) or t_s >= signals.t[-1]:
+        return None
+    w = signals.window(t_s)
+    return w if len(w) >= analysis.MIN_WINDOW_SAMPLES else None
+
+
+def _title(signals: Signals, scenario_data: Mapping, what: str) -> str:
+    kind = _get(scenario_data, "controller.kind", signals.meta.get("controller", "?"))
+    name = _get(scenario_data, "name", signals.meta.get("scenario", "?"))
+    return f"{what}: {kind} controller, scenario {name}"
+
+
+def _mark_times(ax, signals: Signals):
+    t_p, t_s = _times(signals)
+    if math.isfinite(t_p):
+        ax.axvline(t_p, color="0.3", ls="--", lw=1.0, label=f"platform start ({t_p:.2f} s)")
+    else:
+        ax.text(0.01, 0.02, "platform never started", transform=ax.transAxes, color="C3")
+    if math.isfinite(t_s) and t_s < signals.t[-1]:
+        ax.axvspan(t_s, signals.t[-1], color="0.9", zorder=0, label="analysis window")
+
+
+def _position_label(scenario_data: Mapping, signals: Signals) -> str:
+    kind = _get(scenario_data, "controller.kind", signals.meta.get("controller"))
+    s_x = _get(scenario_data, "controller.position_scale", signals.meta.get("position_scale"))
+    sx = f"{float(s_x):g}" if _finite(s_x) else "s_x"
+    if kind == "position":
+        return rf"$\alpha\,x_r$ ($\alpha$ = {sx})"
+    if kind == "sbc":
+        return rf"$(\alpha/\gamma)\,x_r$ (= {sx} $x_r$)"
+    return rf"$s_x\,x_r$ ($s_x$ = {sx})"
+
+
+def _save(fig: Figure, path) -> Path:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    FigureCanvasAgg(fig)
+    fig.savefig(path, dpi=_DPI)
+    return path
+
+
+# --------------------------------------------------------------------------- figures
+def figure_position(signals: Signals, scenario_data: Mapping, path) -> Path:
+    """Position response (paper Figs. 9-11 a): x_m and s_x x_r (encoders, mm) vs time (s).
+
+    ``scenario_data`` gives controller.kind, controller.position_scale (s_x)
+    and name. Writes a PNG at ``path`` and returns it.
+    """
+    s_x = float(_get(scenario_data, "controller.position_scale", signals.meta.get("position_scale", 1.0)))
+    sig = _plot_range(signals)
+    x_m = _pick(sig, "x_m_enc", "x_m")
+    x_r = _pick(sig, "x_r_enc", "x_r")
+    fig = Figure(figsize=(8, 4.2))
+    ax = fig.add_subplot(1, 1, 1)
+    _mark_times(ax, signals)
+    ax.plot(*_decimate(sig.t, 1e3 * x_m), color="C0", lw=1.0, label=r"$x_m$")
+    ax.plot(*_decimate(sig.t, 1e3 * s_x * x_r), color="C1", lw=1.0, ls="-", alpha=0.85,
+            label=_position_label(scenario_data, signals))
+    ax.set_xlim(sig.t[0], sig.t[-1])
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("position [mm]")
+    ax.set_title(_title(signals, scenario_data, "(a) position response"))
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def figure_force(signals: Signals, scenario_data: Mapping, path) -> Path:
+    """Force response (paper Figs. 9-11 b): f_m and -beta f_r (RFOB estimates, N) vs time (s)."""
+    beta = float(_get(scenario_data, "controller.force_scale", signals.meta.get("beta", 1.0)))
+    sig = _plot_range(signals)
+    fig = Figure(figsize=(8, 4.2))
+    ax = fig.add_subplot(1, 1, 1)
+    _mark_times(ax, signals)
+    ax.plot(*_decimate(sig.t, sig["f_m"]), color="C0", lw=1.0, label=r"$f_m$ (RFOB)")
+    ax.plot(*_decimate(sig.t, -beta * sig["f_r"]), color="C1", lw=1.0, alpha=0.85,
+            label=rf"$-\beta\,f_r$ ($\beta$ = {beta:g}, RFOB)")
+    ax.set_xlim(sig.t[0], sig.t[-1])
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("force [N]")
+    ax.set_title(_title(signals, scenario_data, "(b) force response"))
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+def _fft_xmax(f_surf: float, fs: float) -> float:
+    top = max(5.0, 5.0 * f_surf) if math.isfinite(f_surf) else 5.0
+    return min(top, 0.5 * fs)
+
+
+def _surface_frequency(scenario_data: Mapping) -> float:
+    v = _get(scenario_data, "platform.velocity")
+    lam = _get(scenario_data, "surface.wavelength")
+    if _get(scenario_data, "surface.kind") == "flat" or not (_finite(v) and _finite(lam)) or lam <= 0:
+        return math.nan
+    return float(v) / float(lam)
+
+
+def figure_fft(signals: Signals, scenario_data: Mapping, path) -> Path:
+    """Master-side spectra (paper Figs. 9-11 c): amplitude of x_m (mm) and f_m (N) vs frequency (Hz).
+
+    Spectra are those of :func:`analysis.amplitude_spectrum` over the steady
+    window (the whole record, noted in the title, when there is none), drawn
+    on a grid PLOT_OVERSAMPLE times finer than the FFT bins (display only); the
+    surface frequency v / lambda is a dashed line and each refined peak
+    (:func:`analysis.find_peak`) is marked.
+    """
+    w = _steady(signals)
+    note = ""
+    if w is None:
+        w, note = signals, " (no steady window: whole record)"
+    fs = analysis.sample_rate(w.t)
+    fmin = float(_get(scenario_data, "analysis.min_peak_frequency", 0.1))
+    f_surf = _surface_frequency(scenario_data)
+    fig = Figure(figsize=(8, 5.6))
+    axes = [fig.add_subplot(2, 1, 1)]
+    axes.append(fig.add_subplot(2, 1, 2, sharex=axes[0]))
+    series = [(1e3 * _pick(w, "x_m_enc", "x_m"), "master position $x_m$", "amplitude [mm]", "mm", "C0"),
+              (np.asarray(w["f_m"]), "master force $f_m$ (RFOB)", "amplitude [N]", "N", "C3")]
+    xmax = _fft_xmax(f_surf, fs)
+    for ax, (x, label, ylabel, unit, color) in zip(axes, series):
+        freqs, amps = analysis.amplitude_spectrum(x, fs, PLOT_OVERSAMPLE)
+        keep = freqs <= xmax * 1.05
+        ax.plot(freqs[keep], amps[keep], color=color, lw=1.2, label=label)
+        try:
+            fp, ap = analysis.find_peak(x, fs, fmin)
+            ax.plot([fp], [ap], "kv", ms=6, label=f"peak {fp:.3f} Hz, {ap:.3g} {unit}")
+        except ValueError:
+            pass
+        if math.isfinite(f_surf):
+            ax.axvline(f_surf, color="0.4", ls="--", lw=1.0, label=f"surface {f_surf:.3g} Hz")
+        ax.set_ylabel(ylabel)
+        ax.grid(True, alpha=0.3)
+        ax.legend(loc="upper right", fontsize=8)
+        ax.set_ylim(bottom=0)
+    axes[0].set_xlim(0, xmax)
+    axes[1].set_xlabel("frequency [Hz]")
+    axes[0].set_title(_title(signals, scenario_data, "(c) master-side FFT") + note)
+    fig.tight_layout()
+    return _save(fig, path)
+
+
+# --------------------------------------------------------------------------- compare (Fig. 12)
+def _read_run(run_dir) -> tuple:
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise ScenarioError(run_dir, None, "not a run folder (it does not exist or is not a directory)")
+    for fname in ("signals.npz", "scenario.yaml", "summary.json"):
+        if not (run_dir / fname).is_file():
+            raise ScenarioError(run_dir, None, f"incomplete run folder: {fname} is missing")
+    try:
+        signals = Signals.from_npz(run_dir / "signals.npz")
+    except (OSError, ValueError, KeyError) as exc:
+        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {exc}") from None
+    try:
+        scenario = load_yaml_text((run_dir / "scenario.yaml").read_text())
+    except (OSError, ValueError, yaml.YAMLError) as exc:
+        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {exc}") from None
+    try:
+        summary = json.loads((run_dir / "summary.json").read_text())
+    except (OSError, ValueError) as exc:
+        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {exc}") from None
+    return signals, scenario, summary
+
+
+def compare_figure(run_dirs: Sequence, out_path) -> Path:
+    """Overlay the master position spectra (mm) of several run folders (paper Fig. 12).
+
+    Each run folder must hold signals.npz, scenario.yaml and summary.json
+    (as :func:`write_run` writes them); its spectrum is taken over its steady
+    window (summary ``window_start``, else ``meta['t_steady_start']``). The
+    legend gives scenario names and peak frequencies. Raises ScenarioError
+    naming the folder when one is missing or incomplete.
+    """
+    run_dirs = list(run_dirs)
+    if not run_dirs:
+        raise ScenarioError(None, None, "compare needs at least one run folder")
+    runs = [(Path(d), *_read_run(d)) for d in run_dirs]
+    fig = Figure(figsize=(8, 4.5))
+    ax = fig.add_subplot(1, 1, 1)
+    xmax = 0.0
+    for i, (d, sig, scen, summ) in enumerate(runs):
+        t0 = summ.get("window_start")
+        if not _finite(t0):
+            t0 = sig.meta.get("t_steady_start")
+        if not _finite(t0) or t0 >= sig.t[-1]:
+            raise ScenarioError(d, None, "run has no steady window (the platform never started)")
+        w = sig.window(t0)
+        fs = analysis.sample_rate(w.t)
+        x = 1e3 * _pick(w, "x_m_enc", "x_m")
+        freqs, amps = analysis.amplitude_spectrum(x, fs, PLOT_OVERSAMPLE)
+        fp = _get(summ, "master.position.peak_frequency_hz")
+        ap = _get(summ, "master.position.peak_amplitude")
+        if not _finite(fp):
+            fp, ap_mm = analysis.find_peak(x, fs, float(_get(scen, "analysis.min_peak_frequency", 0.1)))
+        else:
+            ap_mm = 1e3 * float(ap) if _finite(ap) else math.nan
+        name = summ.get("scenario") or _get(scen, "name", d.name)
+        color = f"C{i % 10}"
+        x_hi = _fft_xmax(_surface_frequency(scen), fs)
+        xmax = max(xmax, x_hi)
+        keep = freqs <= x_hi * 1.05
+        ax.plot(freqs[keep], amps[keep], color=color, lw=1.2, label=f"{name}: peak {fp:.3f} Hz")
+        if math.isfinite(ap_mm):
+            ax.plot([fp], [ap_mm], "v", color=color, ms=6)
+    ax.set_xlim(0, xmax)
+    ax.set_ylim(bottom=0)
+    ax.set_xlabel("frequency [Hz]")
+    ax.set_ylabel("master position amplitude [mm]")
+    ax.set_title("Master position FFT of several runs (paper Fig. 12)")
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="upper right", fontsize=8)
+    fig.tight_layout()
+    return _save(fig, out_path)
+
+
+# --------------------------------------------------------------------------- report.md
+_PAPER_CLAIMS = {
+    "force": "Fig. 9: force reproduced, position not; 0.5 Hz not prominent in the FFT",
+    "position": "Fig. 10: amplified position reproduced, force only partly",
+    "sbc": "Fig. 11: both reproduced: x_m = 3 x_r, f_m = -3 f_r (phase 180 deg), peak at the surface frequency",
+}
+
+
+def _fmt(v, unit: str = "", scale: float = 1.0, digits: int = 4) -> str:
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "n/a"
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return f"{v * scale:.{digits}g}{(' ' + unit) if unit else ''}"
+    return str(v)
+
+
+def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
+    """Write ``out_dir/report.md``: the three figures and a table of the summary numbers.
+
+    Figures are linked relative to out_dir (``figures/position.png`` ...);
+    where the paper makes a claim (scales, phase 180 deg, surface frequency)
+    it is given next to the measured value.
+    """
+    out_dir = Path(out_dir)
+    g = lambda k: _get(summary, k)  # noqa: E731
+    kind = g("controller")
+    s_x = _get(scenario_data, "controller.position_scale")
+    beta = _get(scenario_data, "controller.force_scale")
+    f_surf = g("surface_frequency_hz")
+    paper_f = "paper: 0.5 Hz (surface 1), 1 Hz (surface 2)"
+    peak_claim = {"sbc": "the surface frequency, amplitude 3 x replica (Figs. 11c, 12)",
+                  "position": "the surface frequency (Fig. 10c)",
+                  "force": "0.5 Hz not prominent (Fig. 9c)"}.get(kind, "")
+    rows = [
+        ("surface frequency v / lambda", _fmt(f_surf, "Hz"), paper_f),
+        ("master position peak", _fmt(g("master.position.peak_frequency_hz"), "Hz") + ", "
+         + _fmt(g("master.position.peak_amplitude"), "mm", 1e3), peak_claim),
+        ("replica position peak", _fmt(g("replica.position.peak_frequency_hz"), "Hz") + ", "
+         + _fmt(g("replica.position.peak_amplitude"), "mm", 1e3), "the surface: 0.3 mm amplitude"),
+        ("master force peak", _fmt(g("master.force.peak_frequency_hz"), "Hz") + ", "
+         + _fmt(g("master.force.peak_amplitude"), "N"), ""),
+        ("replica force peak", _fmt(g("replica.force.peak_frequency_hz"), "Hz") + ", "
+         + _fmt(g("replica.force.peak_amplitude"), "N"), ""),
+        ("position scale realised abs(X_m / X_r)", _fmt(g("position_scale_realized")),
+         f"target s_x = {_fmt(s_x)}" + (" (paper: 3, held by position control and SBC)" if kind != "force"
+                                        else " (paper: force control fails it)")),
+        ("position phase X_m vs X_r", _fmt(g("position_phase_deg"), "deg"), "0 deg"),
+        ("force scale realised abs(F_m / F_r)", _fmt(g("force_scale_realized")),
+         f"target beta = {_fmt(beta)}" + (" (paper: position control only partly)" if kind == "position"
+                                         else " (paper: 3)")),
+        ("force phase F_m vs F_r", _fmt(g("force_phase_deg"), "deg"), "180 deg (action-reaction, Fig. 11b)"),
+        ("position tracking rms x_m - s_x x_r", _fmt(g("position_tracking_rms"), "mm", 1e3), "0"),
+        ("force tracking rms f_m + beta f_r", _fmt(g("force_tracking_rms"), "N"), "0"),
+        ("contact lost fraction", _fmt(g("contact_lost_fraction")), "0"),
+        ("truth: position scale / force scale / force phase",
+         " / ".join(_fmt(g(k)) for k in ("truth.position_scale_realized", "truth.force_scale_realized",
+                                         "truth.force_phase_deg")), "from true x_m, x_r, f_m, f_r"),
+    ]
+    lines = [
+        f"# Run report: {g('scenario')} ({kind} controller)",
+        "",
+        f"Surface: {g('surface_kind')}, analysis window {_fmt(g('window_start'), 's')} + "
+        f"{_fmt(g('window_duration_s'), 's')} ({g('window_samples')} samples). "
+        "Positions are encoder readings, forces RFOB estimates, as in the paper.",
+        "",
+        f"Paper, Section V: {_PAPER_CLAIMS.get(kind, '-')}.",
+        "",
+        "| quantity | this run | paper / target |",
+        "| --- | --- | --- |",
+        *[f"| {a} | {b} | {c} |" for a, b, c in rows],
+        "",
+        "## (a) Position response",
+        "",
+        "![position response](figures/position.png)",
+        "",
+        "## (b) Force response",
+        "",
+        "![force response](figures/force.png)",
+        "",
+        "## (c) Master-side FFT",
+        "",
+        "![master-side FFT](figures/fft.png)",
+        "",
+        "Versions: " + ", ".join(f"{k} {v}" for k, v in (summary.get("versions") or {}).items()),
+        "",
+    ]
+    path = out_dir / "report.md"
+    path.write_text("\n".join(lines))
+    return path
+
+
+# --------------------------------------------------------------------------- run folder
+def _dump_json(obj, path: Path) -> None:
+    path.write_text(json.dumps(analysis.to_jsonable(obj), indent=2, allow_nan=False) + "\n")
+
+
+def _rmtree(path: Path) -> None:
+    if path.exists() or path.is_symlink():
+        shutil.rmtree(path, ignore_errors=True)
+
+
+def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mapping,
+              write_mat: bool = False, overwrite: bool = False) -> Path:
+    """Write a complete run folder at ``out_dir``, atomically; return its path.
+
+    Everything is written into ``<parent>/.<name>.tmp-<pid>`` first and
+    renamed into place only when complete, so ``out_dir`` either does not
+    exist or is complete; on any exception (KeyboardInterrupt included) the
+    temporary folder is removed and the exception re-raised.
+
+    If ``out_dir`` exists: with ``overwrite`` and a ``summary.json`` in it (so
+    it is a run folder) the old folder is renamed away, the new one renamed in
+    and the old one deleted; otherwise FileExistsError.
+
+    Figures are drawn from ``load_yaml_text(scenario_yaml_text)``, i.e. from
+    the same resolved scenario that is stored.
+    """
+    out = Path(out_dir).absolute()
+
+    def check_target():
+        if out.exists() or out.is_symlink():
+            if not overwrite:
+                raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
+            if not (out.is_dir() and (out / "summary.json").is_file()):
+                raise FileExistsError(f"{out}: exists and is not a run folder (no summary.json); "
+                                      "refusing to replace it")
+            return True
+        return False
+
+    check_target()
+    scenario_data = load_yaml_text(scenario_yaml_text)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = out.parent / f".{out.name}.tmp-{os.getpid()}"
+    _rmtree(tmp)
+    try:
+        tmp.mkdir()
+        (tmp / "scenario.yaml").write_text(scenario_yaml_text)
+        _dump_json(summary, tmp / "summary.json")
+        _dump_json(summary.get("versions") or analysis.versions(), tmp / "versions.json")
+        signals.to_npz(tmp / "signals.npz")
+        if write_mat:
+            signals.to_mat(tmp / "signals.mat")
+        (tmp / "figures").mkdir()
+        figure_position(signals, scenario_data, tmp / "figures" / "position.png")
+        figure_force(signals, scenario_data, tmp / "figures" / "force.png")
+        figure_fft(signals, scenario_data, tmp / "figures" / "fft.png")
+        write_report_md(tmp, summary, scenario_data)
+
+        if check_target():
+            old = out.parent / f".{out.name}.old-{os.getpid()}"
+            _rmtree(old)
+            os.rename(out, old)
+            try:
+                os.rename(tmp, out)
+            except BaseException:
+                os.rename(old, out)
+                raise
+            _rmtree(old)
+        else:
+            os.rename(tmp, out)
+    except BaseException:
+        _rmtree(tmp)
+        raise
+    return out

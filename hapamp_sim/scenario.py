@@ -1,0 +1,661 @@
+"""Scenario files: load, validate against `schema.KEYS`, resolve, write back.
+
+A scenario file is nested YAML (``controller: {kind: sbc, kp: 1500}``); dotted
+keys (``controller.kp: 1500``) are accepted at the top level too, and are what
+``--set KEY=VALUE`` overrides use. Numbers are read as a user means them:
+``5e-3``, ``1E4`` and ``.5e-3`` are floats (PyYAML, a YAML 1.1 loader, would read
+them as strings).
+
+Resolution fills every default, derives the ``auto`` keys (a value the user
+gives always wins), then runs the cross-key checks. Every problem is a
+`ScenarioError(file, dotted_key, message)`, which the CLI prints as one line
+and exits 2.
+
+Public API::
+
+    sc = load_scenario("scenarios/paper/sbc_surface1.yaml", overrides=["duration=8"])
+    sc["controller.kp"], sc.name, sc.data, sc.flat
+    sc2 = sc.with_overrides({"surface.wavelength": 5e-3})
+    text = sc.to_yaml()          # fully resolved, loads back to an equal Scenario
+    Scenario.from_dict({...}, source=None)
+"""
+from __future__ import annotations
+
+import difflib
+import math
+import numbers
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+from types import MappingProxyType
+from typing import Any, Callable, Dict, Iterable, Mapping, Optional, Tuple, Union
+
+import yaml
+
+from .errors import ScenarioError
+from .schema import KEY_BY_PATH, KEYS, SECTIONS, Key
+
+__all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
+
+Overrides = Union[Mapping[str, Any], Iterable[str], None]
+
+# ---------------------------------------------------------------------------
+# YAML: a SafeLoader whose float resolver accepts what a user means by a number.
+# ---------------------------------------------------------------------------
+
+_FLOAT_TAG = "tag:yaml.org,2002:float"
+# PyYAML's YAML 1.1 float pattern demands a dot and a signed exponent, so 5e-3,
+# 1E4 and 3e6 come back as strings. This one makes the dot and the exponent
+# sign optional; a plain integer still needs neither and stays an int.
+_FLOAT_RE = re.compile(
+    r"""^(?:[-+]?[0-9][0-9_]*(?:\.[0-9_]*)?[eE][-+]?[0-9]+
+        |[-+]?[0-9][0-9_]*\.[0-9_]*
+        |[-+]?\.[0-9][0-9_]*(?:[eE][-+]?[0-9]+)?
+        |[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+\.[0-9_]*
+        |[-+]?\.(?:inf|Inf|INF)
+        |\.(?:nan|NaN|NAN))$""",
+    re.X,
+)
+
+
+def _with_float_resolver(resolvers: Dict[str, list]) -> Dict[str, list]:
+    """Copy of a resolver table with the float pattern replaced in place (order matters)."""
+    out = {}
+    for first, entries in resolvers.items():
+        out[first] = [(tag, _FLOAT_RE if tag == _FLOAT_TAG else rx) for tag, rx in entries]
+    for first in "-+0123456789.":
+        entries = out.setdefault(first, [])
+        if not any(tag == _FLOAT_TAG for tag, _ in entries):
+            entries.insert(0, (_FLOAT_TAG, _FLOAT_RE))
+    return out
+
+
+class YamlLoader(yaml.SafeLoader):
+    """SafeLoader that reads 5e-3, 1E4, 3e6, .5e-3 as floats."""
+
+
+YamlLoader.yaml_implicit_resolvers = _with_float_resolver(yaml.SafeLoader.yaml_implicit_resolvers)
+
+
+class YamlDumper(yaml.SafeDumper):
+    """SafeDumper with the same resolver, so a string like '1e3' is quoted on output."""
+
+
+YamlDumper.yaml_implicit_resolvers = _with_float_resolver(yaml.SafeDumper.yaml_implicit_resolvers)
+
+
+def yaml_load(text: str) -> Any:
+    """Parse one YAML document with `YamlLoader` (numbers as a user means them)."""
+    return yaml.load(text, Loader=YamlLoader)
+
+
+def _yaml_problem(err: yaml.YAMLError, prefix: bool = True) -> str:
+    """One-line description of a PyYAML error, with the line number where known."""
+    mark = getattr(err, "problem_mark", None) or getattr(err, "context_mark", None)
+    problem = getattr(err, "problem", None) or str(err)
+    context = getattr(err, "context", None)
+    text = f"{context}, {problem}" if context else problem
+    text = " ".join(str(text).split())
+    where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark is not None else ""
+    if not prefix:
+        return text + where
+    return f"invalid YAML{where}: {text}"
+
+
+# ---------------------------------------------------------------------------
+# Flattening: nested / dotted input -> {dotted_key: (value, where)}
+# ---------------------------------------------------------------------------
+
+_CANDIDATES = tuple(KEY_BY_PATH) + SECTIONS
+
+
+def _hint(path: str) -> str:
+    """ ' (did you mean ...?)' for an unknown dotted key, or ''."""
+    leaf = path.rsplit(".", 1)[-1]
+    # The right name in the wrong section (controller.dob_cutoff -> observer.dob_cutoff).
+    close = [k for k in KEY_BY_PATH if k.rsplit(".", 1)[-1] == leaf and k != path][:2]
+    if not close:  # else a misspelling: the one closest key (or section, for a bare name)
+        pool = _CANDIDATES if "." not in path else tuple(KEY_BY_PATH)
+        close = difflib.get_close_matches(path, pool, n=1, cutoff=0.6)
+    if not close:
+        return ""
+    return " (did you mean " + " or ".join(f"'{c}'" for c in close) + "?)"
+
+
+def _describe(value: Any) -> str:
+    """How a wrong value reads in an error message."""
+    if value is None:
+        return "no value (null)"
+    if isinstance(value, bool):
+        return f"the boolean {str(value).lower()}"
+    if isinstance(value, str):
+        return f"the string {value!r}"
+    if isinstance(value, Mapping):
+        return "a mapping"
+    if isinstance(value, (list, tuple)):
+        return "a list"
+    return f"{value!r} ({type(value).__name__})"
+
+
+class _Flat:
+    """Accumulates dotted key -> (value, where), rejecting unknown and repeated keys."""
+
+    def __init__(self, file: Optional[str], allow_repeat: bool = False):
+        self.file = file
+        self.allow_repeat = allow_repeat  # --set may repeat a key: the last one wins
+        self.items: Dict[str, Tuple[Any, str]] = {}
+
+    def err(self, key, message, where=""):
+        return ScenarioError(self.file, key, message + (f" ({where})" if where else ""))
+
+    def put(self, path: str, value: Any, where: str) -> None:
+        if path in self.items and not self.allow_repeat:
+            first = self.items[path][1]
+            raise self.err(path, f"given twice ({first} and {where})" if first and where else "given twice")
+        self.items[path] = (value, where)
+
+    def place(self, path: str, value: Any, where: str, is_mapping: bool, children: Callable[[], Iterable]):
+        """Route one entry: a leaf key, a section (recurse into children()), or unknown."""
+        if path in KEY_BY_PATH:
+            # A mapping where a value belongs is kept as {} so the type check reports it.
+            self.put(path, ({} if value is None else value) if is_mapping else value, where)
+        elif path in SECTIONS:
+            if value is None and not is_mapping:
+                return  # an empty section (every line commented out) means "all defaults"
+            if not is_mapping:
+                raise self.err(path, f"is a section and needs a mapping of keys, got {_describe(value)}", where)
+            for sub, subvalue, subwhere, sub_is_map, sub_children in children():
+                self.place(f"{path}.{sub}", subvalue, subwhere, sub_is_map, sub_children)
+        else:
+            raise self.err(path, "unknown key" + _hint(path), where)
+
+
+def _flatten_obj(flat: _Flat, obj: Mapping, where: str = "") -> None:
+    """Flatten a Python mapping (nested sections and/or dotted keys)."""
+
+    def entries(m):
+        for k, v in m.items():
+            if not isinstance(k, str):
+                raise flat.err(None, f"keys must be strings, got {_describe(k)}", where)
+            is_map = isinstance(v, Mapping)
+            yield k, v, where, is_map, (lambda v=v: entries(v))
+
+    for k, v, w, is_map, ch in entries(obj):
+        flat.place(k, v, w, is_map, ch)
+
+
+def _flatten_yaml(flat: _Flat, loader: YamlLoader, node: yaml.Node) -> None:
+    """Flatten a composed YAML node tree, keeping line numbers for the messages."""
+
+    def entries(mnode, prefix=""):
+        loader.flatten_mapping(mnode)  # resolve '<<' merge keys
+        seen: Dict[str, str] = {}
+        for knode, vnode in mnode.value:
+            line = f"line {knode.start_mark.line + 1}"
+            key = loader.construct_object(knode, deep=True)
+            if not isinstance(key, str):
+                raise flat.err(None, f"keys must be names, got {_describe(key)}", line)
+            if key in seen:  # PyYAML would silently keep the last one (a whole section, even)
+                raise flat.err(prefix + key, f"given twice ({seen[key]} and {line})")
+            seen[key] = line
+            if isinstance(vnode, yaml.MappingNode):
+                yield key, None, line, True, (lambda n=vnode, k=key: entries(n, f"{prefix}{k}."))
+            else:
+                yield key, loader.construct_object(vnode, deep=True), line, False, (lambda: iter(()))
+
+    for k, v, w, is_map, ch in entries(node):
+        flat.place(k, v, w, is_map, ch)
+
+
+def _read_file(path: Path) -> Dict[str, Tuple[Any, str]]:
+    """Read and flatten one scenario file; every failure is a ScenarioError naming it."""
+    file = str(path)
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise ScenarioError(file, None, "no such file") from None
+    except IsADirectoryError:
+        raise ScenarioError(file, None, "is a directory, not a scenario file") from None
+    except UnicodeDecodeError as e:
+        raise ScenarioError(file, None, f"not a text (UTF-8) file: {e.reason} at byte {e.start}") from None
+    except OSError as e:
+        raise ScenarioError(file, None, f"cannot read: {e.strerror or e}") from None
+    flat = _Flat(file)
+    loader = YamlLoader(text)
+    try:
+        node = loader.get_single_node()
+        if node is None:
+            raise ScenarioError(file, None, "file is empty (expected a mapping of scenario keys)")
+        if not isinstance(node, yaml.MappingNode):
+            got = _describe(loader.construct_object(node, deep=True))
+            raise ScenarioError(file, None, f"expected a mapping of scenario keys at the top level, got {got}")
+        _flatten_yaml(flat, loader, node)
+    except yaml.YAMLError as e:
+        raise ScenarioError(file, None, _yaml_problem(e)) from None
+    finally:
+        loader.dispose()
+    return flat.items
+
+
+def parse_overrides(overrides: Overrides, file: Optional[str] = None) -> Dict[str, Tuple[Any, str]]:
+    """Overrides as {dotted_key: (value, where)}.
+
+    overrides: a mapping {dotted_key: value} (values used as given; a section name
+    may map to a nested mapping), or an iterable of "KEY=VALUE" strings as from
+    ``--set``, each VALUE parsed as YAML with `YamlLoader`. Later strings win.
+    """
+    if overrides is None:
+        return {}
+    if isinstance(overrides, Mapping):
+        flat = _Flat(file, allow_repeat=True)
+        _flatten_obj(flat, overrides, "from overrides")
+        return flat.items
+    if isinstance(overrides, (str, bytes)):
+        raise TypeError("overrides must be a mapping or a list of 'KEY=VALUE' strings, not one string")
+    flat = _Flat(file, allow_repeat=True)
+    for item in overrides:
+        if not isinstance(item, str) or "=" not in item:
+            raise ScenarioError(file, None, f"--set expects KEY=VALUE, got {item!r}")
+        key, text = item.split("=", 1)
+        key = key.strip()
+        if not key:
+            raise ScenarioError(file, None, f"--set expects KEY=VALUE, got {item!r} (no key)")
+        try:
+            value = yaml_load(text)
+        except yaml.YAMLError as e:
+            raise ScenarioError(file, key, f"--set value {text!r} is not valid YAML ({_yaml_problem(e, False)})"
+                                ) from None
+        _flatten_obj(flat, {key: value}, "from --set")
+    return flat.items
+
+
+# ---------------------------------------------------------------------------
+# Per-key checks
+# ---------------------------------------------------------------------------
+
+def _coerce(key: Key, value: Any) -> Any:
+    """The value converted to the key's type, or ValueError(message)."""
+    t = key.type
+    if t == "str":
+        if not isinstance(value, str):
+            raise ValueError(f"expected a string, got {_describe(value)} (quote it)")
+        if key.path == "name" and not value.strip():
+            raise ValueError("must not be empty")
+        return value
+    if t == "bool":
+        if isinstance(value, bool) or type(value).__name__ == "bool_":
+            return bool(value)
+        raise ValueError(f"expected true or false, got {_describe(value)}")
+    if t == "choice":
+        if not isinstance(value, str) or value not in key.choices:
+            lower = str(value).lower()
+            close = [c for c in key.choices if c.lower() == lower] or \
+                difflib.get_close_matches(lower, key.choices, n=1, cutoff=0.6)
+            hint = f" (did you mean '{close[0]}'?)" if close else ""
+            raise ValueError(f"must be one of {' | '.join(key.choices)}, got {_describe(value)}{hint}")
+        return value
+    if t in ("float", "int"):
+        if isinstance(value, bool) or not isinstance(value, numbers.Real):
+            extra = ""
+            if isinstance(value, str):
+                try:
+                    float(value)
+                    extra = " (remove the quotes)"
+                except ValueError:
+                    pass
+            what = "an integer" if t == "int" else "a number"
+            raise ValueError(f"expected {what}, got {_describe(value)}{extra}")
+        if isinstance(value, numbers.Integral):
+            v = int(value)
+            return v if t == "int" else float(v)
+        v = float(value)
+        if not math.isfinite(v):
+            raise ValueError(f"must be a finite number, got {v!r}")
+        if t == "int":
+            if not v.is_integer():
+                raise ValueError(f"expected an integer, got {v!r}")
+            return int(v)
+        return v
+    raise AssertionError(f"schema type {t!r} of {key.path} is not handled")
+
+
+def _check_bounds(key: Key, v: Any) -> None:
+    """ValueError if a number is outside the key's gt/ge/le bounds."""
+    if key.gt is not None and not v > key.gt:
+        raise ValueError(f"must be > {key.gt:g}, got {v!r}")
+    if key.ge is not None and not v >= key.ge:
+        raise ValueError(f"must be >= {key.ge:g}, got {v!r}")
+    if key.le is not None and not v <= key.le:
+        raise ValueError(f"must be <= {key.le:g}, got {v!r}")
+
+
+# ---------------------------------------------------------------------------
+# auto keys: derived when the user gives none (the user's value always wins)
+# ---------------------------------------------------------------------------
+
+# Each takes the flat dict of values resolved so far (non-auto keys all set).
+_AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
+    "master.mass": lambda f: f["master.nominal_mass"],
+    "replica.mass": lambda f: f["replica.nominal_mass"],
+    "master.force_constant": lambda f: f["master.nominal_force_constant"],
+    "replica.force_constant": lambda f: f["replica.nominal_force_constant"],
+    "master.model_viscous_friction": lambda f: f["master.viscous_friction"],
+    "master.model_coulomb_friction": lambda f: f["master.coulomb_friction"],
+    "replica.model_viscous_friction": lambda f: f["replica.viscous_friction"],
+    "replica.model_coulomb_friction": lambda f: f["replica.coulomb_friction"],
+    # Arm gravity as a tip-equivalent force at theta = 0: m g l_c / r (N).
+    "replica.model_gravity_force": lambda f: (f["replica.nominal_mass"] * f["physics.gravity"]
+                                              * f["replica.com_distance"] / f["replica.arm_radius"]),
+    # MuJoCo contact must be stiff at the step's time scale (default 0.02 s sinks the tip ~0.1 mm).
+    "contact.solref_timeconst": lambda f: 2.0 * f["timestep"],
+}
+
+AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required)
+
+
+# ---------------------------------------------------------------------------
+# Cross-key checks
+# ---------------------------------------------------------------------------
+
+def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
+    """Raise err(key, message) for the first combination of values that cannot run."""
+    dt = f["control_period"]
+    h = f["timestep"]
+    ratio = dt / h
+    n = round(ratio)
+    if n < 1 or abs(ratio - n) > 1e-9 * ratio:
+        raise err("control_period", f"must be an integer multiple of timestep: control_period = {dt!r} s, "
+                                    f"timestep = {h!r} s, ratio {ratio:.12g}")
+
+    sinusoid = f["surface.kind"] == "sinusoid"
+    lam = f["surface.wavelength"]
+    amp = f["surface.amplitude"]
+    v = f["platform.velocity"]
+    if sinusoid:
+        # The sphere stays in the troughs only if its radius is below the trough
+        # radius of curvature 1/(A k^2); otherwise it bridges them and the profile is lost.
+        radius = f["replica.tip_radius"]
+        k = 2.0 * math.pi / lam
+        if radius * amp * k * k >= 1.0:
+            lam_min = 2.0 * math.pi * math.sqrt(radius * amp)
+            raise err("surface.wavelength",
+                      f"the tip (radius {radius:g} m) cannot follow the troughs: tip_radius * amplitude * "
+                      f"(2 pi / wavelength)^2 = {radius * amp * k * k:.4g} >= 1; the minimum wavelength for "
+                      f"this tip and amplitude is {lam_min:.4g} m (got {lam!r})")
+
+    start = f["platform.start_time"]
+    settle = f["analysis.settle_time"]
+    if sinusoid:
+        need = start + settle + 2.0 * lam / v
+        if f["duration"] < need:
+            raise err("duration",
+                      f"{f['duration']!r} s is shorter than the settle window plus two surface periods: "
+                      f"platform.start_time + analysis.settle_time + 2 * wavelength / velocity = "
+                      f"{start:g} + {settle:g} + 2 * {lam / v:.4g} s; the minimum duration is {need:.4g} s")
+    elif f["duration"] <= start + settle:
+        raise err("duration", f"{f['duration']!r} s leaves no steady window: it must exceed "
+                              f"platform.start_time + analysis.settle_time = {start + settle:.4g} s")
+
+    nyquist = math.pi / dt
+    for key in ("observer.dob_cutoff", "observer.rfob_cutoff", "observer.velocity_cutoff"):
+        if f[key] >= nyquist:
+            raise err(key, f"{f[key]!r} rad/s must be below the Nyquist rate pi / control_period = "
+                           f"{nyquist:.6g} rad/s")
+
+    if f["contact.model"] == "mujoco" and sinusoid:
+        if f["contact.hfield_resolution"] > lam / 8.0:
+            raise err("contact.hfield_resolution",
+                      f"{f['contact.hfield_resolution']!r} m is too coarse for the profile: it must be "
+                      f"<= wavelength / 8 = {lam / 8.0:.4g} m")
+
+    if f["replica.tip_radius"] >= f["replica.arm_radius"]:
+        raise err("replica.tip_radius", f"{f['replica.tip_radius']!r} m must be smaller than "
+                                        f"replica.arm_radius = {f['replica.arm_radius']!r} m")
+
+    if f["contact.model"] == "analytic":
+        # The analytic contact force is applied explicitly once per physics step, so the
+        # contact oscillator sqrt(k/m) must be resolved by it (conservatively w*h < 1).
+        m = f["replica.mass"]
+        kc = f["contact.stiffness"]
+        wh = math.sqrt(kc / m) * h
+        if wh >= 1.0:
+            raise err("contact.stiffness",
+                      f"the explicit analytic contact is not resolved by the timestep: "
+                      f"sqrt(contact.stiffness / replica.mass) * timestep = {wh:.4g} >= 1; lower "
+                      f"contact.stiffness below {m / (h * h):.4g} N/m or timestep below "
+                      f"{math.sqrt(m / kc):.4g} s")
+        # Same for the explicit damping term: c h / m < 1 keeps it from overshooting in one step.
+        ch = f["contact.damping"] * h / m
+        if ch >= 1.0:
+            raise err("contact.damping",
+                      f"the explicit analytic contact damping is not resolved by the timestep: "
+                      f"contact.damping * timestep / replica.mass = {ch:.4g} >= 1; lower contact.damping "
+                      f"below {m / h:.4g} N s/m")
+
+
+# ---------------------------------------------------------------------------
+# Resolution
+# ---------------------------------------------------------------------------
+
+def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    """Validate user entries and resolve every key.
+
+    Returns (values, given): values holds every key in schema order; given holds
+    the user's entries after type conversion (auto keys given as null are absent).
+    """
+    given: Dict[str, Any] = {}
+    for path, (value, where) in items.items():
+        key = KEY_BY_PATH[path]
+        if value is None and key.default is None and not key.required:
+            continue  # null for an auto key: derive it
+        if value is None:
+            msg = "no value given" + (" (required)" if key.required else
+                                      f" (delete the line to use the default {key.default!r})")
+            raise ScenarioError(file, path, msg + (f" ({where})" if where else ""))
+        try:
+            v = _coerce(key, value)
+            if key.type in ("float", "int"):
+                _check_bounds(key, v)
+        except ValueError as e:
+            raise ScenarioError(file, path, str(e) + (f" ({where})" if where else "")) from None
+        given[path] = v
+
+    missing = [k.path for k in KEYS if k.required and k.path not in given]
+    if missing:
+        more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
+        raise ScenarioError(file, missing[0], f"required key missing{more}")
+
+    values: Dict[str, Any] = {}
+    for k in KEYS:
+        if k.path in given:
+            values[k.path] = given[k.path]
+        elif k.default is not None:
+            values[k.path] = k.default
+    for path in AUTO_KEYS:
+        if path not in values:
+            if path not in _AUTO:
+                raise AssertionError(f"schema key {path} has an auto default that scenario.py cannot derive")
+            values[path] = float(_AUTO[path](values))
+    values = {k.path: values[k.path] for k in KEYS}  # schema order
+
+    _cross_checks(values, lambda key, msg: ScenarioError(file, key, msg))
+    return values, given
+
+
+def _nest(flat: Mapping[str, Any]) -> Dict[str, Any]:
+    """{dotted: v} -> nested dict, top-level keys first, then sections in schema order."""
+    out: Dict[str, Any] = {}
+    for path, v in flat.items():
+        if "." not in path:
+            out[path] = v
+    for path, v in flat.items():
+        if "." in path:
+            section, leaf = path.split(".", 1)
+            out.setdefault(section, {})[leaf] = v
+    return out
+
+
+# ---------------------------------------------------------------------------
+# Scenario
+# ---------------------------------------------------------------------------
+
+@dataclass(frozen=True, eq=False, repr=False)
+class Scenario:
+    """A validated, fully resolved scenario (immutable).
+
+    Build it with `load_scenario` or `Scenario.from_dict`, not directly.
+    Equality and hash are by the resolved values only (not by `source`).
+    """
+
+    _values: Mapping[str, Any]
+    _given: Mapping[str, Any]
+    source: Optional[str] = None
+    _derived: frozenset = field(default=frozenset())
+
+    @classmethod
+    def _build(cls, items: Dict[str, Tuple[Any, str]], source: Optional[str]) -> "Scenario":
+        values, given = _resolve(items, source)
+        derived = frozenset(p for p in AUTO_KEYS if p not in given)
+        return cls(MappingProxyType(values), MappingProxyType(given), source, derived)
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any], source: Optional[Union[str, Path]] = None) -> "Scenario":
+        """Validate a mapping (nested sections and/or dotted keys) into a Scenario."""
+        src = str(source) if source is not None else None
+        if not isinstance(d, Mapping):
+            raise ScenarioError(src, None, f"expected a mapping of scenario keys, got {_describe(d)}")
+        flat = _Flat(src)
+        _flatten_obj(flat, d)
+        return cls._build(flat.items, src)
+
+    # --- reading ---------------------------------------------------------------
+    @property
+    def name(self) -> str:
+        """The scenario's `name` key."""
+        return self._values["name"]
+
+    @property
+    def data(self) -> Dict[str, Any]:
+        """The fully resolved nested dict (a fresh copy each time)."""
+        return _nest(self._values)
+
+    @property
+    def flat(self) -> Dict[str, Any]:
+        """Every key as {dotted_key: value}, in schema order (a fresh copy)."""
+        return dict(self._values)
+
+    @property
+    def derived_keys(self) -> frozenset:
+        """The `auto` keys whose values were derived here, not given by the user."""
+        return self._derived
+
+    def __getitem__(self, key: str) -> Any:
+        """Dotted lookup: sc["controller.kp"]; a section name gives a copy of that section."""
+        if key in self._values:
+            return self._values[key]
+        if key in SECTIONS:
+            return _nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})[key]
+        raise KeyError(f"{key!r} is not a scenario key{_hint(key)}")
+
+    def get(self, key: str, default: Any = None) -> Any:
+        try:
+            return self[key]
+        except KeyError:
+            return default
+
+    def __contains__(self, key: object) -> bool:
+        return key in self._values or key in SECTIONS
+
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, Scenario):
+            return NotImplemented
+        return dict(self._values) == dict(other._values)
+
+    def __hash__(self) -> int:
+        return hash(tuple(self._values.items()))
+
+    def __reduce__(self):
+        # MappingProxyType does not pickle; rebuild from plain dicts (multiprocessing, deepcopy).
+        return (_unpickle, (dict(self._values), dict(self._given), self.source, self._derived))
+
+    def __repr__(self) -> str:
+        src = f", source={self.source!r}" if self.source else ""
+        return f"Scenario(name={self.name!r}{src})"
+
+    # --- deriving ----------------------------------------------------------------
+    def with_overrides(self, overrides: Overrides) -> "Scenario":
+        """A new Scenario with overrides applied and everything re-validated.
+
+        Auto keys that were derived here are derived again (so changing
+        `timestep` moves `contact.solref_timeconst`); a null override resets
+        an auto key to derived.
+        """
+        items = {p: (v, "") for p, v in self._given.items()}
+        items.update(parse_overrides(overrides, self.source))
+        return Scenario._build(items, self.source)
+
+    def to_yaml(self) -> str:
+        """The fully resolved scenario as YAML: every key written, floats exact.
+
+        load_scenario() of this text gives an equal Scenario. Comments give units
+        and mark derived (auto) values.
+        """
+        lines = ["# hapamp-sim scenario, fully resolved: every default and derived (auto) value is written out.",
+                 "# Units are SI (see scenarios/README.md)."]
+        top = [p for p in self._values if "." not in p]
+        sections: Dict[str, list] = {}
+        for p in self._values:
+            if "." in p:
+                sections.setdefault(p.split(".", 1)[0], []).append(p)
+        width = max(len(p.rsplit(".", 1)[-1]) for p in self._values) + 2
+
+        def line(indent: str, path: str) -> str:
+            key = KEY_BY_PATH[path]
+            leaf = path.rsplit(".", 1)[-1]
+            text = f"{indent}{(leaf + ':').ljust(width)} {_scalar(self._values[path])}"
+            notes = [key.unit] if key.unit else []
+            if path in self._derived:
+                notes.append(f"auto: {key.auto}")
+            return f"{text}  # {'; '.join(notes)}" if notes else text
+
+        lines += [line("", p) for p in top]
+        for section, paths in sections.items():
+            lines.append(f"{section}:")
+            lines += [line("  ", p) for p in paths]
+        return "\n".join(lines) + "\n"
+
+
+def _unpickle(values, given, source, derived) -> Scenario:
+    return Scenario(MappingProxyType(values), MappingProxyType(given), source, frozenset(derived))
+
+
+def _scalar(value: Any) -> str:
+    """One scalar as a single YAML line that YamlLoader reads back to the same value."""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, int):
+        return str(value)
+    if isinstance(value, float):
+        text = repr(value)  # shortest repr round-trips exactly; YamlLoader reads 1e-07 as a float
+        if yaml_load(text) != value:  # pragma: no cover - guards the resolver
+            raise AssertionError(f"float {value!r} does not round-trip through YAML")
+        return text
+    text = yaml.dump(value, Dumper=YamlDumper, width=float("inf"), allow_unicode=True)
+    text = text[:-len("\n...\n")] if text.endswith("\n...\n") else text.rstrip("\n")
+    if "\n" in text:  # multi-line plain or single-quoted strings: force one escaped line
+        text = yaml.dump(value, Dumper=YamlDumper, width=float("inf"), allow_unicode=True,
+                         default_style='"').rstrip("\n")
+    return text
+
+
+def load_scenario(path: Union[str, Path], overrides: Overrides = None) -> Scenario:
+    """Load, validate and resolve a scenario file.
+
+    path: the YAML file. overrides: {dotted_key: value}, or ["KEY=VALUE", ...]
+    as from ``--set`` (values parsed as YAML; the last repeat wins).
+    Raises ScenarioError(file, dotted_key, message) for any bad input.
+    """
+    path = Path(path)
+    items = _read_file(path)
+    items.update(parse_overrides(overrides, str(path)))
+    return Scenario._build(items, str(path))

@@ -1,0 +1,99 @@
+"""The closed loop: reproducibility, honest sensing, the experiment sequence, divergence errors."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import make_scenario
+from hapamp_sim import api, simulate
+from hapamp_sim import model as model_mod
+from hapamp_sim.errors import SimulationDiverged
+
+SHORT = dict(duration=1.7, platform__start="time", platform__start_time=0.4, analysis__settle_time=0.0,
+             surface__wavelength=3e-3)  # 1.7 Hz: two periods fit a short run
+
+
+def test_same_seed_gives_identical_signals_different_seed_does_not():
+    kw = dict(SHORT, master__position_noise=2e-7, replica__position_noise=4e-6, seed=7)
+    a, _ = api.simulate_scenario(make_scenario(**kw))
+    b, _ = api.simulate_scenario(make_scenario(**kw))
+    for name in a.names:
+        np.testing.assert_array_equal(a[name], b[name], err_msg=name)
+    c, _ = api.simulate_scenario(make_scenario(**dict(kw, seed=8)))
+    assert not np.array_equal(a["x_m_enc"], c["x_m_enc"])
+
+
+def test_controller_sees_quantised_positions_only():
+    """Logged encoder positions are whole counts of the true positions (no noise configured)."""
+    sc = make_scenario(**SHORT)
+    sig, _ = api.simulate_scenario(sc)
+    res_m, res_r, r = sc["master.encoder_resolution"], sc["replica.encoder_resolution"], sc["replica.arm_radius"]
+    np.testing.assert_array_equal(sig["x_m_enc"], np.floor(sig["x_m"] / res_m) * res_m)
+    np.testing.assert_allclose(sig["x_r_enc"], np.floor(sig["x_r"] / r / res_r) * res_r * r, rtol=0, atol=1e-18)
+
+
+def test_tip_rides_the_surface_in_contact():
+    """In steady contact the tip centre (from the true hinge angle) stays R - f/k from the
+    profile: the distance is found here by brute force over the profile, independently of
+    the Newton closest point the plant uses. Penetration f/k ~ 0.2 um, damping term negligible."""
+    sc = make_scenario(duration=4.5, platform__start="time", platform__start_time=0.5, analysis__settle_time=0.0)
+    sig, _ = api.simulate_scenario(sc)
+    _, _, info = model_mod.build(sc)
+    A, k, R, r = 0.3e-3, 2 * math.pi / sc["surface.wavelength"], info.tip_radius, info.arm_radius
+    m = np.flatnonzero(sig.t > 1.5)[::40]
+    assert np.ptp(sig["surface_height"][m]) > 1.9 * A  # it did travel over the texture
+    grid = np.linspace(-1e-3, 1e-3, 20001)  # 0.1 um spacing around the tip
+    for i in m:
+        cu = -sig["x_platform"][i]
+        cz = info.pivot_z - r * math.sin(sig["x_r"][i] / r) - info.surface_z
+        u = cu + grid
+        dist = np.sqrt(grid**2 + (A * np.sin(k * u) - cz) ** 2).min()
+        pen = R - dist
+        assert pen == pytest.approx(sig["f_contact"][i] / sc["contact.stiffness"], abs=2e-8)
+    # surface_height is the analytic profile at the tip's profile coordinate u = -x_platform
+    np.testing.assert_allclose(sig["surface_height"], A * np.sin(-k * sig["x_platform"]), rtol=0, atol=1e-15)
+
+
+def test_platform_starts_once_contact_holds():
+    sc = make_scenario(duration=6.5, platform__start_time=0.0, analysis__settle_time=0.5)
+    sig, _ = api.simulate_scenario(sc)
+    t0 = sig.meta["t_platform_start"]
+    hold = sc["platform.contact_hold_time"]
+    before = sig.t < t0
+    # Held by its servo before the start: only the contact's tangential push (slope A k ~ 0.19
+    # times ~1 N) over the servo stiffness, about 1 um.
+    assert np.max(np.abs(sig["x_platform"][before])) < 0.19 * 1.5 / sc["platform.servo_stiffness"]
+    # The rig starts on its RFOB estimate, which had held above the threshold for the hold time.
+    held = (sig.t >= t0 - hold + 2 * sig.meta["log_period"]) & before
+    assert np.all(sig["f_r"][held] > sc["platform.contact_force_threshold"])
+    assert sig["x_platform"][-1] == pytest.approx(5e-3 * (sig.t[-1] - t0), rel=2e-3)
+
+
+def test_full_rate_logging_matches_decimated():
+    full, _ = api.simulate_scenario(make_scenario(**dict(SHORT, log__decimation=1)))
+    dec, _ = api.simulate_scenario(make_scenario(**dict(SHORT, log__decimation=10)))
+    assert len(dec.t) == -(-len(full.t) // 10)
+    for name in dec.names:
+        np.testing.assert_array_equal(full[name][::10], dec[name], err_msg=name)
+
+
+def test_runaway_stops_with_time_and_signal():
+    """A replica force gain that makes the stiff contact loop unstable diverges; the error says when and what."""
+    sc = make_scenario(**dict(SHORT, controller__kind="force", controller__cf=2000.0))
+    with pytest.raises(SimulationDiverged, match=r"diverged at t = [0-9.]+ s: (x_m|theta)"):
+        api.simulate_scenario(sc)
+
+
+def test_run_writes_nothing_when_it_diverges(tmp_path):
+    sc = make_scenario(**dict(SHORT, controller__kind="force", controller__cf=2000.0))
+    out = tmp_path / "run"
+    with pytest.raises(SimulationDiverged):
+        api.run(sc, out=out)
+    assert not out.exists() and list(tmp_path.iterdir()) == []
+
+
+def test_loop_steps_are_an_integer_number_of_physics_steps():
+    sc = make_scenario(timestep=17.5e-6, **SHORT)
+    setup = simulate.prepare(sc)
+    assert setup.n_sub == 2
+    assert setup.n_steps == round(1.7 / 35e-6)

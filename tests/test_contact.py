@@ -1,0 +1,73 @@
+"""Analytic contact: closest point, force law, and agreement with MuJoCo's hfield route."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import make_scenario
+from hapamp_sim import api
+from hapamp_sim.contact import closest_point, sphere_contact
+
+A, LAM = 0.3e-3, 5e-3
+K = 2 * math.pi / LAM
+
+
+@pytest.mark.parametrize("cu", [0.0, 0.4e-3, 1.25e-3, 2.9e-3, -3.3e-3])
+def test_closest_point_matches_brute_force(cu):
+    cz = 0.5e-3 + A * math.sin(K * cu)
+    u = closest_point(cu, cz, A, K, 0.0)
+    grid = np.linspace(cu - 2e-3, cu + 2e-3, 400001)  # 10 nm spacing
+    dist = np.hypot(grid - cu, A * np.sin(K * grid) - cz)
+    d_newton = math.hypot(u - cu, A * math.sin(K * u) - cz)
+    assert d_newton <= dist.min() + 1e-15
+    assert abs(u - grid[np.argmin(dist)]) < 2e-8
+
+
+def test_force_law_on_flat_surface():
+    """Flat surface: penetration R - z, F = k delta + c d(delta)/dt along +z."""
+    R = 0.5e-3
+    fn, nu, nz, pen = sphere_contact(0.0, R - 1e-6, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 150.0)
+    assert pen == pytest.approx(1e-6, rel=1e-9)
+    assert fn == pytest.approx(3.0, rel=1e-9)
+    assert (nu, nz) == (0.0, 1.0)
+    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, -1e-3, R, 0.0, K, 0.0, 3e6, 150.0)  # moving in
+    assert fn == pytest.approx(3.0 + 150.0 * 1e-3, rel=1e-9)
+    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, 1.0, R, 0.0, K, 0.0, 3e6, 150.0)  # leaving fast
+    assert fn == 0.0  # never adhesive
+    fn, _, _, pen = sphere_contact(0.0, R + 1e-6, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 150.0)
+    assert fn == 0.0 and pen < 0
+
+
+def test_normal_is_the_curve_normal_at_the_closest_point():
+    """On the rising flank (h' > 0) the surface pushes the tip up and back (-u), along the
+    profile's normal at the closest point (the contact point of a sphere)."""
+    fn, nu, nz, pen = sphere_contact(0.0, 0.5e-3 - 1e-6, 0.0, 0.0, 0.5e-3, A, K, 0.0, 3e6, 0.0)
+    u = closest_point(0.0, 0.5e-3 - 1e-6, A, K, 0.0)
+    hp = A * K * math.cos(K * u)
+    assert nu == pytest.approx(-hp / math.hypot(1, hp), rel=1e-9)
+    assert nz == pytest.approx(1 / math.hypot(1, hp), rel=1e-9)
+    assert nu < 0 < nz and fn > 0
+
+
+@pytest.mark.slow
+def test_contact_routes_agree_on_tip_trajectory():
+    """Same SBC run, analytic vs MuJoCo hfield contact: tip trajectories agree within 2 % of A.
+
+    Expected difference: hfield faceting (A k^2 dx^2 / 8 = 0.15 um at dx = 0.1 mm) plus the
+    difference of the two compliances at the pressing force (about 0.3 um analytic vs ~1-2 um
+    for MuJoCo's soft contact at solref 2 dt), well inside 6 um.
+    """
+    runs = {}
+    for route in ("analytic", "mujoco"):
+        sc = make_scenario(duration=6.0, contact__model=route, platform__start="time", platform__start_time=0.5,
+                           analysis__settle_time=1.0)
+        sig, _ = api.simulate_scenario(sc)
+        runs[route] = sig
+    a, m = runs["analytic"], runs["mujoco"]
+    np.testing.assert_array_equal(a.t, m.t)
+    steady = a.t > 1.0  # after impact and settling
+    diff = np.abs(a["x_r"][steady] - m["x_r"][steady])
+    assert diff.max() < 0.02 * A
+    # Both actually followed the surface (this is not two runs that never touched).
+    assert np.ptp(a["x_r"][a.t > 1.5]) > 1.8 * A
+    assert np.all(m["f_contact"][steady] > 0) and np.all(a["f_contact"][steady] > 0)

@@ -1,0 +1,94 @@
+"""Control laws: the S2 mode transformation, sign conventions, and the SBC inverse variants."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import make_scenario
+from hapamp_sim import controllers as ctl
+
+GAMMA = 0.106 / 0.643
+ALPHA = 3.0 * GAMMA
+BETA = 3.0
+
+
+def test_exact_inverse_inverts_s2_and_decouples_modes():
+    s2 = ctl.s2_matrix(ALPHA, BETA, GAMMA)
+    inv = ctl.sbc_matrices(ALPHA, BETA, GAMMA, "exact")
+    np.testing.assert_allclose(s2 @ inv, np.eye(2), atol=1e-15)
+    mu = ALPHA + BETA * GAMMA
+    # The closed form of the paper's derivation: replica force term gamma / mu.
+    np.testing.assert_allclose(inv, np.array([[ALPHA, BETA], [GAMMA, -1.0]]) / mu, rtol=1e-14)
+
+
+def test_as_printed_leaks_common_mode_into_differential_mode_unless_gamma_is_one():
+    mu = ALPHA + BETA * GAMMA
+    printed = ctl.sbc_matrices(ALPHA, BETA, GAMMA, "as_printed")
+    modes = ctl.s2_matrix(ALPHA, BETA, GAMMA) @ printed  # [xdd_C, xdd_D] realised per unit reference
+    # Differential mode receives -alpha (1 - gamma) / mu of the common-mode reference...
+    assert modes[1, 0] == pytest.approx(-ALPHA * (1 - GAMMA) / mu, rel=1e-12)
+    assert modes[1, 1] == pytest.approx(1.0, rel=1e-12)
+    # ...and the common mode is amplified by (alpha + beta) / mu instead of 1.
+    assert modes[0, 0] == pytest.approx((ALPHA + BETA) / mu, rel=1e-12)
+    # At gamma = 1 the printed equations are the exact inverse.
+    a1 = 3.0
+    np.testing.assert_allclose(ctl.sbc_matrices(a1, BETA, 1.0, "as_printed"),
+                               ctl.sbc_matrices(a1, BETA, 1.0, "exact"), rtol=1e-14)
+
+
+def _params(kind, **kw):
+    return ctl.make_params(make_scenario(controller__kind=kind, **kw).data)
+
+
+def test_sbc_is_at_rest_when_both_laws_hold():
+    """x_m = s_x x_r and f_m = -beta f_r give zero acceleration references (eqs. 7, 12)."""
+    p = _params("sbc")
+    assert p.alpha == pytest.approx(3.0 * GAMMA)
+    a_m, a_r = ctl.control_law(p, 3.0e-3, 1.0e-3, 6e-3, 2e-3, -2.4, 0.8)
+    assert a_m == pytest.approx(0.0, abs=1e-12) and a_r == pytest.approx(0.0, abs=1e-12)
+
+
+def test_sbc_signs_follow_the_spec_conventions():
+    """The operator pushing (f_m < 0) with no replica force drives both axes forward,
+    the replica toward the surface, in the ratio x_m : x_r = alpha : gamma = s_x."""
+    p = _params("sbc")
+    a_m, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0)
+    assert a_m > 0 and a_r > 0
+    assert a_m / a_r == pytest.approx(p.alpha / p.gamma, rel=1e-12)
+    # Surface reaction (f_r > 0) with no hand force pushes both back.
+    a_m, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+    assert a_m < 0 and a_r < 0
+
+
+def test_force_controller_mirrors_replica_force_with_action_reaction_sign():
+    """(4) as the spec fixes it: xdd_m = C_f (-beta f_r - f_m); at rest when f_m = -beta f_r."""
+    p = _params("force", controller__cf=2.0)
+    a_m, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, -2.4, 0.8)
+    assert a_m == pytest.approx(0.0, abs=1e-12)
+    assert a_r == pytest.approx(0.0, abs=1e-12)  # F_r^ref = 0.8 reached
+    a_m, _ = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, -2.0, 0.8)  # hand pushes less than beta f_r
+    assert a_m == pytest.approx(2.0 * (-2.4 + 2.0))  # master yields toward the hand
+    _, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    assert a_r == pytest.approx(2.0 * 0.8)  # no contact yet: accelerate toward the surface
+
+
+def test_position_controller_tracks_scaled_replica_position():
+    p = _params("position", controller__kp=1210.0, controller__kd=900.0)
+    assert p.alpha == 3.0
+    a_m, _ = ctl.control_law(p, 2.0e-3, 1.0e-3, 0.0, 1e-3, 0.0, 0.8)
+    assert a_m == pytest.approx(1210.0 * (3e-3 - 2e-3) + 900.0 * 3e-3)
+
+
+def test_current_reference_is_robust_acceleration_control():
+    """One controller step at rest with zero counts: I_ref = (M_n xdd_ref + F_dis) / K_fn, clipped."""
+    p = _params("force")
+    cs, out = ctl.initial_state(), np.zeros(ctl.CO_SIZE)
+    ctl.controller_step(p, cs, 0, 0, out)
+    # Replica: no contact -> xdd_r = C_f F_ref; the RFOB sees the modelled gravity at first.
+    assert out[ctl.CO_I_R] == pytest.approx((p.mn_r * out[ctl.CO_A_R] + out[ctl.CO_FDIS_R]) / p.kn_r)
+    assert out[ctl.CO_I_M] == pytest.approx((p.mn_m * out[ctl.CO_A_M] + out[ctl.CO_FDIS_M]) / p.kn_m)
+    p2 = p._replace(ilim_r=1e-6)
+    cs, out = ctl.initial_state(), np.zeros(ctl.CO_SIZE)
+    ctl.controller_step(p2, cs, 0, 0, out)
+    assert abs(out[ctl.CO_I_R]) == pytest.approx(1e-6)
+    assert math.isfinite(out[ctl.CO_F_R])
