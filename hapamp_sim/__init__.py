@@ -11,3 +11,13 @@ Python API (the CLI is a thin layer over it)::
 __version__ = "0.1.0"
 
 from .scenario import Scenario, load_scenario  # noqa: E402  (light: PyYAML and the schema only)
+
+__all__ = ["Scenario", "load_scenario", "run", "RunResult", "__version__"]
+
+
+def __getattr__(name):
+    # run/RunResult import MuJoCo; load them on first use so `hapamp validate` stays light.
+    if name in ("run", "RunResult"):
+        from . import api
+        return getattr(api, name)
+    raise AttributeError(f"module 'hapamp_sim' has no attribute {name!r}")

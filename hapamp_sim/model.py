@@ -89,7 +89,7 @@ def _configure_actuator(act, gear, limit, lag):
 def build_spec(scenario) -> mujoco.MjSpec:
     """The composed, parameterised MjSpec of a scenario (not compiled)."""
     d = _data(scenario)
-    m, r, s, p, c = d["master"], d["replica"], d["surface"], d["platform"], d["contact"]
+    m, r, p, c = d["master"], d["replica"], d["platform"], d["contact"]
     radius = r["arm_radius"]
 
     master = _load_part("master")

@@ -27,7 +27,6 @@ from __future__ import annotations
 import json
 import math
 import os
-import re
 import shutil
 from pathlib import Path
 from typing import Any, Mapping, Optional, Sequence
@@ -39,6 +38,7 @@ from matplotlib.figure import Figure
 
 from . import analysis
 from .errors import ScenarioError
+from .scenario import yaml_load
 from .signals import Signals
 
 __all__ = [
@@ -53,23 +53,9 @@ _DPI = 120
 
 
 # --------------------------------------------------------------------------- small helpers
-class _Loader(yaml.SafeLoader):
-    """SafeLoader that also reads 5e-3 and 1E4 as floats (YAML 1.1 needs a dot)."""
-
-
-_Loader.add_implicit_resolver(
-    "tag:yaml.org,2002:float",
-    re.compile(r"""^(?:[-+]?(?:[0-9][0-9_]*)\.[0-9_]*(?:[eE][-+]?[0-9]+)?
-                 |[-+]?(?:[0-9][0-9_]*)(?:[eE][-+]?[0-9]+)
-                 |\.[0-9_]+(?:[eE][-+]?[0-9]+)?
-                 |[-+]?\.(?:inf|Inf|INF)
-                 |\.(?:nan|NaN|NAN))$""", re.X),
-    list("-+0123456789."))
-
-
 def load_yaml_text(text: str) -> dict:
-    """Parse scenario YAML text to a dict, reading 5e-3-style numbers as floats."""
-    data = yaml.load(text, Loader=_Loader)  # noqa: S506 - _Loader is a SafeLoader
+    """Parse scenario YAML text to a dict, reading 5e-3-style numbers as floats (scenario.yaml_load)."""
+    data = yaml_load(text)
     if not isinstance(data, dict):
         raise ValueError("scenario YAML must be a mapping at the top level")
     return data
