@@ -9,13 +9,16 @@ Here: the optional one-sample computation delay (the reference computed at
 step k is applied at step k+1) and the current actually flowing, for logging.
 """
 from __future__ import annotations
+from .jit import jitable
 
 
+@jitable
 def amplifier_input(i_ref, i_ref_prev, delayed):
     """Current sent to the amplifier (A) this period."""
     return i_ref_prev if delayed else i_ref
 
 
+@jitable
 def applied_current(ctrl, act, has_lag, limit):
     """Current flowing (A): the amplifier state with lag, else the saturated input."""
     if has_lag:

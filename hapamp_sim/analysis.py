@@ -5,7 +5,7 @@ Spectra
 Every spectral quantity here is computed the same way, on a uniformly
 sampled window of N samples at rate fs:
 
-1. remove the least-squares straight line (``scipy.signal.detrend``, linear);
+1. remove the least-squares straight line (linear detrend);
 2. multiply by the periodic Hann window w[n] = 0.5 - 0.5 cos(2 pi n / N);
 3. X(f) = (2 / sum(w)) * sum_n w[n] x[n] exp(-j 2 pi f n / fs).
 
@@ -32,12 +32,12 @@ summary into ``{"master.position.peak_frequency_hz": ...}`` for CSV tables.
 """
 from __future__ import annotations
 
+import functools
 import math
 import platform
 from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
-from scipy.signal import detrend
 
 from .errors import ScenarioError, SimulationError
 
@@ -53,6 +53,21 @@ MIN_WINDOW_SAMPLES = 8
 
 
 # --------------------------------------------------------------------------- spectra
+
+def _detrend_linear(x):
+    """x minus its least-squares straight line (numpy only: scipy.signal costs ~1 s to import)."""
+    x = np.asarray(x, dtype=float)
+    n = x.size
+    if n < 2:
+        return x - x.mean() if n else x.copy()
+    s = np.arange(n, dtype=float)
+    s -= 0.5 * (n - 1)  # centred ramp: orthogonal to the constant
+    slope = np.dot(s, x) / np.dot(s, s)
+    s *= -slope  # in place: full-rate windows are ~5e5 samples
+    s += x
+    s -= x.mean()
+    return s
+
 def _prepare(x) -> Tuple[np.ndarray, float]:
     """Detrended, Hann-windowed copy of x, and the amplitude correction 2/sum(w)."""
     x = np.asarray(x, dtype=np.float64)
@@ -63,11 +78,22 @@ def _prepare(x) -> Tuple[np.ndarray, float]:
         raise ValueError(f"a spectrum needs at least 4 samples, got {n}")
     if not np.all(np.isfinite(x)):
         raise ValueError("signal contains non-finite values")
-    w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)  # periodic Hann
-    return detrend(x, type="linear") * w, 2.0 / float(np.sum(w))
+    w = _hann(n)
+    out = _detrend_linear(x)
+    out *= w
+    return out, 2.0 / float(np.sum(w))
 
 
-def amplitude_spectrum(x, fs: float, oversample: int = 1) -> Tuple[np.ndarray, np.ndarray]:
+@functools.lru_cache(maxsize=4)
+def _hann(n: int) -> np.ndarray:
+    """Periodic Hann window of length n (read-only; cached: every signal of a window shares it)."""
+    w = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(n) / n)
+    w.setflags(write=False)
+    return w
+
+
+def amplitude_spectrum(x, fs: float, oversample: int = 1, fast_length: bool = False
+                       ) -> Tuple[np.ndarray, np.ndarray]:
     """One-sided amplitude spectrum of the linearly detrended, Hann-windowed signal.
 
     Parameters
@@ -80,6 +106,9 @@ def amplitude_spectrum(x, fs: float, oversample: int = 1) -> Tuple[np.ndarray, n
         Evaluate on a grid ``oversample`` times finer than fs / N (zero
         padding; the same |X(f)| as :func:`dtft` on that grid). Only for
         display: it adds no resolution. Default 1: the plain FFT grid.
+    fast_length : bool, optional
+        Round the padded length M up to a 2^a 3^b 5^c length (a slightly finer
+        grid; much less memory and time for awkward N). Default False.
 
     Returns
     -------
@@ -90,25 +119,64 @@ def amplitude_spectrum(x, fs: float, oversample: int = 1) -> Tuple[np.ndarray, n
         (off-bin it reads down to 0.85 A at the bin, the Hann scalloping loss;
         use :func:`find_peak` or :func:`dtft` for exact values).
     """
-    xw, corr = _prepare(x)
     oversample = int(oversample)
     if oversample < 1:
         raise ValueError(f"oversample must be a positive integer, got {oversample}")
+    return _spectrum(*_prepare(x), fs, oversample, fast=fast_length)
+
+
+def _fast_len(n: int) -> int:
+    """Smallest 2^a 3^b 5^c >= n: pocketfft falls back to Bluestein's algorithm (several times
+    the memory and time) for lengths with large prime factors, e.g. a window of 499,125 samples."""
+    best = 1 << max(0, (n - 1).bit_length())
+    p5 = 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            p = p35
+            while p < n:
+                p *= 2
+            best = min(best, p)
+            p35 *= 3
+        p5 *= 5
+    return best
+
+
+def _spectrum(xw, corr, fs, oversample, fast=False):
     m = xw.size * oversample
-    amps = np.abs(np.fft.rfft(xw, n=m)) * corr
+    if fast:
+        m = _fast_len(m)
+    amps = np.abs(np.fft.rfft(xw, n=m))
+    amps *= corr
     amps[0] *= 0.5
     if m % 2 == 0:
         amps[-1] *= 0.5
     return np.fft.rfftfreq(m, d=1.0 / float(fs)), amps
 
 
-def _dtft_fn(x, fs: float):
-    """Return f -> complex amplitude X(f) of x (see module docstring); precomputes the window."""
-    xw, corr = _prepare(x)
-    n_over_fs = np.arange(xw.size) / float(fs)
+_DTFT_BLOCK = 1024
+
+
+def _dtft_fn(x, fs: float, prepared=None):
+    """Return f -> complex amplitude X(f) of x (see module docstring); precomputes the window.
+
+    The sum over n = i B + j is split as sum_i e^{-jw B i} sum_j xw[iB + j] e^{-jw j}, so one
+    evaluation costs two real matrix-vector products and B + N/B exponentials instead of N
+    (a full-rate 20 s log has ~5e5 samples and find_peak evaluates X ~40 times).
+    """
+    xw, corr = _prepare(x) if prepared is None else prepared
+    n = xw.size
+    rows = -(-n // _DTFT_BLOCK)
+    mat = np.zeros(rows * _DTFT_BLOCK)
+    mat[:n] = xw
+    mat = mat.reshape(rows, _DTFT_BLOCK)
+    j = np.arange(_DTFT_BLOCK)
+    i = np.arange(rows) * float(_DTFT_BLOCK)
 
     def at(f: float) -> complex:
-        return complex(corr * np.dot(xw, np.exp(-2j * np.pi * float(f) * n_over_fs)))
+        w = 2.0 * np.pi * float(f) / float(fs)
+        inner = mat @ np.cos(w * j) - 1j * (mat @ np.sin(w * j))
+        return complex(corr * np.dot(inner, np.exp(-1j * w * i)))
 
     return at
 
@@ -138,7 +206,8 @@ def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
     (f_peak, amplitude) : (float, float)
         Frequency (Hz) and |dtft(x, fs, f_peak)| (units of x).
     """
-    freqs, amps = amplitude_spectrum(x, fs)
+    prepared = _prepare(x)
+    freqs, amps = _spectrum(*prepared, fs, 1, fast=True)  # a finer grid is as good for the search
     df = freqs[1] - freqs[0]
     usable = np.flatnonzero((freqs >= fmin) & (np.arange(freqs.size) >= 1))
     if usable.size == 0:
@@ -157,7 +226,8 @@ def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
         if denom < 0:
             f0 += float(np.clip(0.5 * (a - c) / denom, -0.5, 0.5)) * df
 
-    at = _dtft_fn(x, fs)
+    at = _dtft_fn(x, fs, prepared)
+    del prepared, amps
     lo = max(f0 - 0.5 * df, freqs[max(k - 1, 0)])
     hi = min(f0 + 0.5 * df, freqs[min(k + 1, freqs.size - 1)])
     g = (math.sqrt(5.0) - 1.0) / 2.0

@@ -10,6 +10,8 @@ The CLI (`hapamp run`) is a thin layer over `run`.
 """
 from __future__ import annotations
 
+import importlib
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -40,10 +42,10 @@ class RunResult:
                 report.figure_fft(self.signals, d, None))
 
 
-def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult) -> Signals:
+def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult, engine: str = "reference") -> Signals:
     """Wrap a loop's raw log as a self-describing Signals object."""
     d, cp = setup.d, setup.cp
-    data = {name: np.ascontiguousarray(res.log[:, i]) for i, (name, _, _) in enumerate(simulate.SIGNALS)}
+    data = {name: res.log[i] for i, (name, _, _) in enumerate(simulate.SIGNALS)}  # rows: no copy
     units = {name: unit for name, unit, _ in simulate.SIGNALS}
     units["t"] = "s"
     desc = {name: text for name, _, text in simulate.SIGNALS}
@@ -56,30 +58,57 @@ def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult) -> Si
         "control_period": setup.period, "log_period": setup.period * setup.decimation,
         "alpha": cp.alpha, "beta": cp.beta, "gamma": cp.gamma,
         "position_scale": d["controller"]["position_scale"],
+        "engine": engine,
     }
-    return Signals(res.t, data, units, descriptions=desc, meta=meta)
+    return Signals(res.t, data, units, descriptions=desc, meta=meta, copy=False)
 
 
-def simulate_scenario(scenario) -> tuple[Signals, float]:
-    """Run the closed loop of a scenario; returns (signals, wall time in s)."""
+ENGINES = ("auto", "compiled", "reference")
+
+
+def resolve_engine(engine: str = "auto") -> str:
+    """'compiled' (numba kernel) or 'reference' (plain Python); 'auto' picks compiled when numba is there."""
+    from . import fastloop
+    if engine not in ENGINES:
+        raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
+    if engine == "auto":
+        return "compiled" if fastloop.available() else "reference"
+    return engine
+
+
+def simulate_scenario(scenario, engine: str = "auto") -> tuple[Signals, float]:
+    """Run the closed loop of a scenario; returns (signals, wall time in s).
+
+    engine: 'compiled', 'reference' or 'auto'; both paths give the same signals to the last bit.
+    """
+    from . import fastloop
+    engine = resolve_engine(engine)
     setup = simulate.prepare(scenario)
     t0 = time.perf_counter()
-    res = simulate.run_reference(setup)
+    res = fastloop.run_compiled(setup) if engine == "compiled" else simulate.run_reference(setup)
     wall = time.perf_counter() - t0
-    return signals_from_loop(setup, res), wall
+    signals = signals_from_loop(setup, res, engine)
+    return signals, wall
 
 
-def run(scenario, out=None, progress=False, overwrite=False) -> RunResult:
+def run(scenario, out=None, overwrite=False, engine: str = "auto") -> RunResult:
     """Simulate a scenario, analyse it and (if `out` is given) write the run folder atomically.
 
-    scenario: a Scenario (see load_scenario); out: run folder path or None.
+    scenario: a Scenario (see load_scenario); out: run folder path or None;
+    engine: 'auto' (compiled when numba is installed), 'compiled' or 'reference'.
     Raises SimulationError (e.g. SimulationDiverged) for a run that cannot complete;
     nothing is written in that case.
     """
+    # The compiled kernel releases the GIL: import the report stack (matplotlib, ~0.5 s)
+    # meanwhile instead of after it.
+    prefetch = threading.Thread(target=importlib.import_module, args=("hapamp_sim.report",), daemon=True)
+    prefetch.start()
+    signals, wall = simulate_scenario(scenario, engine)
+    prefetch.join()
     from . import analysis, report
-    signals, wall = simulate_scenario(scenario)
     summary = analysis.summarize(signals, scenario.data)
     summary["wall_time_s"] = wall
+    summary["engine"] = signals.meta["engine"]
     out_dir = None
     if out is not None:
         out_dir = Path(report.write_run(Path(out), scenario.to_yaml(), signals, summary,

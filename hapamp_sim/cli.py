@@ -1,7 +1,7 @@
 """The `hapamp` command: a thin layer over the Python API.
 
     hapamp validate SCENARIO.yaml [--set K=V ...] [--resolved]
-    hapamp run SCENARIO.yaml [--set K=V ...] [--out DIR] [--progress]
+    hapamp run SCENARIO.yaml [--set K=V ...] [--out DIR] [--engine auto|compiled|reference]
     hapamp model SCENARIO.yaml [--set K=V ...] --out model.xml
     hapamp compare RUN_DIR RUN_DIR ... --out FILE.png
     hapamp keys [--update README.md]
@@ -117,7 +117,7 @@ def _cmd_run(args) -> int:
     if state == "empty":
         out.rmdir()  # the writer renames a complete temporary folder into place; put it back on failure
     try:
-        result = api.run(sc, out=str(out), progress=args.progress, overwrite=(state == "run"))
+        result = api.run(sc, out=str(out), overwrite=(state == "run"), engine=args.engine)
     except FileExistsError as e:  # someone else wrote there meanwhile
         raise _UsageError(str(e)) from None
     finally:
@@ -233,7 +233,9 @@ def _parser() -> argparse.ArgumentParser:
     scenario_args(sp)
     sp.add_argument("--out", metavar="DIR", help="run folder (default runs/<name>-<YYYYmmdd-HHMMSS>); "
                     "must be new, empty, or a previous run folder (then replaced)")
-    sp.add_argument("--progress", action="store_true", help="show simulation progress")
+    sp.add_argument("--engine", choices=("auto", "compiled", "reference"), default="auto",
+                    help="closed loop: compiled (numba, default when installed) or the plain-Python reference; "
+                         "both give the same signals")
     sp.set_defaults(func=_cmd_run)
 
     sp = sub.add_parser("model", help="write the composed MJCF model")

@@ -16,15 +16,22 @@ from __future__ import annotations
 
 import math
 
-from .surface import height_derivatives
+from .surface import height, height_derivatives
+from .jit import jitable
 
 NEWTON_MAX_ITER = 8
-NEWTON_TOL = 1e-14  # m; far below the 1e-7 m encoder resolution
+NEWTON_TOL = 1e-13  # m; six orders below the 1e-7 m encoder resolution
 
 
+@jitable
 def closest_point(cu, cz, amplitude, wavenumber, phase):
-    """Closest point u* (m) of the profile curve to the point (cu, cz), cz relative to the mean level."""
+    """Closest point of the profile curve to the point (cu, cz), cz relative to the mean level.
+
+    Returns (u*, h, h'): the point (m) and the profile height (m) and slope there. h and h'
+    are those of the last Newton iterate, which differs from u* by less than NEWTON_TOL.
+    """
     u = cu
+    h = hp = 0.0
     for _ in range(NEWTON_MAX_ITER):
         h, hp, hpp = height_derivatives(u, amplitude, wavenumber, phase)
         g = (u - cu) + (h - cz) * hp
@@ -33,18 +40,22 @@ def closest_point(cu, cz, amplitude, wavenumber, phase):
         u -= du
         if abs(du) < NEWTON_TOL:
             break
-    return u
+    return u, h, hp
 
 
+@jitable
 def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffness, damping):
     """Contact of a sphere (centre cu, cz; velocity vu, vz relative to the surface) with the profile.
 
     Inputs in m, m/s; cz relative to the surface mean level; stiffness N/m, damping N s/m.
     Returns (fn, nu, nz, pen): normal force magnitude (N, >= 0), outward unit normal
-    components (nu along travel, nz up) and penetration (m, negative when apart).
+    components (nu along travel, nz up) and penetration (m; <= 0 when apart, and then only a
+    lower bound of minus the gap).
     """
-    u = closest_point(cu, cz, amplitude, wavenumber, phase)
-    h, hp, _ = height_derivatives(u, amplitude, wavenumber, phase)
+    clearance = cz - radius - abs(amplitude)
+    if clearance > 0.0:  # above the highest crest: no contact, no Newton iteration needed
+        return 0.0, 0.0, 1.0, -clearance
+    u, h, hp = closest_point(cu, cz, amplitude, wavenumber, phase)
     du = cu - u
     dz = cz - h
     d = math.sqrt(du * du + dz * dz)
@@ -57,8 +68,8 @@ def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffne
         nz = inv
     # A centre below the curve means the sphere has sunk more than its radius in;
     # the normal then points from the centre to the curve and must be flipped.
-    h_at_centre, _, _ = height_derivatives(cu, amplitude, wavenumber, phase)
-    if cz < h_at_centre:
+    # (Only possible when the closest point lies above the centre.)
+    if dz < 0.0 and cz < height(cu, amplitude, wavenumber, phase):
         pen = radius + d
         nu = -nu
         nz = -nz

@@ -39,6 +39,7 @@ import numpy as np
 
 from .observers import f_error_model, lowpass_coeffs, observer_step
 from .sensors import pseudo_derivative, pseudo_derivative_coeffs
+from .jit import jitable
 
 KIND_POSITION, KIND_FORCE, KIND_SBC = 0, 1, 2
 KIND_CODES = {"position": KIND_POSITION, "force": KIND_FORCE, "sbc": KIND_SBC}
@@ -159,6 +160,7 @@ def initial_state():
     return np.zeros(CS_SIZE)
 
 
+@jitable
 def control_law(p, x_m, x_r, v_m, v_r, f_m, f_r):
     """Acceleration references (xdd_m_ref, xdd_r_ref) in m/s^2 of the configured law."""
     if p.kind == KIND_SBC:
@@ -173,10 +175,12 @@ def control_law(p, x_m, x_r, v_m, v_r, f_m, f_r):
     return a_m, a_r
 
 
+@jitable
 def _clip(x, lim):
     return lim if x > lim else (-lim if x < -lim else x)
 
 
+@jitable
 def controller_step(p, cs, count_m, count_r, out):
     """One sampled control step from encoder counts to current references.
 

@@ -28,6 +28,8 @@ from .surface import height, height_array
 PIVOT_Z = 0.1  # m, hinge height
 MASTER_OFFSET = (0.0, 0.15, PIVOT_Z)  # m, where the master stands (no interaction with the rest)
 SURFACE_MARGIN = 5e-3  # m of profile beyond the travel on each side
+CONTACT_SENSOR_DATA = 0b11  # mjCONDATA_FOUND | mjCONDATA_FORCE
+CONTACT_SENSOR_NETFORCE = 3  # mjtConReduce netforce: one result, world frame
 
 
 @dataclass(frozen=True)
@@ -37,7 +39,8 @@ class ModelInfo:
     qadr_* / dadr_*: qpos / qvel addresses of the master slide, replica hinge and
     platform slide; act_*: actuator ids; arm_radius r; pivot_y, pivot_z: hinge
     position; surface_z: world z of the surface mean level; tip_radius;
-    tip_geom, surface_geom: geom ids; hfield_dx: hfield spacing along x.
+    tip_geom, surface_geom: geom ids; hfield_dx: hfield spacing along x;
+    sens_adr: sensordata address of the tip contact sensor (-1 for the analytic route).
     """
 
     qadr_m: int
@@ -57,6 +60,7 @@ class ModelInfo:
     tip_geom: int
     surface_geom: int
     hfield_dx: float
+    sens_adr: int
 
 
 def _load_part(name: str) -> mujoco.MjSpec:
@@ -194,6 +198,10 @@ def build(scenario):
         tip.conaffinity = 0
         tip.condim = 1
         tip.solref = [d["contact"]["solref_timeconst"], d["contact"]["solref_dampratio"]]
+        # Net contact force on the tip in the world frame (found + force: 4 values), read by the loop.
+        spec.add_sensor(name="tip_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
+                        objtype=mujoco.mjtObj.mjOBJ_GEOM, objname="replica/tip",
+                        intprm=[CONTACT_SENSOR_DATA, CONTACT_SENSOR_NETFORCE, 1])
     model = spec.compile()
     jm = model.joint("master/x")
     jr = model.joint("replica/theta")
@@ -207,6 +215,7 @@ def build(scenario):
         surface_z=surface_level(d), tip_radius=d["replica"]["tip_radius"],
         tip_geom=model.geom("replica/tip").id, surface_geom=model.geom("platform/surface").id,
         hfield_dx=d["contact"]["hfield_resolution"],
+        sens_adr=int(model.sensor("tip_contact").adr[0]) if d["contact"]["model"] == "mujoco" else -1,
     )
     return spec, model, info
 

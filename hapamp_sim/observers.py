@@ -22,6 +22,7 @@ State of one observer: (y_{k-1}, u_{k-1}), held by the caller in an array.
 from __future__ import annotations
 
 import math
+from .jit import jitable
 
 COULOMB_VELOCITY = 1e-4  # m/s; smooths sign(v) of the Coulomb model around rest
 
@@ -32,16 +33,22 @@ def lowpass_coeffs(cutoff, period):
     return (2.0 - gt) / (2.0 + gt), gt / (2.0 + gt)
 
 
+@jitable
 def lowpass_step(y_prev, u_prev, u, a, b):
     """One Tustin low-pass step; returns y_k."""
     return a * y_prev + b * (u + u_prev)
 
 
+@jitable
 def f_error_model(v, cos_theta, viscous, coulomb, gravity_force):
     """Friction and gravity model f_error (N) at velocity estimate v (m/s)."""
-    return viscous * v + coulomb * math.tanh(v / COULOMB_VELOCITY) - gravity_force * cos_theta
+    f = viscous * v - gravity_force * cos_theta
+    if coulomb != 0.0:
+        f += coulomb * math.tanh(v / COULOMB_VELOCITY)
+    return f
 
 
+@jitable
 def observer_step(state, base, i_prev, v, f_error, mass_n, kf_n, g, a, b):
     """DOB (f_error = 0) or RFOB step.
 

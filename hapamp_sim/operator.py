@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 from typing import NamedTuple
+from .jit import jitable
 
 
 class OperatorParams(NamedTuple):
@@ -37,6 +38,7 @@ def make_params(d) -> OperatorParams:
     )
 
 
+@jitable
 def pressing_force(t, force, ramp_time):
     """F_op(t) in N."""
     if ramp_time <= 0.0 or t >= ramp_time:
@@ -44,6 +46,7 @@ def pressing_force(t, force, ramp_time):
     return force * t / ramp_time
 
 
+@jitable
 def hand_force(p, t, x_m, xd_m, xbar):
     """f_h (N) on the master at time t (s), true position x_m (m), velocity xd_m (m/s)."""
     f = pressing_force(t, p.force, p.ramp_time)
@@ -52,6 +55,7 @@ def hand_force(p, t, x_m, xd_m, xbar):
     return f
 
 
+@jitable
 def mean_update(p, xbar, x_m):
     """xbar_m after one physics step (exact for x_m held over the step)."""
     return xbar + p.mean_gain * (x_m - xbar)

@@ -19,16 +19,14 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import mujoco
-import numpy as np
-
 from .contact import sphere_contact
+from .jit import jitable
 from .operator import hand_force
 from .surface import height
 
 # Outputs of plant_forces.
-PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE, PF_SURFACE = range(6)
-PF_SIZE = 6
+PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE = range(5)
+PF_SIZE = 5
 
 
 class PlantParams(NamedTuple):
@@ -60,6 +58,7 @@ def make_params(d, info) -> PlantParams:
     )
 
 
+@jitable
 def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
     """Generalised forces of one physics step, written into out (PF_* indices).
 
@@ -69,7 +68,6 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
     out[PF_F_H] = hand_force(op, t, x_m, xd_m, xbar)
     out[PF_Q_P] = pp.servo_damping * v_ref
     u = -x_p
-    out[PF_SURFACE] = height(u, pp.amp, pp.wavenumber, pp.phase)
     if pp.analytic:
         r = pp.radius
         cth = math.cos(th)
@@ -88,20 +86,21 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
         out[PF_F_R_TRUE] = 0.0
 
 
-def mujoco_contact(model, data, info):
-    """(normal force N, f_r_true N) of MuJoCo's tip contacts in the last mj_step (mujoco route)."""
-    fn_total = 0.0
-    fz_total = 0.0
-    f6 = np.zeros(6)
-    for i in range(data.ncon):
-        con = data.contact[i]
-        if info.tip_geom not in (con.geom1, con.geom2):
-            continue
-        mujoco.mj_contactForce(model, data, i, f6)
-        normal = con.frame[:3]
-        # The force in the contact frame acts on geom2 along +normal (geom1 -> geom2).
-        sign = 1.0 if con.geom2 == info.tip_geom else -1.0
-        fn_total += f6[0]
-        fz_total += sign * f6[0] * normal[2]
-    th = data.qpos[info.qadr_r]
-    return fn_total, math.cos(th) * fz_total
+@jitable
+def surface_under_tip(pp, x_p):
+    """Surface height (m, up positive) under the tip at platform position x_p (m)."""
+    return height(-x_p, pp.amp, pp.wavenumber, pp.phase)
+
+
+@jitable
+def sensor_contact(sensordata, adr, th):
+    """(normal force N, f_r_true N) from MuJoCo's tip contact sensor (mujoco route).
+
+    The sensor (model.py) reports `found` and then the net contact force in the world frame
+    as exerted by its geom1, the tip, on the surface; the force on the tip is its negative.
+    Contacts are frictionless (condim 1), so the magnitude is the normal force.
+    """
+    fx = -sensordata[adr + 1]
+    fy = -sensordata[adr + 2]
+    fz = -sensordata[adr + 3]
+    return math.sqrt(fx * fx + fy * fy + fz * fz), math.cos(th) * fz

@@ -49,7 +49,11 @@ __all__ = [
 MAX_PLOT_POINTS = 20000
 #: Display-only zero padding of plotted spectra (smooth curves; the numbers come from find_peak).
 PLOT_OVERSAMPLE = 8
+#: Largest zero-padded FFT drawn (a full-rate log is ~5e5 samples): the oversampling drops to fit.
+PLOT_FFT_MAX = 2**19
 _DPI = 120
+#: Fixed figure margins (fractions): tight_layout would cost ~0.13 s a figure.
+_MARGINS = dict(left=0.1, right=0.97, bottom=0.12, top=0.92)
 
 
 # --------------------------------------------------------------------------- small helpers
@@ -171,6 +175,7 @@ def figure_position(signals: Signals, scenario_data: Mapping, path) -> Path:
     x_m = _pick(sig, "x_m_enc", "x_m")
     x_r = _pick(sig, "x_r_enc", "x_r")
     fig = Figure(figsize=(8, 4.2))
+    fig.subplots_adjust(**_MARGINS)
     ax = fig.add_subplot(1, 1, 1)
     _mark_times(ax, signals)
     ax.plot(*_decimate(sig.t, 1e3 * x_m), color="C0", lw=1.0, label=r"$x_m$")
@@ -182,7 +187,6 @@ def figure_position(signals: Signals, scenario_data: Mapping, path) -> Path:
     ax.set_title(_title(signals, scenario_data, "(a) position response"))
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    fig.tight_layout()
     return _save(fig, path)
 
 
@@ -191,6 +195,7 @@ def figure_force(signals: Signals, scenario_data: Mapping, path) -> Path:
     beta = float(_get(scenario_data, "controller.force_scale", signals.meta.get("beta", 1.0)))
     sig = _plot_range(signals)
     fig = Figure(figsize=(8, 4.2))
+    fig.subplots_adjust(**_MARGINS)
     ax = fig.add_subplot(1, 1, 1)
     _mark_times(ax, signals)
     ax.plot(*_decimate(sig.t, sig["f_m"]), color="C0", lw=1.0, label=r"$f_m$ (RFOB)")
@@ -202,7 +207,6 @@ def figure_force(signals: Signals, scenario_data: Mapping, path) -> Path:
     ax.set_title(_title(signals, scenario_data, "(b) force response"))
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
-    fig.tight_layout()
     return _save(fig, path)
 
 
@@ -217,6 +221,10 @@ def _surface_frequency(scenario_data: Mapping) -> float:
     if _get(scenario_data, "surface.kind") == "flat" or not (_finite(v) and _finite(lam)) or lam <= 0:
         return math.nan
     return float(v) / float(lam)
+
+
+def _plot_oversample(n: int) -> int:
+    return max(1, min(PLOT_OVERSAMPLE, PLOT_FFT_MAX // max(n, 1)))
 
 
 def figure_fft(signals: Signals, scenario_data: Mapping, path) -> Path:
@@ -236,13 +244,14 @@ def figure_fft(signals: Signals, scenario_data: Mapping, path) -> Path:
     fmin = float(_get(scenario_data, "analysis.min_peak_frequency", 0.1))
     f_surf = _surface_frequency(scenario_data)
     fig = Figure(figsize=(8, 5.6))
+    fig.subplots_adjust(hspace=0.25, **_MARGINS)
     axes = [fig.add_subplot(2, 1, 1)]
     axes.append(fig.add_subplot(2, 1, 2, sharex=axes[0]))
     series = [(1e3 * _pick(w, "x_m_enc", "x_m"), "master position $x_m$", "amplitude [mm]", "mm", "C0"),
               (np.asarray(w["f_m"]), "master force $f_m$ (RFOB)", "amplitude [N]", "N", "C3")]
     xmax = _fft_xmax(f_surf, fs)
     for ax, (x, label, ylabel, unit, color) in zip(axes, series):
-        freqs, amps = analysis.amplitude_spectrum(x, fs, PLOT_OVERSAMPLE)
+        freqs, amps = analysis.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
         keep = freqs <= xmax * 1.05
         ax.plot(freqs[keep], amps[keep], color=color, lw=1.2, label=label)
         try:
@@ -259,7 +268,6 @@ def figure_fft(signals: Signals, scenario_data: Mapping, path) -> Path:
     axes[0].set_xlim(0, xmax)
     axes[1].set_xlabel("frequency [Hz]")
     axes[0].set_title(_title(signals, scenario_data, "(c) master-side FFT") + note)
-    fig.tight_layout()
     return _save(fig, path)
 
 
@@ -300,6 +308,7 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
         raise ScenarioError(None, None, "compare needs at least one run folder")
     runs = [(Path(d), *_read_run(d)) for d in run_dirs]
     fig = Figure(figsize=(8, 4.5))
+    fig.subplots_adjust(**_MARGINS)
     ax = fig.add_subplot(1, 1, 1)
     xmax = 0.0
     for i, (d, sig, scen, summ) in enumerate(runs):
@@ -311,7 +320,7 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
         w = sig.window(t0)
         fs = analysis.sample_rate(w.t)
         x = 1e3 * _pick(w, "x_m_enc", "x_m")
-        freqs, amps = analysis.amplitude_spectrum(x, fs, PLOT_OVERSAMPLE)
+        freqs, amps = analysis.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
         fp = _get(summ, "master.position.peak_frequency_hz")
         ap = _get(summ, "master.position.peak_amplitude")
         if not _finite(fp):
@@ -333,7 +342,6 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
     ax.set_title("Master position FFT of several runs (paper Fig. 12)")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
-    fig.tight_layout()
     return _save(fig, out_path)
 
 

@@ -15,8 +15,10 @@ here, apart from the physics:
 from __future__ import annotations
 
 import math
+from .jit import jitable
 
 
+@jitable
 def encoder_count(x, resolution, noise):
     """Encoder count (float holding an integer) of true position x plus noise."""
     return math.floor((x + noise) / resolution)
@@ -28,6 +30,7 @@ def pseudo_derivative_coeffs(cutoff, period):
     return (2.0 - gt) / (2.0 + gt), 2.0 * cutoff / (2.0 + gt)
 
 
+@jitable
 def pseudo_derivative(x, x_prev, v_prev, a, c):
     """One step of the pseudo-derivative: velocity estimate (units of x per s)."""
     return a * v_prev + c * (x - x_prev)

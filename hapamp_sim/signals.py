@@ -68,6 +68,7 @@ e.g. in MATLAB: ``S = load('signals.mat'); plot(S.signals.t, S.signals.x_m)``.
 from __future__ import annotations
 
 import json
+import zipfile
 import math
 import numbers
 import re
@@ -136,9 +137,12 @@ class Signals:
 
     def __init__(self, t, data: Mapping[str, Any], units: Mapping[str, str],
                  descriptions: Optional[Mapping[str, str]] = None,
-                 meta: Optional[Mapping[str, Any]] = None):
+                 meta: Optional[Mapping[str, Any]] = None, copy: bool = True):
+        # copy=False: the caller hands the arrays over (the simulator's log, a window's views);
+        # they are still validated and made read-only, but not duplicated (a 20 s run logged at
+        # the full 35 us rate is ~100 MB of signals).
         try:
-            t_arr = np.array(t, dtype=np.float64)  # always a private copy
+            t_arr = np.array(t, dtype=np.float64) if copy else np.asarray(t, dtype=np.float64)
         except (TypeError, ValueError) as exc:
             raise ValueError(f"t must be a 1-D array of numbers: {exc}") from None
         if t_arr.ndim != 1:
@@ -164,7 +168,7 @@ class Signals:
             if name == "t":
                 raise ValueError("'t' is reserved for the time vector; do not put it in data")
             try:
-                arr = np.array(values, dtype=np.float64)
+                arr = np.array(values, dtype=np.float64) if copy else np.asarray(values, dtype=np.float64)
             except (TypeError, ValueError) as exc:
                 raise ValueError(f"signal {name!r} must be a 1-D array of numbers: {exc}") from None
             if arr.ndim != 1:
@@ -293,12 +297,14 @@ class Signals:
         falls in the window.
         """
         t1_ = math.inf if t1 is None else float(t1)
-        mask = (self._t >= float(t0)) & (self._t <= t1_)
-        if not np.any(mask):
+        # t is strictly increasing, so the window is one slice: read-only views, no copy.
+        i0 = int(np.searchsorted(self._t, float(t0), side="left"))
+        i1 = int(np.searchsorted(self._t, t1_, side="right"))
+        if i1 <= i0:
             raise ValueError(
                 f"window [{t0}, {t1}] s holds no sample (t spans {self._t[0]:.6g}..{self._t[-1]:.6g} s)")
-        return Signals(self._t[mask], {k: v[mask] for k, v in self._data.items()}, self._units,
-                       self._descriptions, self._meta)
+        return Signals(self._t[i0:i1], {k: v[i0:i1] for k, v in self._data.items()}, self._units,
+                       self._descriptions, self._meta, copy=False)
 
     # -- files -----------------------------------------------------------------
     def _header(self) -> dict:
@@ -315,8 +321,13 @@ class Signals:
         """Write a compressed, self-describing NPZ at exactly ``path`` (see the module docstring)."""
         path = Path(path)
         arrays = {"t": self._t, **self._data, _META_KEY: np.array(json.dumps(self._header()))}
-        with open(path, "wb") as fh:
-            np.savez_compressed(fh, **arrays)
+        # The layout of np.savez_compressed, written with zlib level 1: several times faster
+        # than numpy's default level on ~100 MB full-rate logs, for a few percent more bytes.
+        with zipfile.ZipFile(path, "w", compression=zipfile.ZIP_DEFLATED, compresslevel=1,
+                             allowZip64=True) as zf:
+            for name, arr in arrays.items():
+                with zf.open(name + ".npy", "w", force_zip64=True) as fh:
+                    np.lib.format.write_array(fh, np.asanyarray(arr), allow_pickle=False)
         return path
 
     @classmethod

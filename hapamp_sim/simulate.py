@@ -13,14 +13,17 @@ Per control period T (= n_sub physics steps h):
 The sequencer reads only what the rig knows (the RFOB estimate). The truth
 (MuJoCo state, contact force) is logged, never fed back.
 
-Everything per step is a plain function over explicit numeric state
-(`ControllerParams`/`PlantParams` named tuples, float arrays), so the same
-functions can be compiled; this module keeps the plain version as the reference.
+Everything per step, the loop included (`closed_loop`), is a plain function over
+explicit numeric state (named tuples of parameters, float arrays), marked
+`jitable`: `run_reference` calls it from Python with MuJoCo's Python bindings,
+`fastloop.run_compiled` runs the very same source compiled by numba, calling
+libmujoco's mj_step directly. Both fill the same preallocated log.
 """
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import mujoco
 import numpy as np
@@ -31,6 +34,7 @@ from . import operator as opr
 from . import plant as plt
 from .actuators import amplifier_input, applied_current
 from .errors import SimulationDiverged
+from .jit import jitable, physics_step
 from .sensors import encoder_count
 
 # Logged signals: (name, unit, description). Order = columns of the log array.
@@ -61,11 +65,55 @@ SIGNALS = (
 SIGNAL_INDEX = {name: i for i, (name, _, _) in enumerate(SIGNALS)}
 
 
+
+class LoopParams(NamedTuple):
+    """Integers and scalars of the loop itself (SI units).
+
+    MuJoCo addresses: qadr_*/dadr_* (qpos/qvel of master, replica, platform), act_* (actuators),
+    actadr_m/r (actuator state of the amplifier lag, -1 if none), sens_adr (sensordata of the
+    MuJoCo tip contact sensor, -1 for the analytic route). Steps: n_steps control periods of
+    `period`, n_sub physics steps of h, log every `decimation`. Sensors: res_m (m/count),
+    res_r (rad/count); amplifier limits lim_m, lim_r (A); delayed (0/1). Divergence limits
+    xlim_m (m), thlim (rad). Experiment: start_on_contact (0/1), t_min_start (s), f_thr (N),
+    hold_steps, v_plat (m/s). radius r (m).
+    """
+
+    qadr_m: int
+    qadr_r: int
+    qadr_p: int
+    dadr_m: int
+    dadr_r: int
+    dadr_p: int
+    act_m: int
+    act_r: int
+    act_p: int
+    actadr_m: int
+    actadr_r: int
+    sens_adr: int
+    n_steps: int
+    n_sub: int
+    decimation: int
+    period: float
+    h: float
+    res_m: float
+    res_r: float
+    lim_m: float
+    lim_r: float
+    delayed: int
+    xlim_m: float
+    thlim: float
+    start_on_contact: int
+    t_min_start: float
+    f_thr: float
+    hold_steps: int
+    v_plat: float
+    radius: float
+
+
 @dataclass(frozen=True)
 class LoopSetup:
     """Everything a loop needs, derived once from a scenario.
 
-    n_steps control periods of `period` s, n_sub physics steps each; decimation;
     noise_m, noise_r: per-period sensor noise (m, rad) from the scenario's seed.
     """
 
@@ -75,12 +123,29 @@ class LoopSetup:
     cp: ctl.ControllerParams
     pp: plt.PlantParams
     op: opr.OperatorParams
-    period: float
-    n_steps: int
-    n_sub: int
-    decimation: int
+    lp: LoopParams
     noise_m: np.ndarray
     noise_r: np.ndarray
+
+    @property
+    def period(self) -> float:
+        return self.lp.period
+
+    @property
+    def decimation(self) -> int:
+        return self.lp.decimation
+
+    @property
+    def n_steps(self) -> int:
+        return self.lp.n_steps
+
+    @property
+    def n_sub(self) -> int:
+        return self.lp.n_sub
+
+    @property
+    def n_log(self) -> int:
+        return (self.lp.n_steps + self.lp.decimation - 1) // self.lp.decimation
 
 
 def prepare(scenario) -> LoopSetup:
@@ -96,110 +161,159 @@ def prepare(scenario) -> LoopSetup:
         else np.zeros(n_steps)
     noise_r = rng.normal(0.0, d["replica"]["position_noise"], n_steps) if d["replica"]["position_noise"] > 0 \
         else np.zeros(n_steps)
+    plat = d["platform"]
+    lp = LoopParams(
+        qadr_m=info.qadr_m, qadr_r=info.qadr_r, qadr_p=info.qadr_p,
+        dadr_m=info.dadr_m, dadr_r=info.dadr_r, dadr_p=info.dadr_p,
+        act_m=info.act_m, act_r=info.act_r, act_p=info.act_p,
+        actadr_m=int(model.actuator_actadr[info.act_m]), actadr_r=int(model.actuator_actadr[info.act_r]),
+        sens_adr=info.sens_adr, n_steps=n_steps, n_sub=n_sub, decimation=int(d["log"]["decimation"]),
+        period=period, h=d["timestep"],
+        res_m=d["master"]["encoder_resolution"], res_r=d["replica"]["encoder_resolution"],
+        lim_m=d["master"]["current_limit"], lim_r=d["replica"]["current_limit"],
+        delayed=1 if d["controller"]["computation_delay"] else 0,
+        xlim_m=d["master"]["travel_limit"], thlim=d["replica"]["travel_limit"],
+        start_on_contact=1 if plat["start"] == "contact" else 0, t_min_start=plat["start_time"],
+        f_thr=plat["contact_force_threshold"],
+        hold_steps=int(math.ceil(plat["contact_hold_time"] / period - 1e-9)), v_plat=plat["velocity"],
+        radius=info.arm_radius,
+    )
     return LoopSetup(d=d, model=model, info=info, cp=ctl.make_params(d), pp=plt.make_params(d, info),
-                     op=opr.make_params(d), period=period, n_steps=n_steps, n_sub=n_sub,
-                     decimation=d["log"]["decimation"], noise_m=noise_m, noise_r=noise_r)
+                     op=opr.make_params(d), lp=lp, noise_m=noise_m, noise_r=noise_r)
 
 
 @dataclass
 class LoopResult:
-    """Raw loop output: log rows (n_log x len(SIGNALS)), their times, platform start time (s, NaN if never)."""
+    """Raw loop output: log (len(SIGNALS) x n_log, a row per signal), sample times, platform start (s, NaN if never)."""
 
     t: np.ndarray
     log: np.ndarray
     t_platform_start: float
 
 
-def run_reference(setup: LoopSetup) -> LoopResult:
-    """The plain-Python closed loop (reference path)."""
-    d, model, info, cp, pp, op = setup.d, setup.model, setup.info, setup.cp, setup.pp, setup.op
-    data = mujoco.MjData(model)
-    qpos, qvel, ctrl, qfrc, act = data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act
-    qm, qr, qp = info.qadr_m, info.qadr_r, info.qadr_p
-    dm, dr, dp = info.dadr_m, info.dadr_r, info.dadr_p
-    am, ar, ap = info.act_m, info.act_r, info.act_p
-    actadr_m, actadr_r = int(model.actuator_actadr[am]), int(model.actuator_actadr[ar])
-    lag_m, lag_r = actadr_m >= 0, actadr_r >= 0
-    res_m, res_r = d["master"]["encoder_resolution"], d["replica"]["encoder_resolution"]
-    lim_m, lim_r = d["master"]["current_limit"], d["replica"]["current_limit"]
-    xlim_m, thlim = d["master"]["travel_limit"], d["replica"]["travel_limit"]
-    delayed = bool(d["controller"]["computation_delay"])
-    plat = d["platform"]
-    start_on_contact = plat["start"] == "contact"
-    t_min_start, f_thr = plat["start_time"], plat["contact_force_threshold"]
-    hold_steps = int(math.ceil(plat["contact_hold_time"] / setup.period - 1e-9))
-    v_plat = plat["velocity"]
-    h = d["timestep"]
-    mujoco_route = not pp.analytic
+# status vector written by closed_loop
+ST_CODE, ST_TIME, ST_VALUE, ST_T_START = 0, 1, 2, 3
+ST_SIZE = 4
+CODE_OK, CODE_X_M, CODE_THETA = 0, 1, 2
 
-    n_steps, n_sub, dec = setup.n_steps, setup.n_sub, setup.decimation
-    n_log = (n_steps + dec - 1) // dec
-    log = np.empty((n_log, len(SIGNALS)))
-    t_log = np.empty(n_log)
-    cs = ctl.initial_state()
-    co = np.zeros(ctl.CO_SIZE)
-    pf = np.zeros(plt.PF_SIZE)
-    xbar = float(qpos[qm])
-    i_prev_m = i_prev_r = 0.0
+
+@jitable
+def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp, noise_m, noise_r, cs, co, pf,
+                log, t_log, status):
+    """Run the whole experiment; the same source for the reference and the compiled path.
+
+    mh, dh: MjModel/MjData (Python) or their addresses (compiled), passed to physics_step;
+    qpos..sensordata: views of the MjData arrays; cp/pp/op/lp: parameter tuples;
+    noise_m/r: per-period sensor noise; cs, co, pf: controller state/output and plant-force
+    scratch arrays; log (n_log x len(SIGNALS)), t_log: filled in place; status (ST_SIZE):
+    code (CODE_*), time and value of a divergence, platform start time.
+    """
+    r = lp.radius
+    xbar = qpos[lp.qadr_m]
+    i_prev_m = 0.0
+    i_prev_r = 0.0
     started = False
     t_start = math.nan
     hold = 0
     row = 0
-    for k in range(n_steps):
-        t = k * setup.period
-        x_m, th, x_p = float(qpos[qm]), float(qpos[qr]), float(qpos[qp])
-        if not (abs(x_m) <= xlim_m):
-            raise SimulationDiverged(t, "x_m (master position, m)", x_m, xlim_m)
-        if not (abs(th) <= thlim):
-            raise SimulationDiverged(t, "theta (replica angle, rad)", th, thlim)
+    s_xm = s_th = s_xp = s_fh = s_fn = s_frt = s_surf = s_im = s_ir = 0.0
+    for k in range(lp.n_steps):
+        t = k * lp.period
+        x_m = qpos[lp.qadr_m]
+        th = qpos[lp.qadr_r]
+        if not (abs(x_m) <= lp.xlim_m):
+            status[ST_CODE], status[ST_TIME], status[ST_VALUE] = CODE_X_M, t, x_m
+            break
+        if not (abs(th) <= lp.thlim):
+            status[ST_CODE], status[ST_TIME], status[ST_VALUE] = CODE_THETA, t, th
+            break
         # 1-2. sensors and controller
-        c_m = encoder_count(x_m, res_m, setup.noise_m[k])
-        c_r = encoder_count(th, res_r, setup.noise_r[k])
+        c_m = encoder_count(x_m, lp.res_m, noise_m[k])
+        c_r = encoder_count(th, lp.res_r, noise_r[k])
         ctl.controller_step(cp, cs, c_m, c_r, co)
         # 3. actuators
-        u_m = amplifier_input(co[ctl.CO_I_M], i_prev_m, delayed)
-        u_r = amplifier_input(co[ctl.CO_I_R], i_prev_r, delayed)
-        i_prev_m, i_prev_r = co[ctl.CO_I_M], co[ctl.CO_I_R]
-        ctrl[am] = u_m
-        ctrl[ar] = u_r
-        # 4. experiment sequencer
+        i_m = co[ctl.CO_I_M]
+        i_r = co[ctl.CO_I_R]
+        u_m = amplifier_input(i_m, i_prev_m, lp.delayed)
+        u_r = amplifier_input(i_r, i_prev_r, lp.delayed)
+        i_prev_m = i_m
+        i_prev_r = i_r
+        ctrl[lp.act_m] = u_m
+        ctrl[lp.act_r] = u_r
+        # 4. experiment sequencer (on what the rig knows: the RFOB estimate)
         if not started:
-            if start_on_contact:
-                hold = hold + 1 if co[ctl.CO_F_R] > f_thr else 0
-                if t >= t_min_start and hold >= hold_steps:
-                    started, t_start = True, t
-            elif t >= t_min_start:
-                started, t_start = True, t
-        v_ref = v_plat if started else 0.0
-        logging = k % dec == 0
+            if lp.start_on_contact:
+                hold = hold + 1 if co[ctl.CO_F_R] > lp.f_thr else 0
+                if t >= lp.t_min_start and hold >= lp.hold_steps:
+                    started = True
+                    t_start = t
+            elif t >= lp.t_min_start:
+                started = True
+                t_start = t
+        v_ref = lp.v_plat if started else 0.0
+        logging = k % lp.decimation == 0
         # 5. physics
-        for j in range(n_sub):
-            ts = t + j * h
-            x_m, xd_m = float(qpos[qm]), float(qvel[dm])
-            th, thd = float(qpos[qr]), float(qvel[dr])
-            x_p, xd_p = float(qpos[qp]), float(qvel[dp])
-            plt.plant_forces(pp, op, ts, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, pf)
+        for j in range(lp.n_sub):
+            x_m = qpos[lp.qadr_m]
+            x_p = qpos[lp.qadr_p]
+            th = qpos[lp.qadr_r]
+            plt.plant_forces(pp, op, t + j * lp.h, x_m, qvel[lp.dadr_m], th, qvel[lp.dadr_r], x_p,
+                             qvel[lp.dadr_p], xbar, v_ref, pf)
             if j == 0 and logging:
-                snap = (x_m, th, x_p, pf[plt.PF_F_H], pf[plt.PF_F_CONTACT], pf[plt.PF_F_R_TRUE],
-                        pf[plt.PF_SURFACE],
-                        applied_current(u_m, act[actadr_m] if lag_m else 0.0, lag_m, lim_m),
-                        applied_current(u_r, act[actadr_r] if lag_r else 0.0, lag_r, lim_r))
-            qfrc[dm] = pf[plt.PF_F_H]
-            qfrc[dr] = pf[plt.PF_TAU_R]
-            qfrc[dp] = pf[plt.PF_Q_P]
-            ctrl[ap] = (t - t_start) * v_plat if started else 0.0
+                s_xm, s_th, s_xp = x_m, th, x_p
+                s_fh, s_fn, s_frt = pf[plt.PF_F_H], pf[plt.PF_F_CONTACT], pf[plt.PF_F_R_TRUE]
+                s_surf = plt.surface_under_tip(pp, x_p)
+                s_im = applied_current(u_m, act[lp.actadr_m] if lp.actadr_m >= 0 else 0.0, lp.actadr_m >= 0,
+                                       lp.lim_m)
+                s_ir = applied_current(u_r, act[lp.actadr_r] if lp.actadr_r >= 0 else 0.0, lp.actadr_r >= 0,
+                                       lp.lim_r)
+            qfrc[lp.dadr_m] = pf[plt.PF_F_H]
+            qfrc[lp.dadr_r] = pf[plt.PF_TAU_R]
+            qfrc[lp.dadr_p] = pf[plt.PF_Q_P]
+            ctrl[lp.act_p] = (t - t_start) * lp.v_plat if started else 0.0
             xbar = opr.mean_update(op, xbar, x_m)
-            mujoco.mj_step(model, data)
-            if j == 0 and logging and mujoco_route:
-                fn, frt = plt.mujoco_contact(model, data, info)
-                snap = snap[:4] + (fn, frt) + snap[6:]
+            physics_step(mh, dh)
+            if j == 0 and logging and lp.sens_adr >= 0:
+                # MuJoCo route: the contact sensor holds the step's contact force on the tip.
+                s_fn, s_frt = plt.sensor_contact(sensordata, lp.sens_adr, s_th)
         # 6. log
         if logging:
-            sx_m, sth, sx_p, sfh, sfn, sfrt, ssurf, si_m, si_r = snap
-            log[row] = (sx_m, pp.radius * sth, co[ctl.CO_X_M], co[ctl.CO_X_R], co[ctl.CO_V_M], co[ctl.CO_V_R],
-                        co[ctl.CO_F_M], co[ctl.CO_F_R], co[ctl.CO_FDIS_M], co[ctl.CO_FDIS_R], sfrt, sfn,
-                        sfh, -sfh, co[ctl.CO_I_M], co[ctl.CO_I_R], si_m, si_r, sx_p, ssurf,
-                        co[ctl.CO_A_M], co[ctl.CO_A_R])
+            log[0, row], log[1, row], log[2, row] = s_xm, r * s_th, co[ctl.CO_X_M]
+            log[3, row], log[4, row], log[5, row] = co[ctl.CO_X_R], co[ctl.CO_V_M], co[ctl.CO_V_R]
+            log[6, row], log[7, row], log[8, row] = co[ctl.CO_F_M], co[ctl.CO_F_R], co[ctl.CO_FDIS_M]
+            log[9, row], log[10, row], log[11, row] = co[ctl.CO_FDIS_R], s_frt, s_fn
+            log[12, row], log[13, row], log[14, row], log[15, row] = s_fh, -s_fh, i_m, i_r
+            log[16, row], log[17, row], log[18, row], log[19, row] = s_im, s_ir, s_xp, s_surf
+            log[20, row], log[21, row] = co[ctl.CO_A_M], co[ctl.CO_A_R]
             t_log[row] = t
             row += 1
-    return LoopResult(t=t_log, log=log, t_platform_start=t_start)
+    status[ST_T_START] = t_start
+    return row
+
+
+_DIVERGED = {CODE_X_M: "x_m (master position, m)", CODE_THETA: "theta (replica angle, rad)"}
+
+
+def new_buffers(setup: LoopSetup):
+    """Preallocated state, scratch and log arrays of one run."""
+    return (ctl.initial_state(), np.zeros(ctl.CO_SIZE), np.zeros(plt.PF_SIZE),
+            np.empty((len(SIGNALS), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
+
+
+def finish(setup: LoopSetup, log, t_log, status) -> LoopResult:
+    """Turn a loop's status into a LoopResult or a SimulationDiverged error."""
+    code = int(status[ST_CODE])
+    if code != CODE_OK:
+        limit = setup.lp.xlim_m if code == CODE_X_M else setup.lp.thlim
+        raise SimulationDiverged(float(status[ST_TIME]), _DIVERGED[code], float(status[ST_VALUE]), limit)
+    return LoopResult(t=t_log, log=log, t_platform_start=float(status[ST_T_START]))
+
+
+def run_reference(setup: LoopSetup) -> LoopResult:
+    """The plain-Python closed loop (reference path)."""
+    data = mujoco.MjData(setup.model)
+    cs, co, pf, log, t_log, status = new_buffers(setup)
+    closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act, data.sensordata,
+                setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf, log, t_log,
+                status)
+    return finish(setup, log, t_log, status)

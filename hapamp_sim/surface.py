@@ -13,13 +13,16 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from .jit import jitable
 
 
+@jitable
 def height(u, amplitude, wavenumber, phase):
     """h(u) in m."""
     return amplitude * math.sin(wavenumber * u + phase)
 
 
+@jitable
 def height_derivatives(u, amplitude, wavenumber, phase):
     """(h, dh/du, d2h/du2) at u."""
     s = math.sin(wavenumber * u + phase)

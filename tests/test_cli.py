@@ -63,8 +63,8 @@ def fake_api(monkeypatch):
     """A stand-in hapamp_sim.api whose run() writes a tiny run folder and records its call."""
     calls = []
 
-    def run(scenario, out=None, progress=False, overwrite=False):
-        calls.append((scenario, out, progress, overwrite))
+    def run(scenario, out=None, overwrite=False, engine="auto"):
+        calls.append((scenario, out, engine, overwrite))
         if out is not None:
             # like report.write_run: refuses an existing folder unless overwriting a run folder
             if Path(out).exists() and not (overwrite and (Path(out) / "summary.json").is_file()):
@@ -242,9 +242,9 @@ def test_run_refuses_file_as_out(scen, tmp_path, capsys, no_api):
 def test_run_calls_api(scen, tmp_path, capsys, fake_api):
     out = tmp_path / "r1"
     assert cli.main(["run", str(scen), "--out", str(out), "--set", "controller.kp=1e3"]) == 0
-    (sc, out_arg, progress, overwrite), = fake_api.calls
+    (sc, out_arg, engine, overwrite), = fake_api.calls
     assert sc["controller.kp"] == 1000.0 and sc.name == "minimal"
-    assert Path(out_arg) == out and progress is False and overwrite is False
+    assert Path(out_arg) == out and engine == "auto" and overwrite is False
     text = capsys.readouterr().out
     assert f"wrote {out}" in text
     assert "position_scale_realized" in text and "3.01" in text
@@ -259,15 +259,15 @@ def test_run_may_replace_previous_run_folder_and_empty_folder(scen, tmp_path, fa
     assert fake_api.calls[-1][3] is True  # overwrite only a previous run folder
     empty = tmp_path / "empty"
     empty.mkdir()
-    assert cli.main(["run", str(scen), "--out", str(empty), "--progress"]) == 0
-    assert fake_api.calls[-1][2] is True and fake_api.calls[-1][3] is False
+    assert cli.main(["run", str(scen), "--out", str(empty), "--engine", "reference"]) == 0
+    assert fake_api.calls[-1][2] == "reference" and fake_api.calls[-1][3] is False
     assert (empty / "summary.json").is_file()
 
 
 def test_run_failure_keeps_empty_out_folder(scen, tmp_path, monkeypatch, capsys):
     mod = types.ModuleType("hapamp_sim.api")
 
-    def run(scenario, out=None, progress=False, overwrite=False):
+    def run(scenario, out=None, overwrite=False, engine="auto"):
         raise SimulationDiverged(0.5, "theta", 1.0, 0.3)
 
     mod.run = run
@@ -281,7 +281,7 @@ def test_run_failure_keeps_empty_out_folder(scen, tmp_path, monkeypatch, capsys)
 def test_run_race_file_exists_exit_2(scen, tmp_path, monkeypatch, capsys):
     mod = types.ModuleType("hapamp_sim.api")
 
-    def run(scenario, out=None, progress=False, overwrite=False):
+    def run(scenario, out=None, overwrite=False, engine="auto"):
         raise FileExistsError(f"{out}: already exists")
 
     mod.run = run
@@ -303,7 +303,7 @@ def test_run_default_out_dir(scen, tmp_path, monkeypatch, fake_api, capsys):
 def test_run_simulation_error_exit_1(scen, tmp_path, capsys, monkeypatch):
     mod = types.ModuleType("hapamp_sim.api")
 
-    def run(scenario, out=None, progress=False, overwrite=False):
+    def run(scenario, out=None, overwrite=False, engine="auto"):
         raise SimulationDiverged(1.25, "x_m", float("nan"))
 
     mod.run = run

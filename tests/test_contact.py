@@ -6,7 +6,7 @@ import pytest
 
 from conftest import make_scenario
 from hapamp_sim import api
-from hapamp_sim.contact import closest_point, sphere_contact
+from hapamp_sim.contact import NEWTON_TOL, closest_point, sphere_contact
 
 A, LAM = 0.3e-3, 5e-3
 K = 2 * math.pi / LAM
@@ -15,7 +15,8 @@ K = 2 * math.pi / LAM
 @pytest.mark.parametrize("cu", [0.0, 0.4e-3, 1.25e-3, 2.9e-3, -3.3e-3])
 def test_closest_point_matches_brute_force(cu):
     cz = 0.5e-3 + A * math.sin(K * cu)
-    u = closest_point(cu, cz, A, K, 0.0)
+    u, h, hp = closest_point(cu, cz, A, K, 0.0)
+    assert h == pytest.approx(A * math.sin(K * u), abs=NEWTON_TOL * A * K)  # last iterate is within tol
     grid = np.linspace(cu - 2e-3, cu + 2e-3, 400001)  # 10 nm spacing
     dist = np.hypot(grid - cu, A * np.sin(K * grid) - cz)
     d_newton = math.hypot(u - cu, A * math.sin(K * u) - cz)
@@ -42,7 +43,7 @@ def test_normal_is_the_curve_normal_at_the_closest_point():
     """On the rising flank (h' > 0) the surface pushes the tip up and back (-u), along the
     profile's normal at the closest point (the contact point of a sphere)."""
     fn, nu, nz, pen = sphere_contact(0.0, 0.5e-3 - 1e-6, 0.0, 0.0, 0.5e-3, A, K, 0.0, 3e6, 0.0)
-    u = closest_point(0.0, 0.5e-3 - 1e-6, A, K, 0.0)
+    u, _, _ = closest_point(0.0, 0.5e-3 - 1e-6, A, K, 0.0)
     hp = A * K * math.cos(K * u)
     assert nu == pytest.approx(-hp / math.hypot(1, hp), rel=1e-9)
     assert nz == pytest.approx(1 / math.hypot(1, hp), rel=1e-9)

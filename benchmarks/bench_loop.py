@@ -1,0 +1,96 @@
+"""Closed-loop cost against bare mj_step of the same model, from one process and one run.
+
+    python benchmarks/bench_loop.py [SCENARIO.yaml] [--rounds 5] [--reference-seconds 4]
+
+Prints, for the composed model of the scenario (default: the 20 s SBC paper scenario):
+- bare `mj_step` cost per control step (n_sub physics steps, MuJoCo's own C loop, nstep=...);
+- the compiled closed loop (sensors -> observers -> controller -> actuators -> analytic
+  contact -> mj_step -> logging, numba) per control step;
+- the plain-Python reference path per control step (a shorter run: it is slow);
+- their ratios, and the real-time factor of the scenario's simulation;
+- the time to load the compiled kernel from the on-disk cache (or compile it);
+- peak memory (RSS) of this process.
+Bare and compiled runs alternate for `--rounds` rounds; the ratio of the fastest of each
+is the figure of merit (the machine's timing noise is large; the median ratio is shown too).
+Timings are ratios measured here, never asserted by the tests.
+"""
+from __future__ import annotations
+
+import argparse
+import resource
+import statistics
+import sys
+import time
+from pathlib import Path
+
+import mujoco
+
+REPO = Path(__file__).resolve().parents[1]
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    ap.add_argument("scenario", nargs="?", default=str(REPO / "scenarios/paper/sbc_surface1.yaml"))
+    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--reference-seconds", type=float, default=4.0,
+                    help="simulated seconds of the (slow) reference-path run")
+    args = ap.parse_args(argv)
+
+    t0 = time.perf_counter()
+    from hapamp_sim import fastloop, simulate
+    from hapamp_sim.scenario import load_scenario
+    t_import = time.perf_counter() - t0
+
+    sc = load_scenario(args.scenario)
+    setup = simulate.prepare(sc)
+    n = setup.n_steps
+    # First call: loads the kernel from numba's disk cache, or compiles it.
+    warm = simulate.prepare(sc.with_overrides({"duration": sc["analysis.settle_time"] + sc["platform.start_time"]
+                                               + 2 * sc["surface.wavelength"] / sc["platform.velocity"] + 0.1}))
+    t0 = time.perf_counter()
+    fastloop.run_compiled(warm)
+    t_first = time.perf_counter() - t0
+
+    bare, comp = [], []
+    for _ in range(args.rounds):
+        data = mujoco.MjData(setup.model)
+        t0 = time.perf_counter()
+        mujoco.mj_step(setup.model, data, nstep=n * setup.n_sub)
+        bare.append((time.perf_counter() - t0) / n)
+        t0 = time.perf_counter()
+        fastloop.run_compiled(setup)
+        comp.append((time.perf_counter() - t0) / n)
+
+    ref_setup = simulate.prepare(_short(sc, args.reference_seconds))
+    t0 = time.perf_counter()
+    simulate.run_reference(ref_setup)
+    ref = (time.perf_counter() - t0) / ref_setup.n_steps
+
+    b, c = min(bare), min(comp)
+    ratios = [ci / bi for ci, bi in zip(comp, bare)]
+    sim_time = n * setup.period
+    peak_mb = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+    print(f"scenario               {sc.name} ({sc['contact.model']} contact, {sim_time:g} s, {n} control steps "
+          f"of {setup.period * 1e6:g} us, {setup.n_sub} physics step(s) each)")
+    print(f"machine                {sys.platform}, python {sys.version.split()[0]}, mujoco {mujoco.__version__}")
+    print(f"import                 {t_import:.2f} s; first compiled call (cache load or compile) {t_first:.2f} s")
+    print(f"bare mj_step           {b * 1e6:8.3f} us per control step (fastest of {args.rounds})")
+    print(f"compiled closed loop   {c * 1e6:8.3f} us per control step (fastest of {args.rounds})")
+    print(f"reference (Python)     {ref * 1e6:8.3f} us per control step ({ref_setup.n_steps} steps)")
+    print(f"compiled / bare        {c / b:8.3f}  (median of per-round ratios {statistics.median(ratios):.3f})")
+    print(f"reference / compiled   {ref / c:8.1f}")
+    print(f"real-time factor       {setup.period / c:8.1f}x  ({sim_time:g} s simulated in {c * n:.2f} s)")
+    print(f"peak memory (RSS)      {peak_mb:8.1f} MB")
+    return 0
+
+
+def _short(sc, seconds):
+    """The scenario cut to `seconds`, with the platform starting at once so validation accepts it."""
+    return sc.with_overrides({"duration": seconds, "platform.start": "time", "platform.start_time": 0.0,
+                              "analysis.settle_time": 0.0,
+                              "surface.wavelength": min(sc["surface.wavelength"],
+                                                        0.45 * seconds * sc["platform.velocity"])})
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
