@@ -9,14 +9,18 @@ Prints, for the composed model of the scenario (default: the 20 s SBC paper scen
 - the plain-Python reference path per control step (a shorter run: it is slow);
 - their ratios, and the real-time factor of the scenario's simulation;
 - the time to load the compiled kernel from the on-disk cache (or compile it);
-- peak memory (RSS) of this process.
-Bare and compiled runs alternate for `--rounds` rounds; the ratio of the fastest of each
-is the figure of merit (the machine's timing noise is large; the median ratio is shown too).
+- peak memory (RSS) of this process;
+- end to end: wall time of `hapamp run SCENARIO` (figures, report and signals included) with
+  the compile cache warm, and the peak memory of the same run logged at the full 35 us rate.
+Bare and compiled runs alternate for `--rounds` rounds; the figure of merit is the median of
+the per-round ratios (each round's two runs see the same machine state; this 2-core VM's
+timing noise is large). The fastest of each is shown too.
 Timings are ratios measured here, never asserted by the tests.
 """
 from __future__ import annotations
 
 import argparse
+import os
 import resource
 import statistics
 import sys
@@ -31,9 +35,10 @@ REPO = Path(__file__).resolve().parents[1]
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("scenario", nargs="?", default=str(REPO / "scenarios/paper/sbc_surface1.yaml"))
-    ap.add_argument("--rounds", type=int, default=5)
+    ap.add_argument("--rounds", type=int, default=9)
     ap.add_argument("--reference-seconds", type=float, default=4.0,
                     help="simulated seconds of the (slow) reference-path run")
+    ap.add_argument("--no-cli", action="store_true", help="skip the end-to-end `hapamp run` timings")
     args = ap.parse_args(argv)
 
     t0 = time.perf_counter()
@@ -77,11 +82,32 @@ def main(argv=None) -> int:
     print(f"bare mj_step           {b * 1e6:8.3f} us per control step (fastest of {args.rounds})")
     print(f"compiled closed loop   {c * 1e6:8.3f} us per control step (fastest of {args.rounds})")
     print(f"reference (Python)     {ref * 1e6:8.3f} us per control step ({ref_setup.n_steps} steps)")
-    print(f"compiled / bare        {c / b:8.3f}  (median of per-round ratios {statistics.median(ratios):.3f})")
+    print(f"compiled / bare        {statistics.median(ratios):8.3f}  (median of per-round ratios; "
+          f"fastest/fastest {c / b:.3f})")
     print(f"reference / compiled   {ref / c:8.1f}")
     print(f"real-time factor       {setup.period / c:8.1f}x  ({sim_time:g} s simulated in {c * n:.2f} s)")
-    print(f"peak memory (RSS)      {peak_mb:8.1f} MB")
+    print(f"peak memory (RSS)      {peak_mb:8.1f} MB (this process)")
+    if not args.no_cli:
+        wall, _ = _cli_run(args.scenario, [])
+        wall_full, rss_full = _cli_run(args.scenario, ["--set", "log.decimation=1"])
+        print(f"hapamp run             {wall:8.2f} s wall, whole command, cache warm")
+        print(f"hapamp run, full rate  {wall_full:8.2f} s wall, peak RSS {rss_full:.0f} MB (log.decimation=1)")
     return 0
+
+
+def _cli_run(scenario, extra):
+    """Wall time (s) and peak RSS (MB) of one `hapamp run` in a child process."""
+    import subprocess
+    import tempfile
+    with tempfile.TemporaryDirectory() as tmp:
+        cmd = [sys.executable, "-m", "hapamp_sim", "run", scenario, "--out", str(Path(tmp) / "run"), *extra]
+        t0 = time.perf_counter()
+        proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL)
+        _, status, usage = os.wait4(proc.pid, 0)
+        wall = time.perf_counter() - t0
+        if status != 0:
+            raise SystemExit(f"{' '.join(cmd)} failed with status {status}")
+    return wall, usage.ru_maxrss / 1024.0
 
 
 def _short(sc, seconds):

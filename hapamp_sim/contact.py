@@ -24,13 +24,14 @@ NEWTON_TOL = 1e-13  # m; six orders below the 1e-7 m encoder resolution
 
 
 @jitable
-def closest_point(cu, cz, amplitude, wavenumber, phase):
+def closest_point(cu, cz, amplitude, wavenumber, phase, u_start):
     """Closest point of the profile curve to the point (cu, cz), cz relative to the mean level.
 
-    Returns (u*, h, h'): the point (m) and the profile height (m) and slope there. h and h'
-    are those of the last Newton iterate, which differs from u* by less than NEWTON_TOL.
+    Newton iteration from u_start (cu, or the previous step's solution: the plant warm-starts
+    it, which saves two iterations a step). Returns (u*, h, h'): the point (m) and the profile
+    height (m) and slope there, those of the last iterate (within NEWTON_TOL of u*).
     """
-    u = cu
+    u = u_start
     h = hp = 0.0
     for _ in range(NEWTON_MAX_ITER):
         h, hp, hpp = height_derivatives(u, amplitude, wavenumber, phase)
@@ -44,18 +45,19 @@ def closest_point(cu, cz, amplitude, wavenumber, phase):
 
 
 @jitable
-def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffness, damping):
+def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffness, damping, u_start):
     """Contact of a sphere (centre cu, cz; velocity vu, vz relative to the surface) with the profile.
 
-    Inputs in m, m/s; cz relative to the surface mean level; stiffness N/m, damping N s/m.
-    Returns (fn, nu, nz, pen): normal force magnitude (N, >= 0), outward unit normal
-    components (nu along travel, nz up) and penetration (m; <= 0 when apart, and then only a
-    lower bound of minus the gap).
+    Inputs in m, m/s; cz relative to the surface mean level; stiffness N/m, damping N s/m;
+    u_start: where the closest-point search starts (m; cu when nothing better is known).
+    Returns (fn, nu, nz, pen, u*): normal force magnitude (N, >= 0), outward unit normal
+    components (nu along travel, nz up), penetration (m; <= 0 when apart, and then only a
+    lower bound of minus the gap) and the closest point (m; cu when above every crest).
     """
     clearance = cz - radius - abs(amplitude)
     if clearance > 0.0:  # above the highest crest: no contact, no Newton iteration needed
-        return 0.0, 0.0, 1.0, -clearance
-    u, h, hp = closest_point(cu, cz, amplitude, wavenumber, phase)
+        return 0.0, 0.0, 1.0, -clearance, cu
+    u, h, hp = closest_point(cu, cz, amplitude, wavenumber, phase, u_start)
     du = cu - u
     dz = cz - h
     d = math.sqrt(du * du + dz * dz)
@@ -76,9 +78,9 @@ def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffne
     else:
         pen = radius - d
     if pen <= 0.0:
-        return 0.0, nu, nz, pen
+        return 0.0, nu, nz, pen, u
     pen_rate = -(vu * nu + vz * nz)
     fn = stiffness * pen + damping * pen_rate
     if fn < 0.0:
         fn = 0.0
-    return fn, nu, nz, pen
+    return fn, nu, nz, pen, u

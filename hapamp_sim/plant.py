@@ -24,9 +24,10 @@ from .jit import jitable
 from .operator import hand_force
 from .surface import height
 
-# Outputs of plant_forces.
-PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE = range(5)
-PF_SIZE = 5
+# Outputs of plant_forces; PF_U_OFFSET is also its state: the closest point's offset from the
+# tip's profile coordinate (m), kept from step to step to warm-start the Newton search.
+PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE, PF_U_OFFSET = range(6)
+PF_SIZE = 6
 
 
 class PlantParams(NamedTuple):
@@ -60,7 +61,8 @@ def make_params(d, info) -> PlantParams:
 
 @jitable
 def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
-    """Generalised forces of one physics step, written into out (PF_* indices).
+    """Generalised forces of one physics step, written into out (PF_* indices; out[PF_U_OFFSET]
+    carries the contact search's warm start from the previous call, 0 at the start).
 
     pp: PlantParams; op: OperatorParams; t (s); true joint positions/velocities
     (m, m/s, rad, rad/s); xbar (m) operator mean; v_ref (m/s) platform velocity reference.
@@ -73,8 +75,9 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
         cth = math.cos(th)
         cz = pp.pivot_z - r * math.sin(th) - pp.surface_z
         vz = -r * cth * thd
-        fn, nu, nz, _ = sphere_contact(u, cz, -xd_p, vz, pp.tip_radius, pp.amp, pp.wavenumber, pp.phase,
-                                       pp.k_c, pp.c_c)
+        fn, nu, nz, _, u_star = sphere_contact(u, cz, -xd_p, vz, pp.tip_radius, pp.amp, pp.wavenumber,
+                                               pp.phase, pp.k_c, pp.c_c, u + out[PF_U_OFFSET])
+        out[PF_U_OFFSET] = u_star - u
         fz = fn * nz
         out[PF_TAU_R] = -r * cth * fz
         out[PF_Q_P] -= fn * nu

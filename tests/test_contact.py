@@ -15,35 +15,38 @@ K = 2 * math.pi / LAM
 @pytest.mark.parametrize("cu", [0.0, 0.4e-3, 1.25e-3, 2.9e-3, -3.3e-3])
 def test_closest_point_matches_brute_force(cu):
     cz = 0.5e-3 + A * math.sin(K * cu)
-    u, h, hp = closest_point(cu, cz, A, K, 0.0)
+    u, h, hp = closest_point(cu, cz, A, K, 0.0, cu)
     assert h == pytest.approx(A * math.sin(K * u), abs=NEWTON_TOL * A * K)  # last iterate is within tol
     grid = np.linspace(cu - 2e-3, cu + 2e-3, 400001)  # 10 nm spacing
     dist = np.hypot(grid - cu, A * np.sin(K * grid) - cz)
     d_newton = math.hypot(u - cu, A * math.sin(K * u) - cz)
     assert d_newton <= dist.min() + 1e-15
     assert abs(u - grid[np.argmin(dist)]) < 2e-8
+    # A warm start (the plant's previous solution) converges to the same point.
+    u_warm, _, _ = closest_point(cu, cz, A, K, 0.0, u + 3e-5)
+    assert abs(u_warm - u) < 10 * NEWTON_TOL
 
 
 def test_force_law_on_flat_surface():
     """Flat surface: penetration R - z, F = k delta + c d(delta)/dt along +z."""
     R = 0.5e-3
-    fn, nu, nz, pen = sphere_contact(0.0, R - 1e-6, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 150.0)
+    fn, nu, nz, pen, _ = sphere_contact(0.0, R - 1e-6, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)
     assert pen == pytest.approx(1e-6, rel=1e-9)
     assert fn == pytest.approx(3.0, rel=1e-9)
     assert (nu, nz) == (0.0, 1.0)
-    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, -1e-3, R, 0.0, K, 0.0, 3e6, 150.0)  # moving in
+    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, -1e-3, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)  # moving in
     assert fn == pytest.approx(3.0 + 150.0 * 1e-3, rel=1e-9)
-    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, 1.0, R, 0.0, K, 0.0, 3e6, 150.0)  # leaving fast
+    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, 1.0, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)  # leaving fast
     assert fn == 0.0  # never adhesive
-    fn, _, _, pen = sphere_contact(0.0, R + 1e-6, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 150.0)
+    fn, _, _, pen, _ = sphere_contact(0.0, R + 1e-6, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)
     assert fn == 0.0 and pen < 0
 
 
 def test_normal_is_the_curve_normal_at_the_closest_point():
     """On the rising flank (h' > 0) the surface pushes the tip up and back (-u), along the
     profile's normal at the closest point (the contact point of a sphere)."""
-    fn, nu, nz, pen = sphere_contact(0.0, 0.5e-3 - 1e-6, 0.0, 0.0, 0.5e-3, A, K, 0.0, 3e6, 0.0)
-    u, _, _ = closest_point(0.0, 0.5e-3 - 1e-6, A, K, 0.0)
+    fn, nu, nz, pen, _ = sphere_contact(0.0, 0.5e-3 - 1e-6, 0.0, 0.0, 0.5e-3, A, K, 0.0, 3e6, 0.0, 0.0)
+    u, _, _ = closest_point(0.0, 0.5e-3 - 1e-6, A, K, 0.0, 0.0)
     hp = A * K * math.cos(K * u)
     assert nu == pytest.approx(-hp / math.hypot(1, hp), rel=1e-9)
     assert nz == pytest.approx(1 / math.hypot(1, hp), rel=1e-9)
