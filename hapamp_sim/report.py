@@ -155,7 +155,11 @@ def _position_label(scenario_data: Mapping, signals: Signals) -> str:
     return rf"$s_x\,x_r$ ($s_x$ = {sx})"
 
 
-def _save(fig: Figure, path) -> Path:
+def _save(fig: Figure, path):
+    """Write fig as a PNG at path and return the path; with path None, return the Figure (notebooks)."""
+    if path is None:
+        FigureCanvasAgg(fig)
+        return fig
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     FigureCanvasAgg(fig)

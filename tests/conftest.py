@@ -22,6 +22,22 @@ MINIMAL = {
 }
 
 
+# MINIMAL as a scenario file: plain YAML flow style, 5e-3-style numbers included on purpose.
+MINIMAL_YAML = """\
+name: minimal
+duration: 10
+timestep: 35e-6
+seed: 0
+controller: {kind: sbc, position_scale: 3, force_scale: 3, kp: 1500, kd: 1000, cf: 1,
+             replica_force_reference: 0.8}
+surface: {kind: sinusoid, amplitude: 0.3e-3, wavelength: 10e-3}
+platform: {velocity: 5e-3}
+master: {mass: 0.643}
+replica: {mass: 0.106}
+contact: {model: analytic}
+"""
+
+
 def make_scenario(**overrides) -> Scenario:
     """MINIMAL with dotted-key overrides given as keyword arguments (dots written as '__')."""
     sc = Scenario.from_dict(MINIMAL)
@@ -30,6 +46,3 @@ def make_scenario(**overrides) -> Scenario:
     return sc
 
 
-@pytest.fixture
-def scenario_factory():
-    return make_scenario

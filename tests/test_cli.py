@@ -18,19 +18,7 @@ from hapamp_sim import cli
 from hapamp_sim.errors import SimulationDiverged
 from hapamp_sim.schema import markdown_table
 
-MINIMAL = """\
-name: minimal
-duration: 10
-timestep: 35e-6
-seed: 0
-controller: {kind: sbc, position_scale: 3, force_scale: 3, kp: 1500, kd: 1000, cf: 1,
-             replica_force_reference: 0.8}
-surface: {kind: sinusoid, amplitude: 0.3e-3, wavelength: 10e-3}
-platform: {velocity: 5e-3}
-master: {mass: 0.643}
-replica: {mass: 0.106}
-contact: {model: analytic}
-"""
+from conftest import MINIMAL_YAML as MINIMAL  # noqa: E402  (the file form of conftest.MINIMAL)
 
 REPO = Path(__file__).resolve().parents[1]
 

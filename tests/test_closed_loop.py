@@ -97,3 +97,26 @@ def test_loop_steps_are_an_integer_number_of_physics_steps():
     setup = simulate.prepare(sc)
     assert setup.n_sub == 2
     assert setup.n_steps == round(1.7 / 35e-6)
+
+
+def test_signs_in_contact_follow_the_spec():
+    """Spec section 2: in contact f_r > 0, the hand pushing gives f_m < 0, and SBC keeps
+    f_m = -beta f_r and x_m = s_x x_r, both moving forward from the start."""
+    sc = make_scenario(duration=6.5)
+    sig, _ = api.simulate_scenario(sc)
+    w = sig.window(sig.meta["t_steady_start"])
+    assert np.all(w["f_r_true"] > 0) and np.all(w["f_r"] > 0)
+    assert np.all(w["f_m"] < 0) and np.all(w["f_h"] > 0)
+    assert np.all(w["x_r"] > 0) and np.all(w["x_m"] > 0)  # +theta toward the surface, +x_m pushed
+    assert np.mean(w["f_m"]) == pytest.approx(-3.0 * np.mean(w["f_r"]), rel=0.02)
+    assert np.mean(w["x_m"]) == pytest.approx(3.0 * np.mean(w["x_r"]), rel=0.01)
+
+
+def test_force_controller_master_runs_away_without_hand_impedance():
+    """Spec section 3: with a constant hand force nothing holds the force-controlled master in
+    place (a double integrator on force error), while the hand's impedance does."""
+    kw = dict(controller__kind="force", controller__kp=0.0, controller__kd=0.0, duration=6.5)
+    held, _ = api.simulate_scenario(make_scenario(operator__model="impedance", **kw))
+    assert np.max(np.abs(held["x_m"])) < 0.02
+    with pytest.raises(SimulationDiverged, match=r"x_m \(master position"):
+        api.simulate_scenario(make_scenario(operator__model="constant_force", **kw))
