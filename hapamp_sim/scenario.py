@@ -412,6 +412,13 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
         raise err("replica.tip_radius", f"{f['replica.tip_radius']!r} m must be smaller than "
                                         f"replica.arm_radius = {f['replica.arm_radius']!r} m")
 
+    if f["replica.com_distance"] >= f["replica.arm_radius"]:
+        # The arm's mass is replica.mass with J = mass r^2 about the hinge; its inertia about the
+        # centre of mass, J - mass l_c^2, must stay positive.
+        raise err("replica.com_distance", f"{f['replica.com_distance']!r} m must be smaller than "
+                                          f"replica.arm_radius = {f['replica.arm_radius']!r} m (the arm's "
+                                          f"inertia about its centre of mass would not be positive)")
+
     if f["contact.model"] == "analytic":
         # The analytic contact force is applied explicitly once per physics step, so the
         # contact oscillator sqrt(k/m) must be resolved by it (conservatively w*h < 1).

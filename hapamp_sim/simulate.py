@@ -1,4 +1,4 @@
-"""The closed loop and the experiment sequence (plain-Python reference path).
+"""The closed loop and the experiment sequence, and the plain-Python reference path.
 
 Per control period T (= n_sub physics steps h):
  1. sensors: true joint positions -> encoder counts (seeded noise, quantisation);
@@ -37,7 +37,8 @@ from .errors import SimulationDiverged
 from .jit import jitable, physics_step
 from .sensors import encoder_count
 
-# Logged signals: (name, unit, description). Order = columns of the log array.
+# Logged signals: (name, unit, description), in the order of the log's rows; the write at the
+# end of closed_loop follows this order (tests check each row against its physical meaning).
 SIGNALS = (
     ("x_m", "m", "true master position"),
     ("x_r", "m", "true replica tip-equivalent position r*theta"),
@@ -205,7 +206,7 @@ def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
     mh, dh: MjModel/MjData (Python) or their addresses (compiled), passed to physics_step;
     qpos..sensordata: views of the MjData arrays; cp/pp/op/lp: parameter tuples;
     noise_m/r: per-period sensor noise; cs, co, pf: controller state/output and plant-force
-    scratch arrays; log (n_log x len(SIGNALS)), t_log: filled in place; status (ST_SIZE):
+    scratch arrays; log (len(SIGNALS) x n_log), t_log: filled in place; status (ST_SIZE):
     code (CODE_*), time and value of a divergence, platform start time.
     """
     r = lp.radius
@@ -254,10 +255,11 @@ def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
         logging = k % lp.decimation == 0
         # 5. physics
         for j in range(lp.n_sub):
+            ts = t + j * lp.h
             x_m = qpos[lp.qadr_m]
             x_p = qpos[lp.qadr_p]
             th = qpos[lp.qadr_r]
-            plt.plant_forces(pp, op, t + j * lp.h, x_m, qvel[lp.dadr_m], th, qvel[lp.dadr_r], x_p,
+            plt.plant_forces(pp, op, ts, x_m, qvel[lp.dadr_m], th, qvel[lp.dadr_r], x_p,
                              qvel[lp.dadr_p], xbar, v_ref, pf)
             if j == 0 and logging:
                 s_xm, s_th, s_xp = x_m, th, x_p
@@ -270,7 +272,7 @@ def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
             qfrc[lp.dadr_m] = pf[plt.PF_F_H]
             qfrc[lp.dadr_r] = pf[plt.PF_TAU_R]
             qfrc[lp.dadr_p] = pf[plt.PF_Q_P]
-            ctrl[lp.act_p] = (t - t_start) * lp.v_plat if started else 0.0
+            ctrl[lp.act_p] = (ts - t_start) * lp.v_plat if started else 0.0
             xbar = opr.mean_update(op, xbar, x_m)
             physics_step(mh, dh)
             if j == 0 and logging and lp.sens_adr >= 0:

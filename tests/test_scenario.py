@@ -318,6 +318,7 @@ def test_bad_values(minimal, override, key, match):
     (["contact.model=mujoco", "contact.stiffness=1e8"], None, None),  # stiffness unused by the hfield route
     (["contact.damping=5000"], "contact.damping", "not resolved by the timestep"),
     (["replica.tip_radius=0.06", "surface.amplitude=0"], "replica.tip_radius", "smaller than replica.arm_radius"),
+    (["replica.com_distance=0.05"], "replica.com_distance", "smaller than replica.arm_radius"),
 ])
 def test_cross_key_checks(minimal, override, key, match):
     if key is None:
