@@ -5,6 +5,8 @@
     hapamp model SCENARIO.yaml [--set K=V ...] --out model.xml
     hapamp compare RUN_DIR RUN_DIR ... --out FILE.png
     hapamp keys [--update README.md]
+    hapamp render SCENARIO.yaml --out FILE.png|.mp4|.gif [--time T | --start T0 --stop T1] [--set K=V ...]
+    hapamp view SCENARIO.yaml [--set K=V ...]
 
 Exit status: 0 ok; 2 bad input (scenario, arguments, paths), one line on
 stderr naming the file, the dotted key and what is wrong; 1 a run that failed
@@ -208,6 +210,23 @@ def _cmd_keys(args) -> int:
     return 0
 
 
+def _cmd_render(args) -> int:
+    # Import before anything loads MuJoCo: headless, it picks MUJOCO_GL=egl (see hapamp_sim/render.py).
+    render = importlib.import_module("hapamp_sim.render")
+    sc = _load(args)
+    out = render.render(sc, args.out, time=args.time, start=args.start, stop=args.stop, fps=args.fps,
+                        exaggerate=args.exaggerate, width=args.width, height=args.height, engine=args.engine)
+    print(f"wrote {out}")
+    return 0
+
+
+def _cmd_view(args) -> int:
+    sc = _load(args)  # a bad scenario exits 2 before the display check
+    view = importlib.import_module("hapamp_sim.view")
+    view.view(sc, exaggerate=args.exaggerate, speed=args.speed, engine=args.engine)
+    return 0
+
+
 # --- parser ----------------------------------------------------------------
 
 def _parser() -> argparse.ArgumentParser:
@@ -252,6 +271,32 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument("--update", metavar="README.md",
                     help="rewrite the generated table between the markers in this file instead")
     sp.set_defaults(func=_cmd_keys)
+
+    sp = sub.add_parser("render", help="render a run offscreen: a PNG still, or an MP4 / GIF over the run")
+    scenario_args(sp)
+    sp.add_argument("--out", metavar="FILE", required=True,
+                    help="FILE.png (a still), FILE.mp4 (needs imageio-ffmpeg) or FILE.gif (a video)")
+    sp.add_argument("--time", type=float, metavar="T", help="the still's time in s (default: the end of the run)")
+    sp.add_argument("--start", type=float, metavar="T0", help="video: first frame in s (default 0)")
+    sp.add_argument("--stop", type=float, metavar="T1", help="video: last frame in s (default: duration)")
+    sp.add_argument("--fps", type=float, default=30.0,
+                    help="video frames per simulated second; it plays in real time (default 30)")
+    sp.add_argument("--exaggerate", type=float, default=1.0, metavar="K",
+                    help="draw the surface relief and the tip's vertical motion K times taller (default 1)")
+    sp.add_argument("--width", type=int, default=640, help="pixels (default 640)")
+    sp.add_argument("--height", type=int, default=480, help="pixels (default 480)")
+    sp.add_argument("--engine", choices=("auto", "compiled", "reference"), default="auto",
+                    help="closed loop, as for run")
+    sp.set_defaults(func=_cmd_render)
+
+    sp = sub.add_parser("view", help="replay a run in MuJoCo's interactive viewer (needs a display)")
+    scenario_args(sp)
+    sp.add_argument("--exaggerate", type=float, default=1.0, metavar="K",
+                    help="draw the surface relief and the tip's vertical motion K times taller (default 1)")
+    sp.add_argument("--speed", type=float, default=1.0, help="playback rate, 1 = real time (default 1)")
+    sp.add_argument("--engine", choices=("auto", "compiled", "reference"), default="auto",
+                    help="closed loop, as for run")
+    sp.set_defaults(func=_cmd_view)
     return p
 
 
