@@ -12,14 +12,17 @@ still cost a Python round trip per step; a compiled loop owns the whole
 experiment, needs no global state and is a plain function call.
 
 Compiled code is cached on disk (numba `cache=True`, in `__pycache__` next to
-this file or numba's user cache). Numba only checks this file's timestamp, so
-a stamp of the sources of every module the kernel compiles in is kept beside
-the cache; when any of them changes, the cache is flushed and rebuilt.
+this file or numba's user cache). Numba keys its cache index on this file's
+timestamp only, so the index key is extended with a digest of the sources of
+every module the kernel compiles in, taken when this process imported them:
+a process only loads, and only saves, kernels built from the very sources it
+runs (a long-lived notebook with older code cannot poison the cache for newer
+processes, nor load theirs).
 """
 from __future__ import annotations
 
 import hashlib
-import os
+import sys
 from pathlib import Path
 
 import mujoco
@@ -33,21 +36,32 @@ KERNEL_MODULES = ("simulate", "controllers", "observers", "sensors", "plant", "c
 
 
 def available() -> bool:
-    """True when numba is installed, so the compiled path can run."""
-    return HAVE_NUMBA
+    """True when the compiled path can run: numba installed, JIT not disabled, libmujoco bound."""
+    if not HAVE_NUMBA:
+        return False
+    from numba import config
+    from .jit import libmujoco_bound
+    return not config.DISABLE_JIT and libmujoco_bound()
 
 
 def _sources_digest() -> str:
-    here = Path(__file__).resolve().parent
+    """sha256 of the kernel modules' sources (as loaded: module __file__) and MuJoCo's version."""
     h = hashlib.sha256()
     for name in KERNEL_MODULES:
-        h.update((here / f"{name}.py").read_bytes())
+        module = sys.modules.get(f"{__package__}.{name}")
+        path = module.__file__ if module is not None else str(Path(__file__).with_name(f"{name}.py"))
+        h.update(Path(path).read_bytes())
     h.update(mujoco.__version__.encode())
     return h.hexdigest()
 
 
+# Digest of the kernel's sources as imported by this process (simulate imported them all).
+SOURCES_DIGEST = None
+
 if HAVE_NUMBA:
     from numba import njit
+
+    SOURCES_DIGEST = _sources_digest()
 
     @njit(cache=True, nogil=True)
     def _kernel(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp, noise_m, noise_r, cs,
@@ -55,36 +69,22 @@ if HAVE_NUMBA:
         return simulate.closed_loop(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
                                     noise_m, noise_r, cs, co, pf, log, t_log, status)
 
-    def _refresh_cache() -> None:
-        """Flush numba's cache of the kernel if any kernel source changed since it was written."""
-        cache = getattr(_kernel, "_cache", None)
-        path = getattr(cache, "_cache_path", None)
-        if not path:
-            return
-        stamp = Path(path) / "hapamp_kernel.sha256"
-        digest = _sources_digest()
-        try:
-            if stamp.read_text() == digest:
-                return
-        except OSError:
-            pass
-        cache.flush()
-        try:
-            os.makedirs(path, exist_ok=True)
-            stamp.write_text(digest)
-        except OSError:
-            pass  # read-only install: numba then compiles in memory each process
+    def _key_cache_on_sources() -> None:
+        cache_file = getattr(getattr(_kernel, "_cache", None), "_cache_file", None)
+        if cache_file is not None and hasattr(cache_file, "_source_stamp"):
+            cache_file._source_stamp = (cache_file._source_stamp, SOURCES_DIGEST)
 
-    _refresh_cache()
+    _key_cache_on_sources()
 
 
 def run_compiled(setup: simulate.LoopSetup) -> simulate.LoopResult:
     """The compiled closed loop; same inputs and outputs as simulate.run_reference."""
-    if not HAVE_NUMBA:
-        raise RuntimeError("the compiled loop needs numba (pip install numba)")
+    if not available():
+        raise RuntimeError("the compiled loop needs numba with JIT enabled and libmujoco "
+                           "(see hapamp_sim.jit); use engine='reference'")
     data = mujoco.MjData(setup.model)
     cs, co, pf, log, t_log, status = simulate.new_buffers(setup)
     _kernel(setup.model._address, data._address, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
             data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf, log,
             t_log, status)
-    return simulate.finish(setup, log, t_log, status)
+    return simulate.finish(setup, data, log, t_log, status)

@@ -13,6 +13,7 @@ so the compiled code can be cached on disk.
 """
 from __future__ import annotations
 
+import ctypes
 import glob
 import os
 
@@ -37,13 +38,31 @@ def physics_step(model, data):
 
 
 def libmujoco_path() -> str:
-    """The libmujoco shared library shipped inside the mujoco package."""
+    """The libmujoco shared library of the imported mujoco package, checked to be that very version.
+
+    Candidates next to the package are tried, those naming mujoco.__version__ first; the one
+    whose mj_version() equals the bindings' is taken (a stale library of another version
+    would have another struct layout). Raises RuntimeError when none matches.
+    """
     here = os.path.dirname(mujoco.__file__)
-    found = sorted(glob.glob(os.path.join(here, "libmujoco.so*")) + glob.glob(os.path.join(here, "libmujoco*.dylib"))
-                   + glob.glob(os.path.join(here, "mujoco.dll")))
-    if not found:
-        raise RuntimeError(f"libmujoco not found next to {mujoco.__file__}")
-    return found[0]
+    found = (glob.glob(os.path.join(here, "libmujoco.so*")) + glob.glob(os.path.join(here, "libmujoco*.dylib"))
+             + glob.glob(os.path.join(here, "mujoco.dll")))
+    found.sort(key=lambda f: (mujoco.__version__ not in os.path.basename(f), f))
+    for path in found:
+        try:
+            if ctypes.CDLL(path).mj_version() == mujoco.mj_version():
+                return path
+        except (OSError, AttributeError):
+            continue
+    raise RuntimeError(f"no libmujoco of version {mujoco.__version__} next to {mujoco.__file__}")
+
+
+_LIBMUJOCO = None
+
+
+def libmujoco_bound() -> bool:
+    """True once libmujoco's symbols are loaded for compiled code (done at import when possible)."""
+    return _LIBMUJOCO is not None
 
 
 if HAVE_NUMBA:
@@ -54,7 +73,11 @@ if HAVE_NUMBA:
     from numba.extending import intrinsic as _intrinsic
     from numba.extending import overload as _overload
 
-    _llvm.load_library_permanently(libmujoco_path())
+    try:
+        _LIBMUJOCO = libmujoco_path()
+        _llvm.load_library_permanently(_LIBMUJOCO)
+    except (RuntimeError, OSError):  # e.g. a mujoco build that keeps the library elsewhere
+        _LIBMUJOCO = None  # the reference path still works; fastloop.available() says no
 
     @_intrinsic
     def _mj_step_c(typingctx, model_addr, data_addr):

@@ -139,6 +139,9 @@ def build_spec(scenario) -> mujoco.MjSpec:
     spec.option.gravity = [0.0, 0.0, -d["physics"]["gravity"]]
     spec.option.integrator = (mujoco.mjtIntegrator.mjINT_EULER if d["physics"]["integrator"] == "euler"
                               else mujoco.mjtIntegrator.mjINT_IMPLICITFAST)
+    # A non-finite or runaway state must stop the run with a clear error (simulate.py checks
+    # qpos every period), not be silently reset to the initial state by MuJoCo.
+    spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_AUTORESET)
     if c["model"] == "analytic":
         # The analytic route applies contact as generalised forces; MuJoCo collision is off.
         spec.option.disableflags |= int(mujoco.mjtDisableBit.mjDSBL_CONTACT)

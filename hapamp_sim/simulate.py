@@ -33,7 +33,7 @@ from . import model as model_mod
 from . import operator as opr
 from . import plant as plt
 from .actuators import amplifier_input, applied_current
-from .errors import SimulationDiverged
+from .errors import SimulationDiverged, SimulationError
 from .jit import jitable, physics_step
 from .sensors import encoder_count
 
@@ -302,12 +302,25 @@ def new_buffers(setup: LoopSetup):
             np.empty((len(SIGNALS), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
 
 
-def finish(setup: LoopSetup, log, t_log, status) -> LoopResult:
-    """Turn a loop's status into a LoopResult or a SimulationDiverged error."""
+_MUJOCO_WARNINGS = (
+    (mujoco.mjtWarning.mjWARN_BADQACC, "non-finite or huge accelerations"),
+    (mujoco.mjtWarning.mjWARN_BADQPOS, "non-finite or huge positions"),
+    (mujoco.mjtWarning.mjWARN_BADQVEL, "non-finite or huge velocities"),
+    (mujoco.mjtWarning.mjWARN_BADCTRL, "non-finite or huge current references (MuJoCo zeroed them)"),
+)
+
+
+def finish(setup: LoopSetup, data, log, t_log, status) -> LoopResult:
+    """Turn a loop's status into a LoopResult, or a SimulationDiverged / SimulationError."""
     code = int(status[ST_CODE])
     if code != CODE_OK:
         limit = setup.lp.xlim_m if code == CODE_X_M else setup.lp.thlim
         raise SimulationDiverged(float(status[ST_TIME]), _DIVERGED[code], float(status[ST_VALUE]), limit)
+    for warning, what in _MUJOCO_WARNINGS:
+        count = int(data.warning[warning].number)
+        if count:
+            raise SimulationError(f"simulation diverged: MuJoCo reported {what} {count} time(s) "
+                                  f"({warning.name})")
     return LoopResult(t=t_log, log=log, t_platform_start=float(status[ST_T_START]))
 
 
@@ -318,4 +331,4 @@ def run_reference(setup: LoopSetup) -> LoopResult:
     closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act, data.sensordata,
                 setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf, log, t_log,
                 status)
-    return finish(setup, log, t_log, status)
+    return finish(setup, data, log, t_log, status)

@@ -2,6 +2,8 @@
 logged signal must agree to the last bit (MuJoCo, libm and IEEE arithmetic are shared;
 numba compiles without fast-math), for each controller, both contact routes, and with
 every non-ideality switched on."""
+import os
+
 import numpy as np
 import pytest
 
@@ -79,8 +81,68 @@ def test_api_engines_agree_and_are_recorded():
         api.simulate_scenario(sc, engine="gpu")
 
 
-def test_kernel_cache_is_stamped_with_its_sources():
-    """The on-disk cache is tied to a digest of every compiled module's source."""
-    path = fastloop._kernel._cache._cache_path
-    stamp = (fastloop.Path(path) / "hapamp_kernel.sha256")
-    assert stamp.read_text() == fastloop._sources_digest()
+_PROBE = """
+import json, os, sys, time
+sys.path.insert(0, sys.argv[1])
+import numpy as np
+from hapamp_sim import fastloop, simulate
+from hapamp_sim.scenario import Scenario
+if len(sys.argv) > 3:  # imported (old sources in memory); wait for the go file
+    open(sys.argv[3] + ".ready", "w").close()
+    while not os.path.exists(sys.argv[3]):
+        time.sleep(0.05)
+sc = Scenario.from_dict(json.loads(sys.argv[2]))
+setup = simulate.prepare(sc)
+fast = fastloop.run_compiled(setup).log[simulate.SIGNAL_INDEX["x_m_enc"]]
+ref = simulate.run_reference(setup).log[simulate.SIGNAL_INDEX["x_m_enc"]]
+print(json.dumps({"fast": fast[:50].tolist(), "ref": ref[:50].tolist(), "file": fastloop.__file__}))
+"""
+
+
+@pytest.mark.slow
+def test_disk_cache_never_serves_a_kernel_built_from_other_sources(tmp_path):
+    """Numba keys its cache on fastloop.py alone; editing another kernel module (here the
+    encoder) must not let a later process load the old kernel from disk."""
+    import json
+    import shutil
+    import subprocess
+    import sys
+    import time
+    from conftest import MINIMAL, REPO
+
+    pkg = tmp_path / "pkg"
+    shutil.copytree(REPO / "hapamp_sim", pkg / "hapamp_sim", ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copytree(REPO / "models", pkg / "hapamp_sim" / "models", ignore=shutil.ignore_patterns("__pycache__"))
+    scen = json.dumps(dict(MINIMAL, duration=1.7, platform={"velocity": 5e-3, "start": "time", "start_time": 0.4},
+                           analysis={"settle_time": 0.0},
+                           surface={"kind": "sinusoid", "amplitude": 0.3e-3, "wavelength": 3e-3}))
+
+    env = {**os.environ, "PYTHONPATH": str(pkg)}
+
+    def probe():
+        out = subprocess.run([sys.executable, "-c", _PROBE, str(pkg), scen], capture_output=True, text=True,
+                             check=True, env=env)
+        return json.loads(out.stdout.strip().splitlines()[-1])
+
+    first = probe()
+    # A long-lived process (a notebook, say) that imported the old sources and compiles later.
+    go = tmp_path / "go"
+    old = subprocess.Popen([sys.executable, "-c", _PROBE, str(pkg), scen, str(go)], stdout=subprocess.PIPE,
+                           text=True, env=env)
+    while not (tmp_path / "go.ready").exists():
+        assert old.poll() is None
+        time.sleep(0.05)
+    assert first["file"].startswith(str(pkg)) and first["fast"] == first["ref"]
+    sensors = pkg / "hapamp_sim" / "sensors.py"
+    text = sensors.read_text()
+    assert "return math.floor((x + noise) / resolution)" in text
+    sensors.write_text(text.replace("return math.floor((x + noise) / resolution)",
+                                    "return math.floor((x + noise) / resolution) + 1"))
+    second = probe()
+    assert second["ref"] != first["ref"]  # the edit is visible to the reference path...
+    assert second["fast"] == second["ref"]  # ...and the compiled path was rebuilt, not loaded stale
+    go.touch()  # the old process now runs (and saves) its kernel of the old sources
+    stale = json.loads(old.communicate(timeout=120)[0].strip().splitlines()[-1])
+    assert stale["fast"] == stale["ref"] == first["ref"]
+    third = probe()  # a new process after that must still get the new sources' kernel
+    assert third["fast"] == third["ref"] == second["ref"]
