@@ -4,8 +4,11 @@ The profile is extruded across the travel direction, so the problem lives in
 the x-z plane. The closest point of the curve z = z_s + h(u) to the sphere
 centre c is found by Newton iteration on
     g(u) = (u - c_u) + (h(u) - c_z') h'(u) = 0,   c_z' = c_z - z_s,
-started at u = c_u. It is well posed while R A k^2 < 1 (the tip follows the
-troughs, checked at validation): then g'(u) = 1 + h'^2 + (h - c_z') h'' > 0.
+started at u = c_u (or the previous step's solution). Near a touching sphere it is well
+posed while R A k^2 < 1 (the tip follows the troughs, checked at validation): there
+g'(u) = 1 + h'^2 + (h - c_z') h'' > 0. Far above a trough (centre more than R above it)
+the squared distance need not be convex; a scan of the +-R neighbourhood then restarts
+the iteration (see closest_point).
 
 Penetration is delta = R - d (d: distance from the centre to the curve). The
 compliant law F = k delta + c d(delta)/dt acts along the outward normal and is
@@ -21,26 +24,55 @@ from .jit import jitable
 
 NEWTON_MAX_ITER = 8
 NEWTON_TOL = 1e-13  # m; six orders below the 1e-7 m encoder resolution
+SCAN_POINTS = 65  # fallback scan of the +-R neighbourhood (R / 32 spacing), rarely needed
 
 
 @jitable
-def closest_point(cu, cz, amplitude, wavenumber, phase, u_start):
-    """Closest point of the profile curve to the point (cu, cz), cz relative to the mean level.
-
-    Newton iteration from u_start (cu, or the previous step's solution: the plant warm-starts
-    it, which saves two iterations a step). Returns (u*, h, h'): the point (m) and the profile
-    height (m) and slope there, those of the last iterate (within NEWTON_TOL of u*).
-    """
-    u = u_start
+def _newton(cu, cz, amplitude, wavenumber, phase, u):
+    """Newton iteration on g(u) = 0 from u. Returns (u, h, h', ok): ok when it converged to a
+    minimum of the distance (g' > 0), not a maximum."""
     h = hp = 0.0
     for _ in range(NEWTON_MAX_ITER):
         h, hp, hpp = height_derivatives(u, amplitude, wavenumber, phase)
         g = (u - cu) + (h - cz) * hp
         gp = 1.0 + hp * hp + (h - cz) * hpp
+        if gp <= 0.0:
+            return u, h, hp, False
         du = g / gp
         u -= du
         if abs(du) < NEWTON_TOL:
-            break
+            return u, h, hp, True
+    return u, h, hp, False
+
+
+@jitable
+def closest_point(cu, cz, amplitude, wavenumber, phase, u_start, radius):
+    """Closest point of the profile curve to the point (cu, cz), cz relative to the mean level.
+
+    Newton iteration from u_start (cu, or the previous step's solution: the plant warm-starts
+    it, which saves two iterations a step). The squared distance is convex near a touching
+    sphere (R A k^2 < 1) but need not be for a centre high above a trough, where Newton can
+    wander or stop on a maximum: then the profile within `radius` of cu, where a touching
+    sphere's contact point must lie, is scanned and Newton restarted from the nearest sample.
+    Returns (u*, h, h'): the point (m) and the profile height (m) and slope there, those of
+    the last iterate (within NEWTON_TOL of u*).
+    """
+    u, h, hp, ok = _newton(cu, cz, amplitude, wavenumber, phase, u_start)
+    if ok:
+        return u, h, hp
+    best = cu
+    d2_best = math.inf
+    for i in range(SCAN_POINTS):
+        us = cu - radius + 2.0 * radius * i / (SCAN_POINTS - 1)
+        dz = height(us, amplitude, wavenumber, phase) - cz
+        d2 = (us - cu) * (us - cu) + dz * dz
+        if d2 < d2_best:
+            best = us
+            d2_best = d2
+    u, h, hp, ok = _newton(cu, cz, amplitude, wavenumber, phase, best)
+    if not ok:  # keep the sample: its distance is within the scan's resolution of the minimum
+        u = best
+        h, hp, _ = height_derivatives(u, amplitude, wavenumber, phase)
     return u, h, hp
 
 
@@ -57,7 +89,7 @@ def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffne
     clearance = cz - radius - abs(amplitude)
     if clearance > 0.0:  # above the highest crest: no contact, no Newton iteration needed
         return 0.0, 0.0, 1.0, -clearance, cu
-    u, h, hp = closest_point(cu, cz, amplitude, wavenumber, phase, u_start)
+    u, h, hp = closest_point(cu, cz, amplitude, wavenumber, phase, u_start, radius)
     du = cu - u
     dz = cz - h
     d = math.sqrt(du * du + dz * dz)

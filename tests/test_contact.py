@@ -15,7 +15,7 @@ K = 2 * math.pi / LAM
 @pytest.mark.parametrize("cu", [0.0, 0.4e-3, 1.25e-3, 2.9e-3, -3.3e-3])
 def test_closest_point_matches_brute_force(cu):
     cz = 0.5e-3 + A * math.sin(K * cu)
-    u, h, hp = closest_point(cu, cz, A, K, 0.0, cu)
+    u, h, hp = closest_point(cu, cz, A, K, 0.0, cu, 0.5e-3)
     assert h == pytest.approx(A * math.sin(K * u), abs=NEWTON_TOL * A * K)  # last iterate is within tol
     grid = np.linspace(cu - 2e-3, cu + 2e-3, 400001)  # 10 nm spacing
     dist = np.hypot(grid - cu, A * np.sin(K * grid) - cz)
@@ -23,8 +23,33 @@ def test_closest_point_matches_brute_force(cu):
     assert d_newton <= dist.min() + 1e-15
     assert abs(u - grid[np.argmin(dist)]) < 2e-8
     # A warm start (the plant's previous solution) converges to the same point.
-    u_warm, _, _ = closest_point(cu, cz, A, K, 0.0, u + 3e-5)
+    u_warm, _, _ = closest_point(cu, cz, A, K, 0.0, u + 3e-5, 0.5e-3)
     assert abs(u_warm - u) < 10 * NEWTON_TOL
+
+
+def test_no_phantom_contact_from_a_cold_start_above_short_wavelengths():
+    """lambda = 3 mm (R A k^2 = 0.66, accepted): a centre 0.25-0.3 mm above the flank of a
+    trough makes the squared distance non-convex, and plain Newton from cu used to report
+    penetrations of up to 0.19 mm (560 N) there. The penetration must be the brute-force one."""
+    lam = 3e-3
+    k = 2 * math.pi / lam
+    R = 0.5e-3
+    grid = np.linspace(-lam, lam, 60001)  # 0.1 um spacing
+
+    def true_pen(cu, cz):
+        return R - np.sqrt(grid**2 + (A * np.sin(k * (cu + grid)) - cz) ** 2).min()
+
+    for cu in np.linspace(2.0e-3, 2.5e-3, 51):  # around the trough at 3 lambda / 4
+        for gap in np.linspace(0.2e-3, 0.35e-3, 31):  # centre height above R + h(cu)
+            cz = A * math.sin(k * cu) + R + gap
+            _, _, _, pen, _ = sphere_contact(cu, cz, 0.0, 0.0, R, A, k, 0.0, 3e6, 0.0, cu)
+            if pen > 0:
+                assert pen == pytest.approx(true_pen(cu, cz), abs=2e-9), (cu, gap)
+    # Real contacts are still found, from a cold start, all along the profile.
+    for cu in np.linspace(0.0, lam, 31):
+        cz = A * math.sin(k * cu) + R - 1e-6
+        _, _, _, pen, _ = sphere_contact(cu, cz, 0.0, 0.0, R, A, k, 0.0, 3e6, 0.0, cu)
+        assert pen == pytest.approx(true_pen(cu, cz), abs=2e-9) and pen > 0
 
 
 def test_force_law_on_flat_surface():
@@ -46,7 +71,7 @@ def test_normal_is_the_curve_normal_at_the_closest_point():
     """On the rising flank (h' > 0) the surface pushes the tip up and back (-u), along the
     profile's normal at the closest point (the contact point of a sphere)."""
     fn, nu, nz, pen, _ = sphere_contact(0.0, 0.5e-3 - 1e-6, 0.0, 0.0, 0.5e-3, A, K, 0.0, 3e6, 0.0, 0.0)
-    u, _, _ = closest_point(0.0, 0.5e-3 - 1e-6, A, K, 0.0, 0.0)
+    u, _, _ = closest_point(0.0, 0.5e-3 - 1e-6, A, K, 0.0, 0.0, 0.5e-3)
     hp = A * K * math.cos(K * u)
     assert nu == pytest.approx(-hp / math.hypot(1, hp), rel=1e-9)
     assert nz == pytest.approx(1 / math.hypot(1, hp), rel=1e-9)
