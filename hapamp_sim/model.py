@@ -99,7 +99,7 @@ def build_spec(scenario) -> mujoco.MjSpec:
     master = _load_part("master")
     body = master.body("carriage")
     body.mass = m["mass"]
-    _set_joint_friction(master.joint("x"), m["viscous_friction"], m["coulomb_friction"])
+    _set_joint_friction(master.joint("x"), m["viscous_friction"], m["coulomb_friction"], d["timestep"])
     _configure_actuator(master.actuator("motor"), m["force_constant"], m["current_limit"],
                         m["amplifier_time_constant"])
 
@@ -121,7 +121,7 @@ def build_spec(scenario) -> mujoco.MjSpec:
     replica.site("tip").pos = [0.0, radius, 0.0]
     # Viscous and Coulomb friction are given tip-equivalent (N s/m, N): scale to the hinge.
     _set_joint_friction(replica.joint("theta"), r["viscous_friction"] * radius * radius,
-                        r["coulomb_friction"] * radius)
+                        r["coulomb_friction"] * radius, d["timestep"])
     _configure_actuator(replica.actuator("motor"), r["force_constant"] * radius, r["current_limit"],
                         r["amplifier_time_constant"])
 
@@ -154,9 +154,12 @@ def build_spec(scenario) -> mujoco.MjSpec:
     return spec
 
 
-def _set_joint_friction(joint, viscous, coulomb):
+def _set_joint_friction(joint, viscous, coulomb, timestep):
     joint.damping[0] = viscous
     joint.frictionloss = coulomb
+    # MuJoCo's Coulomb friction is a soft constraint; at the default solref (0.02 s) a joint
+    # pushed at half the friction level creeps at ~40 um/s. At 2 timesteps it holds (~0.1 um/s).
+    joint.solref_friction = [2.0 * timestep, 1.0]
 
 
 def _configure_surface(platform: mujoco.MjSpec, d) -> None:

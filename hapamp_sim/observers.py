@@ -10,7 +10,10 @@ Discretisation: bilinear (Tustin) at the control period T,
 Update order (no algebraic loop): at step k the observers use the velocity
 estimate of step k and the current reference I_ref of step k-1 (the one that
 was applied during the last period); the controller then computes I_ref of
-step k from the new disturbance estimate.
+step k from the new disturbance estimate. With `controller.computation_delay`
+the current applied during the last period was I_ref(k-2); the observers still
+use I_ref(k-1), as a controller unaware of its own delay would (a modelled
+mismatch, not a shortcut).
 
 f_error (RFOB) is the configured friction and gravity model of the actuator,
 never the simulated truth:

@@ -344,7 +344,7 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
     "replica.model_viscous_friction": lambda f: f["replica.viscous_friction"],
     "replica.model_coulomb_friction": lambda f: f["replica.coulomb_friction"],
     # Arm gravity as a tip-equivalent force at theta = 0: m g l_c / r (N).
-    "replica.model_gravity_force": lambda f: (f["replica.nominal_mass"] * f["physics.gravity"]
+    "replica.model_gravity_force": lambda f: (f["replica.mass"] * f["physics.gravity"]
                                               * f["replica.com_distance"] / f["replica.arm_radius"]),
     # MuJoCo contact must be stiff at the step's time scale (default 0.02 s sinks the tip ~0.1 mm).
     "contact.solref_timeconst": lambda f: 2.0 * f["timestep"],

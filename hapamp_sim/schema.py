@@ -115,7 +115,7 @@ KEYS: Tuple[Key, ...] = (
        ge=0.0, auto="coulomb_friction (identified)"),
     _k("replica.model_gravity_force", "float", None, "N", "arm-gravity term of the RFOB f_error model, "
        "tip-equivalent at theta = 0", ge=0.0,
-       auto="nominal_mass * gravity * com_distance / arm_radius (identified)"),
+       auto="mass * gravity * com_distance / arm_radius (identified on the real arm)"),
     _k("replica.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
     _k("replica.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
        ge=0.0),

@@ -120,3 +120,37 @@ def test_force_controller_master_runs_away_without_hand_impedance():
     assert np.max(np.abs(held["x_m"])) < 0.02
     with pytest.raises(SimulationDiverged, match=r"x_m \(master position"):
         api.simulate_scenario(make_scenario(operator__model="constant_force", **kw))
+
+
+@pytest.mark.parametrize("kind", ["sbc", "position", "force"])
+def test_controller_outputs_follow_from_encoder_counts_alone(kind):
+    """Honesty: replaying the logged encoder counts through a fresh controller reproduces every
+    current reference exactly, so nothing else (MuJoCo truth) entered the controller."""
+    from hapamp_sim import controllers as ctl
+    gains = {"position": dict(controller__kp=1210.0, controller__kd=900.0)}.get(kind, {})
+    sc = make_scenario(controller__kind=kind, log__decimation=1, master__position_noise=1e-7,
+                       replica__position_noise=2e-6, **gains, **SHORT)
+    sig, _ = api.simulate_scenario(sc)
+    p = ctl.make_params(sc.data)
+    counts_m = np.round(sig["x_m_enc"] / p.res_m)
+    counts_r = np.round(sig["x_r_enc"] / (p.radius * p.res_r))
+    cs, out = ctl.initial_state(), np.zeros(ctl.CO_SIZE)
+    i_m, i_r = np.empty(len(sig.t)), np.empty(len(sig.t))
+    for k in range(len(sig.t)):
+        ctl.controller_step(p, cs, counts_m[k], counts_r[k], out)
+        i_m[k], i_r[k] = out[ctl.CO_I_M], out[ctl.CO_I_R]
+    np.testing.assert_array_equal(i_m, sig["i_m_ref"])
+    np.testing.assert_array_equal(i_r, sig["i_r_ref"])
+
+
+def test_computation_delay_and_amplifier_lag_act_as_modelled():
+    """Delay: the current applied at step k is the reference of step k-1. Lag (MuJoCo filterexact,
+    one physics step per period): i[k+1] = i[k] + (1 - exp(-T / tau)) (u[k] - i[k])."""
+    sig, _ = api.simulate_scenario(make_scenario(controller__computation_delay=True, log__decimation=1, **SHORT))
+    np.testing.assert_array_equal(sig["i_m"][1:], sig["i_m_ref"][:-1])
+    assert sig["i_m"][0] == 0.0
+    tau = 2e-4
+    sig, _ = api.simulate_scenario(make_scenario(master__amplifier_time_constant=tau, log__decimation=1, **SHORT))
+    a = 1.0 - math.exp(-35e-6 / tau)
+    u, i = sig["i_m_ref"], sig["i_m"]
+    np.testing.assert_allclose(i[1:], i[:-1] + a * (u[:-1] - i[:-1]), rtol=0, atol=1e-14)

@@ -41,7 +41,12 @@ def test_tip_kinematics_match_the_plant_formula():
         np.testing.assert_allclose(tip, [0.0, info.pivot_y + r * math.cos(th), info.pivot_z - r * math.sin(th)],
                                    atol=1e-15)
     # +theta moves the tip down, toward the surface (spec section 2).
-    assert info.pivot_z - r * math.sin(0.01) < info.pivot_z
+    d.qpos[info.qadr_r] = 0.0
+    mujoco.mj_kinematics(m, d)
+    z0 = d.site_xpos[m.site("replica/tip").id][2]
+    d.qpos[info.qadr_r] = 0.01
+    mujoco.mj_kinematics(m, d)
+    assert d.site_xpos[m.site("replica/tip").id][2] < z0
 
 
 @pytest.mark.parametrize("wavelength", [10e-3, 5e-3])

@@ -140,8 +140,11 @@ def test_rfob_with_gravity_model_reads_only_the_external_force():
                         radius=r, grav=grav, res=2 * math.pi / 2**20)
     tail = f[t > 0.3]
     assert np.mean(tail) == pytest.approx(0.8, rel=0.02)
-    # Without the gravity model the estimate would be off by the gravity force (0.52 N).
-    assert grav > 0.5
+    # Without the gravity model the estimate is off by the gravity force (0.52 N, pushing
+    # toward the surface, so it reads as less reaction).
+    t, f0, _ = _run_axis(model, int(0.4 / T), 8.87, m_eq, force=lambda t: 0.8 if t >= 0.1 else 0.0,
+                         radius=r, grav=0.0, res=2 * math.pi / 2**20)
+    assert np.mean(f0[t > 0.3]) == pytest.approx(0.8 - grav, rel=0.02)
 
 
 @pytest.mark.parametrize("mass_ratio", [1.3, 0.7])

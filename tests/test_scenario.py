@@ -134,7 +134,7 @@ def test_auto_keys_user_value_wins(minimal):
 
 def test_with_overrides_rederives_auto_keys(minimal):
     sc = load_scenario(minimal)
-    sc2 = sc.with_overrides({"timestep": 17.5e-6, "replica.nominal_mass": 0.2})
+    sc2 = sc.with_overrides({"timestep": 17.5e-6, "replica.mass": 0.2})
     assert sc2["contact.solref_timeconst"] == pytest.approx(35e-6)
     assert sc2["replica.model_gravity_force"] == pytest.approx(0.2 * 9.81 * 0.5)
     # ... but a value the user gave stays given, and null asks for the derived value again.
