@@ -5,6 +5,7 @@
     hapamp model SCENARIO.yaml [--set K=V ...] --out model.xml
     hapamp compare RUN_DIR RUN_DIR ... --out FILE.png
     hapamp keys [--update README.md]
+    hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run]
     hapamp render SCENARIO.yaml --out FILE.png|.mp4|.gif [--time T | --start T0 --stop T1] [--set K=V ...]
     hapamp view SCENARIO.yaml [--set K=V ...]
 
@@ -189,6 +190,15 @@ def _cmd_compare(args) -> int:
     return 0
 
 
+def _cmd_batch(args) -> int:
+    from . import batch  # light: the workers import the physics
+
+    try:
+        return batch.cli_main(args)
+    except batch.BatchUsageError as e:
+        raise _UsageError(str(e)) from None
+
+
 def _cmd_keys(args) -> int:
     from .schema import markdown_table
 
@@ -266,6 +276,12 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument("run_dirs", nargs="+", metavar="RUN_DIR")
     sp.add_argument("--out", metavar="FILE.png", required=True, help="figure to write")
     sp.set_defaults(func=_cmd_compare)
+
+    from . import batch
+
+    sp = sub.add_parser("batch", help="run a sweep file's cases in parallel into one folder (resumable)")
+    batch.add_arguments(sp)
+    sp.set_defaults(func=_cmd_batch)
 
     sp = sub.add_parser("keys", help="print the table of every scenario key (markdown)")
     sp.add_argument("--update", metavar="README.md",
