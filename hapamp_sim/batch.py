@@ -1040,24 +1040,9 @@ def cli_main(args: argparse.Namespace) -> int:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """`python -m hapamp_sim.batch`: the same as `hapamp batch`."""
-    p = add_arguments(argparse.ArgumentParser(prog="hapamp batch", description="Run a sweep file's cases in "
-                                              "parallel into one folder; resumable."))
-    try:
-        args = p.parse_args(list(argv) if argv is not None else None)
-    except SystemExit as e:
-        return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
-    try:
-        return cli_main(args)
-    except (ScenarioError, BatchUsageError) as e:
-        print(f"error: {_one_line(e)}", file=sys.stderr)
-        return 2
-    except HapampError as e:
-        print(f"error: {_one_line(e)}", file=sys.stderr)
-        return 1
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
+    """`python -m hapamp_sim.batch`: the same as `hapamp batch` (the CLI's parser and error handling)."""
+    from .cli import main as hapamp_main
+    return hapamp_main(["batch", *(sys.argv[1:] if argv is None else argv)])
 
 
 if __name__ == "__main__":  # pragma: no cover

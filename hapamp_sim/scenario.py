@@ -207,31 +207,48 @@ def _flatten_yaml(flat: _Flat, loader: YamlLoader, node: yaml.Node) -> None:
         flat.place(k, v, w, is_map, ch)
 
 
-def _read_file(path: Path) -> Dict[str, Tuple[Any, str]]:
-    """Read and flatten one scenario file; every failure is a ScenarioError naming it."""
+def read_mapping_node(path: Path, what: str, expected: str):
+    """Read a YAML file whose top level must be a mapping; every failure is a ScenarioError naming it.
+
+    what: the kind of file, for messages ("scenario file"); expected: what the mapping holds.
+    Returns (text, loader, node); the caller constructs from them and disposes the loader.
+    """
     file = str(path)
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise ScenarioError(file, None, "no such file") from None
     except IsADirectoryError:
-        raise ScenarioError(file, None, "is a directory, not a scenario file") from None
+        raise ScenarioError(file, None, f"is a directory, not a {what}") from None
     except UnicodeDecodeError as e:
         raise ScenarioError(file, None, f"not a text (UTF-8) file: {e.reason} at byte {e.start}") from None
     except OSError as e:
         raise ScenarioError(file, None, f"cannot read: {e.strerror or e}") from None
-    flat = _Flat(file)
     loader = YamlLoader(text)
     try:
         node = loader.get_single_node()
         if node is None:
-            raise ScenarioError(file, None, "file is empty (expected a mapping of scenario keys)")
+            raise ScenarioError(file, None, f"file is empty (expected {expected})")
         if not isinstance(node, yaml.MappingNode):
             got = _describe(loader.construct_object(node, deep=True))
-            raise ScenarioError(file, None, f"expected a mapping of scenario keys at the top level, got {got}")
+            raise ScenarioError(file, None, f"expected {expected} at the top level, got {got}")
+    except yaml.YAMLError as e:
+        loader.dispose()
+        raise ScenarioError(file, None, _yaml_problem(e)) from None
+    except ScenarioError:
+        loader.dispose()
+        raise
+    return text, loader, node
+
+
+def _read_file(path: Path) -> Dict[str, Tuple[Any, str]]:
+    """Read and flatten one scenario file; every failure is a ScenarioError naming it."""
+    _, loader, node = read_mapping_node(path, "scenario file", "a mapping of scenario keys")
+    flat = _Flat(str(path))
+    try:
         _flatten_yaml(flat, loader, node)
     except yaml.YAMLError as e:
-        raise ScenarioError(file, None, _yaml_problem(e)) from None
+        raise ScenarioError(str(path), None, _yaml_problem(e)) from None
     finally:
         loader.dispose()
     return flat.items

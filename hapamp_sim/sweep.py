@@ -49,7 +49,8 @@ from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
 import yaml
 
 from .errors import ScenarioError
-from .scenario import Scenario, YamlLoader, _check_bounds, _coerce, _describe, _hint, _read_file, _yaml_problem
+from .scenario import (Scenario, _check_bounds, _coerce, _describe, _hint, _read_file, _yaml_problem,
+                       read_mapping_node)
 from .schema import KEY_BY_PATH, SECTIONS
 
 __all__ = ["Sweep", "Case", "load_sweep", "expand", "case_id", "SWEEP_KEYS", "ID_LENGTH"]
@@ -141,24 +142,8 @@ def _short(v: Any) -> str:
 # --------------------------------------------------------------------------- parsing
 def _read_sweep_yaml(path: Path) -> Tuple[str, Dict[str, Any]]:
     file = str(path)
+    text, loader, node = read_mapping_node(path, "sweep file", "a mapping (base, set, grid, cases)")
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScenarioError(file, None, "no such file") from None
-    except IsADirectoryError:
-        raise ScenarioError(file, None, "is a directory, not a sweep file") from None
-    except UnicodeDecodeError as e:
-        raise ScenarioError(file, None, f"not a text (UTF-8) file: {e.reason} at byte {e.start}") from None
-    except OSError as e:
-        raise ScenarioError(file, None, f"cannot read: {e.strerror or e}") from None
-    loader = YamlLoader(text)
-    try:
-        node = loader.get_single_node()
-        if node is None:
-            raise ScenarioError(file, None, "file is empty (expected a sweep: base, set, grid, cases)")
-        if not isinstance(node, yaml.MappingNode):
-            got = _describe(loader.construct_object(node, deep=True))
-            raise ScenarioError(file, None, f"expected a mapping (base, set, grid, cases) at the top level, got {got}")
         _check_no_repeats(file, loader, node, "")
         data = loader.construct_document(node)
     except yaml.YAMLError as e:
