@@ -3,8 +3,6 @@ from __future__ import annotations
 
 from pathlib import Path
 
-import pytest
-
 from hapamp_sim.scenario import Scenario
 
 REPO = Path(__file__).resolve().parents[1]

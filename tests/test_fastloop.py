@@ -11,7 +11,6 @@ from conftest import make_scenario
 from hapamp_sim import api, fastloop, simulate
 from hapamp_sim.errors import SimulationDiverged
 
-pytestmark = pytest.mark.skipif(not fastloop.available(), reason="numba not installed")
 
 SHORT = dict(duration=1.7, platform__start="time", platform__start_time=0.4, analysis__settle_time=0.0,
              surface__wavelength=3e-3)
@@ -21,6 +20,12 @@ NONIDEAL = dict(master__position_noise=2e-7, replica__position_noise=3e-6, contr
                 master__mass=0.643 * 1.2, replica__force_constant=8.0, seed=3)
 GAINS = {"sbc": {}, "position": dict(controller__kp=1210.0, controller__kd=900.0),
          "force": dict(controller__kp=0.0, controller__kd=0.0)}
+
+
+def test_compiled_path_is_available():
+    """numba is a dependency: the compiled path must be there, not silently replaced."""
+    assert fastloop.available()
+    assert api.resolve_engine("auto") == "compiled"
 
 
 def _both(sc):

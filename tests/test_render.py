@@ -154,10 +154,8 @@ def test_mp4_without_imageio_ffmpeg_says_what_to_install(scenario, tmp_path, mon
     assert isinstance(e.value, HapampError) and not isinstance(e.value, ScenarioError)  # exit 1
 
 
-from test_view import _cli_has  # noqa: E402
 
 
-@pytest.mark.skipif(not _cli_has("render"), reason="`hapamp render` is not wired into hapamp_sim/cli.py yet")
 def test_cli_render_writes_a_png(gl, tmp_path, capsys):
     from hapamp_sim import cli
     out = tmp_path / "f.png"
@@ -168,7 +166,6 @@ def test_cli_render_writes_a_png(gl, tmp_path, capsys):
     assert f"wrote {out}" in capsys.readouterr().out
 
 
-@pytest.mark.skipif(not _cli_has("render"), reason="`hapamp render` is not wired into hapamp_sim/cli.py yet")
 @pytest.mark.parametrize("args, needle", [
     (["--out", "{d}/f.jpg"], "--out"),
     (["--out", "{d}/f.png", "--time", "25"], "--time"),

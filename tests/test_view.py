@@ -25,16 +25,7 @@ def test_view_without_a_display_raises_one_clear_line(no_display):
     assert "\n" not in msg and "needs a display" in msg and "hapamp render" in msg
 
 
-def _cli_has(command):
-    """Whether hapamp_sim/cli.py has the subcommand (wired by the lead; see docs/workflows.md)."""
-    import argparse
 
-    from hapamp_sim import cli
-    subs = [a for a in cli._parser()._actions if isinstance(a, argparse._SubParsersAction)]
-    return any(command in a.choices for a in subs)
-
-
-@pytest.mark.skipif(not _cli_has("view"), reason="`hapamp view` is not wired into hapamp_sim/cli.py yet")
 def test_cli_view_without_a_display_exits_1(no_display, capsys):
     from hapamp_sim import cli
     assert cli.main(["view", str(PAPER / "sbc_surface1.yaml")]) == 1
@@ -42,7 +33,6 @@ def test_cli_view_without_a_display_exits_1(no_display, capsys):
     assert len(err) == 1 and err[0].startswith("error: hapamp view needs a display")
 
 
-@pytest.mark.skipif(not _cli_has("view"), reason="`hapamp view` is not wired into hapamp_sim/cli.py yet")
 def test_cli_view_bad_scenario_exits_2_before_the_display_check(no_display, tmp_path, capsys):
     from hapamp_sim import cli
     assert cli.main(["view", str(PAPER / "sbc_surface1.yaml"), "--set", "controller.kind=nope"]) == 2
