@@ -76,3 +76,24 @@ def test_run_folders_are_complete(paper_runs):
         assert set(summary["versions"]) >= {"package", "mujoco", "numpy"}
         # The resolved scenario reproduces the run's inputs.
         assert load_scenario(d / "scenario.yaml") == res.scenario
+
+
+@pytest.mark.parametrize("name", ["sbc_surface1", "sbc_surface2"])
+def test_sbc_force_scale_follows_the_common_mode_closed_form(paper_runs, name):
+    """Why the SBC force scale is not exactly beta: the common-mode law xdd_C = -C_f f_C needs
+    f_C = w^2 X_C / C_f to move the texture (X_C = X_m + beta X_r), so
+    |F_m| / |F_r| = beta |F_m| / |F_m - w^2 X_C / C_f|. The remainder is the observers' finite
+    bandwidth (w / g ~ 1-2 %) and the DOB's residual, hence 3 %."""
+    import math
+
+    from hapamp_sim import analysis
+    res = paper_runs[name]
+    w = res.signals.window(res.signals.meta["t_steady_start"])
+    fs = analysis.sample_rate(w.t)
+    f = res.summary["surface_frequency_hz"]
+    X_m, X_r, F_m = (analysis.dtft(w[n], fs, f) for n in ("x_m_enc", "x_r_enc", "f_m"))
+    beta, cf = res.scenario["controller.force_scale"], res.scenario["controller.cf"]
+    omega = 2 * math.pi * f
+    predicted = beta * abs(F_m) / abs(F_m - omega**2 * (X_m + beta * X_r) / cf)
+    assert res.summary["force_scale_realized"] == pytest.approx(predicted, rel=0.03)
+    assert abs(predicted / beta - 1) > 0.05  # the effect is real at the paper gains, not noise
