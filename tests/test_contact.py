@@ -100,3 +100,35 @@ def test_contact_routes_agree_on_tip_trajectory():
     # Both actually followed the surface (this is not two runs that never touched).
     assert np.ptp(a["x_r"][a.t > 1.5]) > 1.8 * A
     assert np.all(m["f_contact"][steady] > 0) and np.all(a["f_contact"][steady] > 0)
+
+
+@pytest.mark.parametrize("x_platform", [0.0, -1.3e-3, 2.1e-3])
+def test_mujoco_contact_sensor_matches_mj_contact_force(x_platform):
+    """The mujoco route logs contact from a MuJoCo contact sensor (net force in the world frame);
+    here it is checked against mj_contactForce of every tip contact, an independent route."""
+    import mujoco
+
+    from conftest import make_scenario
+    from hapamp_sim import model as model_mod
+    from hapamp_sim.plant import sensor_contact
+
+    _, m, info = model_mod.build(make_scenario(contact__model="mujoco", surface__wavelength=5e-3))
+    d = mujoco.MjData(m)
+    d.qpos[info.qadr_p] = x_platform
+    h = A * math.sin(K * -x_platform)
+    # Tip centre 2 um into the profile under it: pivot_z - r sin(theta) = z_s + h + R - 2 um.
+    d.qpos[info.qadr_r] = math.asin((info.pivot_z - (info.surface_z + h + info.tip_radius - 2e-6))
+                                    / info.arm_radius)
+    mujoco.mj_forward(m, d)
+    assert d.ncon > 0
+    f6 = np.zeros(6)
+    force_on_tip = np.zeros(3)
+    for i in range(d.ncon):
+        con = d.contact[i]
+        mujoco.mj_contactForce(m, d, i, f6)
+        world = con.frame.reshape(3, 3).T @ f6[:3]  # contact frame -> world; acts on geom2
+        force_on_tip += world if con.geom2 == info.tip_geom else -world
+    fn, frt = sensor_contact(d.sensordata, info.sens_adr, d.qpos[info.qadr_r])
+    assert force_on_tip[2] > 0  # the surface pushes the tip up
+    assert fn == pytest.approx(np.linalg.norm(force_on_tip), rel=1e-9)
+    assert frt == pytest.approx(math.cos(d.qpos[info.qadr_r]) * force_on_tip[2], rel=1e-9)
