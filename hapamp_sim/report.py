@@ -168,6 +168,23 @@ def _save(fig: Figure, path):
 
 
 # --------------------------------------------------------------------------- figures
+def _time_figure(signals: Signals, scenario_data: Mapping, sig: Signals, curves, ylabel: str, title: str, path):
+    """One time-response panel: `curves` are (values, label) drawn over sig.t, the paper's two-curve layout."""
+    fig = Figure(figsize=(8, 4.2))
+    fig.subplots_adjust(**_MARGINS)
+    ax = fig.add_subplot(1, 1, 1)
+    _mark_times(ax, signals)
+    for (values, label), color, alpha in zip(curves, ("C0", "C1"), (1.0, 0.85)):
+        ax.plot(*_decimate(sig.t, values), color=color, lw=1.0, alpha=alpha, label=label)
+    ax.set_xlim(sig.t[0], sig.t[-1])
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel(ylabel)
+    ax.set_title(_title(signals, scenario_data, title))
+    ax.grid(True, alpha=0.3)
+    ax.legend(loc="best", fontsize=8)
+    return _save(fig, path)
+
+
 def figure_position(signals: Signals, scenario_data: Mapping, path) -> Path:
     """Position response (paper Figs. 9-11 a): x_m and s_x x_r (encoders, mm) vs time (s).
 
@@ -178,40 +195,16 @@ def figure_position(signals: Signals, scenario_data: Mapping, path) -> Path:
     sig = _plot_range(signals)
     x_m = _pick(sig, "x_m_enc", "x_m")
     x_r = _pick(sig, "x_r_enc", "x_r")
-    fig = Figure(figsize=(8, 4.2))
-    fig.subplots_adjust(**_MARGINS)
-    ax = fig.add_subplot(1, 1, 1)
-    _mark_times(ax, signals)
-    ax.plot(*_decimate(sig.t, 1e3 * x_m), color="C0", lw=1.0, label=r"$x_m$")
-    ax.plot(*_decimate(sig.t, 1e3 * s_x * x_r), color="C1", lw=1.0, ls="-", alpha=0.85,
-            label=_position_label(scenario_data, signals))
-    ax.set_xlim(sig.t[0], sig.t[-1])
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("position [mm]")
-    ax.set_title(_title(signals, scenario_data, "(a) position response"))
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
-    return _save(fig, path)
+    curves = ((1e3 * x_m, r"$x_m$"), (1e3 * s_x * x_r, _position_label(scenario_data, signals)))
+    return _time_figure(signals, scenario_data, sig, curves, "position [mm]", "(a) position response", path)
 
 
 def figure_force(signals: Signals, scenario_data: Mapping, path) -> Path:
     """Force response (paper Figs. 9-11 b): f_m and -beta f_r (RFOB estimates, N) vs time (s)."""
     beta = float(_get(scenario_data, "controller.force_scale", signals.meta.get("beta", 1.0)))
     sig = _plot_range(signals)
-    fig = Figure(figsize=(8, 4.2))
-    fig.subplots_adjust(**_MARGINS)
-    ax = fig.add_subplot(1, 1, 1)
-    _mark_times(ax, signals)
-    ax.plot(*_decimate(sig.t, sig["f_m"]), color="C0", lw=1.0, label=r"$f_m$ (RFOB)")
-    ax.plot(*_decimate(sig.t, -beta * sig["f_r"]), color="C1", lw=1.0, alpha=0.85,
-            label=rf"$-\beta\,f_r$ ($\beta$ = {beta:g}, RFOB)")
-    ax.set_xlim(sig.t[0], sig.t[-1])
-    ax.set_xlabel("time [s]")
-    ax.set_ylabel("force [N]")
-    ax.set_title(_title(signals, scenario_data, "(b) force response"))
-    ax.grid(True, alpha=0.3)
-    ax.legend(loc="best", fontsize=8)
-    return _save(fig, path)
+    curves = ((sig["f_m"], r"$f_m$ (RFOB)"), (-beta * sig["f_r"], rf"$-\beta\,f_r$ ($\beta$ = {beta:g}, RFOB)"))
+    return _time_figure(signals, scenario_data, sig, curves, "force [N]", "(b) force response", path)
 
 
 def _fft_xmax(f_surf: float, fs: float) -> float:
