@@ -11,7 +11,7 @@
 
 Exit status: 0 ok; 2 bad input (scenario, arguments, paths), one line on
 stderr naming the file, the dotted key and what is wrong; 1 a run that failed
-(e.g. SimulationDiverged). The physics modules are imported only by the
+(e.g. SimulationDiverged); 130 interrupted by SIGINT (Ctrl-C), 143 by SIGTERM. The physics modules are imported only by the
 commands that need them, so `validate` and `keys` do not load MuJoCo.
 """
 from __future__ import annotations
@@ -84,20 +84,17 @@ def _default_out(name: str) -> Path:
 
 
 def _check_out_dir(out: Path) -> str:
-    """Classify --out: "new", "empty" or "run" (a previous run folder, to be replaced).
+    """Classify --out: "new", "empty" or "run" (a complete hapamp run folder, to be replaced).
 
-    Refuses (exit 2) a file, or a non-empty folder that is not a previous run.
+    Refuses (exit 2) a file, a link, or a non-empty folder that is not recognisably one of our run
+    folders (hapamp_sim.runfolder: its marker, and nothing but what a run writes).
     """
-    if not out.exists():
-        return "new"
-    if not out.is_dir():
-        raise _UsageError(f"{out}: --out exists and is not a folder")
-    if not any(out.iterdir()):
-        return "empty"
-    if (out / "summary.json").is_file():
-        return "run"
-    raise _UsageError(f"{out}: --out folder is not empty and is not a previous run folder "
-                      f"(no summary.json); choose another --out or empty it")
+    from .runfolder import RunFolderError, classify
+
+    try:
+        return classify(out)
+    except RunFolderError as e:
+        raise _UsageError(str(e)) from None
 
 
 def _summary_value(summary: Any, dotted: str) -> Any:
@@ -113,19 +110,28 @@ def _summary_value(summary: Any, dotted: str) -> Any:
 
 
 def _cmd_run(args) -> int:
+    from .runfolder import RunFolderError, Staging
+
     sc = _load(args)  # every scenario error is raised here, before anything is written
-    out = Path(args.out) if args.out else _default_out(sc.name)
+    out = Path(os.path.abspath(args.out)) if args.out else _default_out(sc.name)
     state = _check_out_dir(out)
-    api = importlib.import_module("hapamp_sim.api")  # MuJoCo is loaded only now
-    if state == "empty":
-        out.rmdir()  # the writer renames a complete temporary folder into place; put it back on failure
-    try:
-        result = api.run(sc, out=str(out), overwrite=(state == "run"), engine=args.engine)
-    except FileExistsError as e:  # someone else wrote there meanwhile
+    try:  # the writer's own staging folder, made now: an --out that cannot be written fails before simulating
+        staging = Staging(out)
+    except RunFolderError as e:
         raise _UsageError(str(e)) from None
-    finally:
-        if state == "empty" and not out.exists():
-            out.mkdir()
+    try:
+        api = importlib.import_module("hapamp_sim.api")  # MuJoCo is loaded only now
+        if state == "empty":
+            out.rmdir()  # the writer renames a complete temporary folder into place; put it back on failure
+        try:
+            result = api.run(sc, out=str(out), overwrite=(state == "run"), engine=args.engine)
+        except FileExistsError as e:  # someone else wrote there meanwhile
+            raise _UsageError(str(e)) from None
+        finally:
+            if state == "empty" and not out.exists():
+                out.mkdir()
+    finally:  # a failure, Ctrl-C or SIGTERM: no staging folder is left behind
+        staging.release()
     out_dir = getattr(result, "out_dir", None) or out
     print(f"wrote {out_dir}")
     summary = getattr(result, "summary", None) or {}
@@ -261,7 +267,7 @@ def _parser() -> argparse.ArgumentParser:
     sp = sub.add_parser("run", help="simulate one scenario and write a run folder")
     scenario_args(sp)
     sp.add_argument("--out", metavar="DIR", help="run folder (default runs/<name>-<YYYYmmdd-HHMMSS>); "
-                    "must be new, empty, or a previous run folder (then replaced)")
+                    "must be new, empty, or a complete hapamp run folder (then replaced); anything else is refused")
     sp.add_argument("--engine", choices=("auto", "compiled", "reference"), default="auto",
                     help="closed loop: compiled (numba, default when installed) or the plain-Python reference; "
                          "both give the same signals")
@@ -323,8 +329,11 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         args = parser.parse_args(list(argv) if argv is not None else None)
     except SystemExit as e:  # usage errors (2), --help / --version (0)
         return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
+    from . import interrupts
+
     try:
-        return args.func(args)
+        with interrupts.handled():  # SIGINT and SIGTERM: the same clean stop (finally blocks run)
+            return args.func(args)
     except ScenarioError as e:
         print(f"error: {_one_line(e)}", file=sys.stderr)
         return 2
@@ -334,9 +343,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     except HapampError as e:
         print(f"error: {_one_line(e)}", file=sys.stderr)
         return 1
-    except KeyboardInterrupt:
-        print("interrupted", file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as e:  # 130 for SIGINT (Ctrl-C), 143 for SIGTERM
+        if not getattr(e, "reported", False):
+            print(f"interrupted ({getattr(e, 'name', 'SIGINT')})", file=sys.stderr)
+        return getattr(e, "exit_code", 130)
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -36,7 +36,7 @@ import yaml
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from . import analysis
+from . import analysis, interrupts, runfolder
 from .errors import ScenarioError
 from .scenario import yaml_load
 from .signals import Signals
@@ -447,14 +447,16 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
               write_mat: bool = False, overwrite: bool = False) -> Path:
     """Write a complete run folder at ``out_dir``, atomically; return its path.
 
-    Everything is written into ``<parent>/.<name>.tmp-<pid>`` first and
+    Everything is written into ``<parent>/.<name>.tmp-<pid>`` first (see
+    hapamp_sim.runfolder.staging_path), the marker ``.hapamp-run`` last, and
     renamed into place only when complete, so ``out_dir`` either does not
     exist or is complete; on any exception (KeyboardInterrupt included) the
     temporary folder is removed and the exception re-raised.
 
-    If ``out_dir`` exists: with ``overwrite`` and a ``summary.json`` in it (so
-    it is a run folder) the old folder is renamed away, the new one renamed in
-    and the old one deleted; otherwise FileExistsError.
+    If ``out_dir`` exists: with ``overwrite`` and a complete run folder there
+    (its marker, nothing but what a run writes: runfolder.not_a_run) the old
+    folder is renamed away, the new one renamed in and the old one deleted;
+    otherwise FileExistsError, and nothing is touched.
 
     Figures are drawn from ``load_yaml_text(scenario_yaml_text)``, i.e. from
     the same resolved scenario that is stored.
@@ -465,8 +467,9 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
         if out.exists() or out.is_symlink():
             if not overwrite:
                 raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
-            if not (out.is_dir() and (out / "summary.json").is_file()):
-                raise FileExistsError(f"{out}: exists and is not a run folder (no summary.json); "
+            why = runfolder.not_a_run(out)
+            if why is not None:
+                raise FileExistsError(f"{out}: exists and is not a complete hapamp run folder ({why}); "
                                       "refusing to replace it")
             return True
         return False
@@ -474,7 +477,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     check_target()
     scenario_data = load_yaml_text(scenario_yaml_text)
     out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = out.parent / f".{out.name}.tmp-{os.getpid()}"
+    tmp = runfolder.staging_path(out)
     _rmtree(tmp)
     try:
         tmp.mkdir()
@@ -489,19 +492,21 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
         figure_force(signals, scenario_data, tmp / "figures" / "force.png")
         figure_fft(signals, scenario_data, tmp / "figures" / "fft.png")
         write_report_md(tmp, summary, scenario_data)
+        (tmp / runfolder.MARKER).write_text(runfolder.marker_text())  # last: the folder is complete
 
-        if check_target():
-            old = out.parent / f".{out.name}.old-{os.getpid()}"
-            _rmtree(old)
-            os.rename(out, old)
-            try:
+        with interrupts.deferred():  # a signal waits until the old folder is either back or replaced
+            if check_target():
+                old = out.parent / f".{out.name[:200]}.old-{os.getpid()}"
+                _rmtree(old)
+                os.rename(out, old)
+                try:
+                    os.rename(tmp, out)
+                except BaseException:
+                    os.rename(old, out)
+                    raise
+                _rmtree(old)
+            else:
                 os.rename(tmp, out)
-            except BaseException:
-                os.rename(old, out)
-                raise
-            _rmtree(old)
-        else:
-            os.rename(tmp, out)
     except BaseException:
         _rmtree(tmp)
         raise

@@ -29,6 +29,7 @@ import mujoco
 import numpy as np
 
 from . import controllers as ctl
+from . import mjlog
 from . import model as model_mod
 from . import operator as opr
 from . import plant as plt
@@ -297,10 +298,14 @@ _DIVERGED = {CODE_X_M: "x_m (master position, m)", CODE_THETA: "theta (replica a
 
 
 def new_buffers(setup: LoopSetup):
-    """Preallocated state, scratch and log arrays of one run."""
+    """Preallocated state, scratch and log arrays of one run (both paths call it just before the loop:
+    MuJoCo's warnings are collected from here to finish())."""
+    mjlog.begin()
     return (ctl.initial_state(), np.zeros(ctl.CO_SIZE), np.zeros(plt.PF_SIZE),
             np.empty((len(SIGNALS), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
 
+
+mjlog.install()  # no MUJOCO_LOG.TXT, no console lines: warnings go into the run's error message
 
 _MUJOCO_WARNINGS = (
     (mujoco.mjtWarning.mjWARN_BADQACC, "non-finite or huge accelerations"),
@@ -313,14 +318,17 @@ _MUJOCO_WARNINGS = (
 def finish(setup: LoopSetup, data, log, t_log, status) -> LoopResult:
     """Turn a loop's status into a LoopResult, or a SimulationDiverged / SimulationError."""
     code = int(status[ST_CODE])
+    said = mjlog.describe(mjlog.end())  # MuJoCo's own words, part of the one error line (never printed)
     if code != CODE_OK:
         limit = setup.lp.xlim_m if code == CODE_X_M else setup.lp.thlim
-        raise SimulationDiverged(float(status[ST_TIME]), _DIVERGED[code], float(status[ST_VALUE]), limit)
+        err = SimulationDiverged(float(status[ST_TIME]), _DIVERGED[code], float(status[ST_VALUE]), limit)
+        err.args = (err.args[0] + said,)
+        raise err
     for warning, what in _MUJOCO_WARNINGS:
         count = int(data.warning[warning].number)
         if count:
             raise SimulationError(f"simulation diverged: MuJoCo reported {what} {count} time(s) "
-                                  f"({warning.name})")
+                                  f"({warning.name}){said}")
     return LoopResult(t=t_log, log=log, t_platform_start=float(status[ST_T_START]))
 
 

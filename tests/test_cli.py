@@ -216,7 +216,7 @@ def test_run_refuses_non_empty_foreign_folder(scen, tmp_path, capsys, no_api):
     out.mkdir()
     (out / "thesis.tex").write_text("precious")
     assert cli.main(["run", str(scen), "--out", str(out)]) == 2
-    assert_one_line_error(capsys.readouterr().err, str(out), "not empty", "summary.json")
+    assert_one_line_error(capsys.readouterr().err, str(out), "not empty", ".hapamp-run")
     assert sorted(p.name for p in out.iterdir()) == ["thesis.tex"]
 
 
@@ -240,9 +240,14 @@ def test_run_calls_api(scen, tmp_path, capsys, fake_api):
 
 
 def test_run_may_replace_previous_run_folder_and_empty_folder(scen, tmp_path, fake_api):
+    from hapamp_sim import runfolder
+
     prev = tmp_path / "prev"
     prev.mkdir()
     (prev / "summary.json").write_text(json.dumps({"scenario": "old"}))
+    for name in ("scenario.yaml", "signals.npz"):
+        (prev / name).write_text("")
+    (prev / runfolder.MARKER).write_text(runfolder.marker_text())  # a complete run folder of ours
     assert cli.main(["run", str(scen), "--out", str(prev)]) == 0
     assert fake_api.calls[-1][3] is True  # overwrite only a previous run folder
     empty = tmp_path / "empty"

@@ -114,13 +114,13 @@ def test_write_run_is_atomic_on_failure(tmp_path, monkeypatch):
 
 def test_failed_overwrite_keeps_the_old_run(tmp_path, monkeypatch):
     out, *_ = make_run(tmp_path)
-    (out / "marker").write_text("old")
+    inode = out.stat().st_ino
     monkeypatch.setattr(report, "figure_fft", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt()))
     scen = scenario()
     sig = synthetic_run(scen)
     with pytest.raises(KeyboardInterrupt):
         report.write_run(out, yaml.safe_dump(scen), sig, analysis.summarize(sig, scen), overwrite=True)
-    assert (out / "marker").read_text() == "old"
+    assert out.stat().st_ino == inode and (out / "summary.json").is_file()  # the old folder, untouched
     assert leftovers(tmp_path) == []
 
 
@@ -129,14 +129,19 @@ def test_existing_out_dir(tmp_path):
     text = yaml.safe_dump(scen)
     with pytest.raises(FileExistsError, match="already exists"):
         report.write_run(out, text, sig, summary)
-    (out / "marker").write_text("old")
+    (out / "marker").write_text("not written by a run")  # a run folder with a foreign file is not replaced
+    with pytest.raises(FileExistsError, match="not a complete hapamp run folder"):
+        report.write_run(out, text, sig, summary, overwrite=True)
+    assert (out / "marker").read_text() == "not written by a run"
+    (out / "marker").unlink()
+    inode = out.stat().st_ino
     again = report.write_run(out, text, sig, summary, overwrite=True)
-    assert again == out and not (out / "marker").exists() and (out / "summary.json").is_file()
+    assert again == out and out.stat().st_ino != inode and (out / "summary.json").is_file()
     assert leftovers(tmp_path) == []
     plain = tmp_path / "not_a_run"
     plain.mkdir()
     (plain / "precious.txt").write_text("keep")
-    with pytest.raises(FileExistsError, match="not a run folder"):
+    with pytest.raises(FileExistsError, match="not a complete hapamp run folder"):
         report.write_run(plain, text, sig, summary, overwrite=True)
     assert (plain / "precious.txt").read_text() == "keep"
     assert leftovers(tmp_path) == []

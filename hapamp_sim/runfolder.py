@@ -1,0 +1,159 @@
+"""What a run folder is, so that only a complete one of ours is ever replaced (light: stdlib only).
+
+A run folder (see hapamp_sim.report) carries its own marker, ``.hapamp-run``
+(JSON: package, version, format), written last into the staging folder before
+that folder is renamed into place. An existing ``--out`` is replaced only when
+it is recognisably such a folder: a real folder (not a link) whose marker
+names this package and which holds nothing but what a run writes. Anything
+else (a stray file, a subfolder, a folder that merely has a summary.json) is
+refused, and nothing is deleted.
+
+Before simulating, :class:`Staging` creates the very temporary folder the
+writer will use (``<parent>/.<name>.tmp-<pid>``): that checks, at once, that
+the parent exists or can be made, is writable and that the name is legal.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+from pathlib import Path
+from typing import List, Optional
+
+MARKER = ".hapamp-run"
+PACKAGE = "hapamp-sim"
+FORMAT = 1
+#: Everything a run writes at the top of its folder, and in figures/.
+RUN_FILES = frozenset({MARKER, "scenario.yaml", "summary.json", "versions.json", "signals.npz", "signals.mat",
+                       "report.md"})
+FIGURES = "figures"
+FIGURE_FILES = frozenset({"position.png", "force.png", "fft.png"})
+REQUIRED = (MARKER, "scenario.yaml", "summary.json", "signals.npz")
+
+
+class RunFolderError(Exception):
+    """An --out that may not be written or replaced (the CLI: exit 2, one line)."""
+
+
+def marker_text() -> str:
+    """The marker's content: package name, version and format, one JSON line."""
+    from . import __version__
+    return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT}) + "\n"
+
+
+def not_a_run(folder: Path) -> Optional[str]:
+    """Why `folder` is not a complete hapamp run folder (a short phrase), or None when it is one."""
+    folder = Path(folder)
+    if folder.is_symlink():
+        return "it is a symbolic link"
+    if not folder.is_dir():
+        return "it is not a folder"
+    try:
+        names = sorted(p.name for p in folder.iterdir())
+    except OSError as e:
+        return f"it cannot be listed ({e.strerror or e})"
+    marker = folder / MARKER
+    if MARKER not in names:
+        return f"it has no {MARKER} marker, the file a complete run writes last"
+    try:
+        doc = json.loads(marker.read_text(encoding="utf-8")) if marker.is_file() and not marker.is_symlink() \
+            else None
+    except (OSError, ValueError, UnicodeDecodeError):
+        doc = None
+    if not isinstance(doc, dict) or doc.get("package") != PACKAGE:
+        return f"its {MARKER} is not a {PACKAGE} run marker"
+    foreign = [n for n in names if n not in RUN_FILES and n != FIGURES]
+    if foreign:
+        return f"it holds {', '.join(foreign[:3])}{' ...' if len(foreign) > 3 else ''}, which a run does not write"
+    for n in names:
+        p = folder / n
+        if n == FIGURES:
+            if p.is_symlink() or not p.is_dir():
+                return f"its {FIGURES} is not a plain folder"
+            extra = sorted(q.name for q in p.iterdir() if q.name not in FIGURE_FILES or q.is_symlink()
+                           or not q.is_file())
+            if extra:
+                return f"its {FIGURES}/ holds {', '.join(extra[:3])}, which a run does not write"
+        elif p.is_symlink() or not p.is_file():
+            return f"its {n} is not a plain file"
+    missing = [n for n in REQUIRED if n not in names]
+    if missing:
+        return f"it is incomplete ({', '.join(missing)} missing)"
+    return None
+
+
+def classify(out: Path) -> str:
+    """The state of an --out: "new", "empty" (an empty folder) or "run" (a complete run folder, replaced).
+
+    Raises RunFolderError naming the folder for anything else; nothing is touched.
+    """
+    out = Path(out)
+    if out.name in ("", ".", ".."):
+        raise RunFolderError(f"{out}: --out must name a folder, not {str(out)!r}")
+    try:
+        os.lstat(out)
+    except FileNotFoundError:
+        return "new"
+    except OSError as e:  # a name too long, a path through a file ...
+        raise RunFolderError(f"{out}: --out cannot be used: {e.strerror or e}") from None
+    if out.is_dir() and not out.is_symlink():
+        try:
+            if not any(out.iterdir()):
+                return "empty"
+        except OSError as e:
+            raise RunFolderError(f"{out}: --out cannot be listed: {e.strerror or e}") from None
+    elif not out.is_symlink():
+        raise RunFolderError(f"{out}: --out exists and is not a folder; nothing was replaced")
+    why = not_a_run(out)
+    if why is None:
+        return "run"
+    what = "exists" if out.is_symlink() else "folder is not empty"
+    raise RunFolderError(f"{out}: --out {what} and is not a complete hapamp run folder ({why}); nothing was "
+                         "replaced: choose another --out, or empty or remove it yourself")
+
+
+def staging_path(out: Path) -> Path:
+    """The temporary folder a run is written into before the rename: <parent>/.<name>.tmp-<pid>."""
+    out = Path(out).absolute()
+    return out.parent / f".{out.name[:200]}.tmp-{os.getpid()}"
+
+
+class Staging:
+    """The staging folder of `out`, created now (parents too, as the writer would), so that an --out that
+    cannot be written is found before any simulation; `release()` removes what it made and is still there."""
+
+    def __init__(self, out: Path):
+        out = Path(out).absolute()
+        self.path = staging_path(out)
+        self.made: List[Path] = []  # the parents created here, deepest last
+        missing = []
+        p = out.parent
+        while not (p.exists() or p.is_symlink()) and p != p.parent:
+            missing.append(p)
+            p = p.parent
+        try:
+            if p.exists() and not p.is_dir():
+                raise NotADirectoryError(20, "Not a directory")
+            for q in reversed(missing):
+                q.mkdir()
+                self.made.append(q)
+            name_max = os.pathconf(out.parent, "PC_NAME_MAX") if hasattr(os, "pathconf") else 255
+            if len(os.fsencode(out.name)) > name_max:
+                raise OSError(36, f"File name too long ({len(os.fsencode(out.name))} bytes, at most {name_max})")
+            if self.path.exists() or self.path.is_symlink():
+                shutil.rmtree(self.path, ignore_errors=True)  # ours: this process's own leftover
+            self.path.mkdir()
+        except OSError as e:
+            self.release()
+            raise RunFolderError(f"{out}: cannot write a run folder there: {e.strerror or e}") from None
+
+    def release(self) -> None:
+        """Remove the staging folder if still there, and the parents made here if they are empty."""
+        if self.path.exists() and not self.path.is_symlink():
+            shutil.rmtree(self.path, ignore_errors=True)
+        for q in reversed(self.made):
+            try:
+                q.rmdir()
+            except OSError:
+                break
+        self.made = []
