@@ -1,6 +1,6 @@
 """`hapamp batch`: run a sweep file's cases in parallel, resumable and fault-isolated.
 
-    hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run]
+    hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run] [--replace]
     python -m hapamp_sim.batch ...        (the same command)
 
 The sweep file format and what counts as an error of the file (exit 2, nothing
@@ -26,7 +26,7 @@ Where the cases run:
 
 DIR layout::
 
-    DIR/.hapamp-batch          marks a batch folder (a rerun may reuse it)
+    DIR/.hapamp-batch          marks a batch folder and names its sweep (a rerun of that sweep resumes it)
     DIR/sweep.yaml             the sweep file as given (last run)
     DIR/cases/<id>/            one complete run folder per finished case (see hapamp_sim.report),
                                plus batch_case.json (host, pid, wall time of the case)
@@ -38,8 +38,12 @@ DIR layout::
 A case is complete when DIR/cases/<id>/summary.json exists, and the folder only
 appears there by a rename of a complete folder, so a killed batch never leaves a
 case that looks complete; a rerun skips complete cases, retries failed ones and
-clears .staging. Exit status: 0 all cases ok, 1 any case failed (or is
-invalid after expansion), 2 a bad sweep file or bad arguments, 130 interrupted.
+clears .staging. A batch folder belongs to one sweep (its name, in the marker):
+another sweep into it is refused (exit 2) unless --replace, which deletes what
+the earlier batch wrote there and nothing else. Exit status: 0 all cases ok, 1
+any case failed (or is invalid after expansion), 2 a bad sweep file or bad
+arguments (or --out), 130 interrupted by Ctrl-C, 143 by SIGTERM (the results so
+far are written first; see hapamp_sim.interrupts).
 
 This module is light to import (no MuJoCo, numpy or matplotlib at import time);
 the workers import the physics.
@@ -64,6 +68,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 
+from . import interrupts
 from .errors import HapampError, ScenarioError, SimulationDiverged, SimulationError
 from .scenario import Scenario
 from .sweep import Case, Sweep, expand, load_sweep
@@ -769,14 +774,69 @@ def _fmt(v: Any) -> Any:
 
 
 # =========================================================================== the batch
-def _prepare_out(out: Path) -> None:
-    """Refuse an --out that exists and is neither empty nor a batch folder (exit 2)."""
+def _prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = False) -> None:
+    """Refuse an --out that exists and is neither empty nor a batch folder, or that is the batch folder of a
+    different sweep (its marker names the sweep) unless `replace` (exit 2, nothing touched)."""
     if out.exists() or out.is_symlink():
         if not out.is_dir():
             raise BatchUsageError(f"{out}: --out exists and is not a folder")
         if any(out.iterdir()) and not (out / MARKER).is_file():
             raise BatchUsageError(f"{out}: --out folder is not empty and is not a batch folder (no {MARKER}); "
                                   "choose another --out or empty it")
+        if sweep_name is not None and not replace and (out / MARKER).is_file():
+            other = _marker_sweep(out)
+            if other is not None and other != sweep_name:
+                raise BatchUsageError(f"{out}: --out is the batch folder of sweep {other!r}, not {sweep_name!r}; "
+                                      "choose another --out, or add --replace to remove that batch's results")
+
+
+def _marker_sweep(out: Path) -> Optional[str]:
+    """The sweep name a batch folder's marker records (None: a folder from before names were recorded)."""
+    try:
+        doc = json.loads((out / MARKER).read_text(encoding="utf-8"))
+    except (OSError, ValueError, UnicodeDecodeError):
+        return None
+    name = doc.get("sweep") if isinstance(doc, dict) else None
+    return name if isinstance(name, str) else None
+
+
+#: What the batch runner writes at the top of DIR (besides cases/, failed/ and the lock).
+_BATCH_FILES = ("results.csv", "results.json", "sweep.png", "sweep.yaml")
+
+
+def _is_case_folder(folder: Path) -> bool:
+    """A DIR/cases/<id> folder as run_case leaves it: a run folder's files and batch_case.json, nothing else."""
+    from .runfolder import FIGURE_FILES, FIGURES, MARKER as RUN_MARKER, RUN_FILES
+
+    if folder.is_symlink() or not folder.is_dir():
+        return False
+    names = {p.name for p in folder.iterdir()}
+    if not names <= RUN_FILES | {FIGURES, CASE_META} or not ({CASE_META, RUN_MARKER} & names):
+        return False
+    figures = folder / FIGURES
+    return FIGURES not in names or (figures.is_dir() and not figures.is_symlink()
+                                    and {p.name for p in figures.iterdir()} <= FIGURE_FILES)
+
+
+def _remove_batch(out: Path) -> List[str]:
+    """--replace: delete what an earlier batch wrote in `out` and only that; returns what was kept."""
+    kept: List[str] = []
+    shutil.rmtree(out / STAGING, ignore_errors=True)
+    for name in _BATCH_FILES:
+        p = out / name
+        if p.is_file() or p.is_symlink():
+            p.unlink()
+    for sub, ours in ((CASES, _is_case_folder),
+                      (FAILED, lambda p: p.suffix == ".json" and p.is_file() and not p.is_symlink())):
+        folder = out / sub
+        if folder.is_symlink() or not folder.is_dir():
+            continue
+        for p in sorted(folder.iterdir()):
+            if ours(p):
+                shutil.rmtree(p) if p.is_dir() else p.unlink()
+            else:
+                kept.append(f"{sub}/{p.name}")
+    return kept
 
 
 class _Lock:
@@ -825,14 +885,16 @@ def _failed_doc(case: Case, rec: Dict[str, Any], sweep: Sweep) -> Dict[str, Any]
 
 def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], workers: Optional[int] = None,
               scheduler: Optional[str] = None, engine: str = "auto", progress: str = "auto",
-              dry_run: bool = False, runner: Runner = run_case, stream=None) -> BatchResult:
+              dry_run: bool = False, runner: Runner = run_case, stream=None, replace: bool = False) -> BatchResult:
     """Run every case of a sweep file into `out`; see the module docstring.
 
     sweep: a sweep file path or a loaded Sweep. workers: local pool size (default: the
     available cores); scheduler: a Dask scheduler address (tcp://HOST:PORT) or scheduler
     JSON file instead of the local pool. progress: "auto" (a bar on a terminal, lines
     otherwise), "bar", "lines" or "none". dry_run: expand and report, run and write
-    nothing. runner: the per-case function (picklable; default run_case).
+    nothing. runner: the per-case function (picklable; default run_case). replace: an --out that
+    holds an earlier batch (of any sweep) is started afresh: what that batch wrote is deleted, nothing
+    else; without it the batch folder of a different sweep is refused.
 
     Raises ScenarioError for a bad sweep file and BatchUsageError for bad arguments, both
     before anything is written; KeyboardInterrupt after writing the results so far.
@@ -863,7 +925,7 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         return _dry_run(sw, ucases, out_path, notes, stream)
     if out_path is None:
         raise BatchUsageError("--out DIR is required")
-    _prepare_out(out_path)
+    _prepare_out(out_path, sw.name, replace)
     client = None
     if scheduler and any(c.valid and not (out_path / CASES / c.id / "summary.json").is_file() for c in ucases):
         client = _dask_client(scheduler)  # before anything is written: an unreachable scheduler writes nothing
@@ -874,29 +936,33 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         if client is not None:
             client.close()
         raise
-    old_term = None
+    # Everything the parent imports while cases finish, imported before the handlers are installed: a signal
+    # must never land inside an import (a half-imported numpy cannot be imported again in this process).
+    import concurrent.futures.process  # noqa: F401
+    import multiprocessing  # noqa: F401
+
+    from . import analysis  # noqa: F401  (numpy)
     try:
-        if threading.current_thread() is threading.main_thread():
-            old_term = signal.signal(signal.SIGTERM, _sigterm)
-        (out_path / MARKER).write_text(json.dumps({"format": 1}) + "\n")
-        _write_atomic(out_path / "sweep.yaml", sw.text)
-        for sub in (CASES, FAILED):
-            (out_path / sub).mkdir(exist_ok=True)
-        _clear_staging(out_path)
-        return _execute(sw, ucases, out_path, workers, scheduler, client, engine, progress, runner, notes, stream)
+        with interrupts.handled():  # SIGTERM (a batch job's time limit) stops like Ctrl-C, results so far written
+            if replace and (out_path / MARKER).is_file():
+                kept = _remove_batch(out_path)
+                if kept:
+                    notes.append(f"--replace kept what the batch runner did not write: {', '.join(kept[:5])}"
+                                 + (" ..." if len(kept) > 5 else ""))
+            (out_path / MARKER).write_text(json.dumps({"format": 1, "sweep": sw.name}) + "\n")
+            _write_atomic(out_path / "sweep.yaml", sw.text)
+            for sub in (CASES, FAILED):
+                (out_path / sub).mkdir(exist_ok=True)
+            _clear_staging(out_path)
+            return _execute(sw, ucases, out_path, workers, scheduler, client, engine, progress, runner, notes,
+                            stream)
     finally:
         if client is not None:
             client.close()
-        if old_term is not None:
-            signal.signal(signal.SIGTERM, old_term)
         try:
             shutil.rmtree(out_path / STAGING, ignore_errors=True)
         finally:
             lock.release()
-
-
-def _sigterm(signum, frame):  # a batch job's time limit: stop like Ctrl-C, writing the results so far
-    raise KeyboardInterrupt
 
 
 def _dry_run(sw: Sweep, ucases: List[Case], out: Optional[Path], notes, stream) -> BatchResult:
@@ -951,6 +1017,10 @@ def _execute(sw: Sweep, ucases: List[Case], out: Path, workers, scheduler, clien
     warned = []
 
     def done(task_or_case, rec: Dict[str, Any]) -> None:
+        with interrupts.deferred():  # a signal waits until this case is recorded (no half-done bookkeeping)
+            _done(rec)
+
+    def _done(rec: Dict[str, Any]) -> None:
         cid = rec["case"]
         case = by_id[cid]
         if rec["status"] == "ok" and not (out / CASES / cid / "summary.json").is_file():
@@ -972,7 +1042,7 @@ def _execute(sw: Sweep, ucases: List[Case], out: Path, workers, scheduler, clien
         prog.update(case, rec, case.label())
         table.write(force=False)
 
-    interrupted = False
+    interrupted: Optional[BaseException] = None
     try:
         for c in ucases:  # invalid after expansion: recorded first, no worker needed
             if not c.valid:
@@ -983,23 +1053,26 @@ def _execute(sw: Sweep, ucases: List[Case], out: Path, workers, scheduler, clien
                           prog.note)
             else:
                 _run_local(todo, workers or default_workers(), runner, done)
-    except KeyboardInterrupt:
-        interrupted = True
+    except KeyboardInterrupt as e:  # Ctrl-C or SIGTERM (hapamp_sim.interrupts.Interrupted)
+        interrupted = e
         raise
     finally:
-        prog.close()
-        table.write(force=True)
-        counts = table.counts()
-        figure = None
-        try:
-            figure = sweep_figure(table.as_rows(), keys, out / "sweep.png",
-                                  title=f"{sw.name}: {counts['ok']} ok, {counts['failed']} failed"
-                                        + (f", {counts['pending']} not run" if counts["pending"] else ""))
-        except Exception as e:  # noqa: BLE001 - a figure problem must not hide the results
-            print(f"warning: sweep.png not written: {type(e).__name__}: {_one_line(e)}", file=stream)
-        if interrupted:
-            print(f"interrupted: {counts['ok']} ok, {counts['failed']} failed, {counts['pending']} not run; "
-                  f"rerun the same command to resume", file=stream)
+        with interrupts.deferred():  # a second signal waits until the results so far are written
+            prog.close()
+            table.write(force=True)
+            counts = table.counts()
+            figure = None
+            try:
+                figure = sweep_figure(table.as_rows(), keys, out / "sweep.png",
+                                      title=f"{sw.name}: {counts['ok']} ok, {counts['failed']} failed"
+                                            + (f", {counts['pending']} not run" if counts["pending"] else ""))
+            except Exception as e:  # noqa: BLE001 - a figure problem must not hide the results
+                print(f"warning: sweep.png not written: {type(e).__name__}: {_one_line(e)}", file=stream)
+            if interrupted is not None:
+                how = f" ({interrupted.name})" if isinstance(interrupted, interrupts.Interrupted) else ""
+                print(f"interrupted{how}: {counts['ok']} ok, {counts['failed']} failed, {counts['pending']} not "
+                      f"run; rerun the same command to resume", file=stream)
+                interrupted.reported = True
     return BatchResult(out, table.as_rows(), counts, keys, figure=figure, notes=notes)
 
 
@@ -1018,6 +1091,9 @@ def add_arguments(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
                    help="closed loop of every case (as for hapamp run)")
     p.add_argument("--progress", choices=("auto", "bar", "lines", "none"), default="auto",
                    help="progress display on stderr: a bar on a terminal, plain lines otherwise (auto)")
+    p.add_argument("--replace", action="store_true",
+                   help="--out holds an earlier batch (e.g. of another sweep): delete what that batch wrote "
+                        "(cases/, failed/, results, sweep.yaml/png; nothing else) and start afresh")
     p.add_argument("--dry-run", action="store_true",
                    help="list the cases (id, to run / done / invalid) and exit; runs and writes nothing")
     return p
@@ -1026,7 +1102,7 @@ def add_arguments(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
 def cli_main(args: argparse.Namespace) -> int:
     """`hapamp batch` with parsed arguments; returns the exit status (errors propagate as exceptions)."""
     res = run_batch(args.sweep, args.out, workers=args.workers, scheduler=args.scheduler, engine=args.engine,
-                    progress=args.progress, dry_run=args.dry_run)
+                    progress=args.progress, dry_run=args.dry_run, replace=getattr(args, "replace", False))
     c = res.counts
     if args.dry_run:
         return 1 if c["failed"] else 0

@@ -5,7 +5,7 @@
     hapamp model SCENARIO.yaml [--set K=V ...] --out model.xml
     hapamp compare RUN_DIR RUN_DIR ... --out FILE.png
     hapamp keys [--update README.md]
-    hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run]
+    hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run] [--replace]
     hapamp render SCENARIO.yaml --out FILE.png|.mp4|.gif [--time T | --start T0 --stop T1] [--set K=V ...]
     hapamp view SCENARIO.yaml [--set K=V ...]
 

@@ -15,6 +15,7 @@ import shutil
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -366,20 +367,29 @@ def test_kill_mid_batch_then_clean_resume(tmp_path, sig):
            "--progress", "lines"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     try:
-        deadline = time.monotonic() + 120
-        while not list((out / "cases").glob("*/summary.json")):
-            assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "no case completed in 120 s"
-            time.sleep(0.05)
+        # Signal once the parent has recorded the first finished case: its progress line "[1/4] ok ..." is
+        # printed (flushed) at the end of that bookkeeping, the step that once raced with the signal (a
+        # SIGTERM landing in the lazy numpy import it triggered). A waiting read, not a guessed sleep.
+        head = []
+        guard = threading.Timer(180, proc.kill)  # a hung batch fails the test instead of hanging it
+        guard.start()
+        for line in proc.stderr:
+            head.append(line)
+            if line.startswith("[1/4] "):
+                break
+        guard.cancel()
+        assert head and head[-1].startswith("[1/4] ok"), "".join(head) + proc.stderr.read()
         workers = _children(proc.pid)
         os.kill(proc.pid, sig)
-        stdout, stderr = proc.communicate(timeout=60)
+        stdout, rest = proc.communicate(timeout=60)
+        stderr = "".join(head) + rest
     finally:
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-    if sig == signal.SIGTERM:  # stops like Ctrl-C: results so far written, exit 130
-        assert proc.returncode == 130, stderr
+    if sig == signal.SIGTERM:  # stops like Ctrl-C: results so far written, exit 143 (128 + SIGTERM)
+        assert proc.returncode == 143, stderr
+        assert "Traceback" not in stderr and "interrupted (SIGTERM)" in stderr
         assert "rerun the same command to resume" in stderr
         assert any(r["status"] == "pending" for r in read_csv(out / "results.csv"))
     else:
