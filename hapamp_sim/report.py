@@ -269,7 +269,13 @@ def figure_fft(signals: Signals, scenario_data: Mapping, path) -> Path:
 
 
 # --------------------------------------------------------------------------- compare (Fig. 12)
+def _why(exc: BaseException) -> str:
+    return " ".join(f"{type(exc).__name__}: {exc}".split())[:300]
+
+
 def _read_run(run_dir) -> tuple:
+    """(signals, scenario dict, summary dict) of a run folder; ScenarioError naming the folder and the file
+    for anything malformed (truncated or foreign signals.npz, a summary that is not a mapping ...)."""
     run_dir = Path(run_dir)
     if not run_dir.is_dir():
         raise ScenarioError(run_dir, None, "not a run folder (it does not exist or is not a directory)")
@@ -278,17 +284,53 @@ def _read_run(run_dir) -> tuple:
             raise ScenarioError(run_dir, None, f"incomplete run folder: {fname} is missing")
     try:
         signals = Signals.from_npz(run_dir / "signals.npz")
-    except (OSError, ValueError, KeyError) as exc:
-        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {exc}") from None
+        if not isinstance(signals.meta, Mapping):
+            raise ValueError(f"__meta__ 'meta' is a {type(signals.meta).__name__}, not a mapping")
+        if len(signals.t) < 2:
+            raise ValueError(f"{len(signals.t)} sample(s)")
+    except Exception as exc:  # noqa: BLE001 - truncated zip, bad JSON header, wrong types: all the file's fault
+        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {_why(exc)}") from None
     try:
-        scenario = load_yaml_text((run_dir / "scenario.yaml").read_text())
-    except (OSError, ValueError, yaml.YAMLError) as exc:
-        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {exc}") from None
+        scenario = load_yaml_text((run_dir / "scenario.yaml").read_text(encoding="utf-8"))
+    except Exception as exc:  # noqa: BLE001 - YAML, encoding, not a mapping
+        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {_why(exc)}") from None
     try:
-        summary = json.loads((run_dir / "summary.json").read_text())
-    except (OSError, ValueError) as exc:
-        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {exc}") from None
+        summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
+    except Exception as exc:  # noqa: BLE001
+        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {_why(exc)}") from None
+    if not isinstance(summary, dict):
+        raise ScenarioError(run_dir, None, f"summary.json is a {type(summary).__name__}, not a mapping")
     return signals, scenario, summary
+
+
+def _figure_format(path: Path) -> str:
+    """The matplotlib format named by path's suffix; ScenarioError for one it cannot write."""
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    fmt = path.suffix.lower().lstrip(".")
+    supported = FigureCanvasBase.get_supported_filetypes()
+    if fmt not in supported:
+        raise ScenarioError(path, None, f"--out: unsupported figure format {path.suffix or '(no suffix)'!r}; "
+                            f"use one of {', '.join('.' + k for k in sorted(supported))}")
+    return fmt
+
+
+def _save_atomic(fig: Figure, path: Path, fmt: str) -> Path:
+    """Write fig to path through <folder>/.<name>.tmp-<pid> and os.replace (never a half-written figure)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name[:200]}.tmp-{os.getpid()}")
+    FigureCanvasAgg(fig)
+    try:
+        with open(tmp, "wb") as fh:
+            fig.savefig(fh, dpi=_DPI, format=fmt)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return path
 
 
 def compare_figure(run_dirs: Sequence, out_path) -> Path:
@@ -303,35 +345,20 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
     run_dirs = list(run_dirs)
     if not run_dirs:
         raise ScenarioError(None, None, "compare needs at least one run folder")
+    out_path = Path(out_path)
+    fmt = _figure_format(out_path)  # before any reading
+    if out_path.is_dir():
+        raise ScenarioError(out_path, None, "--out is a folder; give a file name such as fig12.png")
     runs = [(Path(d), *_read_run(d)) for d in run_dirs]
     fig = Figure(figsize=(8, 4.5))
     fig.subplots_adjust(**_MARGINS)
     ax = fig.add_subplot(1, 1, 1)
     xmax = 0.0
     for i, (d, sig, scen, summ) in enumerate(runs):
-        t0 = summ.get("window_start")
-        if not _finite(t0):
-            t0 = sig.meta.get("t_steady_start")
-        if not _finite(t0) or t0 >= sig.t[-1]:
-            raise ScenarioError(d, None, "run has no steady window (the platform never started)")
-        w = sig.window(t0)
-        fs = analysis.sample_rate(w.t)
-        x = 1e3 * _pick(w, "x_m_enc", "x_m")
-        freqs, amps = analysis.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
-        fp = _get(summ, "master.position.peak_frequency_hz")
-        ap = _get(summ, "master.position.peak_amplitude")
-        if not _finite(fp):
-            fp, ap_mm = analysis.find_peak(x, fs, float(_get(scen, "analysis.min_peak_frequency", 0.1)))
-        else:
-            ap_mm = 1e3 * float(ap) if _finite(ap) else math.nan
-        name = summ.get("scenario") or _get(scen, "name", d.name)
-        color = f"C{i % 10}"
-        x_hi = _fft_xmax(_surface_frequency(scen), fs)
-        xmax = max(xmax, x_hi)
-        keep = freqs <= x_hi * 1.05
-        ax.plot(freqs[keep], amps[keep], color=color, lw=1.2, label=f"{name}: peak {fp:.3f} Hz")
-        if math.isfinite(ap_mm):
-            ax.plot([fp], [ap_mm], "v", color=color, ms=6)
+        try:
+            xmax = max(xmax, _compare_one(ax, i, d, sig, scen, summ))
+        except (KeyError, ValueError, TypeError, IndexError, AttributeError) as exc:  # a malformed record
+            raise ScenarioError(d, None, f"cannot be compared: {_why(exc)}") from None
     ax.set_xlim(0, xmax)
     ax.set_ylim(bottom=0)
     ax.set_xlabel("frequency [Hz]")
@@ -339,7 +366,37 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
     ax.set_title("Master position FFT of several runs (paper Fig. 12)")
     ax.grid(True, alpha=0.3)
     ax.legend(loc="upper right", fontsize=8)
-    return _save(fig, out_path)
+    try:
+        return _save_atomic(fig, out_path, fmt)
+    except OSError as exc:
+        raise ScenarioError(out_path, None, f"cannot write the figure: {exc.strerror or _why(exc)}") from None
+
+
+def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping) -> float:
+    """Draw one run's master position spectrum on ax; returns its x-axis extent (Hz)."""
+    t0 = summ.get("window_start")
+    if not _finite(t0):
+        t0 = sig.meta.get("t_steady_start")
+    if not _finite(t0) or t0 >= sig.t[-1]:
+        raise ScenarioError(d, None, "run has no steady window (the platform never started)")
+    w = sig.window(t0)
+    fs = analysis.sample_rate(w.t)
+    x = 1e3 * _pick(w, "x_m_enc", "x_m")
+    freqs, amps = analysis.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
+    fp = _get(summ, "master.position.peak_frequency_hz")
+    ap = _get(summ, "master.position.peak_amplitude")
+    if not _finite(fp):
+        fp, ap_mm = analysis.find_peak(x, fs, float(_get(scen, "analysis.min_peak_frequency", 0.1)))
+    else:
+        ap_mm = 1e3 * float(ap) if _finite(ap) else math.nan
+    name = summ.get("scenario") or _get(scen, "name", d.name)
+    color = f"C{i % 10}"
+    x_hi = _fft_xmax(_surface_frequency(scen), fs)
+    keep = freqs <= x_hi * 1.05
+    ax.plot(freqs[keep], amps[keep], color=color, lw=1.2, label=f"{name}: peak {fp:.3f} Hz")
+    if math.isfinite(ap_mm):
+        ax.plot([fp], [ap_mm], "v", color=color, ms=6)
+    return x_hi
 
 
 # --------------------------------------------------------------------------- report.md
