@@ -89,14 +89,30 @@ def simulate_scenario(scenario, engine: str = "auto") -> tuple[Signals, float]:
     return signals, wall
 
 
+def _check_out(out: Path, overwrite: bool) -> None:
+    """write_run's own refusal, made before the simulation instead of after it."""
+    from .runfolder import not_a_run
+    if out.exists() or out.is_symlink():
+        if not overwrite:
+            raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
+        why = not_a_run(out)
+        if why is not None:
+            raise FileExistsError(f"{out}: exists and is not a complete hapamp run folder ({why}); "
+                                  "refusing to replace it")
+
+
 def run(scenario, out=None, overwrite=False, engine: str = "auto") -> RunResult:
     """Simulate a scenario, analyse it and (if `out` is given) write the run folder atomically.
 
     scenario: a Scenario (see load_scenario); out: run folder path or None;
     engine: 'auto' (compiled when numba is installed), 'compiled' or 'reference'.
     Raises SimulationError (e.g. SimulationDiverged) for a run that cannot complete;
-    nothing is written in that case.
+    nothing is written in that case. An existing `out` that may not be replaced (it exists and
+    `overwrite` is false, or it is not a complete run folder: hapamp_sim.runfolder) raises
+    FileExistsError before simulating.
     """
+    if out is not None:
+        _check_out(Path(out), overwrite)
     # The compiled kernel releases the GIL: import the report stack (matplotlib, ~0.5 s)
     # meanwhile instead of after it.
     prefetch = threading.Thread(target=importlib.import_module, args=("hapamp_sim.report",), daemon=True)

@@ -236,3 +236,18 @@ def test_compare_refuses_an_unsupported_suffix_and_writes_atomically(tmp_path, c
         report.compare_figure([d1], fig)
     assert fig.read_bytes() == b"old figure"
     assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["fig.png", "s1"])
+
+
+def test_the_api_refuses_a_foreign_out_before_simulating(tmp_path, monkeypatch):
+    from conftest import make_scenario
+    from hapamp_sim import api
+
+    monkeypatch.setattr(api, "simulate_scenario", lambda *a, **k: pytest.fail("simulated"))
+    out = tmp_path / "mine"
+    out.mkdir()
+    (out / "summary.json").write_text("{}")
+    with pytest.raises(FileExistsError, match="not a complete hapamp run folder"):
+        api.run(make_scenario(), out=out, overwrite=True)
+    with pytest.raises(FileExistsError, match="already exists"):
+        api.run(make_scenario(), out=out)
+    assert sorted(p.name for p in out.iterdir()) == ["summary.json"]
