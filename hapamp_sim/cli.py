@@ -23,6 +23,7 @@ import re
 import sys
 import tempfile
 import time
+import warnings
 from pathlib import Path
 from typing import Any, Optional, Sequence
 
@@ -115,8 +116,11 @@ def _cmd_run(args) -> int:
     sc = _load(args)  # every scenario error is raised here, before anything is written
     out = Path(os.path.abspath(args.out)) if args.out else _default_out(sc.name)
     state = _check_out_dir(out)
+    from .interrupts import deferred
+
     try:  # the writer's own staging folder, made now: an --out that cannot be written fails before simulating
-        staging = Staging(out)
+        with deferred():  # a signal waits until the folder is made and owned by the try below
+            staging = Staging(out)
     except RunFolderError as e:
         raise _UsageError(str(e)) from None
     try:
@@ -331,6 +335,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
     from . import interrupts
 
+    # A warning (e.g. MuJoCo's, outside the error path of a run) is one line too.
+    formatwarning = warnings.formatwarning
+    warnings.formatwarning = lambda message, category, *a, **k: f"warning: {_one_line(message)}\n"
     try:
         with interrupts.handled():  # SIGINT and SIGTERM: the same clean stop (finally blocks run)
             return args.func(args)
@@ -347,6 +354,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         if not getattr(e, "reported", False):
             print(f"interrupted ({getattr(e, 'name', 'SIGINT')})", file=sys.stderr)
         return getattr(e, "exit_code", 130)
+    finally:
+        warnings.formatwarning = formatwarning
 
 
 if __name__ == "__main__":  # pragma: no cover

@@ -7,7 +7,8 @@ turns MuJoCo's own log file and console output off. A warning raised during a
 run (between :func:`begin` and :func:`end`, on that thread: MuJoCo calls the
 handler on the thread that steps, the compiled kernel included) is collected
 and becomes part of the run's SimulationDiverged / SimulationError message (see
-simulate.finish); a warning outside a run is a Python ``MujocoWarning``.
+simulate.finish), or, for a run that completes, one ``MujocoWarning``; a warning
+outside a run is a ``MujocoWarning`` as well (the CLI prints a warning as one line).
 
 MuJoCo's errors (mju_error) are raised by the bindings as ``mujoco.FatalError``
 already; the log file is off for them too. MuJoCo warns once per kind per
@@ -69,6 +70,13 @@ def end() -> List[str]:
     kept = getattr(_local, "kept", None) or []
     _local.kept = None
     return kept
+
+
+def warn(said: str) -> None:
+    """describe()'s text, if any, as a MujocoWarning (a run that completed despite a MuJoCo warning)."""
+    if said:
+        warnings.warn(f"MuJoCo warned during the run: {said[len('; MuJoCo warned: '):]}", MujocoWarning,
+                      stacklevel=3)
 
 
 def describe(messages: List[str]) -> str:

@@ -146,6 +146,9 @@ class Staging:
         except OSError as e:
             self.release()
             raise RunFolderError(f"{out}: cannot write a run folder there: {e.strerror or e}") from None
+        except BaseException:  # Ctrl-C / SIGTERM meanwhile: leave nothing
+            self.release()
+            raise
 
     def release(self) -> None:
         """Remove the staging folder if still there, and the parents made here if they are empty."""

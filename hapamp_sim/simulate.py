@@ -329,6 +329,7 @@ def finish(setup: LoopSetup, data, log, t_log, status) -> LoopResult:
         if count:
             raise SimulationError(f"simulation diverged: MuJoCo reported {what} {count} time(s) "
                                   f"({warning.name}){said}")
+    mjlog.warn(said)  # a run that completed: any other MuJoCo warning as one Python warning
     return LoopResult(t=t_log, log=log, t_platform_start=float(status[ST_T_START]))
 
 
