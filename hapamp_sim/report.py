@@ -12,6 +12,7 @@ A run folder, written atomically by :func:`write_run`::
       figures/force.png    (b) f_m and -beta f_r vs time, N       (paper Figs. 9-11 b)
       figures/fft.png      (c) master-side amplitude spectra of position (mm) and force (N)
       report.md            the figures and a table of the summary numbers
+      .hapamp-run          the marker (package, version), written last: only such a folder is ever replaced
 
 :func:`compare_figure` overlays the master position spectra of several run
 folders (paper Fig. 12).
