@@ -74,6 +74,8 @@ def handled() -> Iterator[None]:
     _sessions += 1
     try:
         for s in SIGNALS:
+            if signal.getsignal(s) is signal.SIG_IGN:  # ignored by whoever started us (nohup, `cmd &`): keep
+                continue
             old[s] = signal.signal(s, _handler)
         yield
     finally:
