@@ -360,7 +360,10 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
     force_scale_realized (|F_m|/|F_r|), force_phase_deg (F_m relative to F_r,
     in [0, 360)), position_tracking_rms (m, rms of x_m - s_x x_r),
     force_tracking_rms (N, rms of f_m + beta f_r), contact_lost_fraction
-    (share of window samples with f_contact <= 0), truth (the same scale,
+    (share of window samples with f_contact <= 0), force_bias.{master,replica}
+    (N, mean RFOB estimate minus mean true force f_*_true over the window),
+    force_gain.{master,replica} (|F_rfob| / |F_true| at the surface frequency;
+    NaN on a flat surface), truth (the same scale,
     phase and rms numbers from the true signals), versions.
 
     Raises
@@ -429,6 +432,10 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
         "replica": {"position": peaks(w["x_r_enc"]), "force": peaks(w["f_r"])},
         **meas,
         "contact_lost_fraction": float(np.mean(w["f_contact"] <= 0.0)),
+        "force_bias": {side: float(np.mean(w[f"f_{s}"]) - np.mean(w[f"f_{s}_true"]))
+                       for side, s in (("master", "m"), ("replica", "r"))},
+        "force_gain": {side: (relative_response(w[f"f_{s}"], w[f"f_{s}_true"], fs, f_surf)[0] if textured
+                              else math.nan) for side, s in (("master", "m"), ("replica", "r"))},
         "truth": truth,
         "versions": versions(),
     }

@@ -356,12 +356,10 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
     "replica.mass": lambda f: f["replica.nominal_mass"],
     "master.force_constant": lambda f: f["master.nominal_force_constant"],
     "replica.force_constant": lambda f: f["replica.nominal_force_constant"],
-    "master.model_viscous_friction": lambda f: f["master.viscous_friction"],
-    "master.model_coulomb_friction": lambda f: f["master.coulomb_friction"],
-    "replica.model_viscous_friction": lambda f: f["replica.viscous_friction"],
-    "replica.model_coulomb_friction": lambda f: f["replica.coulomb_friction"],
-    # Arm gravity as a tip-equivalent force at theta = 0: m g l_c / r (N).
-    "replica.model_gravity_force": lambda f: (f["replica.mass"] * f["physics.gravity"]
+    # Arm gravity as a tip-equivalent force at theta = 0: M_nr g l_c / r (N), of the nominal arm:
+    # the controller knows the nominal model, never the true mass (a sweep of replica.mass must
+    # not hand the observer the truth). The model friction keys default to 0 (schema.py).
+    "replica.model_gravity_force": lambda f: (f["replica.nominal_mass"] * f["physics.gravity"]
                                               * f["replica.com_distance"] / f["replica.arm_radius"]),
     # MuJoCo contact must be stiff at the step's time scale (default 0.02 s sinks the tip ~0.1 mm).
     "contact.solref_timeconst": lambda f: 2.0 * f["timestep"],

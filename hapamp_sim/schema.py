@@ -7,8 +7,8 @@ validates against it, `hapamp validate` reports against it, and
 A key is `required` when the scenario file (after `--set` overrides) must give
 it; every other key has a default that is written out in the resolved
 `scenario.yaml`. A default of `None` with `auto` text means "derived at
-resolution time" (for example, a model parameter that defaults to the true
-value), and the derived number is what the resolved scenario stores.
+resolution time" (for example, the RFOB's gravity model, which defaults to
+the nominal arm's), and the derived number is what the resolved scenario stores.
 """
 from __future__ import annotations
 
@@ -87,10 +87,10 @@ KEYS: Tuple[Key, ...] = (
     _k("master.nominal_force_constant", "float", 24.0, "N/A", "K_fn,m (Table I)", gt=0.0),
     _k("master.viscous_friction", "float", 0.0, "N s/m", "true viscous friction", ge=0.0),
     _k("master.coulomb_friction", "float", 0.0, "N", "true Coulomb friction (MuJoCo frictionloss)", ge=0.0),
-    _k("master.model_viscous_friction", "float", None, "N s/m", "viscous term of the RFOB f_error model",
-       ge=0.0, auto="viscous_friction (identified)"),
-    _k("master.model_coulomb_friction", "float", None, "N", "Coulomb term of the RFOB f_error model",
-       ge=0.0, auto="coulomb_friction (identified)"),
+    _k("master.model_viscous_friction", "float", 0.0, "N s/m", "viscous term of the RFOB f_error model; "
+       "the nominal model has none (give the identified value: `hapamp identify`)", ge=0.0, le=1e6),
+    _k("master.model_coulomb_friction", "float", 0.0, "N", "Coulomb term of the RFOB f_error model; "
+       "the nominal model has none (give the identified value: `hapamp identify`)", ge=0.0, le=1e6),
     _k("master.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
     _k("master.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
        ge=0.0),
@@ -109,13 +109,16 @@ KEYS: Tuple[Key, ...] = (
     _k("replica.nominal_force_constant", "float", 8.87, "N/A", "K_fn,r = K_t / r (Table I)", gt=0.0),
     _k("replica.viscous_friction", "float", 0.0, "N s/m", "true viscous friction, tip-equivalent", ge=0.0),
     _k("replica.coulomb_friction", "float", 0.0, "N", "true Coulomb friction, tip-equivalent", ge=0.0),
-    _k("replica.model_viscous_friction", "float", None, "N s/m", "viscous term of the RFOB f_error model",
-       ge=0.0, auto="viscous_friction (identified)"),
-    _k("replica.model_coulomb_friction", "float", None, "N", "Coulomb term of the RFOB f_error model",
-       ge=0.0, auto="coulomb_friction (identified)"),
+    _k("replica.model_viscous_friction", "float", 0.0, "N s/m", "viscous term of the RFOB f_error model, "
+       "tip-equivalent; the nominal model has none (give the identified value: `hapamp identify`)",
+       ge=0.0, le=1e6),
+    _k("replica.model_coulomb_friction", "float", 0.0, "N", "Coulomb term of the RFOB f_error model, "
+       "tip-equivalent; the nominal model has none (give the identified value: `hapamp identify`)",
+       ge=0.0, le=1e6),
     _k("replica.model_gravity_force", "float", None, "N", "arm-gravity term of the RFOB f_error model, "
-       "tip-equivalent at theta = 0", ge=0.0,
-       auto="mass * gravity * com_distance / arm_radius (identified on the real arm)"),
+       "tip-equivalent at theta = 0; by default the nominal arm's (nominal_mass, never the true mass)",
+       ge=0.0, le=1e6,
+       auto="nominal_mass * gravity * com_distance / arm_radius (nominal model; `hapamp identify` measures it)"),
     _k("replica.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
     _k("replica.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
        ge=0.0),

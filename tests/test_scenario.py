@@ -107,8 +107,9 @@ def test_auto_keys_derived(minimal):
                                  "master.coulomb_friction=0.1"])
     assert sc["master.force_constant"] == 20.0
     assert sc["replica.force_constant"] == 8.87
-    assert sc["replica.model_viscous_friction"] == 0.5
-    assert sc["master.model_coulomb_friction"] == 0.1
+    # the RFOB model is the nominal one: no friction, whatever the true friction is
+    assert sc["replica.model_viscous_friction"] == 0.0
+    assert sc["master.model_coulomb_friction"] == 0.0
     assert sc["master.model_viscous_friction"] == 0.0
     assert sc["replica.model_gravity_force"] == pytest.approx(0.106 * 9.81 * 0.025 / 0.05)
     assert sc["contact.solref_timeconst"] == pytest.approx(2 * 35e-6)
@@ -134,8 +135,9 @@ def test_auto_keys_user_value_wins(minimal):
 
 def test_with_overrides_rederives_auto_keys(minimal):
     sc = load_scenario(minimal)
-    sc2 = sc.with_overrides({"timestep": 17.5e-6, "replica.mass": 0.2})
+    sc2 = sc.with_overrides({"timestep": 17.5e-6, "replica.nominal_mass": 0.2, "replica.mass": 0.3})
     assert sc2["contact.solref_timeconst"] == pytest.approx(35e-6)
+    # the gravity model follows the nominal mass, never the true one
     assert sc2["replica.model_gravity_force"] == pytest.approx(0.2 * 9.81 * 0.5)
     # ... but a value the user gave stays given, and null asks for the derived value again.
     sc3 = sc.with_overrides(["master.force_constant=30"]).with_overrides({"master.nominal_force_constant": 25})
