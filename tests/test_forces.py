@@ -8,12 +8,13 @@ So, in terms of the truth,
     f_hat = LP[(K_fn/K_f)(f_true + M xdd + B v + F_c sgn v - F_g cos th)
                - M_n s v_est - (B_m v_est + F_cm tanh(v_est/v_c) - F_gm cos th_enc)].
 
-Mean over a window of length T_w (the identity mean(LP x) = mean(x) - (y_end - y_start)/(g_r T_w) for
-the filter state y = f_hat + M_n g_r v_est): every term but the friction and gravity means is bounded by
-    eps = [ptp(y) / g_r + ptp(f_true) T + (K_fn/K_f) M 2 max|xdd| T] / T_w
-(observer lag over a finite window of a drifting force, the one-period shift between I_ref and the force
-it balanced and between the velocities at the window's ends); the inertia term integrates to
-(K_fn/K_f) M (v_end - v_start) / T_w and is part of the prediction. Quantisation enters through v_est, whose noise is in y's ptp.
+Mean over a window of length T_w: the identity mean(LP x) = mean(x) - (y_end - y_start)/(g_r T_w) for
+the filter state y = f_hat + M_n g_r v_est gives the observer's lag over a finite window of a drifting
+force (and the M_n s v_est term, quantisation noise included); the inertia term integrates to
+(K_fn/K_f) M (v_end - v_start) / T_w. Both are part of the prediction; what is left is bounded by
+    eps = [ptp(y) T + ptp(f_true) T + (K_fn/K_f) M 2 max|xdd| T] / T_w
+(the Tustin sum's end terms, the one-period shift between I_ref and the force it balanced, and between
+the velocities at the window's ends). Quantisation enters through v_est, whose noise is in y's ptp.
 The texture component at the surface frequency follows the same expression with phasors, the filters at
 their Tustin responses; the RFOB gain is |F_hat| / |F_true|, K_fn/K_f for a pure force-constant error.
 Runs are 5 s at the full log rate (decimation 1: the mean identity holds sample by sample).
@@ -65,10 +66,11 @@ def closed_form(sc, sig, side):
     fric_true = B * v + Fc * np.sign(v)
     fric_model = Bm * v_est + Fcm * np.tanh(v_est / COULOMB_VELOCITY)
     # the inertia term integrates exactly to M (v_end - v_start) / T_w (true velocities, known here)
-    pred_mean = (kr * (np.mean(f_true + fric_true - Fg * c) + M * (v[-1] - v[0]) / Tw)
-                 - np.mean(fric_model - Fgm * c_enc))
+    # and the observer's lag over the finite window to (y_end - y_start) / (g_r T_w), y its filter state
     y = f_hat + Mn * gr * v_est
-    eps = (np.ptp(y) / gr + np.ptp(f_true) * T + kr * M * 2 * np.max(np.abs(a)) * T) / Tw
+    pred_mean = (kr * (np.mean(f_true + fric_true - Fg * c) + M * (v[-1] - v[0]) / Tw)
+                 - np.mean(fric_model - Fgm * c_enc) - (y[-1] - y[0]) / (gr * Tw))
+    eps = (np.ptp(y) * T + np.ptp(f_true) * T + kr * M * 2 * np.max(np.abs(a)) * T) / Tw
     # texture component at the surface frequency
     fs = analysis.sample_rate(t)
     f0 = sc["platform.velocity"] / sc["surface.wavelength"]
