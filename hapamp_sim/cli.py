@@ -55,7 +55,7 @@ def _one_line(text: str) -> str:
 def _load(args):
     from .scenario import load_scenario  # light: PyYAML and the schema only
 
-    return load_scenario(args.scenario, overrides=args.set or None)
+    return load_scenario(args.scenario, overrides=args.set or None, overlays=getattr(args, "overlay", None) or ())
 
 
 # --- commands --------------------------------------------------------------
@@ -156,6 +156,22 @@ def _write_atomic(path: Path, text: str) -> None:
         raise
 
 
+def _cmd_identify(args) -> int:
+    out = Path(args.out)
+    if out.is_dir():
+        raise _UsageError(f"{out}: is a directory; --out names the overlay file to write")
+    if not out.parent.is_dir():
+        raise _UsageError(f"{out}: its folder {out.parent} does not exist")
+    sc = _load(args)
+    from . import identify
+    text = identify.overlay_yaml(identify.identify(sc), args.scenario)
+    tmp = out.with_name(f".{out.name}.tmp")
+    tmp.write_text(text, encoding="utf-8")  # then renamed: never a half-written overlay
+    tmp.replace(out)
+    print(text, end="")
+    return 0
+
+
 def _cmd_model(args) -> int:
     sc = _load(args)
     out = Path(args.out)
@@ -251,6 +267,9 @@ def _parser() -> argparse.ArgumentParser:
         sp.add_argument("scenario", metavar="SCENARIO.yaml", help="scenario file")
         sp.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                         help="override a dotted key, value read as YAML (5e-3 is a number); may repeat")
+        sp.add_argument("--overlay", action="append", default=[], metavar="FILE.yaml",
+                        help="model keys (e.g. from `hapamp identify`) applied after the scenario file, "
+                             "before --set; may repeat")
 
     sp = sub.add_parser("validate", help="check a scenario only")
     scenario_args(sp)
@@ -266,6 +285,11 @@ def _parser() -> argparse.ArgumentParser:
                     help="closed loop: compiled (numba, default when installed) or the plain-Python reference; "
                          "both give the same signals")
     sp.set_defaults(func=_cmd_run)
+
+    sp = sub.add_parser("identify", help="identify the f_error model on the scenario's rig, write an overlay")
+    scenario_args(sp)
+    sp.add_argument("--out", metavar="FILE.yaml", required=True, help="overlay file to write")
+    sp.set_defaults(func=_cmd_identify)
 
     sp = sub.add_parser("model", help="write the composed MJCF model")
     scenario_args(sp)

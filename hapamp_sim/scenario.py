@@ -670,14 +670,32 @@ def _scalar(value: Any) -> str:
     return text
 
 
-def load_scenario(path: Union[str, Path], overrides: Overrides = None) -> Scenario:
+#: Keys an overlay file (`--overlay`, as written by `hapamp identify`) may hold: the f_error model only.
+OVERLAY_KEYS = tuple(k.path for k in KEYS if k.path.rsplit(".", 1)[-1].startswith("model_"))
+
+
+def read_overlay(path: Union[str, Path]) -> Dict[str, Tuple[Any, str]]:
+    """Read an overlay file: a scenario fragment holding `OVERLAY_KEYS` only (ScenarioError naming it)."""
+    path = Path(path)
+    items = _read_file(path)
+    for key, (_, where) in items.items():
+        if key not in OVERLAY_KEYS:
+            raise ScenarioError(str(path), key, "an overlay holds model keys only ("
+                                + ", ".join(OVERLAY_KEYS) + ")" + (f" ({where})" if where else ""))
+    return {k: (v, f"{where} of overlay {path}" if where else f"overlay {path}") for k, (v, where) in items.items()}
+
+
+def load_scenario(path: Union[str, Path], overrides: Overrides = None, overlays: Iterable = ()) -> Scenario:
     """Load, validate and resolve a scenario file.
 
-    path: the YAML file. overrides: {dotted_key: value}, or ["KEY=VALUE", ...]
-    as from ``--set`` (values parsed as YAML; the last repeat wins).
+    path: the YAML file. overlays: overlay files (model keys only), applied after the file in order.
+    overrides: {dotted_key: value}, or ["KEY=VALUE", ...] as from ``--set`` (values parsed as YAML;
+    the last repeat wins), applied last.
     Raises ScenarioError(file, dotted_key, message) for any bad input.
     """
     path = Path(path)
     items = _read_file(path)
+    for overlay in overlays or ():
+        items.update(read_overlay(overlay))
     items.update(parse_overrides(overrides, str(path)))
     return Scenario._build(items, str(path))

@@ -1,0 +1,332 @@
+"""Identification of the RFOB's f_error model, as a lab would run it (`hapamp identify`).
+
+The rig is the scenario's true plant (masses, force constants, friction, gravity: MuJoCo), with the
+hand removed (operator force 0) and the surface out of reach (the tip far above it, a flat profile).
+The lab's controller is the project's own robust position controller: encoder counts ->
+pseudo-derivative velocity -> DOB -> PD on a position reference -> I_ref = (M_n a + F_dis) / K_fn
+(the blocks of controllers.py, at the rig's control period). It records encoder counts and its own
+current references only; nothing of MuJoCo's state is read.
+
+Program, both axes at once (they are mechanically independent): holds at several replica angles,
+each approached from below and from above (gravity), then constant-velocity sweeps in both
+directions at two speeds on each axis (viscous and Coulomb friction).
+
+What a segment measures. In steady motion (xdd ~ 0) the motor force balances friction and gravity:
+K_f I = B v + F_c sgn(v) - F_g cos(theta). The lab knows K_fn, not K_f, so what it measures is
+K_fn I_ref = (K_fn / K_f) (B v + F_c sgn v - F_g cos theta): every identified value is the true one
+times K_fn / K_f. That is what the RFOB needs: it computes K_fn I_ref - f_error, so with the
+identified model the RFOB reads (K_fn / K_f) f_true, a pure gain error with no offset (the force-
+constant error cannot be identified without a force reference; it stays a gain).
+
+Estimates, per segment over its steady part (after SETTLE s): f = mean(K_fn I_ref) - M_n dv/T (the
+encoder velocity's change over the part), v = (x_end - x_start) / T from counts, cos theta from counts.
+Gravity: F_g = -sum(f c) / sum(c^2) over the hold pairs' means (each pair averages the two
+approaches, which cancels a symmetric stiction). Friction: f + F_g cos theta = B v + F_c sgn v over
+the sweeps, least squares. Uncertainties (1 sigma): the least-squares standard errors, with the
+holds' approach difference and the quantisation of the mean current and velocity as a floor.
+"""
+from __future__ import annotations
+
+import math
+from typing import Dict, List, NamedTuple, Tuple
+
+import mujoco
+import numpy as np
+
+from . import controllers as ctl
+from . import plant as plt
+from . import simulate
+from .actuators import amplifier_input
+from .jit import HAVE_NUMBA, jitable, physics_step
+from .observers import observer_step
+from .sensors import encoder_count, pseudo_derivative
+
+SETTLE = 0.15  # s of each segment left out (the position loop's transient)
+HOLD_TIME = 0.4  # s
+MOVE_SPEED = 0.03  # m/s (tip-equivalent) between holds
+HOLD_ANGLES = (-0.15, 0.0, 0.15)  # rad
+APPROACH = 0.03  # rad: holds are approached from this far below and above
+SWEEP_SPEEDS = (0.01, 0.03)  # m/s
+SWEEP_RANGE_M = 0.015  # m, master sweeps from -range to +range
+SWEEP_RANGE_R = 0.15  # rad, replica sweeps from -range to +range
+KP, KD = 3600.0, 120.0  # 1/s^2, 1/s: PD of the lab's position loop (60 rad/s, damping 1)
+
+# Overlay keys (the only keys `--overlay` accepts) and their units.
+MODEL_KEYS = {
+    "master.model_viscous_friction": "N s/m", "master.model_coulomb_friction": "N",
+    "replica.model_viscous_friction": "N s/m", "replica.model_coulomb_friction": "N",
+    "replica.model_gravity_force": "N",
+}
+
+
+class Program(NamedTuple):
+    """Per control period: position references x_ref (m; replica tip-equivalent r theta), their velocities
+    (m/s), and the segments [(axis, kind, first, last, label)] with kind 'hold' or 'sweep'."""
+
+    x_m: np.ndarray
+    v_m: np.ndarray
+    x_r: np.ndarray
+    v_r: np.ndarray
+    segments: list
+
+
+class _Track:
+    """Builds one axis's reference, period by period."""
+
+    def __init__(self, period: float, x0: float = 0.0):
+        self.T, self.x, self.xs, self.vs = period, x0, [], []
+
+    def move(self, target: float, speed: float) -> Tuple[int, int]:
+        n = max(1, int(math.ceil(abs(target - self.x) / (speed * self.T))))
+        first = len(self.xs)
+        v = (target - self.x) / (n * self.T)
+        for i in range(1, n + 1):
+            self.xs.append(self.x + v * i * self.T)
+            self.vs.append(v)
+        self.x = target
+        return first, len(self.xs)
+
+    def hold(self, duration: float) -> Tuple[int, int]:
+        n = int(round(duration / self.T))
+        first = len(self.xs)
+        self.xs += [self.x] * n
+        self.vs += [0.0] * n
+        return first, len(self.xs)
+
+    def pad(self, n_total: int) -> None:
+        self.hold((n_total - len(self.xs)) * self.T)
+
+
+def program(period: float, radius: float) -> Program:
+    """The identification program of both axes (same length; the master waits while it is shorter)."""
+    rep, mas, seg = _Track(period), _Track(period), []
+    for th in HOLD_ANGLES:
+        for side in (-1, 1):  # from below, then from above
+            rep.move(radius * (th + side * APPROACH), MOVE_SPEED)
+            rep.hold(0.1)
+            rep.move(radius * th, MOVE_SPEED)
+            a, b = rep.hold(HOLD_TIME)
+            seg.append(("replica", "hold", a, b, f"hold {th:+.2f} rad from {'below' if side < 0 else 'above'}"))
+    for track, axis, rng in ((mas, "master", SWEEP_RANGE_M), (rep, "replica", radius * SWEEP_RANGE_R)):
+        track.move(-rng, MOVE_SPEED)
+        track.hold(0.2)
+        for v in SWEEP_SPEEDS:
+            for target in (rng, -rng):
+                a, b = track.move(target, v)
+                seg.append((axis, "sweep", a, b, f"sweep {'+' if target > 0 else '-'}{v:g} m/s"))
+                track.hold(0.2)
+        track.move(0.0, MOVE_SPEED)
+    n = max(len(mas.xs), len(rep.xs)) + int(round(0.1 / period))
+    mas.pad(n)
+    rep.pad(n)
+    return Program(np.array(mas.xs), np.array(mas.vs), np.array(rep.xs), np.array(rep.vs), seg)
+
+
+@jitable
+def identification_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m, vref_m, ref_r, vref_r,
+                        kp, kd, cs, pf, counts_m, counts_r, iref_m, iref_r, status):
+    """The lab's experiment: robust PD position control of both axes along the references (m, m/s per
+    period), recording encoder counts and current references. Same blocks as controllers.controller_step;
+    the operator and the platform are idle (op: zero force). status as simulate.closed_loop's."""
+    r = lp.radius
+    xbar = qpos[lp.qadr_m]
+    i_prev_m = 0.0
+    i_prev_r = 0.0
+    n = ref_m.shape[0]
+    for k in range(n):
+        t = k * lp.period
+        x_m = qpos[lp.qadr_m]
+        th = qpos[lp.qadr_r]
+        if not (abs(x_m) <= lp.xlim_m):
+            status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = 1, t, x_m
+            return k
+        if not (abs(th) <= lp.thlim):
+            status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = 2, t, th
+            return k
+        c_m = encoder_count(x_m, lp.res_m, 0.0)
+        c_r = encoder_count(th, lp.res_r, 0.0)
+        xe_m = c_m * cp.res_m
+        xe_r = r * c_r * cp.res_r
+        v_m = pseudo_derivative(xe_m, cs[ctl.CS_X_M], cs[ctl.CS_V_M], cp.pd_a, cp.pd_c)
+        v_r = pseudo_derivative(xe_r, cs[ctl.CS_X_R], cs[ctl.CS_V_R], cp.pd_a, cp.pd_c)
+        cs[ctl.CS_X_M] = xe_m
+        cs[ctl.CS_X_R] = xe_r
+        cs[ctl.CS_V_M] = v_m
+        cs[ctl.CS_V_R] = v_r
+        fdis_m = observer_step(cs, ctl.CS_DOB_M, cs[ctl.CS_I_M], v_m, 0.0, cp.mn_m, cp.kn_m, cp.g_d, cp.dob_a,
+                               cp.dob_b)
+        fdis_r = observer_step(cs, ctl.CS_DOB_R, cs[ctl.CS_I_R], v_r, 0.0, cp.mn_r, cp.kn_r, cp.g_d, cp.dob_a,
+                               cp.dob_b)
+        a_m = kp * (ref_m[k] - xe_m) + kd * (vref_m[k] - v_m)
+        a_r = kp * (ref_r[k] - xe_r) + kd * (vref_r[k] - v_r)
+        i_m = ctl._clip((cp.mn_m * a_m + fdis_m) / cp.kn_m, cp.ilim_m)
+        i_r = ctl._clip((cp.mn_r * a_r + fdis_r) / cp.kn_r, cp.ilim_r)
+        cs[ctl.CS_I_M] = i_m
+        cs[ctl.CS_I_R] = i_r
+        counts_m[k] = c_m
+        counts_r[k] = c_r
+        iref_m[k] = i_m
+        iref_r[k] = i_r
+        ctrl[lp.act_m] = amplifier_input(i_m, i_prev_m, lp.delayed)
+        ctrl[lp.act_r] = amplifier_input(i_r, i_prev_r, lp.delayed)
+        i_prev_m = i_m
+        i_prev_r = i_r
+        for j in range(lp.n_sub):
+            ts = t + j * lp.h
+            plt.plant_forces(pp, op, ts, qpos[lp.qadr_m], qvel[lp.dadr_m], qpos[lp.qadr_r], qvel[lp.dadr_r],
+                             qpos[lp.qadr_p], qvel[lp.dadr_p], xbar, 0.0, pf)
+            qfrc[lp.dadr_m] = pf[plt.PF_F_H]
+            qfrc[lp.dadr_r] = pf[plt.PF_TAU_R]
+            qfrc[lp.dadr_p] = pf[plt.PF_Q_P]
+            ctrl[lp.act_p] = 0.0
+            physics_step(mh, dh)
+    return n
+
+
+_KERNEL = None
+
+
+def _kernel():
+    """identification_loop compiled by numba (cached on disk), or None without numba / JIT."""
+    global _KERNEL
+    from . import fastloop
+    if _KERNEL is None and fastloop.available():
+        from numba import njit
+
+        @njit(cache=True, nogil=True)
+        def kernel(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m, vref_m, ref_r, vref_r,
+                   kp, kd, cs, pf, counts_m, counts_r, iref_m, iref_r, status):
+            return identification_loop(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m,
+                                       vref_m, ref_r, vref_r, kp, kd, cs, pf, counts_m, counts_r, iref_m,
+                                       iref_r, status)
+        _KERNEL = kernel
+    return _KERNEL
+
+
+def rig_scenario(sc):
+    """The scenario as the identification rig: hand removed, surface flat and out of reach."""
+    r = sc["replica.arm_radius"]
+    return sc.with_overrides({
+        "operator.model": "constant_force", "operator.force": 0.0,
+        "surface.kind": "flat", "replica.initial_gap": 0.9 * r,  # contact would need sin(theta) > 0.9
+        "platform.start": "time", "platform.start_time": 0.0, "analysis.settle_time": 0.0,
+        "master.position_noise": 0.0, "replica.position_noise": 0.0,
+    })
+
+
+def record(sc, engine: str = "auto"):
+    """Run the program on the scenario's rig. Returns (setup, program, counts_m, counts_r, iref_m, iref_r)."""
+    from .api import resolve_engine
+    rig = rig_scenario(sc)
+    setup0 = simulate.prepare(rig.with_overrides({"duration": 1.0}))
+    prog = program(setup0.period, setup0.info.arm_radius)
+    n = prog.x_m.size
+    setup = simulate.prepare(rig.with_overrides({"duration": n * setup0.period}))
+    data = mujoco.MjData(setup.model)
+    cs = ctl.initial_state()
+    pf = np.zeros(plt.PF_SIZE)
+    out = [np.zeros(n) for _ in range(4)]
+    status = np.zeros(simulate.ST_SIZE)
+    args = (data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act, setup.cp, setup.pp, setup.op,
+            setup.lp, prog.x_m, prog.v_m, prog.x_r, prog.v_r, KP, KD, cs, pf, *out, status)
+    kernel = _kernel() if resolve_engine(engine) == "compiled" else None
+    if kernel is not None:
+        kernel(setup.model._address, data._address, *args)
+    else:
+        identification_loop(setup.model, data, *args)
+    simulate.finish(setup, data, np.zeros((1, 1)), np.zeros(1), status)  # divergence -> SimulationDiverged
+    return setup, prog, out
+
+
+def _segment_means(setup, counts, iref, first, last, axis):
+    """(force K_fn I_ref - M_n dv/T (N), velocity (m/s), mean cos theta) over a segment's steady part."""
+    cp = setup.cp
+    T = setup.period
+    a = first + int(round(SETTLE / T))
+    if last - a < 10:
+        raise ValueError("segment too short for its settle time")
+    if axis == "master":
+        x = counts[a:last] * cp.res_m
+        kn, mn = cp.kn_m, cp.mn_m
+        c = np.ones_like(x)
+    else:
+        th = counts[a:last] * cp.res_r
+        x = cp.radius * th
+        kn, mn = cp.kn_r, cp.mn_r
+        c = np.cos(th)
+    dur = (last - a) * T
+    v_start = (x[5] - x[0]) / (5 * T)
+    v_end = (x[-1] - x[-6]) / (5 * T)
+    f = kn * np.mean(iref[a - 1:last - 1]) - mn * (v_end - v_start) / dur  # I_ref(k-1) acted over period k
+    return f, (x[-1] - x[0]) / ((last - 1 - a) * T), float(np.mean(c))
+
+
+def identify(sc, engine: str = "auto") -> Dict[str, Tuple[float, float]]:
+    """Identified f_error model of a scenario's rig: {overlay key: (value, 1-sigma uncertainty)}.
+
+    Values are in terms of the nominal force constants (module docstring); negative estimates are
+    kept as measured (the overlay clips them at 0 when written).
+    """
+    setup, prog, (cm, cr, im, ir) = record(sc, engine)
+    cp = setup.cp
+    counts = {"master": cm, "replica": cr}
+    irefs = {"master": im, "replica": ir}
+    means = {}
+    for axis, kind, a, b, label in prog.segments:
+        means.setdefault((axis, kind), []).append((label, *_segment_means(setup, counts[axis], irefs[axis], a,
+                                                                          b, axis)))
+    out: Dict[str, Tuple[float, float]] = {}
+    # Quantisation floor of a mean force: the current reference moves in steps of the PD's response to one
+    # count, K_fn... its mean over a segment of N periods is good to about (M_n kp res) / sqrt(N); the
+    # velocity to res / T_seg. Both are far below the fit residuals in practice; kept as a floor.
+    holds = means.get(("replica", "hold"), [])
+    fq_r = cp.mn_r * KP * cp.radius * cp.res_r
+    if holds:
+        f = np.array([h[1] for h in holds])
+        c = np.array([h[3] for h in holds])
+        fp = 0.5 * (f[0::2] + f[1::2])  # each pair: from below, from above
+        cpair = 0.5 * (c[0::2] + c[1::2])
+        fg = float(-np.dot(fp, cpair) / np.dot(cpair, cpair))
+        spread = float(np.max(np.abs(f[0::2] - f[1::2]))) / 2.0
+        resid = fp + fg * cpair
+        sigma = math.sqrt(max(np.sum(resid**2) / max(len(fp) - 1, 1), 0.0) / np.dot(cpair, cpair))
+        out["replica.model_gravity_force"] = (fg, max(sigma, spread / math.sqrt(len(fp)), fq_r))
+    else:
+        fg = 0.0
+    for axis, fq in (("master", cp.mn_m * KP * cp.res_m), ("replica", fq_r)):
+        sw = means[(axis, "sweep")]
+        f = np.array([s[1] for s in sw])
+        v = np.array([s[2] for s in sw])
+        c = np.array([s[3] for s in sw])
+        y = f + (fg * c if axis == "replica" else 0.0)
+        A = np.column_stack([v, np.sign(v)])
+        coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+        resid = y - A @ coef
+        dof = max(len(y) - 2, 1)
+        cov = np.linalg.inv(A.T @ A) * (np.sum(resid**2) / dof)
+        sig = np.sqrt(np.maximum(np.diag(cov), 0.0))
+        vmin = min(SWEEP_SPEEDS)
+        out[f"{axis}.model_viscous_friction"] = (float(coef[0]), float(max(sig[0], fq / vmin)))
+        out[f"{axis}.model_coulomb_friction"] = (float(coef[1]), float(max(sig[1], fq)))
+    return out
+
+
+def overlay_yaml(result: Dict[str, Tuple[float, float]], source: str) -> str:
+    """The identified values as an overlay file (model keys only; uncertainties as comments)."""
+    lines = [f"# hapamp identify: f_error model identified on the rig of {source}",
+             "# from encoder counts and current references only (hand removed, no contact).",
+             "# Values are in terms of the nominal force constants K_fn: each is the true value times",
+             "# K_fn / K_f (a force-constant error stays a gain of the RFOB). +- is one standard uncertainty.",
+             "# Apply with: hapamp run SCENARIO --overlay THIS_FILE"]
+    sections: Dict[str, List[str]] = {}
+    for key, (value, sigma) in result.items():
+        section, leaf = key.split(".")
+        shown = max(value, 0.0)
+        note = "" if value >= 0.0 else f" (measured {value:.6g}, clipped at 0)"
+        sections.setdefault(section, []).append(
+            f"  {leaf}: {shown!r}  # +- {sigma:.3g} {MODEL_KEYS[key]}{note}")
+    for section in ("master", "replica"):
+        if section in sections:
+            lines.append(f"{section}:")
+            lines += sections[section]
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,127 @@
+"""`hapamp identify` and `--overlay`: the f_error model identified as a lab would, from counts and currents.
+
+What the identification can promise (identify.py): each value is the true one times K_fn / K_f (the lab
+knows only the nominal force constant), up to its stated 1-sigma uncertainty, which holds the
+least-squares errors, the holds' approach difference (stiction) and a quantisation floor. So the
+test bound is |identified - (K_fn/K_f) true| <= 3 sigma, and, seen from the truth,
+|identified - true| <= |1 - K_fn/K_f| true + 3 sigma.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import MINIMAL_YAML, make_scenario
+from hapamp_sim import analysis, api, identify
+from hapamp_sim.cli import main
+from hapamp_sim.scenario import load_scenario, yaml_load
+
+TRUTH = dict(replica__mass=0.15, replica__viscous_friction=1.0, replica__coulomb_friction=0.05,
+             master__viscous_friction=2.0, master__coulomb_friction=0.1,
+             replica__force_constant=8.87 * 1.05, master__force_constant=24.0 * 0.95)
+
+
+def true_value(sc, key):
+    side, leaf = key.split(".")
+    if leaf == "model_gravity_force":
+        return sc["replica.mass"] * sc["physics.gravity"] * sc["replica.com_distance"] / sc["replica.arm_radius"]
+    return sc[f"{side}.{leaf[len('model_'):]}"]
+
+
+def test_identify_recovers_friction_and_gravity_in_nominal_force_constant_terms():
+    sc = make_scenario(**TRUTH)
+    res = identify.identify(sc)
+    assert set(res) == set(identify.MODEL_KEYS)
+    for key, (value, sigma) in res.items():
+        side = key.split(".")[0]
+        kr = sc[f"{side}.nominal_force_constant"] / sc[f"{side}.force_constant"]
+        true = true_value(sc, key)
+        assert sigma > 0 and math.isfinite(sigma)
+        assert abs(value - kr * true) <= 3 * sigma, (key, value, kr * true, sigma)
+        assert abs(value - true) <= abs(1 - kr) * true + 3 * sigma
+    # the force-constant error is visible as such: the replica gravity reads 1/1.05 of the true one
+    fg, sg = res["replica.model_gravity_force"]
+    assert abs(fg - true_value(sc, "replica.model_gravity_force")) > 0.03 * fg
+
+
+def test_identify_reads_counts_and_currents_only(monkeypatch):
+    """The analysis sees only what record() returns: counts and current references (and the program)."""
+    sc = make_scenario(**TRUTH)
+    setup, prog, (cm, cr, im, ir) = identify.record(sc)
+    assert np.all(cm == np.floor(cm)) and np.all(cr == np.floor(cr))
+    assert cm.size == prog.x_m.size
+    # the tip never reached the surface: far above it, on a flat profile
+    rig = identify.rig_scenario(sc)
+    assert rig["surface.kind"] == "flat" and rig["operator.force"] == 0.0
+    assert np.max(np.abs(cr * setup.cp.res_r)) < math.asin(0.9)
+
+
+def test_identify_cli_overlay_then_run_has_small_force_bias(tmp_path, capsys):
+    scen = tmp_path / "s.yaml"
+    scen.write_text(MINIMAL_YAML)
+    sets = ["replica.mass=0.15", "replica.viscous_friction=1.0", "replica.coulomb_friction=0.05",
+            "master.viscous_friction=2.0"]
+    out = tmp_path / "model.yaml"
+    args = []
+    for s in sets:
+        args += ["--set", s]
+    assert main(["identify", str(scen), *args, "--out", str(out)]) == 0
+    overlay = yaml_load(out.read_text())
+    assert set(overlay) == {"master", "replica"}
+    sigma = {}
+    for line in out.read_text().splitlines():
+        if "# +-" in line:
+            sigma[line.split(":")[0].strip()] = float(line.split("# +-")[1].split()[0])
+    run_sets = sets + ["duration=5", "platform.start=time", "platform.start_time=0.5", "analysis.settle_time=1",
+                       "surface.wavelength=3e-3"]
+    plain = load_scenario(scen, run_sets)
+    ident = load_scenario(scen, run_sets, overlays=[out])
+    assert ident["replica.model_gravity_force"] == overlay["replica"]["model_gravity_force"]
+    res_plain = api.run(plain).summary
+    res_ident = api.run(ident).summary
+    # nominal model: the replica under-reads by the heavier arm, (0.15 - 0.106) g l_c / r = 0.216 N
+    assert res_plain["force_bias"]["replica"] == pytest.approx(-0.044 * 9.81 * 0.5, abs=0.01)
+    # identified model: what is left is the identification error, <= 3 sigma of each term
+    # (gravity at cos(theta) <= 1, viscous at the window's mean speed <= max |v| ~ 1e-2 m/s, Coulomb)
+    bound = 3 * (sigma["model_gravity_force"] + sigma["model_viscous_friction"] * 1e-2
+                 + sigma["model_coulomb_friction"]) + 1e-3
+    assert abs(res_ident["force_bias"]["replica"]) <= bound
+    assert abs(res_ident["force_bias"]["replica"]) < 0.1 * abs(res_plain["force_bias"]["replica"])
+
+
+@pytest.mark.parametrize("text, what", [
+    ("replica:\n  mass: 0.2\n", "replica.mass: an overlay holds model keys only"),
+    ("duration: 3\n", "duration: an overlay holds model keys only"),
+    ("replica:\n  model_gravity_force: -1\n", "must be >= 0"),
+    ("replica:\n  model_gravity_force: 1e308\n", "must be <= 1e+06"),
+    ("master:\n  model_viscous_friction: abc\n", "expected a number"),
+    ("- 1\n", "expected"),
+])
+def test_bad_overlay_exits_2_naming_key_and_file(tmp_path, capsys, text, what):
+    scen = tmp_path / "s.yaml"
+    scen.write_text(MINIMAL_YAML)
+    ov = tmp_path / "ov.yaml"
+    ov.write_text(text)
+    for cmd in ("validate", "run"):
+        assert main([cmd, str(scen), "--overlay", str(ov)]) == 2
+        err = capsys.readouterr().err.strip()
+        assert len(err.splitlines()) == 1 and what in err and "ov.yaml" in err, err
+
+
+def test_overlay_order_file_then_overlay_then_set(tmp_path):
+    scen = tmp_path / "s.yaml"
+    scen.write_text(MINIMAL_YAML)
+    ov = tmp_path / "ov.yaml"
+    ov.write_text("replica:\n  model_coulomb_friction: 0.02\n  model_gravity_force: 0.4\n")
+    sc = load_scenario(scen, ["replica.model_gravity_force=0.3"], overlays=[ov])
+    assert sc["replica.model_coulomb_friction"] == 0.02  # overlay over the file's default
+    assert sc["replica.model_gravity_force"] == 0.3  # --set over the overlay
+
+
+def test_identify_out_errors_exit_2(tmp_path, capsys):
+    scen = tmp_path / "s.yaml"
+    scen.write_text(MINIMAL_YAML)
+    assert main(["identify", str(scen), "--out", str(tmp_path)]) == 2
+    assert main(["identify", str(scen), "--out", str(tmp_path / "no" / "x.yaml")]) == 2
+    assert main(["identify", str(scen), "--set", "replica.mass=-1", "--out", str(tmp_path / "x.yaml")]) == 2
+    assert not (tmp_path / "x.yaml").exists()
