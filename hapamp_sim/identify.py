@@ -199,6 +199,14 @@ def _kernel():
             return identification_loop(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m,
                                        vref_m, ref_r, vref_r, kp, kd, cs, pf, counts_m, counts_r, iref_m,
                                        iref_r, status)
+        # As fastloop's kernel: numba keys its disk cache on this file's timestamp only; extend the key
+        # with the digest of every compiled-in source (the kernel modules and this one).
+        cache_file = getattr(getattr(kernel, "_cache", None), "_cache_file", None)
+        if cache_file is not None and hasattr(cache_file, "_source_stamp"):
+            import hashlib
+            from pathlib import Path
+            own = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
+            cache_file._source_stamp = (cache_file._source_stamp, fastloop.SOURCES_DIGEST, own)
         _KERNEL = kernel
     return _KERNEL
 
