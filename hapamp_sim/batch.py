@@ -825,20 +825,21 @@ def _failed_doc(case: Case, rec: Dict[str, Any], sweep: Sweep) -> Dict[str, Any]
 
 def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], workers: Optional[int] = None,
               scheduler: Optional[str] = None, engine: str = "auto", progress: str = "auto",
-              dry_run: bool = False, runner: Runner = run_case, stream=None) -> BatchResult:
+              dry_run: bool = False, runner: Runner = run_case, stream=None, overlays=()) -> BatchResult:
     """Run every case of a sweep file into `out`; see the module docstring.
 
     sweep: a sweep file path or a loaded Sweep. workers: local pool size (default: the
     available cores); scheduler: a Dask scheduler address (tcp://HOST:PORT) or scheduler
     JSON file instead of the local pool. progress: "auto" (a bar on a terminal, lines
     otherwise), "bar", "lines" or "none". dry_run: expand and report, run and write
-    nothing. runner: the per-case function (picklable; default run_case).
+    nothing. runner: the per-case function (picklable; default run_case). overlays: overlay
+    files applied to the sweep's base (`--overlay`, sweep.load_sweep).
 
     Raises ScenarioError for a bad sweep file and BatchUsageError for bad arguments, both
     before anything is written; KeyboardInterrupt after writing the results so far.
     """
     stream = stream or sys.stderr
-    sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep)
+    sw = sweep if isinstance(sweep, Sweep) else load_sweep(sweep, overlays)
     if workers is not None and workers < 1:
         raise BatchUsageError(f"--workers must be >= 1, got {workers}")
     if scheduler is not None and workers is not None:
@@ -1018,6 +1019,9 @@ def add_arguments(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
                    help="closed loop of every case (as for hapamp run)")
     p.add_argument("--progress", choices=("auto", "bar", "lines", "none"), default="auto",
                    help="progress display on stderr: a bar on a terminal, plain lines otherwise (auto)")
+    p.add_argument("--overlay", action="append", default=[], metavar="FILE.yaml",
+                   help="model keys (e.g. from `hapamp identify`) applied to the base scenario after its file, "
+                        "before set/grid/cases; may repeat")
     p.add_argument("--dry-run", action="store_true",
                    help="list the cases (id, to run / done / invalid) and exit; runs and writes nothing")
     return p
@@ -1026,7 +1030,7 @@ def add_arguments(p: argparse.ArgumentParser) -> argparse.ArgumentParser:
 def cli_main(args: argparse.Namespace) -> int:
     """`hapamp batch` with parsed arguments; returns the exit status (errors propagate as exceptions)."""
     res = run_batch(args.sweep, args.out, workers=args.workers, scheduler=args.scheduler, engine=args.engine,
-                    progress=args.progress, dry_run=args.dry_run)
+                    progress=args.progress, dry_run=args.dry_run, overlays=getattr(args, "overlay", ()))
     c = res.counts
     if args.dry_run:
         return 1 if c["failed"] else 0

@@ -682,6 +682,15 @@ def read_overlay(path: Union[str, Path]) -> Dict[str, Tuple[Any, str]]:
         if key not in OVERLAY_KEYS:
             raise ScenarioError(str(path), key, "an overlay holds model keys only ("
                                 + ", ".join(OVERLAY_KEYS) + ")" + (f" ({where})" if where else ""))
+        value = items[key][0]
+        if value is None and KEY_BY_PATH[key].default is None:
+            continue  # null: the derived (nominal) value
+        try:  # each value checked here, so the message names the overlay file
+            if value is None:
+                raise ValueError("no value given")
+            _check_bounds(KEY_BY_PATH[key], _coerce(KEY_BY_PATH[key], value))
+        except ValueError as e:
+            raise ScenarioError(str(path), key, str(e) + (f" ({where})" if where else "")) from None
     return {k: (v, f"{where} of overlay {path}" if where else f"overlay {path}") for k, (v, where) in items.items()}
 
 

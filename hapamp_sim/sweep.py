@@ -282,8 +282,11 @@ def _grid_axes(file: str, grid: Any, set_keys: Mapping[str, Any]) -> List[Tuple[
     return axes
 
 
-def load_sweep(path: Union[str, Path]) -> Sweep:
-    """Read and check a sweep file; raises ScenarioError(file, key, message) for any problem of the file."""
+def load_sweep(path: Union[str, Path], overlays=()) -> Sweep:
+    """Read and check a sweep file; raises ScenarioError(file, key, message) for any problem of the file.
+
+    overlays: overlay files (model keys only, `--overlay`), applied to the base after its file,
+    before the sweep's set, grid and cases."""
     path = Path(path)
     file = str(path)
     text, data = _read_sweep_yaml(path)
@@ -326,6 +329,12 @@ def load_sweep(path: Union[str, Path]) -> Sweep:
     base_items = _read_file(base_path)
     for k, (v, where) in base_items.items():
         _check_value(str(base_path), k, k, v)
+    for overlay in overlays or ():
+        from .scenario import read_overlay
+        ov_items = read_overlay(overlay)
+        for k, (v, where) in ov_items.items():
+            _check_value(str(overlay), k, k, v)
+        base_items.update(ov_items)
 
     set_ov = _flatten(file, "set", data.get("set"))
     axes = _grid_axes(file, data.get("grid"), set_ov)

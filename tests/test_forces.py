@@ -71,6 +71,11 @@ def closed_form(sc, sig, side):
     pred_mean = (kr * (np.mean(f_true + fric_true - Fg * c) + M * (v[-1] - v[0]) / Tw)
                  - np.mean(fric_model - Fgm * c_enc) - (y[-1] - y[0]) / (gr * Tw))
     eps = (np.ptp(y) * T + np.ptp(f_true) * T + kr * M * 2 * np.max(np.abs(a)) * T) / Tw
+    # Coulomb friction is F_c sgn(v) in the truth and F_cm tanh(v_est / v_c) in the model only away from
+    # rest: near a reversal (|v| < 3 v_c, where tanh is 1 to 0.5 %, MuJoCo's soft friction constraint
+    # holds the joint at ~1e-5 m/s) either may take any value in [-F_c, F_c].
+    slow = np.mean(np.abs(v) < 3 * COULOMB_VELOCITY) + np.mean(np.abs(v_est) < 3 * COULOMB_VELOCITY)
+    eps += 2 * (kr * Fc + Fcm) * slow
     # texture component at the surface frequency
     fs = analysis.sample_rate(t)
     f0 = sc["platform.velocity"] / sc["surface.wavelength"]
@@ -98,6 +103,9 @@ CASES = {
     "masses": dict(replica__mass=0.212, master__mass=1.2),
     "force_constants": dict(replica__force_constant=8.87 * 1.1, master__force_constant=24.0 * 0.9),
     "viscous": dict(replica__viscous_friction=2.0, master__viscous_friction=3.0),
+    "coulomb": dict(replica__coulomb_friction=0.05, master__coulomb_friction=0.1),
+    "coulomb_modelled": dict(replica__coulomb_friction=0.05, master__coulomb_friction=0.1,
+                             replica__model_coulomb_friction=0.05, master__model_coulomb_friction=0.1),
 }
 
 

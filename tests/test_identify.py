@@ -44,7 +44,7 @@ def test_identify_recovers_friction_and_gravity_in_nominal_force_constant_terms(
     assert abs(fg - true_value(sc, "replica.model_gravity_force")) > 0.03 * fg
 
 
-def test_identify_reads_counts_and_currents_only(monkeypatch):
+def test_identify_reads_counts_and_currents_only():
     """The analysis sees only what record() returns: counts and current references (and the program)."""
     sc = make_scenario(**TRUTH)
     setup, prog, (cm, cr, im, ir) = identify.record(sc)
@@ -125,3 +125,23 @@ def test_identify_out_errors_exit_2(tmp_path, capsys):
     assert main(["identify", str(scen), "--out", str(tmp_path / "no" / "x.yaml")]) == 2
     assert main(["identify", str(scen), "--set", "replica.mass=-1", "--out", str(tmp_path / "x.yaml")]) == 2
     assert not (tmp_path / "x.yaml").exists()
+
+
+def test_batch_overlay_applies_to_the_base_and_is_checked(tmp_path, capsys):
+    scen = tmp_path / "s.yaml"
+    scen.write_text(MINIMAL_YAML)
+    sweep = tmp_path / "sw.yaml"
+    sweep.write_text("base: s.yaml\ngrid:\n  replica.mass: [0.106, 0.15]\n")
+    ov = tmp_path / "ov.yaml"
+    ov.write_text("replica:\n  model_gravity_force: 0.7\n")
+    from hapamp_sim import batch
+    from hapamp_sim.sweep import expand, load_sweep
+    cases = expand(load_sweep(sweep, [ov]))
+    assert [c.scenario["replica.model_gravity_force"] for c in cases] == [0.7, 0.7]
+    assert main(["batch", str(sweep), "--dry-run", "--overlay", str(ov)]) == 0
+    capsys.readouterr()
+    ov.write_text("replica:\n  mass: 0.2\n")
+    assert main(["batch", str(sweep), "--dry-run", "--overlay", str(ov)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "ov.yaml" in err and "replica.mass" in err
+    assert batch  # imported for the CLI path
