@@ -284,9 +284,10 @@ def identify(sc, engine: str = "auto") -> Dict[str, Tuple[float, float]]:
         means.setdefault((axis, kind), []).append((label, *_segment_means(setup, counts[axis], irefs[axis], a,
                                                                           b, axis)))
     out: Dict[str, Tuple[float, float]] = {}
-    # Quantisation floor of a mean force: the current reference moves in steps of the PD's response to one
-    # count, K_fn... its mean over a segment of N periods is good to about (M_n kp res) / sqrt(N); the
-    # velocity to res / T_seg. Both are far below the fit residuals in practice; kept as a floor.
+    # Quantisation floor of a mean force: one encoder count moves the current reference by the PD's
+    # proportional response, M_n KP res (N, before the DOB); a segment's mean is taken to be good to that
+    # (conservative: averaging over N periods would divide it by ~sqrt(N)), and a viscous coefficient to
+    # that over the slowest sweep speed. The fit residuals are usually larger; this is the floor.
     holds = means.get(("replica", "hold"), [])
     fq_r = cp.mn_r * KP * cp.radius * cp.res_r
     if holds:

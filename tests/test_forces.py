@@ -154,3 +154,14 @@ def test_controller_knows_only_nominal_and_model_values():
     cp2 = simulate.prepare(sc.with_overrides({"replica.model_gravity_force": 0.3,
                                               "master.model_viscous_friction": 1.5})).cp
     assert (cp2.grav_r, cp2.visc_m) == (0.3, 1.5)
+
+
+def test_report_md_shows_force_bias_and_gain(tmp_path):
+    from hapamp_sim import report
+    sc, sig = run(**CASES["masses"])
+    summ = analysis.summarize(sig, sc.data)
+    text = report.write_report_md(tmp_path, summ, sc.data).read_text()
+    row = next(line for line in text.splitlines() if line.startswith("| force bias"))
+    assert f"{summ['force_bias']['replica']:.4g} N" in row and f"{summ['force_bias']['master']:.4g} N" in row
+    row = next(line for line in text.splitlines() if line.startswith("| force gain"))
+    assert f"{summ['force_gain']['master']:.4g}" in row
