@@ -124,10 +124,11 @@ def program(period: float, radius: float) -> Program:
 
 @jitable
 def identification_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m, vref_m, ref_r, vref_r,
-                        kp, kd, cs, pf, counts_m, counts_r, iref_m, iref_r, status):
+                        kp, kd, noise_m, noise_r, cs, pf, counts_m, counts_r, iref_m, iref_r, status):
     """The lab's experiment: robust PD position control of both axes along the references (m, m/s per
     period), recording encoder counts and current references. Same blocks as controllers.controller_step;
-    the operator and the platform are idle (op: zero force). status as simulate.closed_loop's."""
+    the operator and the platform are idle (op: zero force). noise_m/r: the scenario's
+    sensor noise per period. status as simulate.closed_loop's."""
     r = lp.radius
     xbar = qpos[lp.qadr_m]
     i_prev_m = 0.0
@@ -143,8 +144,8 @@ def identification_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref
         if not (abs(th) <= lp.thlim):
             status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = 2, t, th
             return k
-        c_m = encoder_count(x_m, lp.res_m, 0.0)
-        c_r = encoder_count(th, lp.res_r, 0.0)
+        c_m = encoder_count(x_m, lp.res_m, noise_m[k])
+        c_r = encoder_count(th, lp.res_r, noise_r[k])
         xe_m = c_m * cp.res_m
         xe_r = r * c_r * cp.res_r
         v_m = pseudo_derivative(xe_m, cs[ctl.CS_X_M], cs[ctl.CS_V_M], cp.pd_a, cp.pd_c)
@@ -195,10 +196,10 @@ def _kernel():
 
         @njit(cache=True, nogil=True)
         def kernel(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m, vref_m, ref_r, vref_r,
-                   kp, kd, cs, pf, counts_m, counts_r, iref_m, iref_r, status):
+                   kp, kd, noise_m, noise_r, cs, pf, counts_m, counts_r, iref_m, iref_r, status):
             return identification_loop(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m,
-                                       vref_m, ref_r, vref_r, kp, kd, cs, pf, counts_m, counts_r, iref_m,
-                                       iref_r, status)
+                                       vref_m, ref_r, vref_r, kp, kd, noise_m, noise_r, cs, pf, counts_m,
+                                       counts_r, iref_m, iref_r, status)
         # As fastloop's kernel: numba keys its disk cache on this file's timestamp only; extend the key
         # with the digest of every compiled-in source (the kernel modules and this one).
         cache_file = getattr(getattr(kernel, "_cache", None), "_cache_file", None)
@@ -218,16 +219,20 @@ def rig_scenario(sc):
         "operator.model": "constant_force", "operator.force": 0.0,
         "surface.kind": "flat", "replica.initial_gap": 0.9 * r,  # contact would need sin(theta) > 0.9
         "platform.start": "time", "platform.start_time": 0.0, "analysis.settle_time": 0.0,
-        "master.position_noise": 0.0, "replica.position_noise": 0.0,
     })
 
 
-def record(sc, engine: str = "auto"):
-    """Run the program on the scenario's rig. Returns (setup, program, counts_m, counts_r, iref_m, iref_r)."""
+def record(sc, engine: str = "auto", periods=None):
+    """Run the program on the scenario's rig: (setup, program, [counts_m, counts_r, iref_m, iref_r]).
+
+    engine: as for `api.run` (compiled and reference give the same arrays); periods: only the
+    program's first so many control periods (tests), default all."""
     from .api import resolve_engine
     rig = rig_scenario(sc)
     setup0 = simulate.prepare(rig.with_overrides({"duration": 1.0}))
     prog = program(setup0.period, setup0.info.arm_radius)
+    if periods is not None:
+        prog = Program(*(a[:periods] for a in prog[:4]), [s for s in prog.segments if s[3] <= periods])
     n = prog.x_m.size
     setup = simulate.prepare(rig.with_overrides({"duration": n * setup0.period}))
     data = mujoco.MjData(setup.model)
@@ -236,7 +241,8 @@ def record(sc, engine: str = "auto"):
     out = [np.zeros(n) for _ in range(4)]
     status = np.zeros(simulate.ST_SIZE)
     args = (data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act, setup.cp, setup.pp, setup.op,
-            setup.lp, prog.x_m, prog.v_m, prog.x_r, prog.v_r, KP, KD, cs, pf, *out, status)
+            setup.lp, prog.x_m, prog.v_m, prog.x_r, prog.v_r, KP, KD, setup.noise_m, setup.noise_r, cs, pf, *out,
+            status)
     kernel = _kernel() if resolve_engine(engine) == "compiled" else None
     if kernel is not None:
         kernel(setup.model._address, data._address, *args)

@@ -145,3 +145,22 @@ def test_batch_overlay_applies_to_the_base_and_is_checked(tmp_path, capsys):
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "ov.yaml" in err and "replica.mass" in err
     assert batch  # imported for the CLI path
+
+
+def test_identification_compiled_and_reference_paths_agree_bit_for_bit():
+    sc = make_scenario(replica__coulomb_friction=0.05, master__viscous_friction=2.0, replica__position_noise=4e-6,
+                       master__position_noise=2e-7, seed=3)
+    _, _, a = identify.record(sc, "compiled", periods=3000)
+    _, _, b = identify.record(sc, "reference", periods=3000)
+    for x, y in zip(a, b):
+        np.testing.assert_array_equal(x, y)
+    assert np.any(a[3] != 0.0)
+
+
+def test_identify_with_sensor_noise_stays_within_its_bound():
+    kw = dict(TRUTH, replica__position_noise=4e-6, master__position_noise=2e-7, seed=5)
+    sc = make_scenario(**kw)
+    for key, (value, sigma) in identify.identify(sc).items():
+        side = key.split(".")[0]
+        kr = sc[f"{side}.nominal_force_constant"] / sc[f"{side}.force_constant"]
+        assert abs(value - kr * true_value(sc, key)) <= 3 * sigma, (key, value, kr * true_value(sc, key), sigma)
