@@ -356,12 +356,10 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
     "replica.mass": lambda f: f["replica.nominal_mass"],
     "master.force_constant": lambda f: f["master.nominal_force_constant"],
     "replica.force_constant": lambda f: f["replica.nominal_force_constant"],
-    "master.model_viscous_friction": lambda f: f["master.viscous_friction"],
-    "master.model_coulomb_friction": lambda f: f["master.coulomb_friction"],
-    "replica.model_viscous_friction": lambda f: f["replica.viscous_friction"],
-    "replica.model_coulomb_friction": lambda f: f["replica.coulomb_friction"],
-    # Arm gravity as a tip-equivalent force at theta = 0: m g l_c / r (N).
-    "replica.model_gravity_force": lambda f: (f["replica.mass"] * f["physics.gravity"]
+    # Arm gravity as a tip-equivalent force at theta = 0: M_nr g l_c / r (N), of the nominal arm:
+    # the controller knows the nominal model, never the true mass (a sweep of replica.mass must
+    # not hand the observer the truth). The model friction keys default to 0 (schema.py).
+    "replica.model_gravity_force": lambda f: (f["replica.nominal_mass"] * f["physics.gravity"]
                                               * f["replica.com_distance"] / f["replica.arm_radius"]),
     # MuJoCo contact must be stiff at the step's time scale (default 0.02 s sinks the tip ~0.1 mm).
     "contact.solref_timeconst": lambda f: 2.0 * f["timestep"],
@@ -672,14 +670,41 @@ def _scalar(value: Any) -> str:
     return text
 
 
-def load_scenario(path: Union[str, Path], overrides: Overrides = None) -> Scenario:
+#: Keys an overlay file (`--overlay`, as written by `hapamp identify`) may hold: the f_error model only.
+OVERLAY_KEYS = tuple(k.path for k in KEYS if k.path.rsplit(".", 1)[-1].startswith("model_"))
+
+
+def read_overlay(path: Union[str, Path]) -> Dict[str, Tuple[Any, str]]:
+    """Read an overlay file: a scenario fragment holding `OVERLAY_KEYS` only (ScenarioError naming it)."""
+    path = Path(path)
+    items = _read_file(path)
+    for key, (_, where) in items.items():
+        if key not in OVERLAY_KEYS:
+            raise ScenarioError(str(path), key, "an overlay holds model keys only ("
+                                + ", ".join(OVERLAY_KEYS) + ")" + (f" ({where})" if where else ""))
+        value = items[key][0]
+        if value is None and KEY_BY_PATH[key].default is None:
+            continue  # null: the derived (nominal) value
+        try:  # each value checked here, so the message names the overlay file
+            if value is None:
+                raise ValueError("no value given")
+            _check_bounds(KEY_BY_PATH[key], _coerce(KEY_BY_PATH[key], value))
+        except ValueError as e:
+            raise ScenarioError(str(path), key, str(e) + (f" ({where})" if where else "")) from None
+    return {k: (v, f"{where} of overlay {path}" if where else f"overlay {path}") for k, (v, where) in items.items()}
+
+
+def load_scenario(path: Union[str, Path], overrides: Overrides = None, overlays: Iterable = ()) -> Scenario:
     """Load, validate and resolve a scenario file.
 
-    path: the YAML file. overrides: {dotted_key: value}, or ["KEY=VALUE", ...]
-    as from ``--set`` (values parsed as YAML; the last repeat wins).
+    path: the YAML file. overlays: overlay files (model keys only), applied after the file in order.
+    overrides: {dotted_key: value}, or ["KEY=VALUE", ...] as from ``--set`` (values parsed as YAML;
+    the last repeat wins), applied last.
     Raises ScenarioError(file, dotted_key, message) for any bad input.
     """
     path = Path(path)
     items = _read_file(path)
+    for overlay in overlays or ():
+        items.update(read_overlay(overlay))
     items.update(parse_overrides(overrides, str(path)))
     return Scenario._build(items, str(path))
