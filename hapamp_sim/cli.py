@@ -165,9 +165,16 @@ def _cmd_identify(args) -> int:
     if not (out.parent if str(out.parent) else Path(".")).is_dir():
         raise _UsageError(f"{out}: folder {out.parent} does not exist")
     sc = _load(args)  # checked before simulating
+    try:  # and that the folder takes a file (as _write_atomic will need), before the 10 s of simulation
+        tempfile.TemporaryFile(dir=out.parent if str(out.parent) else Path(".")).close()
+    except OSError as e:
+        raise _UsageError(f"{out}: cannot write: {e.strerror or e}") from None
     from . import identify
     text = identify.overlay_yaml(identify.identify(sc), args.scenario)
-    _write_atomic(out, text)
+    try:
+        _write_atomic(out, text)
+    except OSError as e:
+        raise _UsageError(f"{out}: cannot write: {e.strerror or e}") from None
     print(text, end="")
     return 0
 

@@ -18,12 +18,15 @@ times K_fn / K_f. That is what the RFOB needs: it computes K_fn I_ref - f_error,
 identified model the RFOB reads (K_fn / K_f) f_true, a pure gain error with no offset (the force-
 constant error cannot be identified without a force reference; it stays a gain).
 
-Estimates, per segment over its steady part (after SETTLE s): f = mean(K_fn I_ref) - M_n dv/T (the
-encoder velocity's change over the part), v = (x_end - x_start) / T from counts, cos theta from counts.
+Estimates, per segment over its steady part (after SETTLE s; _segment): f = the trapezoid-weighted mean
+of K_fn I_ref minus M_n dv / T_w, the velocities at the ends from counts over half the part each,
+v = the same weighted mean velocity from counts, cos theta from counts. The segment is refused
+(IdentificationError) if the current reference reached its limit, a sweep's speed is off its program by
+more than 10 %, or a hold stands off its reference by more than 10 % of the approach.
 Gravity: F_g = -sum(f c) / sum(c^2) over the hold pairs' means (each pair averages the two
 approaches, which cancels a symmetric stiction). Friction: f + F_g cos theta = B v + F_c sgn v over
-the sweeps, least squares. Uncertainties (1 sigma): the least-squares standard errors, with the
-holds' approach difference and the quantisation of the mean current and velocity as a floor.
+the sweeps, least squares. Uncertainties (1 sigma): the least-squares standard errors from the
+scatter of the means plus the quantisation floors carried through the fit.
 """
 from __future__ import annotations
 
@@ -39,6 +42,9 @@ from . import simulate
 from .actuators import amplifier_input
 from .jit import HAVE_NUMBA, jitable, physics_step
 from .observers import observer_step
+from .errors import SimulationError
+from .schema import KEY_BY_PATH
+from .scenario import OVERLAY_KEYS, _check_bounds
 from .sensors import encoder_count, pseudo_derivative
 
 SETTLE = 0.15  # s of each segment left out (the position loop's transient)
@@ -252,27 +258,118 @@ def record(sc, engine: str = "auto", periods=None):
     return setup, prog, out
 
 
-def _segment_means(setup, counts, iref, first, last, axis):
-    """(force K_fn I_ref - M_n dv/T (N), velocity (m/s), mean cos theta) over a segment's steady part."""
-    cp = setup.cp
-    T = setup.period
+class IdentificationError(SimulationError):
+    """The rig could not run the program (an axis saturated or did not follow), or a result is unusable."""
+
+
+def _segment(cp, T, counts, iref, xref, vref, first, last, axis, kind, label):
+    """(force (N), velocity (m/s), cos theta, force floor (N), velocity floor (m/s)) over a segment's
+    steady part, after checking that the axis followed its program there (IdentificationError if not).
+
+    The steady part has n samples x[0..n-1] (counts, tip-equivalent) and, over period j, the force
+    K_fn I_ref(j-1) (the amplifier's one-period delay). Over any D consecutive periods from s,
+    sum(F) T = M (v(s+D) - v(s)) + friction + gravity, exactly. Averaged over L start points s = 0..L-1
+    (L + D = n - 1) the force is weighted by a trapezoid w and the velocities become the means over the
+    first and last L periods, (x[L] - x[0]) / (L T) and (x[n-1] - x[D]) / (L T): both from counts, each
+    off by less than res / (L T) (a count floors the position: error in (-res, 0]). So the inertia
+    correction M_n dv / (D T) is good to M_n 2 res / (L D T^2), the force floor; the weighted mean
+    velocity, mean over s of (x[s+D] - x[s]) / (D T), to res / (D T), the velocity floor.
+    """
     a = first + int(round(SETTLE / T))
-    if last - a < 10:
-        raise ValueError("segment too short for its settle time")
+    n = last - a
+    if n < 20:
+        raise IdentificationError(f"{axis} {label}: segment too short for its settle time")
     if axis == "master":
-        x = counts[a:last] * cp.res_m
-        kn, mn = cp.kn_m, cp.mn_m
-        c = np.ones_like(x)
+        res, kn, mn, ilim = cp.res_m, cp.kn_m, cp.mn_m, cp.ilim_m
+        x = counts[a:last] * res
+        c = np.ones(n)
     else:
+        res, kn, mn, ilim = cp.radius * cp.res_r, cp.kn_r, cp.mn_r, cp.ilim_r
         th = counts[a:last] * cp.res_r
         x = cp.radius * th
-        kn, mn = cp.kn_r, cp.mn_r
         c = np.cos(th)
-    dur = (last - a) * T
-    v_start = (x[5] - x[0]) / (5 * T)
-    v_end = (x[-1] - x[-6]) / (5 * T)
-    f = kn * np.mean(iref[a - 1:last - 1]) - mn * (v_end - v_start) / dur  # I_ref(k-1) acted over period k
-    return f, (x[-1] - x[0]) / ((last - 1 - a) * T), float(np.mean(c))
+    i = iref[a - 1:last - 1]
+    if np.max(np.abs(i)) >= ilim:
+        raise IdentificationError(
+            f"{axis} {label}: the current reference reached its limit {ilim:g} A; the axis cannot follow the "
+            "identification program (friction or gravity beyond what the motor gives?)")
+    L = (n - 1) // 2
+    D = n - 1 - L
+    w = np.convolve(np.ones(D), np.ones(L)) / (L * D)  # trapezoid over periods 0 .. n-3
+    dv = ((x[n - 1] - x[D]) - (x[L] - x[0])) / (L * T)
+    f = kn * float(np.dot(w, i[:n - 2])) - mn * dv / (D * T)
+    v = float(np.mean(x[D:D + L] - x[:L])) / (D * T)
+    cw = float(np.dot(w, c[:n - 2]))
+    v_prog = float(np.mean(vref[a:last]))
+    if kind == "sweep":
+        if not abs(v - v_prog) <= 0.1 * abs(v_prog):
+            raise IdentificationError(
+                f"{axis} {label}: measured {v:.4g} m/s against the programmed {v_prog:.4g} m/s (more than 10 % "
+                "off): the axis did not follow its sweep (friction too large, or the encoder too coarse)")
+    else:
+        # the holds resolve gravity only if the arm stands where programmed, to well within the approach
+        off = float(np.mean(x) - np.mean(xref[a:last]))
+        if not abs(off) <= 0.1 * APPROACH * cp.radius:
+            raise IdentificationError(
+                f"{axis} {label}: held {off:.3g} m from its reference (more than 10 % of the {APPROACH:g} rad "
+                "approach): the arm did not reach its hold (gravity too large, or the encoder too coarse)")
+    return f, v, cw, 2 * mn * res / (L * D * T * T), res / (D * T)
+
+
+def analyse(cp, period: float, prog: Program, counts_m, counts_r, iref_m, iref_r) -> Dict[str, Tuple[float, float]]:
+    """The identification from what the lab recorded: {overlay key: (value, 1-sigma uncertainty)}.
+
+    cp: the controller's parameters (nominal masses and force constants, encoder resolutions, current
+    limits); period (s); prog: the program run; counts and current references (A) per period. Nothing
+    else of the rig is used. Raises IdentificationError where the rig did not follow the program.
+    """
+    counts = {"master": counts_m, "replica": counts_r}
+    irefs = {"master": iref_m, "replica": iref_r}
+    refs = {"master": (prog.x_m, prog.v_m), "replica": (prog.x_r, prog.v_r)}
+    means = {}
+    for axis, kind, a, b, label in prog.segments:
+        means.setdefault((axis, kind), []).append(
+            _segment(cp, period, counts[axis], irefs[axis], *refs[axis], a, b, axis, kind, label))
+    out: Dict[str, Tuple[float, float]] = {}
+    # Uncertainties: the least-squares standard error from the scatter of the fitted means, plus the
+    # quantisation floors of _segment carried through the fit (|pinv| times the floors: a bound).
+    holds = means.get(("replica", "hold"), [])
+    fg = sg = 0.0
+    if holds:
+        f, _, c, fq, _ = (np.array(col) for col in zip(*holds))
+        fp = 0.5 * (f[0::2] + f[1::2])  # each pair: from below, from above (cancels a symmetric stiction)
+        cpair = 0.5 * (c[0::2] + c[1::2])
+        qpair = 0.5 * (fq[0::2] + fq[1::2])
+        fg = float(-np.dot(fp, cpair) / np.dot(cpair, cpair))
+        resid = fp + fg * cpair
+        sigma = math.sqrt(np.sum(resid**2) / max(len(fp) - 1, 1) / np.dot(cpair, cpair))
+        # cos(theta) from counts: off by at most |sin theta| res_r per sample
+        qc = abs(fg) * math.sin(max(abs(t) for t in HOLD_ANGLES) + APPROACH) * cp.res_r / float(np.min(cpair))
+        sg = sigma + float(np.dot(np.abs(cpair), qpair) / np.dot(cpair, cpair)) + qc
+        out["replica.model_gravity_force"] = (fg, sg)
+    for axis in ("master", "replica"):
+        f, v, c, fq, vq = (np.array(col) for col in zip(*means[(axis, "sweep")]))
+        y = f + (fg * c if axis == "replica" else 0.0)
+        A = np.column_stack([v, np.sign(v)])
+        if np.linalg.matrix_rank(A) < 2:
+            raise IdentificationError(f"{axis}: the sweeps cannot separate viscous from Coulomb friction")
+        coef, *_ = np.linalg.lstsq(A, y, rcond=None)
+        resid = y - A @ coef
+        cov = np.linalg.inv(A.T @ A) * (np.sum(resid**2) / max(len(y) - 2, 1))
+        sig = np.sqrt(np.maximum(np.diag(cov), 0.0))
+        # floor of each sweep's y: its force floor, the gravity's uncertainty there, B times the velocity floor
+        qy = fq + (sg * np.abs(c) if axis == "replica" else 0.0) + abs(coef[0]) * vq
+        floor = np.abs(np.linalg.pinv(A)) @ qy
+        out[f"{axis}.model_viscous_friction"] = (float(coef[0]), float(sig[0] + floor[0]))
+        out[f"{axis}.model_coulomb_friction"] = (float(coef[1]), float(sig[1] + floor[1]))
+    for key, (value, sigma) in out.items():  # what `--overlay` would refuse, refused here
+        try:
+            if not (math.isfinite(value) and math.isfinite(sigma)):
+                raise ValueError(f"not finite ({value!r} +- {sigma!r})")
+            _check_bounds(KEY_BY_PATH[key], max(value, 0.0))
+        except ValueError as e:
+            raise IdentificationError(f"{key}: identified value unusable: {e}") from None
+    return out
 
 
 def identify(sc, engine: str = "auto") -> Dict[str, Tuple[float, float]]:
@@ -281,49 +378,8 @@ def identify(sc, engine: str = "auto") -> Dict[str, Tuple[float, float]]:
     Values are in terms of the nominal force constants (module docstring); negative estimates are
     kept as measured (the overlay clips them at 0 when written).
     """
-    setup, prog, (cm, cr, im, ir) = record(sc, engine)
-    cp = setup.cp
-    counts = {"master": cm, "replica": cr}
-    irefs = {"master": im, "replica": ir}
-    means = {}
-    for axis, kind, a, b, label in prog.segments:
-        means.setdefault((axis, kind), []).append((label, *_segment_means(setup, counts[axis], irefs[axis], a,
-                                                                          b, axis)))
-    out: Dict[str, Tuple[float, float]] = {}
-    # Quantisation floor of a mean force: one encoder count moves the current reference by the PD's
-    # proportional response, M_n KP res (N, before the DOB); a segment's mean is taken to be good to that
-    # (conservative: averaging over N periods would divide it by ~sqrt(N)), and a viscous coefficient to
-    # that over the slowest sweep speed. The fit residuals are usually larger; this is the floor.
-    holds = means.get(("replica", "hold"), [])
-    fq_r = cp.mn_r * KP * cp.radius * cp.res_r
-    if holds:
-        f = np.array([h[1] for h in holds])
-        c = np.array([h[3] for h in holds])
-        fp = 0.5 * (f[0::2] + f[1::2])  # each pair: from below, from above
-        cpair = 0.5 * (c[0::2] + c[1::2])
-        fg = float(-np.dot(fp, cpair) / np.dot(cpair, cpair))
-        spread = float(np.max(np.abs(f[0::2] - f[1::2]))) / 2.0
-        resid = fp + fg * cpair
-        sigma = math.sqrt(max(np.sum(resid**2) / max(len(fp) - 1, 1), 0.0) / np.dot(cpair, cpair))
-        out["replica.model_gravity_force"] = (fg, max(sigma, spread / math.sqrt(len(fp)), fq_r))
-    else:
-        fg = 0.0
-    for axis, fq in (("master", cp.mn_m * KP * cp.res_m), ("replica", fq_r)):
-        sw = means[(axis, "sweep")]
-        f = np.array([s[1] for s in sw])
-        v = np.array([s[2] for s in sw])
-        c = np.array([s[3] for s in sw])
-        y = f + (fg * c if axis == "replica" else 0.0)
-        A = np.column_stack([v, np.sign(v)])
-        coef, *_ = np.linalg.lstsq(A, y, rcond=None)
-        resid = y - A @ coef
-        dof = max(len(y) - 2, 1)
-        cov = np.linalg.inv(A.T @ A) * (np.sum(resid**2) / dof)
-        sig = np.sqrt(np.maximum(np.diag(cov), 0.0))
-        vmin = min(SWEEP_SPEEDS)
-        out[f"{axis}.model_viscous_friction"] = (float(coef[0]), float(max(sig[0], fq / vmin)))
-        out[f"{axis}.model_coulomb_friction"] = (float(coef[1]), float(max(sig[1], fq)))
-    return out
+    setup, prog, recorded = record(sc, engine)
+    return analyse(setup.cp, setup.period, prog, *recorded)
 
 
 def overlay_yaml(result: Dict[str, Tuple[float, float]], source: str) -> str:

@@ -1,10 +1,11 @@
 """`hapamp identify` and `--overlay`: the f_error model identified as a lab would, from counts and currents.
 
 What the identification can promise (identify.py): each value is the true one times K_fn / K_f (the lab
-knows only the nominal force constant), up to its stated 1-sigma uncertainty, which holds the
-least-squares errors, the holds' approach difference (stiction) and a quantisation floor. So the
-test bound is |identified - (K_fn/K_f) true| <= 3 sigma, and, seen from the truth,
-|identified - true| <= |1 - K_fn/K_f| true + 3 sigma.
+knows only the nominal force constant), up to its stated 1-sigma uncertainty: the least-squares
+standard error from the scatter of the segment means (stiction shows there) plus the quantisation
+floor of the segment means carried through the fit. So the test bound is
+|identified - (K_fn/K_f) true| <= 3 sigma, and, seen from the truth,
+|identified - true| <= |1 - K_fn/K_f| true + 3 sigma. Where the rig cannot follow its program it refuses.
 """
 import math
 
@@ -31,7 +32,7 @@ def true_value(sc, key):
 def test_identify_recovers_friction_and_gravity_in_nominal_force_constant_terms():
     sc = make_scenario(**TRUTH)
     res = identify.identify(sc)
-    assert set(res) == set(identify.MODEL_KEYS)
+    assert set(res) == set(identify.OVERLAY_KEYS)
     for key, (value, sigma) in res.items():
         side = key.split(".")[0]
         kr = sc[f"{side}.nominal_force_constant"] / sc[f"{side}.force_constant"]
@@ -44,16 +45,89 @@ def test_identify_recovers_friction_and_gravity_in_nominal_force_constant_terms(
     assert abs(fg - true_value(sc, "replica.model_gravity_force")) > 0.03 * fg
 
 
-def test_identify_reads_counts_and_currents_only():
-    """The analysis sees only what record() returns: counts and current references (and the program)."""
+@pytest.fixture(scope="module")
+def recorded():
     sc = make_scenario(**TRUTH)
-    setup, prog, (cm, cr, im, ir) = identify.record(sc)
-    assert np.all(cm == np.floor(cm)) and np.all(cr == np.floor(cr))
-    assert cm.size == prog.x_m.size
-    # the tip never reached the surface: far above it, on a flat profile
-    rig = identify.rig_scenario(sc)
-    assert rig["surface.kind"] == "flat" and rig["operator.force"] == 0.0
-    assert np.max(np.abs(cr * setup.cp.res_r)) < math.asin(0.9)
+    setup, prog, arrays = identify.record(sc)
+    return sc, setup, prog, arrays
+
+
+def test_identify_analysis_sees_counts_currents_and_the_controllers_parameters_only(recorded, tmp_path):
+    """The analysis is a function of what the lab has: the controller's parameters (nominal values), the
+    period, the program, and the logged counts and current references, here read back from a file."""
+    sc, setup, prog, arrays = recorded
+    np.savez(tmp_path / "log.npz", *arrays)
+    with np.load(tmp_path / "log.npz") as z:
+        logged = [z[f"arr_{i}"] for i in range(4)]
+    res = identify.analyse(setup.cp, setup.period, prog, *logged)
+    assert res == identify.analyse(setup.cp, setup.period, prog, *arrays)
+    kr = sc["replica.nominal_force_constant"] / sc["replica.force_constant"]
+    fg, sg = res["replica.model_gravity_force"]
+    assert abs(fg - kr * true_value(sc, "replica.model_gravity_force")) <= 3 * sg
+    # and it uses them: the same currents read as 10 % stronger give a 10 % larger gravity
+    res2 = identify.analyse(setup.cp, setup.period, prog, logged[0], logged[1], logged[2], 1.1 * logged[3])
+    assert res2["replica.model_gravity_force"][0] == pytest.approx(1.1 * fg, rel=1e-9)
+
+
+def _segment(prog, axis, kind, word):
+    return next((a, b) for ax, k, a, b, label in prog.segments if ax == axis and k == kind and word in label)
+
+
+def test_analysis_refuses_a_sweep_or_hold_the_axis_did_not_follow(recorded):
+    sc, setup, prog, (cm, cr, im, ir) = recorded
+    a, b = _segment(prog, "master", "sweep", "+0.03")
+    stuck = cm.copy()
+    stuck[a:b] = cm[a]  # the axis stood still through its sweep
+    with pytest.raises(identify.IdentificationError, match="master sweep .* did not follow"):
+        identify.analyse(setup.cp, setup.period, prog, stuck, cr, im, ir)
+    a, b = _segment(prog, "replica", "hold", "+0.15")
+    off = cr.copy()
+    off[a:b] += int(round(0.2 * identify.APPROACH / setup.cp.res_r))  # stood 20 % of the approach away
+    with pytest.raises(identify.IdentificationError, match="replica hold .* did not reach"):
+        identify.analyse(setup.cp, setup.period, prog, cm, off, im, ir)
+    sat = im.copy()
+    a, b = _segment(prog, "master", "sweep", "-0.01")
+    sat[b - 2] = -setup.cp.ilim_m  # one period at the limit in the steady part
+    with pytest.raises(identify.IdentificationError, match="master sweep .* reached its limit"):
+        identify.analyse(setup.cp, setup.period, prog, cm, cr, sat, ir)
+
+
+def test_analysis_refuses_values_the_overlay_would_refuse(recorded):
+    sc, setup, prog, (cm, cr, im, ir) = recorded
+    cp = setup.cp._replace(ilim_m=1e300)
+    with pytest.raises(identify.IdentificationError, match="master.model_viscous_friction: .*must be <= 1e"):
+        identify.analyse(cp, setup.period, prog, cm, cr, 1e8 * im, ir)
+    nan = ir.copy()
+    nan[:] = np.nan
+    with pytest.raises(identify.IdentificationError):
+        identify.analyse(setup.cp, setup.period, prog, cm, cr, im, nan)
+
+
+@pytest.mark.parametrize("sets", [["master.coulomb_friction=500"],  # the motor gives at most 5 A * 24 = 120 N
+                                  ["master.coulomb_friction=100", "master.current_limit=1e-4"],
+                                  ["master.coulomb_friction=1", "master.current_limit=1e-3"]])
+def test_identify_cli_refuses_an_axis_that_cannot_follow(tmp_path, capsys, sets):
+    scen = tmp_path / "s.yaml"
+    scen.write_text(MINIMAL_YAML)
+    out = tmp_path / "m.yaml"
+    args = [x for s in sets for x in ("--set", s)]
+    assert main(["identify", str(scen), *args, "--out", str(out)]) == 1
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "master sweep" in err and "limit" in err, err
+    assert not out.exists() and list(tmp_path.iterdir()) == [scen]
+
+
+def test_identify_without_coulomb_friction_is_bounded_by_quantisation():
+    """With no stiction the holds' pair means scatter only by quantisation: the gravity bound comes down to
+    the floor, so a 0.1 % gravity error would fail it."""
+    sc = make_scenario(**dict(TRUTH, replica__coulomb_friction=0.0, master__coulomb_friction=0.0))
+    res = identify.identify(sc)
+    for key, (value, sigma) in res.items():
+        side = key.split(".")[0]
+        kr = sc[f"{side}.nominal_force_constant"] / sc[f"{side}.force_constant"]
+        assert abs(value - kr * true_value(sc, key)) <= 3 * sigma, (key, value, kr * true_value(sc, key), sigma)
+    fg, sg = res["replica.model_gravity_force"]
+    assert 3 * sg < 1e-3 * fg
 
 
 def test_identify_cli_overlay_then_run_has_small_force_bias(tmp_path, capsys):
@@ -68,25 +142,36 @@ def test_identify_cli_overlay_then_run_has_small_force_bias(tmp_path, capsys):
     assert main(["identify", str(scen), *args, "--out", str(out)]) == 0
     overlay = yaml_load(out.read_text())
     assert set(overlay) == {"master", "replica"}
-    sigma = {}
+    sigma_of, section = {}, None
     for line in out.read_text().splitlines():
+        if line.endswith(":") and not line.startswith(" "):
+            section = line[:-1]
         if "# +-" in line:
-            sigma[line.split(":")[0].strip()] = float(line.split("# +-")[1].split()[0])
+            sigma_of.setdefault(section, {})[line.split(":")[0].strip()] = float(line.split("# +-")[1].split()[0])
     run_sets = sets + ["duration=5", "platform.start=time", "platform.start_time=0.5", "analysis.settle_time=1",
                        "surface.wavelength=3e-3"]
     plain = load_scenario(scen, run_sets)
     ident = load_scenario(scen, run_sets, overlays=[out])
     assert ident["replica.model_gravity_force"] == overlay["replica"]["model_gravity_force"]
+    fg_true = true_value(plain, "replica.model_gravity_force")
+    exact = load_scenario(scen, run_sets + [f"replica.model_gravity_force={fg_true!r}", "replica.model_viscous_friction=1.0",
+                                            "replica.model_coulomb_friction=0.05", "master.model_viscous_friction=2.0"])
     res_plain = api.run(plain).summary
-    res_ident = api.run(ident).summary
+    run_ident, run_exact = api.run(ident), api.run(exact)
     # nominal model: the replica under-reads by the heavier arm, (0.15 - 0.106) g l_c / r = 0.216 N
     assert res_plain["force_bias"]["replica"] == pytest.approx(-0.044 * 9.81 * 0.5, abs=0.01)
-    # identified model: what is left is the identification error, <= 3 sigma of each term
-    # (gravity at cos(theta) <= 1, viscous at the window's mean speed <= max |v| ~ 1e-2 m/s, Coulomb)
-    bound = 3 * (sigma["model_gravity_force"] + sigma["model_viscous_friction"] * 1e-2
-                 + sigma["model_coulomb_friction"]) + 1e-3
-    assert abs(res_ident["force_bias"]["replica"]) <= bound
-    assert abs(res_ident["force_bias"]["replica"]) < 0.1 * abs(res_plain["force_bias"]["replica"])
+    # identified model: against the run with the exact model (kr = 1 here), what is left is the
+    # identification error, <= 3 sigma of each term: gravity at |cos theta| <= 1, viscous at the
+    # observer's speed in the window, Coulomb at |tanh| <= 1.
+    for side, s in (("master", "m"), ("replica", "r")):
+        sig = run_ident.signals.window(run_ident.signals.meta["t_steady_start"])
+        vmax = float(np.max(np.abs(sig["v_" + s])))
+        sg = sigma_of[side]
+        bound = 3 * (sg.get("model_gravity_force", 0.0) + sg["model_viscous_friction"] * vmax + sg["model_coulomb_friction"])
+        diff = run_ident.summary["force_bias"][side] - run_exact.summary["force_bias"][side]
+        print(side, "bias identified - exact", diff, "bound", bound)
+        assert abs(diff) <= bound, (side, diff, bound)
+    assert abs(run_ident.summary["force_bias"]["replica"]) < 0.1 * abs(res_plain["force_bias"]["replica"])
 
 
 @pytest.mark.parametrize("text, what", [
@@ -124,6 +209,10 @@ def test_identify_out_errors_exit_2(tmp_path, capsys):
     assert main(["identify", str(scen), "--out", str(tmp_path)]) == 2
     assert main(["identify", str(scen), "--out", str(tmp_path / "no" / "x.yaml")]) == 2
     assert main(["identify", str(scen), "--set", "replica.mass=-1", "--out", str(tmp_path / "x.yaml")]) == 2
+    capsys.readouterr()
+    assert main(["identify", str(scen), "--out", "/proc/x.yaml"]) == 2  # refused before simulating
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and "/proc/x.yaml" in err and "cannot write" in err, err
     assert not (tmp_path / "x.yaml").exists()
 
 
