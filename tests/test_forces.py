@@ -71,11 +71,11 @@ def closed_form(sc, sig, side):
     pred_mean = (kr * (np.mean(f_true + fric_true - Fg * c) + M * (v[-1] - v[0]) / Tw)
                  - np.mean(fric_model - Fgm * c_enc) - (y[-1] - y[0]) / (gr * Tw))
     eps = (np.ptp(y) * T + np.ptp(f_true) * T + kr * M * 2 * np.max(np.abs(a)) * T) / Tw
-    # Coulomb friction is F_c sgn(v) in the truth and F_cm tanh(v_est / v_c) in the model only away from
-    # rest: near a reversal (|v| < 3 v_c, where tanh is 1 to 0.5 %, MuJoCo's soft friction constraint
-    # holds the joint at ~1e-5 m/s) either may take any value in [-F_c, F_c].
-    slow = np.mean(np.abs(v) < 3 * COULOMB_VELOCITY) + np.mean(np.abs(v_est) < 3 * COULOMB_VELOCITY)
-    eps += 2 * (kr * Fc + Fcm) * slow
+    # Coulomb friction is F_c sgn(v) in the truth only away from rest: near a reversal (|v| < 3 v_c; MuJoCo's
+    # soft friction constraint holds a stuck joint at ~1e-5 m/s) the true friction may take any value in
+    # [-F_c, F_c]. The model's F_cm tanh(v_est / v_c) is exact: it is what the RFOB computed from the logged v_est.
+    stick = np.abs(v) < 3 * COULOMB_VELOCITY
+    eps += 2 * kr * Fc * np.mean(stick)
     # texture component at the surface frequency
     fs = analysis.sample_rate(t)
     f0 = sc["platform.velocity"] / sc["surface.wavelength"]
@@ -114,7 +114,7 @@ def test_rfob_mean_and_gain_match_closed_form(case):
     sc, sig = run(**CASES[case])
     for side in ("master", "replica"):
         bias, pred, eps, g_meas, g_pred, tol = closed_form(sc, sig, side)
-        print(case, side, bias, pred, eps, g_meas, g_pred, tol)
+        print(case, side, "bias-pred", bias - pred, "eps", eps, "gain-pred", g_meas - g_pred, "tol", tol)
         assert abs(bias - pred) <= eps, (case, side, bias, pred, eps)
         assert abs(g_meas - g_pred) <= tol, (case, side, g_meas, g_pred, tol)
 
