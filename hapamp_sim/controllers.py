@@ -181,12 +181,9 @@ def _clip(x, lim):
 
 
 @jitable
-def controller_step(p, cs, count_m, count_r, out):
-    """One sampled control step from encoder counts to current references.
-
-    p: ControllerParams; cs: state array (CS_SIZE, updated in place);
-    count_m, count_r: encoder counts; out: output array (CO_SIZE) written in place.
-    """
+def sense_axes(p, cs, count_m, count_r):
+    """Encoder counts -> (x_m, x_r (m, tip-equivalent), theta (rad), v_m, v_r (m/s, pseudo-derivative),
+    fdis_m, fdis_r (N, DOB)); updates cs. Shared by controller_step and the identification rig."""
     x_m = count_m * p.res_m
     theta = count_r * p.res_r
     x_r = p.radius * theta
@@ -196,19 +193,38 @@ def controller_step(p, cs, count_m, count_r, out):
     cs[CS_X_R] = x_r
     cs[CS_V_M] = v_m
     cs[CS_V_R] = v_r
+    fdis_m = observer_step(cs, CS_DOB_M, cs[CS_I_M], v_m, 0.0, p.mn_m, p.kn_m, p.g_d, p.dob_a, p.dob_b)
+    fdis_r = observer_step(cs, CS_DOB_R, cs[CS_I_R], v_r, 0.0, p.mn_r, p.kn_r, p.g_d, p.dob_a, p.dob_b)
+    return x_m, x_r, theta, v_m, v_r, fdis_m, fdis_r
+
+
+@jitable
+def current_references(p, cs, a_m, a_r, fdis_m, fdis_r):
+    """Acceleration references (m/s^2) -> current references (A), I = (M_n a + F_dis) / K_fn clipped at the
+    limits; stored in cs as the next step's previous currents."""
+    i_m = _clip((p.mn_m * a_m + fdis_m) / p.kn_m, p.ilim_m)
+    i_r = _clip((p.mn_r * a_r + fdis_r) / p.kn_r, p.ilim_r)
+    cs[CS_I_M] = i_m
+    cs[CS_I_R] = i_r
+    return i_m, i_r
+
+
+@jitable
+def controller_step(p, cs, count_m, count_r, out):
+    """One sampled control step from encoder counts to current references.
+
+    p: ControllerParams; cs: state array (CS_SIZE, updated in place);
+    count_m, count_r: encoder counts; out: output array (CO_SIZE) written in place.
+    """
+    x_m, x_r, theta, v_m, v_r, fdis_m, fdis_r = sense_axes(p, cs, count_m, count_r)
     i_m_prev = cs[CS_I_M]
     i_r_prev = cs[CS_I_R]
-    fdis_m = observer_step(cs, CS_DOB_M, i_m_prev, v_m, 0.0, p.mn_m, p.kn_m, p.g_d, p.dob_a, p.dob_b)
-    fdis_r = observer_step(cs, CS_DOB_R, i_r_prev, v_r, 0.0, p.mn_r, p.kn_r, p.g_d, p.dob_a, p.dob_b)
     ferr_m = f_error_model(v_m, 0.0, p.visc_m, p.coul_m, 0.0)
     ferr_r = f_error_model(v_r, math.cos(theta), p.visc_r, p.coul_r, p.grav_r)
     f_m = observer_step(cs, CS_RFOB_M, i_m_prev, v_m, ferr_m, p.mn_m, p.kn_m, p.g_r, p.rfob_a, p.rfob_b)
     f_r = observer_step(cs, CS_RFOB_R, i_r_prev, v_r, ferr_r, p.mn_r, p.kn_r, p.g_r, p.rfob_a, p.rfob_b)
     a_m, a_r = control_law(p, x_m, x_r, v_m, v_r, f_m, f_r)
-    i_m = _clip((p.mn_m * a_m + fdis_m) / p.kn_m, p.ilim_m)
-    i_r = _clip((p.mn_r * a_r + fdis_r) / p.kn_r, p.ilim_r)
-    cs[CS_I_M] = i_m
-    cs[CS_I_R] = i_r
+    i_m, i_r = current_references(p, cs, a_m, a_r, fdis_m, fdis_r)
     out[CO_X_M] = x_m
     out[CO_X_R] = x_r
     out[CO_V_M] = v_m

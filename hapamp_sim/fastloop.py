@@ -58,6 +58,14 @@ def _sources_digest() -> str:
 # Digest of the kernel's sources as imported by this process (simulate imported them all).
 SOURCES_DIGEST = None
 
+
+def key_cache_on_sources(kernel, *extra: str) -> None:
+    """Extend a numba kernel's disk-cache key (numba's: the defining file's timestamp) with SOURCES_DIGEST
+    and extra digests (another module compiled in), so a process loads only kernels of its own sources."""
+    cache_file = getattr(getattr(kernel, "_cache", None), "_cache_file", None)
+    if cache_file is not None and hasattr(cache_file, "_source_stamp"):
+        cache_file._source_stamp = (cache_file._source_stamp, SOURCES_DIGEST, *extra)
+
 if HAVE_NUMBA:
     from numba import njit
 
@@ -69,12 +77,7 @@ if HAVE_NUMBA:
         return simulate.closed_loop(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
                                     noise_m, noise_r, cs, co, pf, log, t_log, status)
 
-    def _key_cache_on_sources() -> None:
-        cache_file = getattr(getattr(_kernel, "_cache", None), "_cache_file", None)
-        if cache_file is not None and hasattr(cache_file, "_source_stamp"):
-            cache_file._source_stamp = (cache_file._source_stamp, SOURCES_DIGEST)
-
-    _key_cache_on_sources()
+    key_cache_on_sources(_kernel)
 
 
 def run_compiled(setup: simulate.LoopSetup) -> simulate.LoopResult:

@@ -30,7 +30,9 @@ scatter of the means plus the quantisation floors carried through the fit.
 """
 from __future__ import annotations
 
+import hashlib
 import math
+from pathlib import Path
 from typing import Dict, List, NamedTuple, Tuple
 
 import mujoco
@@ -41,11 +43,10 @@ from . import plant as plt
 from . import simulate
 from .actuators import amplifier_input
 from .jit import HAVE_NUMBA, jitable, physics_step
-from .observers import observer_step
 from .errors import SimulationError
 from .schema import KEY_BY_PATH
 from .scenario import OVERLAY_KEYS, _check_bounds
-from .sensors import encoder_count, pseudo_derivative
+from .sensors import encoder_count
 
 SETTLE = 0.15  # s of each segment left out (the position loop's transient)
 HOLD_TIME = 0.4  # s
@@ -56,14 +57,6 @@ SWEEP_SPEEDS = (0.01, 0.03)  # m/s
 SWEEP_RANGE_M = 0.015  # m, master sweeps from -range to +range
 SWEEP_RANGE_R = 0.15  # rad, replica sweeps from -range to +range
 KP, KD = 3600.0, 120.0  # 1/s^2, 1/s: PD of the lab's position loop (60 rad/s, damping 1)
-
-# Overlay keys (the only keys `--overlay` accepts) and their units.
-MODEL_KEYS = {
-    "master.model_viscous_friction": "N s/m", "master.model_coulomb_friction": "N",
-    "replica.model_viscous_friction": "N s/m", "replica.model_coulomb_friction": "N",
-    "replica.model_gravity_force": "N",
-}
-
 
 class Program(NamedTuple):
     """Per control period: position references x_ref (m; replica tip-equivalent r theta), their velocities
@@ -145,31 +138,17 @@ def identification_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref
         x_m = qpos[lp.qadr_m]
         th = qpos[lp.qadr_r]
         if not (abs(x_m) <= lp.xlim_m):
-            status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = 1, t, x_m
+            status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = simulate.CODE_X_M, t, x_m
             return k
         if not (abs(th) <= lp.thlim):
-            status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = 2, t, th
+            status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = simulate.CODE_THETA, t, th
             return k
         c_m = encoder_count(x_m, lp.res_m, noise_m[k])
         c_r = encoder_count(th, lp.res_r, noise_r[k])
-        xe_m = c_m * cp.res_m
-        xe_r = r * c_r * cp.res_r
-        v_m = pseudo_derivative(xe_m, cs[ctl.CS_X_M], cs[ctl.CS_V_M], cp.pd_a, cp.pd_c)
-        v_r = pseudo_derivative(xe_r, cs[ctl.CS_X_R], cs[ctl.CS_V_R], cp.pd_a, cp.pd_c)
-        cs[ctl.CS_X_M] = xe_m
-        cs[ctl.CS_X_R] = xe_r
-        cs[ctl.CS_V_M] = v_m
-        cs[ctl.CS_V_R] = v_r
-        fdis_m = observer_step(cs, ctl.CS_DOB_M, cs[ctl.CS_I_M], v_m, 0.0, cp.mn_m, cp.kn_m, cp.g_d, cp.dob_a,
-                               cp.dob_b)
-        fdis_r = observer_step(cs, ctl.CS_DOB_R, cs[ctl.CS_I_R], v_r, 0.0, cp.mn_r, cp.kn_r, cp.g_d, cp.dob_a,
-                               cp.dob_b)
+        xe_m, xe_r, _, v_m, v_r, fdis_m, fdis_r = ctl.sense_axes(cp, cs, c_m, c_r)
         a_m = kp * (ref_m[k] - xe_m) + kd * (vref_m[k] - v_m)
         a_r = kp * (ref_r[k] - xe_r) + kd * (vref_r[k] - v_r)
-        i_m = ctl._clip((cp.mn_m * a_m + fdis_m) / cp.kn_m, cp.ilim_m)
-        i_r = ctl._clip((cp.mn_r * a_r + fdis_r) / cp.kn_r, cp.ilim_r)
-        cs[ctl.CS_I_M] = i_m
-        cs[ctl.CS_I_R] = i_r
+        i_m, i_r = ctl.current_references(cp, cs, a_m, a_r, fdis_m, fdis_r)
         counts_m[k] = c_m
         counts_r[k] = c_r
         iref_m[k] = i_m
@@ -206,14 +185,8 @@ def _kernel():
             return identification_loop(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m,
                                        vref_m, ref_r, vref_r, kp, kd, noise_m, noise_r, cs, pf, counts_m,
                                        counts_r, iref_m, iref_r, status)
-        # As fastloop's kernel: numba keys its disk cache on this file's timestamp only; extend the key
-        # with the digest of every compiled-in source (the kernel modules and this one).
-        cache_file = getattr(getattr(kernel, "_cache", None), "_cache_file", None)
-        if cache_file is not None and hasattr(cache_file, "_source_stamp"):
-            import hashlib
-            from pathlib import Path
-            own = hashlib.sha256(Path(__file__).read_bytes()).hexdigest()
-            cache_file._source_stamp = (cache_file._source_stamp, fastloop.SOURCES_DIGEST, own)
+        # As fastloop's kernel: the disk cache keyed on every compiled-in source, this module's too.
+        fastloop.key_cache_on_sources(kernel, hashlib.sha256(Path(__file__).read_bytes()).hexdigest())
         _KERNEL = kernel
     return _KERNEL
 
@@ -395,7 +368,7 @@ def overlay_yaml(result: Dict[str, Tuple[float, float]], source: str) -> str:
         shown = max(value, 0.0)
         note = "" if value >= 0.0 else f" (measured {value:.6g}, clipped at 0)"
         sections.setdefault(section, []).append(
-            f"  {leaf}: {shown!r}  # +- {sigma:.3g} {MODEL_KEYS[key]}{note}")
+            f"  {leaf}: {shown!r}  # +- {sigma:.3g} {KEY_BY_PATH[key].unit}{note}")
     for section in ("master", "replica"):
         if section in sections:
             lines.append(f"{section}:")
