@@ -71,10 +71,16 @@ def closed_form(sc, sig, side):
     pred_mean = (kr * (np.mean(f_true + fric_true - Fg * c) + M * (v[-1] - v[0]) / Tw)
                  - np.mean(fric_model - Fgm * c_enc) - (y[-1] - y[0]) / (gr * Tw))
     eps = (np.ptp(y) * T + np.ptp(f_true) * T + kr * M * 2 * np.max(np.abs(a)) * T) / Tw
-    # Coulomb friction is F_c sgn(v) in the truth only away from rest: near a reversal (|v| < 3 v_c; MuJoCo's
-    # soft friction constraint holds a stuck joint at ~1e-5 m/s) the true friction may take any value in
-    # [-F_c, F_c]. The model's F_cm tanh(v_est / v_c) is exact: it is what the RFOB computed from the logged v_est.
-    stick = np.abs(v) < 3 * COULOMB_VELOCITY
+    # Coulomb friction is F_c sgn(v) in the truth only where MuJoCo's friction constraint saturates; elsewhere
+    # (stuck, or reversing) it may take any value in [-F_c, F_c]. The model's F_cm tanh(v_est / v_c) is exact:
+    # it is what the RFOB computed from the logged v_est. The constraint's force is -d M (a_unc + b v)
+    # clipped at +-F_c (a_ref = -b v, b = 2 / (d_max tau), tau = 2 timesteps (model.py), impedance d = 0.9,
+    # d_max = 0.95: MuJoCo's default solimp; A = 1/M), with a_unc = a - f/M, |a_unc| <= |a| + F_c/M. So it
+    # is -F_c sgn(v) wherever b |v| >= max|a| + F_c/M + F_c/(d M); v here (central differences of the
+    # logged positions) is off the step's velocity by up to max|a| T.
+    amax = np.max(np.abs(a))
+    v_stick = (amax + Fc / M + Fc / (0.9 * M)) * (0.95 * 2 * sc["timestep"]) / 2 + amax * T
+    stick = np.abs(v) < v_stick
     eps += 2 * kr * Fc * np.mean(stick)
     # texture component at the surface frequency
     fs = analysis.sample_rate(t)
@@ -95,6 +101,11 @@ def closed_form(sc, sig, side):
     periods = (t[-1] - t[0]) * f0
     leak = 1.0 / (2 * math.pi * periods * (4 * periods**2 - 1))
     tol = (leak * (np.ptp(y) + kr * np.ptp(f_true)) + wj * T * sum(abs(q) for q in terms)) / abs(Ft)
+    # the stick samples' true friction, off F_c sgn(v) by up to 2 F_c each: at most (2 / sum(w)) sum_stick(w) 2 F_c
+    # in the Hann-weighted bin, plus the leakage of the linear trend the detrending takes out (an OLS line of a
+    # sequence bounded by 2 F_c stays within 2.5 times that: ptp <= 10 F_c), through the RFOB's low-pass
+    hann = analysis._hann(t.size)
+    tol += kr * abs(LP) * (2 * np.sum(hann[stick]) / np.sum(hann) * 2 * Fc + leak * 10 * Fc) / abs(Ft)
     return f_hat.mean() - f_true.mean(), pred_mean - f_true.mean(), eps, gain_meas, gain_pred, tol
 
 
@@ -116,6 +127,8 @@ def test_rfob_mean_and_gain_match_closed_form(case):
         bias, pred, eps, g_meas, g_pred, tol = closed_form(sc, sig, side)
         print(case, side, "bias-pred", bias - pred, "eps", eps, "gain-pred", g_meas - g_pred, "tol", tol)
         assert abs(bias - pred) <= eps, (case, side, bias, pred, eps)
+        # the check resolves an f_error error of 1 % of the 0.8 N pressing force, Coulomb cases included
+        assert abs(bias - pred) + eps < 0.01 * sc["controller.replica_force_reference"], (case, side, eps)
         assert abs(g_meas - g_pred) <= tol, (case, side, g_meas, g_pred, tol)
 
 
