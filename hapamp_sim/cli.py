@@ -141,12 +141,19 @@ def _cmd_run(args) -> int:
 
 
 def _write_atomic(path: Path, text: str) -> None:
-    """Write text to path through a temporary file in the same folder (never half-written)."""
+    """Write text to path through a temporary file in the same folder (never half-written).
+
+    A symlink is followed (its target is replaced, the link stays); the file gets the usual
+    0666-minus-umask mode, not mkstemp's 0600."""
+    path = Path(os.path.realpath(path)) if Path(path).is_symlink() else Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise _UsageError(f"{path}: folder {folder} does not exist")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(text)
         os.replace(tmp, path)

@@ -253,3 +253,22 @@ def test_identify_with_sensor_noise_stays_within_its_bound():
         side = key.split(".")[0]
         kr = sc[f"{side}.nominal_force_constant"] / sc[f"{side}.force_constant"]
         assert abs(value - kr * true_value(sc, key)) <= 3 * sigma, (key, value, kr * true_value(sc, key), sigma)
+
+
+def test_written_files_follow_a_symlink_and_get_the_umask_mode(tmp_path):
+    """cli._write_atomic (identify --out, model --out, keys --update): a symlinked --out stays a link to the
+    rewritten target, and the file is 0666 minus the umask, not mkstemp's private 0600."""
+    import os
+    import stat
+
+    from hapamp_sim import cli
+    target = tmp_path / "real.yaml"
+    target.write_text("old\n")
+    link = tmp_path / "link.yaml"
+    link.symlink_to(target)
+    cli._write_atomic(link, "new\n")
+    assert link.is_symlink() and target.read_text() == "new\n"
+    umask = os.umask(0)
+    os.umask(umask)
+    assert stat.S_IMODE(target.stat().st_mode) == 0o666 & ~umask
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["link.yaml", "real.yaml"]
