@@ -42,10 +42,10 @@ from . import controllers as ctl
 from . import plant as plt
 from . import simulate
 from .actuators import amplifier_input
-from .jit import HAVE_NUMBA, jitable, physics_step
+from .jit import jitable, physics_step
 from .errors import SimulationError
 from .schema import KEY_BY_PATH
-from .scenario import OVERLAY_KEYS, _check_bounds
+from .scenario import OVERLAY_KEYS, _check_bounds  # noqa: F401 (OVERLAY_KEYS: what identify writes)
 from .sensors import encoder_count
 
 SETTLE = 0.15  # s of each segment left out (the position loop's transient)

@@ -154,8 +154,9 @@ def test_identify_cli_overlay_then_run_has_small_force_bias(tmp_path, capsys):
     ident = load_scenario(scen, run_sets, overlays=[out])
     assert ident["replica.model_gravity_force"] == overlay["replica"]["model_gravity_force"]
     fg_true = true_value(plain, "replica.model_gravity_force")
-    exact = load_scenario(scen, run_sets + [f"replica.model_gravity_force={fg_true!r}", "replica.model_viscous_friction=1.0",
-                                            "replica.model_coulomb_friction=0.05", "master.model_viscous_friction=2.0"])
+    exact = load_scenario(scen, run_sets + [f"replica.model_gravity_force={fg_true!r}",
+                                            "replica.model_viscous_friction=1.0", "replica.model_coulomb_friction=0.05",
+                                            "master.model_viscous_friction=2.0"])
     res_plain = api.run(plain).summary
     run_ident, run_exact = api.run(ident), api.run(exact)
     # nominal model: the replica under-reads by the heavier arm, (0.15 - 0.106) g l_c / r = 0.216 N
@@ -167,7 +168,8 @@ def test_identify_cli_overlay_then_run_has_small_force_bias(tmp_path, capsys):
         sig = run_ident.signals.window(run_ident.signals.meta["t_steady_start"])
         vmax = float(np.max(np.abs(sig["v_" + s])))
         sg = sigma_of[side]
-        bound = 3 * (sg.get("model_gravity_force", 0.0) + sg["model_viscous_friction"] * vmax + sg["model_coulomb_friction"])
+        bound = 3 * (sg.get("model_gravity_force", 0.0) + sg["model_viscous_friction"] * vmax
+                     + sg["model_coulomb_friction"])
         diff = run_ident.summary["force_bias"][side] - run_exact.summary["force_bias"][side]
         print(side, "bias identified - exact", diff, "bound", bound)
         assert abs(diff) <= bound, (side, diff, bound)
@@ -244,6 +246,16 @@ def test_identification_compiled_and_reference_paths_agree_bit_for_bit():
     for x, y in zip(a, b):
         np.testing.assert_array_equal(x, y)
     assert np.any(a[3] != 0.0)
+
+
+def test_identify_with_coarse_encoders_stays_within_its_quantisation_floor():
+    """Encoders 30x coarser than the defaults: the quantisation floors grow with the resolution (identify._segment)
+    and still hold the error (the replica gravity is off by 5e-4 N here, 0.8 sigma)."""
+    sc = make_scenario(**dict(TRUTH, replica__encoder_resolution=3e-4, master__encoder_resolution=3e-6))
+    for key, (value, sigma) in identify.identify(sc).items():
+        side = key.split(".")[0]
+        kr = sc[f"{side}.nominal_force_constant"] / sc[f"{side}.force_constant"]
+        assert abs(value - kr * true_value(sc, key)) <= 3 * sigma, (key, value, kr * true_value(sc, key), sigma)
 
 
 def test_identify_with_sensor_noise_stays_within_its_bound():
