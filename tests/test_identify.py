@@ -249,7 +249,7 @@ def test_identification_compiled_and_reference_paths_agree_bit_for_bit():
 
 
 def test_identify_with_coarse_encoders_stays_within_its_quantisation_floor():
-    """Encoders 30x coarser than the defaults: the quantisation floors grow with the resolution (identify._segment)
+    """Encoders 30-50x coarser than the defaults: the quantisation floors grow with the resolution (identify._segment)
     and still hold the error (the replica gravity is off by 5e-4 N here, 0.8 sigma)."""
     sc = make_scenario(**dict(TRUTH, replica__encoder_resolution=3e-4, master__encoder_resolution=3e-6))
     for key, (value, sigma) in identify.identify(sc).items():
