@@ -151,12 +151,19 @@ def _cmd_run(args) -> int:
 
 
 def _write_atomic(path: Path, text: str) -> None:
-    """Write text to path through a temporary file in the same folder (never half-written)."""
+    """Write text to path through a temporary file in the same folder (never half-written).
+
+    A symlink is followed (its target is replaced, the link stays); the file gets the usual
+    0666-minus-umask mode, not mkstemp's 0600."""
+    path = Path(os.path.realpath(path)) if Path(path).is_symlink() else Path(path)
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise _UsageError(f"{path}: folder {folder} does not exist")
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
     try:
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)
         with os.fdopen(fd, "w", encoding="utf-8") as f:
             f.write(text)
         os.replace(tmp, path)
@@ -175,9 +182,16 @@ def _cmd_identify(args) -> int:
     if not (out.parent if str(out.parent) else Path(".")).is_dir():
         raise _UsageError(f"{out}: folder {out.parent} does not exist")
     sc = _load(args)  # checked before simulating
+    try:  # and that the folder takes a file (as _write_atomic will need), before the 10 s of simulation
+        tempfile.TemporaryFile(dir=out.parent if str(out.parent) else Path(".")).close()
+    except OSError as e:
+        raise _UsageError(f"{out}: cannot write: {e.strerror or e}") from None
     from . import identify
     text = identify.overlay_yaml(identify.identify(sc), args.scenario)
-    _write_atomic(out, text)
+    try:
+        _write_atomic(out, text)
+    except OSError as e:
+        raise _UsageError(f"{out}: cannot write: {e.strerror or e}") from None
     print(text, end="")
     return 0
 
