@@ -25,6 +25,7 @@ import difflib
 import math
 import numbers
 import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -58,22 +59,108 @@ _FLOAT_RE = re.compile(
 )
 
 
+_INT_TAG = "tag:yaml.org,2002:int"
+# Every plain scalar that YAML 1.1 or 1.2 reads as an integer, plus digits with a leading zero
+# (08, which 1.1 leaves a string): all resolve to int, and `YamlLoader.construct_yaml_int`
+# rejects the forms whose meaning differs between the two (octal 024, 0x10, 0b1, 0o7, 1:30).
+_INT_RE = re.compile(
+    r"""^(?:[-+]?0b[01_]+|[-+]?0x[0-9a-fA-F_]+|[-+]?0o[0-7_]+
+        |[-+]?[0-9][0-9_]*
+        |[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+)$""",
+    re.X,
+)
+
+
 def _with_float_resolver(resolvers: Dict[str, list]) -> Dict[str, list]:
-    """Copy of a resolver table with the float pattern replaced in place (order matters)."""
+    """Copy of a resolver table with the float and int patterns replaced in place (order matters)."""
     out = {}
+    swap = {_FLOAT_TAG: _FLOAT_RE, _INT_TAG: _INT_RE}
     for first, entries in resolvers.items():
-        out[first] = [(tag, _FLOAT_RE if tag == _FLOAT_TAG else rx) for tag, rx in entries]
+        out[first] = [(tag, swap.get(tag, rx)) for tag, rx in entries]
     for first in "-+0123456789.":
         entries = out.setdefault(first, [])
         if not any(tag == _FLOAT_TAG for tag, _ in entries):
             entries.insert(0, (_FLOAT_TAG, _FLOAT_RE))
+        if first != "." and not any(tag == _INT_TAG for tag, _ in entries):
+            entries.append((_INT_TAG, _INT_RE))
     return out
 
 
+#: Loader limits (scenario, sweep files and --set values): a file is at most MAX_FILE_BYTES,
+#: nested at most MAX_DEPTH collections deep, with at most MAX_NODES YAML nodes and aliases
+#: (a scenario has ~200, a large sweep a few thousand); an integer has at most MAX_INT_DIGITS.
+MAX_FILE_BYTES = 1 << 20
+MAX_DEPTH = 32
+MAX_NODES = 50_000
+MAX_INT_DIGITS = 400
+
+
+class NumberError(yaml.constructor.ConstructorError):
+    """A number that YAML 1.1 and 1.2 read differently (024, 0x10, 1:30), or one too large to read."""
+
+
 class YamlLoader(yaml.SafeLoader):
-    """SafeLoader that reads 5e-3, 1E4, 3e6, .5e-3 as floats."""
+    """SafeLoader that reads 5e-3, 1E4, 3e6, .5e-3 as floats, refuses YAML 1.1-only integers
+    (024, 0x10, 1:30) with a hint, and enforces the loader limits above."""
+
+    _depth = 0
+    _nodes = 0
+
+    def compose_node(self, parent, index):
+        # PyYAML composes recursively: bound the depth before Python's recursion limit does,
+        # and the node count so a huge list fails in about a second, not after minutes.
+        self._nodes += 1
+        if self._nodes > MAX_NODES:
+            raise yaml.composer.ComposerError(None, None, f"more than {MAX_NODES} YAML values (the loader's "
+                                              "limit)", self.peek_event().start_mark)
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise yaml.composer.ComposerError(None, None, f"nested deeper than {MAX_DEPTH} levels (the "
+                                                  "loader's limit)", self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def construct_yaml_int(self, node):
+        text = self.construct_scalar(node)
+        body = text.replace("_", "").lstrip("+-")
+        sign = -1 if text.startswith("-") else 1
+
+        def refuse(problem):
+            raise NumberError(None, None, problem, node.start_mark)
+
+        if len(body) > MAX_INT_DIGITS:
+            refuse(f"an integer of {len(body)} digits is too large (at most {MAX_INT_DIGITS} digits)")
+        if body[:2] in ("0x", "0b", "0o"):
+            try:
+                value = sign * int(body[2:], {"x": 16, "b": 2, "o": 8}[body[1]])
+            except ValueError:
+                refuse(f"{text}: not a number")
+            refuse(f"{text}: hexadecimal, binary and octal integers are not accepted (YAML 1.1 and 1.2 "
+                   f"differ); write {value}")
+        if ":" in body:
+            value = 0
+            for part in body.split(":"):
+                value = value * 60 + int(part)
+            refuse(f"{text}: YAML 1.1 reads this as a base-60 number ({sign * value}); write {sign * value}, "
+                   "or quote it if it is text")
+        if len(body) > 1 and body[0] == "0":
+            refuse(f"{text}: a leading zero is read as octal (or text) by YAML 1.1; write {sign * int(body)}, or quote it "
+                   "if it is text")
+        return sign * int(body)
+
+    def construct_yaml_float(self, node):
+        text = self.construct_scalar(node)
+        if ":" in text:
+            raise NumberError(
+                None, None, f"{text}: YAML 1.1 reads this as a base-60 number; write it in decimal, or quote it "
+                "if it is text", node.start_mark)
+        return super().construct_yaml_float(node)
 
 
+YamlLoader.add_constructor(_INT_TAG, YamlLoader.construct_yaml_int)
+YamlLoader.add_constructor(_FLOAT_TAG, YamlLoader.construct_yaml_float)
 YamlLoader.yaml_implicit_resolvers = _with_float_resolver(yaml.SafeLoader.yaml_implicit_resolvers)
 
 
@@ -201,10 +288,60 @@ def _flatten_yaml(flat: _Flat, loader: YamlLoader, node: yaml.Node) -> None:
             if isinstance(vnode, yaml.MappingNode):
                 yield key, None, line, True, (lambda n=vnode, k=key: entries(n, f"{prefix}{k}."))
             else:
-                yield key, loader.construct_object(vnode, deep=True), line, False, (lambda: iter(()))
+                path = prefix + key
+                if path not in KEY_BY_PATH and path not in SECTIONS:  # before building a value nobody reads
+                    raise flat.err(path, "unknown key" + _hint(path), line)
+                try:
+                    value = loader.construct_object(vnode, deep=True)
+                except NumberError as e:  # 024, 0x10, a huge integer: name the key
+                    raise flat.err(path, str(e.problem), line) from None
+                yield key, value, line, False, (lambda: iter(()))
 
     for k, v, w, is_map, ch in entries(node):
         flat.place(k, v, w, is_map, ch)
+
+
+def _read_text(path: Path, what: str) -> str:
+    """The text of a scenario or sweep file: a regular file of at most MAX_FILE_BYTES of UTF-8."""
+    file = str(path)
+    try:
+        st = path.stat()
+        if stat.S_ISDIR(st.st_mode):
+            raise ScenarioError(file, None, f"is a directory, not a {what}")
+        if not stat.S_ISREG(st.st_mode):  # /dev/zero, a FIFO: never read (it could block or never end)
+            raise ScenarioError(file, None, f"not a regular file (a device, pipe or socket); a {what} must be a "
+                                            "file")
+        if st.st_size > MAX_FILE_BYTES:
+            raise ScenarioError(file, None, f"{st.st_size} bytes is too large for a {what} (at most "
+                                            f"{MAX_FILE_BYTES} bytes, 1 MiB)")
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_FILE_BYTES + 1)  # bounded: a file may grow, or report size 0 (/proc)
+        if len(data) > MAX_FILE_BYTES:
+            raise ScenarioError(file, None, f"too large for a {what} (at most {MAX_FILE_BYTES} bytes, 1 MiB)")
+        text = data.decode("utf-8")
+    except FileNotFoundError:
+        raise ScenarioError(file, None, "no such file") from None
+    except IsADirectoryError:
+        raise ScenarioError(file, None, f"is a directory, not a {what}") from None
+    except UnicodeDecodeError as e:
+        raise ScenarioError(file, None, f"not a text (UTF-8) file: {e.reason} at byte {e.start}") from None
+    except OSError as e:
+        raise ScenarioError(file, None, f"cannot read: {e.strerror or e}") from None
+    return text.replace("\r\n", "\n").replace("\r", "\n")  # universal newlines, as read_text gave
+
+
+def _reader_problem(err: yaml.reader.ReaderError, text: str) -> str:
+    """One line for a character YAML does not allow (NUL, other control characters), with its line."""
+    pos = getattr(err, "position", None)
+    char = getattr(err, "character", None)
+    code = ord(char) if isinstance(char, str) else char
+    what = f"U+{code:04X}" if isinstance(code, int) else "a character"
+    where = ""
+    if isinstance(pos, int) and 0 <= pos <= len(text):
+        line = text.count("\n", 0, pos) + 1
+        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+        where = f" at line {line}, column {col}"
+    return f"invalid YAML{where}: control character {what} is not allowed (YAML forbids it)"
 
 
 def read_mapping_node(path: Path, what: str, expected: str):
@@ -214,17 +351,11 @@ def read_mapping_node(path: Path, what: str, expected: str):
     Returns (text, loader, node); the caller constructs from them and disposes the loader.
     """
     file = str(path)
+    text = _read_text(path, what)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScenarioError(file, None, "no such file") from None
-    except IsADirectoryError:
-        raise ScenarioError(file, None, f"is a directory, not a {what}") from None
-    except UnicodeDecodeError as e:
-        raise ScenarioError(file, None, f"not a text (UTF-8) file: {e.reason} at byte {e.start}") from None
-    except OSError as e:
-        raise ScenarioError(file, None, f"cannot read: {e.strerror or e}") from None
-    loader = YamlLoader(text)
+        loader = YamlLoader(text)  # the reader checks for control characters here
+    except yaml.reader.ReaderError as e:
+        raise ScenarioError(file, None, _reader_problem(e, text)) from None
     try:
         node = loader.get_single_node()
         if node is None:
@@ -275,10 +406,17 @@ def parse_overrides(overrides: Overrides, file: Optional[str] = None) -> Dict[st
             raise ScenarioError(file, None, f"--set expects KEY=VALUE, got {item!r}")
         key, text = item.split("=", 1)
         key = key.strip()
+        if len(item) > MAX_FILE_BYTES:
+            raise ScenarioError(file, key[:80] or None, f"--set value of {len(text)} characters is too large (at "
+                                                        f"most {MAX_FILE_BYTES})")
         if not key:
             raise ScenarioError(file, None, f"--set expects KEY=VALUE, got {item!r} (no key)")
         try:
             value = yaml_load(text)
+        except NumberError as e:  # 024, 0x10, a huge integer
+            raise ScenarioError(file, key, f"--set value: {e.problem}") from None
+        except yaml.reader.ReaderError as e:
+            raise ScenarioError(file, key, f"--set value: {_reader_problem(e, text)}") from None
         except yaml.YAMLError as e:
             raise ScenarioError(file, key, f"--set value {text!r} is not valid YAML ({_yaml_problem(e, False)})"
                                 ) from None
@@ -324,7 +462,14 @@ def _coerce(key: Key, value: Any) -> Any:
             raise ValueError(f"expected {what}, got {_describe(value)}{extra}")
         if isinstance(value, numbers.Integral):
             v = int(value)
-            return v if t == "int" else float(v)
+            if t == "int":
+                if abs(v) > _INT_MAX:  # the kernel and numpy keep integers in 64 bits
+                    raise ValueError(f"integer too large: at most {_INT_MAX} (2^63 - 1), got {_digits(v)}")
+                return v
+            try:
+                return float(v)
+            except OverflowError:
+                raise ValueError(f"number too large: at most about 1.8e308, got {_digits(v)}") from None
         v = float(value)
         if not math.isfinite(v):
             raise ValueError(f"must be a finite number, got {v!r}")
@@ -334,6 +479,14 @@ def _coerce(key: Key, value: Any) -> Any:
             return int(v)
         return v
     raise AssertionError(f"schema type {t!r} of {key.path} is not handled")
+
+
+_INT_MAX = 2**63 - 1
+
+
+def _digits(v: int) -> str:
+    """A huge integer as its size, not its 400 digits."""
+    return f"an integer of {len(str(abs(v)))} digits" if abs(v) >= 10**20 else repr(v)
 
 
 def _check_bounds(key: Key, v: Any) -> None:

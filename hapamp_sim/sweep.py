@@ -153,8 +153,16 @@ def _read_sweep_yaml(path: Path) -> Tuple[str, Dict[str, Any]]:
     return text, data
 
 
-def _check_no_repeats(file: str, loader, node, prefix: str) -> None:
-    """PyYAML keeps the last of repeated keys silently; refuse them anywhere in the file."""
+def _check_no_repeats(file: str, loader, node, prefix: str, done: Optional[set] = None) -> None:
+    """PyYAML keeps the last of repeated keys silently; refuse them anywhere in the file.
+
+    done: ids of the nodes already checked; an alias is the same node object, so each node is
+    walked once (a billion-laughs bomb of nested aliases is linear, not exponential).
+    """
+    done = set() if done is None else done
+    if id(node) in done:
+        return
+    done.add(id(node))
     if isinstance(node, yaml.MappingNode):
         loader.flatten_mapping(node)
         seen: Dict[Any, int] = {}
@@ -165,10 +173,10 @@ def _check_no_repeats(file: str, loader, node, prefix: str) -> None:
                 if key in seen:
                     raise ScenarioError(file, f"{prefix}{key}", f"given twice (lines {seen[key]} and {line})")
                 seen[key] = line
-            _check_no_repeats(file, loader, vnode, f"{prefix}{key}.")
+            _check_no_repeats(file, loader, vnode, f"{prefix}{key}.", done)
     elif isinstance(node, yaml.SequenceNode):
         for i, item in enumerate(node.value):
-            _check_no_repeats(file, loader, item, f"{prefix.rstrip('.')}[{i}].")
+            _check_no_repeats(file, loader, item, f"{prefix.rstrip('.')}[{i}].", done)
 
 
 def _check_value(file: str, label: str, path: str, value: Any) -> None:
