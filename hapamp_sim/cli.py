@@ -114,6 +114,9 @@ def _summary_value(summary: Any, dotted: str) -> Any:
 
 def _cmd_run(args) -> int:
     sc = _load(args)  # every scenario error is raised here, before anything is written
+    note = importlib.import_module("hapamp_sim.scenario").long_run_note(sc.flat)
+    if note:
+        print(note, file=sys.stderr)
     out = Path(args.out) if args.out else _default_out(sc.name)
     state = _check_out_dir(out)
     api = importlib.import_module("hapamp_sim.api")  # MuJoCo is loaded only now

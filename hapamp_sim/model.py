@@ -28,6 +28,7 @@ from .surface import height, height_array
 PIVOT_Z = 0.1  # m, hinge height
 MASTER_OFFSET = (0.0, 0.15, PIVOT_Z)  # m, where the master stands (no interaction with the rest)
 SURFACE_MARGIN = 5e-3  # m of profile beyond the travel on each side
+RENDER_HFIELD_COLUMNS = 20_000  # most hfield samples along the travel on the analytic route (drawn only)
 CONTACT_SENSOR_DATA = 0b11  # mjCONDATA_FOUND | mjCONDATA_FORCE
 CONTACT_SENSOR_NETFORCE = 3  # mjtConReduce netforce: one result, world frame
 
@@ -170,7 +171,12 @@ def _configure_surface(platform: mujoco.MjSpec, d) -> None:
     margin = max(SURFACE_MARGIN, s["wavelength"])
     half_len = 0.5 * (travel + 2 * margin)
     centre = -0.5 * travel  # the tip sees u from 0 down to -travel
-    ncol = int(math.ceil(2 * half_len / c["hfield_resolution"])) + 1
+    dx = c["hfield_resolution"]
+    if c["model"] != "mujoco":
+        # Render-only on the analytic route: a bounded sample count whatever the resolution
+        # asked (1e-9 m would be 10^8 samples); the mujoco route's count is bounded by scenario.py.
+        dx = max(dx, 2 * half_len / RENDER_HFIELD_COLUMNS)
+    ncol = int(math.ceil(2 * half_len / dx)) + 1
     nrow = 3
     u = centre + np.linspace(-half_len, half_len, ncol)
     relief = max(2 * amp, 1e-6)  # MuJoCo needs a positive elevation range even when flat
@@ -220,7 +226,7 @@ def build(scenario):
         arm_radius=d["replica"]["arm_radius"], pivot_y=-d["replica"]["arm_radius"], pivot_z=PIVOT_Z,
         surface_z=surface_level(d), tip_radius=d["replica"]["tip_radius"],
         tip_geom=model.geom("replica/tip").id, surface_geom=model.geom("platform/surface").id,
-        hfield_dx=d["contact"]["hfield_resolution"],
+        hfield_dx=2 * float(model.hfield_size[0, 0]) / (int(model.hfield_ncol[0]) - 1),  # as built
         sens_adr=int(model.sensor("tip_contact").adr[0]) if d["contact"]["model"] == "mujoco" else -1,
     )
     return spec, model, info

@@ -527,15 +527,136 @@ AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required)
 # Cross-key checks
 # ---------------------------------------------------------------------------
 
+# Limits that keep every accepted scenario runnable (checked before any simulation):
+#: MuJoCo's mjMINVAL: the compiler refuses a moving body whose mass or any inertia is below it.
+MJ_MINVAL = 1e-15
+#: Physics steps (duration / timestep) one run may take, and the rate the estimate in the message
+#: uses (one core: timestep = 1e-7 s took 2e8 steps in 119 s).
+MAX_PHYSICS_STEPS = 10**9
+PHYSICS_STEPS_PER_S = 1.7e6
+#: Bytes of the per-run arrays (log rows, sample times, two noise streams) a run may allocate.
+MEMORY_BUDGET = 2 << 30
+LOG_ROWS = 23  # simulate.SIGNALS rows + the time row (tests/test_hostile_input.py checks it)
+#: Samples of the MuJoCo-route hfield along the travel; the platform travel velocity * duration.
+MAX_HFIELD_COLUMNS = 10**6
+MAX_TRAVEL = 100.0  # m
+HFIELD_MARGIN = 5e-3  # m, model.SURFACE_MARGIN: profile beyond the travel on each side
+
+
+def _hms(seconds: float) -> str:
+    """A duration for a message: 3.2 s, 12 min, 5.1 h, 40 days."""
+    if not math.isfinite(seconds):
+        return "forever"
+    if seconds < 120:
+        return f"{seconds:.2g} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 172800:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 86400:.3g} days"
+
+
+def run_cost(f: Mapping[str, Any]) -> Tuple[float, float]:
+    """(physics steps, estimated seconds on one core) of a resolved scenario's flat values."""
+    steps = f["duration"] / f["timestep"]
+    return steps, steps / PHYSICS_STEPS_PER_S
+
+
+#: `hapamp run` notes on stderr a run estimated to take longer than this (s).
+LONG_RUN_S = 30.0
+
+
+def long_run_note(f: Mapping[str, Any]) -> Optional[str]:
+    """One line for stderr when a run is estimated to take more than LONG_RUN_S, else None."""
+    steps, cost = run_cost(f)
+    if cost <= LONG_RUN_S:
+        return None
+    return (f"note: {steps:.3g} physics steps (duration / timestep); about {_hms(cost)} at "
+            f"{PHYSICS_STEPS_PER_S:.2g} steps/s")
+
+
+def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
+    """Step counts, array sizes and MuJoCo's body limits: what would crash or never end after the build."""
+    dt, h, dur = f["control_period"], f["timestep"], f["duration"]
+    per_period = dt / h
+    if per_period > MAX_PHYSICS_STEPS:
+        raise err("timestep", f"{h!r} s gives {per_period:.3g} physics steps per control period "
+                              f"(control_period / timestep); the limit for a whole run is {MAX_PHYSICS_STEPS:.0e}")
+    periods = dur / dt
+    steps, cost = run_cost(f)
+    if steps > MAX_PHYSICS_STEPS:
+        key = "duration" if periods > MAX_PHYSICS_STEPS else "timestep"
+        raise err(key, f"the run would take {steps:.3g} physics steps (duration / timestep = {dur!r} / {h!r}), "
+                       f"about {_hms(cost)} at {PHYSICS_STEPS_PER_S:.2g} steps/s; the limit is "
+                       f"{MAX_PHYSICS_STEPS:.0e} (shorten duration or lengthen timestep)")
+    n_steps = round(periods)
+    dec = f["log.decimation"]
+    if dec > max(n_steps, 1):
+        raise err("log.decimation", f"{dec:.6g} control periods per logged sample is more than the run has "
+                                    f"({n_steps}: duration / control_period)")
+    n_log = -(-n_steps // dec)
+    nbytes = 8 * (2 * n_steps + LOG_ROWS * n_log)
+    if nbytes > MEMORY_BUDGET:
+        key = "duration" if 16 * n_steps > MEMORY_BUDGET // 2 else "log.decimation"
+        raise err(key, f"the run's arrays would take {nbytes / 2**30:.3g} GiB ({n_steps} control periods, "
+                       f"{n_log} logged samples of {LOG_ROWS} rows) and the memory budget is "
+                       f"{MEMORY_BUDGET / 2**30:g} GiB; shorten duration or raise log.decimation")
+    fs = 1.0 / (dt * dec)
+    if f["analysis.min_peak_frequency"] >= 0.5 * fs:
+        raise err("analysis.min_peak_frequency",
+                  f"{f['analysis.min_peak_frequency']!r} Hz is not below the log's Nyquist frequency "
+                  f"1 / (2 control_period log.decimation) = {0.5 * fs:.6g} Hz")
+    if f["platform.contact_hold_time"] > dur:
+        raise err("platform.contact_hold_time", f"{f['platform.contact_hold_time']!r} s is longer than the run "
+                                                f"(duration = {dur!r} s): the platform could never start")
+    travel = f["platform.velocity"] * dur
+    if not travel <= MAX_TRAVEL:
+        raise err("platform.velocity", f"the platform would travel {travel:.3g} m (platform.velocity * duration); the model's "
+                       f"surface is built along the travel, at most {MAX_TRAVEL:g} m")
+    if f["contact.model"] == "mujoco":
+        span = travel + 2.0 * max(HFIELD_MARGIN, f["surface.wavelength"])
+        cols = span / f["contact.hfield_resolution"]
+        if cols > MAX_HFIELD_COLUMNS:
+            raise err("contact.hfield_resolution",
+                      f"{f['contact.hfield_resolution']!r} m gives {cols:.3g} hfield samples over the "
+                      f"{span:.3g} m surface; the limit is {MAX_HFIELD_COLUMNS:.0e} (at least "
+                      f"{span / MAX_HFIELD_COLUMNS:.3g} m)")
+    # MuJoCo refuses a moving body whose mass or principal inertia is below mjMINVAL, and a
+    # diagonal inertia that breaks A + B >= C. model.py builds the arm as mass m with
+    # J = m r^2 about the hinge, I_com = J - m l_c^2 about x and z and 0.01 J about y (the arm's
+    # axis): I_com + I_com >= 0.01 J holds while l_c <= r sqrt(0.995).
+    for key in ("master.mass", "replica.mass", "platform.mass"):
+        if f[key] < MJ_MINVAL:
+            raise err(key, f"{f[key]!r} kg is below MuJoCo's minimum body mass (mjMINVAL = {MJ_MINVAL:g} kg)")
+    m, r, lc = f["replica.mass"], f["replica.arm_radius"], f["replica.com_distance"]
+    inertia = m * r * r
+    i_com = inertia - m * lc * lc
+    if 0.01 * inertia < MJ_MINVAL:
+        raise err("replica.arm_radius", f"the arm's inertia 0.01 replica.mass arm_radius^2 = {0.01 * inertia:.3g} "
+                                        f"kg m^2 is below MuJoCo's minimum (mjMINVAL = {MJ_MINVAL:g})")
+    if lc < r and (i_com < MJ_MINVAL or i_com + i_com < 0.01 * inertia):
+        raise err("replica.com_distance",
+                  f"{lc!r} m leaves the arm an inertia about its centre of mass (J - mass com_distance^2 = "
+                  f"{i_com:.3g} kg m^2) that MuJoCo refuses (A + B >= C with 0.01 J about the arm's axis); "
+                  f"com_distance must be at most arm_radius * sqrt(0.995) = {r * math.sqrt(0.995):.6g} m")
+    if not math.isfinite(f["replica.model_gravity_force"]):
+        raise err("replica.model_gravity_force", "replica.mass * physics.gravity * replica.com_distance / "
+                                                 "replica.arm_radius is not a finite number; give it, or smaller "
+                                                 "values")
+
+
 def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
     """Raise err(key, message) for the first combination of values that cannot run."""
     dt = f["control_period"]
     h = f["timestep"]
     ratio = dt / h
+    if ratio > MAX_PHYSICS_STEPS:  # round() below would overflow for 1e-308
+        _size_checks(f, err)
     n = round(ratio)
     if n < 1 or abs(ratio - n) > 1e-9 * ratio:
         raise err("control_period", f"must be an integer multiple of timestep: control_period = {dt!r} s, "
                                     f"timestep = {h!r} s, ratio {ratio:.12g}")
+    _size_checks(f, err)
 
     sinusoid = f["surface.kind"] == "sinusoid"
     lam = f["surface.wavelength"]
