@@ -49,6 +49,7 @@ from __future__ import annotations
 import argparse
 import csv
 import io
+import itertools
 import json
 import math
 import os
@@ -66,7 +67,7 @@ from typing import Any, Callable, Dict, List, Optional, Sequence, Union
 
 from .errors import HapampError, ScenarioError, SimulationDiverged, SimulationError
 from .scenario import Scenario
-from .sweep import Case, Sweep, expand, load_sweep
+from .sweep import Case, Sweep, iter_cases, load_sweep
 
 __all__ = ["run_batch", "BatchResult", "CaseTask", "run_case", "BatchUsageError", "add_arguments", "cli_main",
            "main", "sweep_figure", "METRICS", "RESULT_COLUMNS"]
@@ -98,6 +99,11 @@ _TARGETS = {"position_scale_realized": "position_scale_target", "force_scale_rea
 _RESULTS_EVERY_S = 5.0  # rewrite results.csv/json at most this often while the batch runs
 #: How long --scheduler waits for the scheduler to answer before giving up (exit 2).
 CONNECT_TIMEOUT_S = 20.0
+#: A sweep with more cases warns (one line on stderr) that it is large; its cases are expanded lazily.
+CASE_WARN = 10_000
+#: Distinct cases resolved before a batch starts (the start line counts complete / to run exactly when
+#: the sweep has no more); the rest are resolved as workers take them.
+PRESCAN = 64
 
 
 class BatchUsageError(HapampError):
@@ -307,9 +313,18 @@ def _run_local(tasks: Sequence[CaseTask], workers: int, runner: Runner, done: Do
     from concurrent.futures import FIRST_COMPLETED, wait
     from concurrent.futures.process import BrokenProcessPool
 
-    queue = deque(tasks)
+    source = iter(tasks)  # may be lazy: each case is resolved when the pool has room for it
+    queue: deque = deque()
+
+    def more() -> bool:
+        if not queue:
+            task = next(source, None)
+            if task is not None:
+                queue.append(task)
+        return bool(queue)
+
     suspects: deque = deque()
-    while queue or suspects:
+    while more() or suspects:
         if suspects:  # one at a time, so the case that kills a worker is known for sure
             pool = _LocalPool(1)
             hard = True
@@ -334,14 +349,15 @@ def _run_local(tasks: Sequence[CaseTask], workers: int, runner: Runner, done: Do
                 pool.close(hard=hard)
             continue
 
+        queue.extend(itertools.islice(source, max(0, workers - len(queue))))  # no larger a pool than needed
         n = max(1, min(workers, len(queue)))
         pool = _LocalPool(n)
         inflight: Dict[Any, CaseTask] = {}
         broken = False
         hard = True
         try:
-            while (queue or inflight) and not broken:
-                while queue and len(inflight) < n:
+            while (inflight or more()) and not broken:
+                while len(inflight) < n and more():
                     task = queue.popleft()
                     try:
                         inflight[pool.submit(runner, task)] = task
@@ -454,6 +470,14 @@ class _Progress:
         if mode == "bar" and total:
             from tqdm import tqdm
             self.bar = tqdm(total=total, unit="case", file=self.stream, dynamic_ncols=True, smoothing=0.1)
+
+    def set_total(self, total: int) -> None:
+        """A lazily expanded sweep learns of complete and duplicate cases as it goes."""
+        if total != self.total:
+            self.total = total
+            if self.bar is not None:
+                self.bar.total = total
+                self.bar.refresh()
 
     def note(self, text: str) -> None:
         if self.mode == "none":
@@ -571,14 +595,18 @@ class _Table:
         self.keys = sweep.swept_keys
         self.rows: Dict[str, Dict[str, Any]] = {}
         for c in cases:
-            row = {"case": c.id, "status": "pending", "error_kind": None, "error": None, "wall_time_s": None,
-                   "resumed": False, "origin": c.origin, "folder": None, "host": None}
-            for k in self.keys:  # an invalid case: the value given, else the base file's (None if neither)
-                row[k] = c.scenario[k] if c.scenario is not None else \
-                    c.overrides.get(k, sweep._base_items.get(k, (None, ""))[0])
-            self.rows[c.id] = row
+            self.add(c)
         self._summary_cols: List[str] = []
         self._last_write = 0.0
+
+    def add(self, c: Case) -> None:
+        """A pending row for a case (expansion order: cases are added as they are expanded)."""
+        row = {"case": c.id, "status": "pending", "error_kind": None, "error": None, "wall_time_s": None,
+               "resumed": False, "origin": c.origin, "folder": None, "host": None}
+        for k in self.keys:  # an invalid case: the value given, else the base file's (None if neither)
+            row[k] = c.scenario[k] if c.scenario is not None else \
+                c.overrides.get(k, self.sweep._base_items.get(k, (None, ""))[0])
+        self.rows[c.id] = row
 
     def set(self, case_id: str, rec: Dict[str, Any], resumed: bool = False) -> None:
         from .analysis import flatten
@@ -848,24 +876,26 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
     if engine not in ("auto", "compiled", "reference"):
         raise BatchUsageError(f"--engine must be auto, compiled or reference, got {engine!r}")
 
-    cases = expand(sw)
-    unique: Dict[str, Case] = {}
-    for c in cases:
-        unique.setdefault(c.id, c)
-    n_dupes = len(cases) - len(unique)
-    ucases = list(unique.values())
+    if sw.n_cases > CASE_WARN:
+        print(f"warning: sweep {sw.name} has {sw.n_cases} cases (more than {CASE_WARN}); they are expanded "
+              "one at a time as they run", file=stream, flush=True)
+    cases = _Distinct(sw)
     notes: List[str] = []
-    if n_dupes:
-        notes.append(f"{n_dupes} case(s) resolve to the same scenario as an earlier one and run once")
 
     out_path = Path(out).absolute() if out is not None else None
     if dry_run:
-        return _dry_run(sw, ucases, out_path, notes, stream)
+        return _dry_run(sw, cases, out_path, notes, stream)
     if out_path is None:
         raise BatchUsageError("--out DIR is required")
     _prepare_out(out_path)
+    # The first PRESCAN distinct cases are resolved now: a sweep that small is summed up exactly
+    # before it starts (as many complete, as many to run); a larger one goes on lazily.
+    ucases = list(itertools.islice(cases, PRESCAN + 1))
+    if cases.done and cases.dupes:
+        notes.append(cases.dupes_note())
     client = None
-    if scheduler and any(c.valid and not (out_path / CASES / c.id / "summary.json").is_file() for c in ucases):
+    if scheduler and (not cases.done or any(c.valid and not (out_path / CASES / c.id / "summary.json").is_file()
+                                            for c in ucases)):
         client = _dask_client(scheduler)  # before anything is written: an unreachable scheduler writes nothing
     try:
         out_path.mkdir(parents=True, exist_ok=True)
@@ -883,7 +913,8 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         for sub in (CASES, FAILED):
             (out_path / sub).mkdir(exist_ok=True)
         _clear_staging(out_path)
-        return _execute(sw, ucases, out_path, workers, scheduler, client, engine, progress, runner, notes, stream)
+        return _execute(sw, ucases, cases, out_path, workers, scheduler, client, engine, progress, runner, notes,
+                        stream)
     finally:
         if client is not None:
             client.close()
@@ -899,22 +930,52 @@ def _sigterm(signum, frame):  # a batch job's time limit: stop like Ctrl-C, writ
     raise KeyboardInterrupt
 
 
-def _dry_run(sw: Sweep, ucases: List[Case], out: Optional[Path], notes, stream) -> BatchResult:
+class _Distinct:
+    """The sweep's cases in expansion order, each distinct case id once, resolved as they are taken."""
+
+    def __init__(self, sw: Sweep):
+        self._it = iter_cases(sw)
+        self._seen: set = set()
+        self.dupes = 0
+        self.done = False  # every case has been taken
+
+    def __iter__(self):
+        return self
+
+    def __next__(self) -> Case:
+        for c in self._it:
+            key = int(c.id, 16)  # 48 bits: a small int per case, not a string, for a 10^6-case grid
+            if key in self._seen:
+                self.dupes += 1
+                continue
+            self._seen.add(key)
+            return c
+        self.done = True
+        raise StopIteration
+
+    def dupes_note(self) -> str:
+        return f"{self.dupes} case(s) resolve to the same scenario as an earlier one and run once"
+
+
+def _dry_run(sw: Sweep, cases: "_Distinct", out: Optional[Path], notes, stream) -> BatchResult:
+    # Each case is printed as soon as it is resolved; the header's count is the grid's shape.
     keys = sw.swept_keys
     rows = []
-    for c in ucases:
+    print(f"sweep {sw.name}: {sw.n_cases} case(s) from {sw.base}", file=sys.stdout, flush=True)
+    for c in cases:
         if not c.valid:
             status = "invalid"
         elif out is not None and (out / CASES / c.id / "summary.json").is_file():
             status = "done"
         else:
             status = "to run"
-        rows.append({"case": c.id, "status": status, "origin": c.origin, "label": c.label(keys), "error": c.error})
-    print(f"sweep {sw.name}: {len(ucases)} case(s) from {sw.base}", file=sys.stdout)
-    for r in rows:
+        r = {"case": c.id, "status": status, "origin": c.origin, "label": c.label(keys), "error": c.error}
+        rows.append(r)
         print(f"  {r['case']}  {r['status']:<7s} {r['label']}", file=sys.stdout)
         if r["error"]:
             print(f"      {r['error']}", file=sys.stdout)
+    if cases.dupes:
+        notes.append(cases.dupes_note())
     for n in notes:
         print(f"note: {n}", file=sys.stdout)
     counts = {"cases": len(rows), "ok": 0, "failed": sum(r["status"] == "invalid" for r in rows), "pending": 0,
@@ -922,10 +983,11 @@ def _dry_run(sw: Sweep, ucases: List[Case], out: Optional[Path], notes, stream) 
     return BatchResult(out, rows, counts, keys, notes=notes)
 
 
-def _execute(sw: Sweep, ucases: List[Case], out: Path, workers, scheduler, client, engine, progress_mode, runner,
-             notes, stream) -> BatchResult:
+def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, workers, scheduler, client, engine,
+             progress_mode, runner, notes, stream) -> BatchResult:
+    """Run the cases: ucases (resolved already), then the rest of the sweep as the workers take them."""
     table = _Table(sw, ucases, out)
-    by_id = {c.id: c for c in ucases}
+    by_id = {c.id: c for c in ucases}  # cases not finished yet
     keys = sw.swept_keys
     failed_dir = out / FAILED
 
@@ -940,19 +1002,26 @@ def _execute(sw: Sweep, ucases: List[Case], out: Path, workers, scheduler, clien
         elif c.valid:
             todo.append(CaseTask(c.id, c.scenario, str(out), engine))
 
-    prog = _Progress(len(todo) + sum(not c.valid for c in ucases), progress_mode, stream)
+    lazy = not rest.done
+    n_resumed = table.counts()["resumed"]
+    prog = _Progress(sw.n_cases - n_resumed - rest.dupes if lazy else len(todo) + sum(not c.valid for c in ucases),
+                     progress_mode, stream)
     for n in notes:
         prog.note(f"note: {n}")
-    n_resumed = table.counts()["resumed"]
-    where = f"dask scheduler {scheduler}" if scheduler else \
-        f"{min(workers or default_workers(), max(1, len(todo)))} local worker(s)"
-    prog.note(f"batch {sw.name}: {len(ucases)} case(s), {n_resumed} already complete, {len(todo)} to run on {where}")
+    if lazy:
+        where = f"dask scheduler {scheduler}" if scheduler else f"{workers or default_workers()} local worker(s)"
+        prog.note(f"batch {sw.name}: {sw.n_cases} case(s), resolved as they run on {where}")
+    else:
+        where = f"dask scheduler {scheduler}" if scheduler else \
+            f"{min(workers or default_workers(), max(1, len(todo)))} local worker(s)"
+        prog.note(f"batch {sw.name}: {len(ucases)} case(s), {n_resumed} already complete, {len(todo)} to run on "
+                  f"{where}")
     version = _package_version()
     warned = []
 
     def done(task_or_case, rec: Dict[str, Any]) -> None:
         cid = rec["case"]
-        case = by_id[cid]
+        case = by_id.pop(cid) if lazy else by_id[cid]
         if rec["status"] == "ok" and not (out / CASES / cid / "summary.json").is_file():
             rec = _record(cid, "failed", error_kind="error", host=rec.get("host"), pid=rec.get("pid"),
                           error=f"the worker on {rec.get('host')} reported success but {out / CASES / cid} is not "
@@ -972,17 +1041,42 @@ def _execute(sw: Sweep, ucases: List[Case], out: Path, workers, scheduler, clien
         prog.update(case, rec, case.label())
         table.write(force=False)
 
+    def tasks():
+        """todo, then the cases not resolved yet, each as a worker takes it (invalid and complete ones
+        are recorded on the way, no worker needed)."""
+        yield from todo
+        resumed = n_resumed
+        for c in rest:
+            table.add(c)
+            by_id[c.id] = c
+            folder = out / CASES / c.id
+            if c.valid and (folder / "summary.json").is_file():
+                table.set(c.id, _resumed_record(folder), resumed=True)
+                by_id.pop(c.id)
+                resumed += 1
+                stale = failed_dir / f"{c.id}.json"
+                if stale.exists():
+                    stale.unlink()
+            prog.set_total(sw.n_cases - resumed - rest.dupes)
+            if c.valid and c.id in by_id:
+                yield CaseTask(c.id, c.scenario, str(out), engine)
+            elif not c.valid:
+                done(c, _record(c.id, "failed", error_kind="invalid", error=c.error, host=None, pid=None))
+
     interrupted = False
     try:
         for c in ucases:  # invalid after expansion: recorded first, no worker needed
             if not c.valid:
                 done(c, _record(c.id, "failed", error_kind="invalid", error=c.error, host=None, pid=None))
-        if todo:
+        if todo or lazy:
             if scheduler:
-                _run_dask(todo, client if client is not None else _dask_client(scheduler), scheduler, runner, done,
-                          prog.note)
+                _run_dask(tasks(), client if client is not None else _dask_client(scheduler), scheduler, runner,
+                          done, prog.note)
             else:
-                _run_local(todo, workers or default_workers(), runner, done)
+                _run_local(tasks(), workers or default_workers(), runner, done)
+        if lazy and rest.dupes:
+            notes.append(rest.dupes_note())
+            prog.note(f"note: {rest.dupes_note()}")
     except KeyboardInterrupt:
         interrupted = True
         raise

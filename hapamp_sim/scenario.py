@@ -548,7 +548,7 @@ def _hms(seconds: float) -> str:
     if not math.isfinite(seconds):
         return "forever"
     if seconds < 120:
-        return f"{seconds:.2g} s"
+        return f"{seconds:.2g} s" if seconds < 10 else f"{seconds:.0f} s"
     if seconds < 7200:
         return f"{seconds / 60:.0f} min"
     if seconds < 172800:

@@ -44,7 +44,7 @@ import itertools
 import json
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Dict, List, Mapping, Optional, Tuple, Union
+from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import yaml
 
@@ -53,7 +53,7 @@ from .scenario import (Scenario, _check_bounds, _coerce, _describe, _hint, _read
                        read_mapping_node)
 from .schema import KEY_BY_PATH, SECTIONS
 
-__all__ = ["Sweep", "Case", "load_sweep", "expand", "case_id", "SWEEP_KEYS", "ID_LENGTH"]
+__all__ = ["Sweep", "Case", "load_sweep", "expand", "iter_cases", "case_id", "SWEEP_KEYS", "ID_LENGTH"]
 
 #: The keys a sweep file may have.
 SWEEP_KEYS = ("name", "description", "base", "set", "grid", "cases")
@@ -376,33 +376,39 @@ def _resolve(sweep: Sweep, overrides: Overrides) -> Scenario:
     return Scenario._build(items, str(sweep.base))
 
 
-def expand(sweep: Sweep) -> List[Case]:
-    """Every case of the sweep, grid (cartesian product, file order, last key fastest) then cases.
+def iter_cases(sweep: Sweep) -> Iterator[Case]:
+    """The cases of `expand`, one at a time: each is resolved only when asked for.
 
-    Cases that resolve to the same scenario keep their own entries (same id); `hapamp batch`
-    runs each id once.
+    The grid is walked with itertools.product, so a 10^6-case grid costs nothing until its
+    cases are taken; `Sweep.n_cases` gives the count from the grid's shape.
     """
-    choices_per_axis = [choices for _, choices in sweep.grid]
-    swept_list: List[Tuple[str, Overrides]] = []
-    if sweep.grid:
-        for combo in itertools.product(*choices_per_axis):
-            sw: Overrides = {}
-            for ch in combo:
-                sw.update(ch)
-            swept_list.append(("grid", sw))
-    elif not sweep.cases:
-        swept_list.append(("grid", {}))  # neither grid nor cases: the base (with set) alone
-    for i, c in enumerate(sweep.cases):
-        swept_list.append((f"cases[{i}]", dict(c)))
+    def swept() -> Iterator[Tuple[str, Overrides]]:
+        if sweep.grid:
+            for combo in itertools.product(*(choices for _, choices in sweep.grid)):
+                sw: Overrides = {}
+                for ch in combo:
+                    sw.update(ch)
+                yield "grid", sw
+        elif not sweep.cases:
+            yield "grid", {}  # neither grid nor cases: the base (with set) alone
+        for i, c in enumerate(sweep.cases):
+            yield f"cases[{i}]", dict(c)
 
-    out: List[Case] = []
-    for index, (origin, sw) in enumerate(swept_list):
+    for index, (origin, sw) in enumerate(swept()):
         ov = dict(sweep.set)
         ov.update(sw)
         try:
             sc = _resolve(sweep, ov)
         except ScenarioError as e:
-            out.append(Case(index, origin, sw, ov, None, f"invalid after expansion: {e}", _invalid_id(sweep.base, ov)))
+            yield Case(index, origin, sw, ov, None, f"invalid after expansion: {e}", _invalid_id(sweep.base, ov))
             continue
-        out.append(Case(index, origin, sw, ov, sc, None, case_id(sc)))
-    return out
+        yield Case(index, origin, sw, ov, sc, None, case_id(sc))
+
+
+def expand(sweep: Sweep) -> List[Case]:
+    """Every case of the sweep, grid (cartesian product, file order, last key fastest) then cases.
+
+    Cases that resolve to the same scenario keep their own entries (same id); `hapamp batch`
+    runs each id once. `iter_cases` gives the same cases lazily.
+    """
+    return list(iter_cases(sweep))
