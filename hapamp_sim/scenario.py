@@ -476,6 +476,8 @@ def _coerce(key: Key, value: Any) -> Any:
         if t == "int":
             if not v.is_integer():
                 raise ValueError(f"expected an integer, got {v!r}")
+            if abs(v) > _INT_MAX:
+                raise ValueError(f"integer too large: at most {_INT_MAX} (2^63 - 1), got {v!r}")
             return int(v)
         return v
     raise AssertionError(f"schema type {t!r} of {key.path} is not handled")
