@@ -937,6 +937,8 @@ class _Distinct:
         self._it = iter_cases(sw)
         self._seen: set = set()
         self.dupes = 0
+        self.taken = 0  # cases expanded so far, duplicates included
+        self.n_cases = sw.n_cases
         self.done = False  # every case has been taken
 
     def __iter__(self):
@@ -944,6 +946,7 @@ class _Distinct:
 
     def __next__(self) -> Case:
         for c in self._it:
+            self.taken += 1
             key = int(c.id, 16)  # 48 bits: a small int per case, not a string, for a 10^6-case grid
             if key in self._seen:
                 self.dupes += 1
@@ -1084,6 +1087,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
         prog.close()
         table.write(force=True)
         counts = table.counts()
+        counts["pending"] += rest.n_cases - rest.taken  # not expanded yet (a lazy sweep cut short)
         figure = None
         try:
             figure = sweep_figure(table.as_rows(), keys, out / "sweep.png",
