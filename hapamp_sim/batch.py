@@ -63,7 +63,7 @@ import traceback
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Dict, List, Optional, Sequence, Union
+from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Union
 
 from .errors import HapampError, ScenarioError, SimulationDiverged, SimulationError
 from .scenario import Scenario
@@ -308,7 +308,7 @@ class _LocalPool:
                 pass
 
 
-def _run_local(tasks: Sequence[CaseTask], workers: int, runner: Runner, done: DoneCallback) -> None:
+def _run_local(tasks: Iterable[CaseTask], workers: int, runner: Runner, done: DoneCallback) -> None:
     """Run tasks on a local process pool, at most `workers` in flight; isolate cases that kill a worker."""
     from concurrent.futures import FIRST_COMPLETED, wait
     from concurrent.futures.process import BrokenProcessPool
@@ -413,7 +413,7 @@ def _dask_client(address: str):
         raise BatchUsageError(f"--scheduler {address}: cannot connect: {_one_line(e)}") from None
 
 
-def _run_dask(tasks: Sequence[CaseTask], client, address: str, runner: Runner, done: DoneCallback,
+def _run_dask(tasks: Iterable[CaseTask], client, address: str, runner: Runner, done: DoneCallback,
               note: Callable[[str], None]) -> None:
     """Run tasks on an existing Dask distributed cluster through a connected client (closed by the caller)."""
     import uuid

@@ -95,8 +95,9 @@ MAX_NODES = 50_000
 MAX_INT_DIGITS = 400
 
 
-class NumberError(yaml.constructor.ConstructorError):
-    """A number that YAML 1.1 and 1.2 read differently (024, 0x10, 1:30), or one too large to read."""
+class ScalarError(yaml.constructor.ConstructorError):
+    """A scalar the loader refuses: a number that YAML 1.1 and 1.2 read differently (024, 0x10, 1:30),
+    one too large to read, or an explicit tag that does not fit its text (``!!int abc``)."""
 
 
 class YamlLoader(yaml.SafeLoader):
@@ -122,13 +123,24 @@ class YamlLoader(yaml.SafeLoader):
         finally:
             self._depth -= 1
 
+    def construct_object(self, node, deep=False):
+        try:
+            return super().construct_object(node, deep=deep)
+        except yaml.YAMLError:
+            raise
+        except (ValueError, TypeError, KeyError, IndexError, AttributeError, OverflowError) as e:
+            # PyYAML's own constructors raise these for `!!int abc`, `!!timestamp x`, `!!bool x`.
+            tag = str(node.tag).replace("tag:yaml.org,2002:", "!!")
+            text = node.value if isinstance(node.value, str) else "..."
+            raise ScalarError(None, None, f"{tag} {text[:40]!r}: not a valid {tag} value", node.start_mark) from None
+
     def construct_yaml_int(self, node):
         text = self.construct_scalar(node)
         body = text.replace("_", "").lstrip("+-")
         sign = -1 if text.startswith("-") else 1
 
         def refuse(problem):
-            raise NumberError(None, None, problem, node.start_mark)
+            raise ScalarError(None, None, problem, node.start_mark)
 
         if len(body) > MAX_INT_DIGITS:
             refuse(f"an integer of {len(body)} digits is too large (at most {MAX_INT_DIGITS} digits)")
@@ -153,7 +165,7 @@ class YamlLoader(yaml.SafeLoader):
     def construct_yaml_float(self, node):
         text = self.construct_scalar(node)
         if ":" in text:
-            raise NumberError(
+            raise ScalarError(
                 None, None, f"{text}: YAML 1.1 reads this as a base-60 number; write it in decimal, or quote it "
                 "if it is text", node.start_mark)
         return super().construct_yaml_float(node)
@@ -293,7 +305,7 @@ def _flatten_yaml(flat: _Flat, loader: YamlLoader, node: yaml.Node) -> None:
                     raise flat.err(path, "unknown key" + _hint(path), line)
                 try:
                     value = loader.construct_object(vnode, deep=True)
-                except NumberError as e:  # 024, 0x10, a huge integer: name the key
+                except ScalarError as e:  # 024, 0x10, a huge integer: name the key
                     raise flat.err(path, str(e.problem), line) from None
                 yield key, value, line, False, (lambda: iter(()))
 
@@ -413,7 +425,7 @@ def parse_overrides(overrides: Overrides, file: Optional[str] = None) -> Dict[st
             raise ScenarioError(file, None, f"--set expects KEY=VALUE, got {item!r} (no key)")
         try:
             value = yaml_load(text)
-        except NumberError as e:  # 024, 0x10, a huge integer
+        except ScalarError as e:  # 024, 0x10, a huge integer
             raise ScenarioError(file, key, f"--set value: {e.problem}") from None
         except yaml.reader.ReaderError as e:
             raise ScenarioError(file, key, f"--set value: {_reader_problem(e, text)}") from None

@@ -116,6 +116,15 @@ def test_set_values_meet_the_same_limits(capsys):
               "description", "too large")
 
 
+@pytest.mark.parametrize("text", ["!!int abc", "!!float ''", "!!timestamp x", "!!timestamp 2024-13-45",
+                                  "!!bool x", "!!int 1:x"])
+def test_explicit_tags_that_do_not_fit_their_text(tmp_path, capsys, text):
+    p = tmp_path / "tag.yaml"
+    p.write_text(scenario_text(seed=text))
+    one_error(capsys, ["validate", p], str(p), "seed: !!", "not a valid", "line 9")
+    one_error(capsys, ["validate", SBC, "--set", f"seed={text}"], "seed: --set value: !!", "not a valid")
+
+
 # =========================================================================== YAML 1.1 numbers
 @pytest.mark.parametrize("text, hint", [
     ("024", "a leading zero is read as octal (or text) by YAML 1.1; write 24"),
