@@ -123,6 +123,14 @@ class YamlLoader(yaml.SafeLoader):
         finally:
             self._depth -= 1
 
+    def scan_flow_scalar_non_spaces(self, double, start_mark):
+        try:
+            return super().scan_flow_scalar_non_spaces(double, start_mark)
+        except (ValueError, OverflowError):  # PyYAML calls chr() on "\UFFFFFFFF" unchecked
+            raise yaml.scanner.ScannerError("while scanning a double-quoted scalar", start_mark,
+                                            "an escape sequence beyond Unicode (at most \\U0010FFFF)",
+                                            self.get_mark()) from None
+
     def construct_object(self, node, deep=False):
         try:
             return super().construct_object(node, deep=deep)

@@ -63,7 +63,8 @@ def check(capsys, argv, ok=(0,)):
 # --------------------------------------------------------------------------- strategies
 TOKENS = ["024", "0x10", "1:30", "1:30.5", "08", "0o7", "yes", "no", "on", "~", "null", ".inf", "-.inf", ".nan",
           "1e308", "1e-308", "1e400", "-1", "0", "1" + "0" * 400, "9" * 5000, "2024-01-01", "!!binary aGk=", "!!int abc", "!!float ''",
-          "!!timestamp x", "!!bool x", "!!set [1]", "!!omap x",
+          "!!timestamp x", "!!bool x", "!!set [1]", "!!omap x", '"\\UFFFFFFFF"', '"\\x"',
+         
           "!!python/object:os.system", "&a 1", "*a", "*undefined", "<<: {a: 1}", "[", "]", "{", "}", "'", '"',
           "\x00", "\x07", "\t", "\ufeff", "\u2028", "é", "- ", ": ", "? ", "|", ">", "#", "%YAML 1.1", "---", "..."]
 scalars = st.one_of(

@@ -91,6 +91,14 @@ def test_control_characters_are_named_with_their_line(tmp_path, capsys, char):
     one_error(capsys, ["validate", SBC, "--set", f"description=a{char}b"], "description", "not allowed")
 
 
+@pytest.mark.parametrize("escape", ["\\UFFFFFFFF", "\\U7FFFFFFF", "\\U00110000"])
+def test_escapes_beyond_unicode(tmp_path, capsys, escape):
+    p = tmp_path / "esc.yaml"
+    p.write_text(scenario_text(description=f'"a{escape}b"'))
+    one_error(capsys, ["validate", p], str(p), "invalid YAML at line 5", "beyond Unicode")
+    one_error(capsys, ["validate", SBC, "--set", f'description="{escape}"'], "description", "beyond Unicode")
+
+
 def test_not_utf8_is_named_with_its_byte(tmp_path, capsys):
     p = tmp_path / "latin1.yaml"
     p.write_bytes(scenario_text().encode() + b"description: caf\xe9\n")
