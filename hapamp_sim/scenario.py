@@ -629,8 +629,10 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
                   f"{f['analysis.min_peak_frequency']!r} Hz is not below the log's Nyquist frequency "
                   f"1 / (2 control_period log.decimation) = {0.5 * fs:.6g} Hz")
     if f["platform.contact_hold_time"] > dur:
+        why = "the platform could never start" if f["platform.start"] == "contact" else \
+            "unused with platform.start: time, but it must still fit the run"
         raise err("platform.contact_hold_time", f"{f['platform.contact_hold_time']!r} s is longer than the run "
-                                                f"(duration = {dur!r} s): the platform could never start")
+                                                f"(duration = {dur!r} s): {why}")
     travel = f["platform.velocity"] * dur
     if not travel <= MAX_TRAVEL:
         raise err("platform.velocity", f"the platform would travel {travel:.3g} m (platform.velocity * duration); the model's "
