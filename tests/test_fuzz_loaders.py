@@ -139,7 +139,7 @@ def test_fuzz_scenario_text(tmp_path_factory, capsys, text):
 def test_fuzz_set_overrides(capsys, sets):
     argv = ["validate", str(PAPER / "sbc_surface1.yaml")]
     for k, v in sets:
-        argv += ["--set", f"{k}={v}"]
+        argv.append(f"--set={k}={v}")  # one argument: a key such as '-' is not taken for an option
     check(capsys, argv)
 
 
