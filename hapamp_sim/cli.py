@@ -116,6 +116,9 @@ def _cmd_run(args) -> int:
     from .runfolder import RunFolderError, Staging
 
     sc = _load(args)  # every scenario error is raised here, before anything is written
+    note = importlib.import_module("hapamp_sim.scenario").long_run_note(sc.flat)
+    if note:
+        print(note, file=sys.stderr)
     out = Path(os.path.abspath(args.out)) if args.out else _default_out(sc.name)
     state = _check_out_dir(out)
     from .interrupts import deferred

@@ -25,6 +25,7 @@ import difflib
 import math
 import numbers
 import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
@@ -58,22 +59,128 @@ _FLOAT_RE = re.compile(
 )
 
 
+_INT_TAG = "tag:yaml.org,2002:int"
+# Every plain scalar that YAML 1.1 or 1.2 reads as an integer, plus digits with a leading zero
+# (08, which 1.1 leaves a string): all resolve to int, and `YamlLoader.construct_yaml_int`
+# rejects the forms whose meaning differs between the two (octal 024, 0x10, 0b1, 0o7, 1:30).
+_INT_RE = re.compile(
+    r"""^(?:[-+]?0b[01_]+|[-+]?0x[0-9a-fA-F_]+|[-+]?0o[0-7_]+
+        |[-+]?[0-9][0-9_]*
+        |[-+]?[0-9][0-9_]*(?::[0-5]?[0-9])+)$""",
+    re.X,
+)
+
+
 def _with_float_resolver(resolvers: Dict[str, list]) -> Dict[str, list]:
-    """Copy of a resolver table with the float pattern replaced in place (order matters)."""
+    """Copy of a resolver table with the float and int patterns replaced in place (order matters)."""
     out = {}
+    swap = {_FLOAT_TAG: _FLOAT_RE, _INT_TAG: _INT_RE}
     for first, entries in resolvers.items():
-        out[first] = [(tag, _FLOAT_RE if tag == _FLOAT_TAG else rx) for tag, rx in entries]
+        out[first] = [(tag, swap.get(tag, rx)) for tag, rx in entries]
     for first in "-+0123456789.":
         entries = out.setdefault(first, [])
         if not any(tag == _FLOAT_TAG for tag, _ in entries):
             entries.insert(0, (_FLOAT_TAG, _FLOAT_RE))
+        if first != "." and not any(tag == _INT_TAG for tag, _ in entries):
+            entries.append((_INT_TAG, _INT_RE))
     return out
 
 
+#: Loader limits (scenario, sweep files and --set values): a file is at most MAX_FILE_BYTES,
+#: nested at most MAX_DEPTH collections deep, with at most MAX_NODES YAML nodes and aliases
+#: (a scenario has ~200, a large sweep a few thousand); an integer has at most MAX_INT_DIGITS.
+MAX_FILE_BYTES = 1 << 20
+MAX_DEPTH = 32
+MAX_NODES = 50_000
+MAX_INT_DIGITS = 400
+
+
+class ScalarError(yaml.constructor.ConstructorError):
+    """A scalar the loader refuses: a number that YAML 1.1 and 1.2 read differently (024, 0x10, 1:30),
+    one too large to read, or an explicit tag that does not fit its text (``!!int abc``)."""
+
+
 class YamlLoader(yaml.SafeLoader):
-    """SafeLoader that reads 5e-3, 1E4, 3e6, .5e-3 as floats."""
+    """SafeLoader that reads 5e-3, 1E4, 3e6, .5e-3 as floats, refuses YAML 1.1-only integers
+    (024, 0x10, 1:30) with a hint, and enforces the loader limits above."""
+
+    _depth = 0
+    _nodes = 0
+
+    def compose_node(self, parent, index):
+        # PyYAML composes recursively: bound the depth before Python's recursion limit does,
+        # and the node count so a huge list fails in about a second, not after minutes.
+        self._nodes += 1
+        if self._nodes > MAX_NODES:
+            raise yaml.composer.ComposerError(None, None, f"more than {MAX_NODES} YAML values (the loader's "
+                                              "limit)", self.peek_event().start_mark)
+        self._depth += 1
+        try:
+            if self._depth > MAX_DEPTH:
+                raise yaml.composer.ComposerError(None, None, f"nested deeper than {MAX_DEPTH} levels (the "
+                                                  "loader's limit)", self.peek_event().start_mark)
+            return super().compose_node(parent, index)
+        finally:
+            self._depth -= 1
+
+    def scan_flow_scalar_non_spaces(self, double, start_mark):
+        try:
+            return super().scan_flow_scalar_non_spaces(double, start_mark)
+        except (ValueError, OverflowError):  # PyYAML calls chr() on "\UFFFFFFFF" unchecked
+            raise yaml.scanner.ScannerError("while scanning a double-quoted scalar", start_mark,
+                                            "an escape sequence beyond Unicode (at most \\U0010FFFF)",
+                                            self.get_mark()) from None
+
+    def construct_object(self, node, deep=False):
+        try:
+            return super().construct_object(node, deep=deep)
+        except yaml.YAMLError:
+            raise
+        except (ValueError, TypeError, KeyError, IndexError, AttributeError, OverflowError) as e:
+            # PyYAML's own constructors raise these for `!!int abc`, `!!timestamp x`, `!!bool x`.
+            tag = str(node.tag).replace("tag:yaml.org,2002:", "!!")
+            text = node.value if isinstance(node.value, str) else "..."
+            raise ScalarError(None, None, f"{tag} {text[:40]!r}: not a valid {tag} value", node.start_mark) from None
+
+    def construct_yaml_int(self, node):
+        text = self.construct_scalar(node)
+        body = text.replace("_", "").lstrip("+-")
+        sign = -1 if text.startswith("-") else 1
+
+        def refuse(problem):
+            raise ScalarError(None, None, problem, node.start_mark)
+
+        if len(body) > MAX_INT_DIGITS:
+            refuse(f"an integer of {len(body)} digits is too large (at most {MAX_INT_DIGITS} digits)")
+        if body[:2] in ("0x", "0b", "0o"):
+            try:
+                value = sign * int(body[2:], {"x": 16, "b": 2, "o": 8}[body[1]])
+            except ValueError:
+                refuse(f"{text}: not a number")
+            refuse(f"{text}: hexadecimal, binary and octal integers are not accepted (YAML 1.1 and 1.2 "
+                   f"differ); write {value}")
+        if ":" in body:
+            value = 0
+            for part in body.split(":"):
+                value = value * 60 + int(part)
+            refuse(f"{text}: YAML 1.1 reads this as a base-60 number ({sign * value}); write {sign * value}, "
+                   "or quote it if it is text")
+        if len(body) > 1 and body[0] == "0":
+            refuse(f"{text}: a leading zero is read as octal (or text) by YAML 1.1; write {sign * int(body)}, or quote it "
+                   "if it is text")
+        return sign * int(body)
+
+    def construct_yaml_float(self, node):
+        text = self.construct_scalar(node)
+        if ":" in text:
+            raise ScalarError(
+                None, None, f"{text}: YAML 1.1 reads this as a base-60 number; write it in decimal, or quote it "
+                "if it is text", node.start_mark)
+        return super().construct_yaml_float(node)
 
 
+YamlLoader.add_constructor(_INT_TAG, YamlLoader.construct_yaml_int)
+YamlLoader.add_constructor(_FLOAT_TAG, YamlLoader.construct_yaml_float)
 YamlLoader.yaml_implicit_resolvers = _with_float_resolver(yaml.SafeLoader.yaml_implicit_resolvers)
 
 
@@ -201,10 +308,60 @@ def _flatten_yaml(flat: _Flat, loader: YamlLoader, node: yaml.Node) -> None:
             if isinstance(vnode, yaml.MappingNode):
                 yield key, None, line, True, (lambda n=vnode, k=key: entries(n, f"{prefix}{k}."))
             else:
-                yield key, loader.construct_object(vnode, deep=True), line, False, (lambda: iter(()))
+                path = prefix + key
+                if path not in KEY_BY_PATH and path not in SECTIONS:  # before building a value nobody reads
+                    raise flat.err(path, "unknown key" + _hint(path), line)
+                try:
+                    value = loader.construct_object(vnode, deep=True)
+                except ScalarError as e:  # 024, 0x10, a huge integer: name the key
+                    raise flat.err(path, str(e.problem), line) from None
+                yield key, value, line, False, (lambda: iter(()))
 
     for k, v, w, is_map, ch in entries(node):
         flat.place(k, v, w, is_map, ch)
+
+
+def _read_text(path: Path, what: str) -> str:
+    """The text of a scenario or sweep file: a regular file of at most MAX_FILE_BYTES of UTF-8."""
+    file = str(path)
+    try:
+        st = path.stat()
+        if stat.S_ISDIR(st.st_mode):
+            raise ScenarioError(file, None, f"is a directory, not a {what}")
+        if not stat.S_ISREG(st.st_mode):  # /dev/zero, a FIFO: never read (it could block or never end)
+            raise ScenarioError(file, None, f"not a regular file (a device, pipe or socket); a {what} must be a "
+                                            "file")
+        if st.st_size > MAX_FILE_BYTES:
+            raise ScenarioError(file, None, f"{st.st_size} bytes is too large for a {what} (at most "
+                                            f"{MAX_FILE_BYTES} bytes, 1 MiB)")
+        with open(path, "rb") as fh:
+            data = fh.read(MAX_FILE_BYTES + 1)  # bounded: a file may grow, or report size 0 (/proc)
+        if len(data) > MAX_FILE_BYTES:
+            raise ScenarioError(file, None, f"too large for a {what} (at most {MAX_FILE_BYTES} bytes, 1 MiB)")
+        text = data.decode("utf-8")
+    except FileNotFoundError:
+        raise ScenarioError(file, None, "no such file") from None
+    except IsADirectoryError:
+        raise ScenarioError(file, None, f"is a directory, not a {what}") from None
+    except UnicodeDecodeError as e:
+        raise ScenarioError(file, None, f"not a text (UTF-8) file: {e.reason} at byte {e.start}") from None
+    except OSError as e:
+        raise ScenarioError(file, None, f"cannot read: {e.strerror or e}") from None
+    return text.replace("\r\n", "\n").replace("\r", "\n")  # universal newlines, as read_text gave
+
+
+def _reader_problem(err: yaml.reader.ReaderError, text: str) -> str:
+    """One line for a character YAML does not allow (NUL, other control characters), with its line."""
+    pos = getattr(err, "position", None)
+    char = getattr(err, "character", None)
+    code = ord(char) if isinstance(char, str) else char
+    what = f"U+{code:04X}" if isinstance(code, int) else "a character"
+    where = ""
+    if isinstance(pos, int) and 0 <= pos <= len(text):
+        line = text.count("\n", 0, pos) + 1
+        col = pos - (text.rfind("\n", 0, pos) + 1) + 1
+        where = f" at line {line}, column {col}"
+    return f"invalid YAML{where}: control character {what} is not allowed (YAML forbids it)"
 
 
 def read_mapping_node(path: Path, what: str, expected: str):
@@ -214,17 +371,11 @@ def read_mapping_node(path: Path, what: str, expected: str):
     Returns (text, loader, node); the caller constructs from them and disposes the loader.
     """
     file = str(path)
+    text = _read_text(path, what)
     try:
-        text = path.read_text(encoding="utf-8")
-    except FileNotFoundError:
-        raise ScenarioError(file, None, "no such file") from None
-    except IsADirectoryError:
-        raise ScenarioError(file, None, f"is a directory, not a {what}") from None
-    except UnicodeDecodeError as e:
-        raise ScenarioError(file, None, f"not a text (UTF-8) file: {e.reason} at byte {e.start}") from None
-    except OSError as e:
-        raise ScenarioError(file, None, f"cannot read: {e.strerror or e}") from None
-    loader = YamlLoader(text)
+        loader = YamlLoader(text)  # the reader checks for control characters here
+    except yaml.reader.ReaderError as e:
+        raise ScenarioError(file, None, _reader_problem(e, text)) from None
     try:
         node = loader.get_single_node()
         if node is None:
@@ -275,10 +426,17 @@ def parse_overrides(overrides: Overrides, file: Optional[str] = None) -> Dict[st
             raise ScenarioError(file, None, f"--set expects KEY=VALUE, got {item!r}")
         key, text = item.split("=", 1)
         key = key.strip()
+        if len(item) > MAX_FILE_BYTES:
+            raise ScenarioError(file, key[:80] or None, f"--set value of {len(text)} characters is too large (at "
+                                                        f"most {MAX_FILE_BYTES})")
         if not key:
             raise ScenarioError(file, None, f"--set expects KEY=VALUE, got {item!r} (no key)")
         try:
             value = yaml_load(text)
+        except ScalarError as e:  # 024, 0x10, a huge integer
+            raise ScenarioError(file, key, f"--set value: {e.problem}") from None
+        except yaml.reader.ReaderError as e:
+            raise ScenarioError(file, key, f"--set value: {_reader_problem(e, text)}") from None
         except yaml.YAMLError as e:
             raise ScenarioError(file, key, f"--set value {text!r} is not valid YAML ({_yaml_problem(e, False)})"
                                 ) from None
@@ -324,16 +482,33 @@ def _coerce(key: Key, value: Any) -> Any:
             raise ValueError(f"expected {what}, got {_describe(value)}{extra}")
         if isinstance(value, numbers.Integral):
             v = int(value)
-            return v if t == "int" else float(v)
+            if t == "int":
+                if abs(v) > _INT_MAX:  # the kernel and numpy keep integers in 64 bits
+                    raise ValueError(f"integer too large: at most {_INT_MAX} (2^63 - 1), got {_digits(v)}")
+                return v
+            try:
+                return float(v)
+            except OverflowError:
+                raise ValueError(f"number too large: at most about 1.8e308, got {_digits(v)}") from None
         v = float(value)
         if not math.isfinite(v):
             raise ValueError(f"must be a finite number, got {v!r}")
         if t == "int":
             if not v.is_integer():
                 raise ValueError(f"expected an integer, got {v!r}")
+            if abs(v) > _INT_MAX:
+                raise ValueError(f"integer too large: at most {_INT_MAX} (2^63 - 1), got {v!r}")
             return int(v)
         return v
     raise AssertionError(f"schema type {t!r} of {key.path} is not handled")
+
+
+_INT_MAX = 2**63 - 1
+
+
+def _digits(v: int) -> str:
+    """A huge integer as its size, not its 400 digits."""
+    return f"an integer of {len(str(abs(v)))} digits" if abs(v) >= 10**20 else repr(v)
 
 
 def _check_bounds(key: Key, v: Any) -> None:
@@ -372,15 +547,138 @@ AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required)
 # Cross-key checks
 # ---------------------------------------------------------------------------
 
+# Limits that keep every accepted scenario runnable (checked before any simulation):
+#: MuJoCo's mjMINVAL: the compiler refuses a moving body whose mass or any inertia is below it.
+MJ_MINVAL = 1e-15
+#: Physics steps (duration / timestep) one run may take, and the rate the estimate in the message
+#: uses (one core: timestep = 1e-7 s took 2e8 steps in 119 s).
+MAX_PHYSICS_STEPS = 10**9
+PHYSICS_STEPS_PER_S = 1.7e6
+#: Bytes of the per-run arrays (log rows, sample times, two noise streams) a run may allocate.
+MEMORY_BUDGET = 2 << 30
+LOG_ROWS = 23  # simulate.SIGNALS rows + the time row (tests/test_hostile_input.py checks it)
+#: Samples of the MuJoCo-route hfield along the travel; the platform travel velocity * duration.
+MAX_HFIELD_COLUMNS = 10**6
+MAX_TRAVEL = 100.0  # m
+HFIELD_MARGIN = 5e-3  # m, model.SURFACE_MARGIN: profile beyond the travel on each side
+
+
+def _hms(seconds: float) -> str:
+    """A duration for a message: 3.2 s, 12 min, 5.1 h, 40 days."""
+    if not math.isfinite(seconds):
+        return "forever"
+    if seconds < 120:
+        return f"{seconds:.2g} s" if seconds < 10 else f"{seconds:.0f} s"
+    if seconds < 7200:
+        return f"{seconds / 60:.0f} min"
+    if seconds < 172800:
+        return f"{seconds / 3600:.1f} h"
+    return f"{seconds / 86400:.3g} days"
+
+
+def run_cost(f: Mapping[str, Any]) -> Tuple[float, float]:
+    """(physics steps, estimated seconds on one core) of a resolved scenario's flat values."""
+    steps = f["duration"] / f["timestep"]
+    return steps, steps / PHYSICS_STEPS_PER_S
+
+
+#: `hapamp run` notes on stderr a run estimated to take longer than this (s).
+LONG_RUN_S = 30.0
+
+
+def long_run_note(f: Mapping[str, Any]) -> Optional[str]:
+    """One line for stderr when a run is estimated to take more than LONG_RUN_S, else None."""
+    steps, cost = run_cost(f)
+    if cost <= LONG_RUN_S:
+        return None
+    return (f"note: {steps:.3g} physics steps (duration / timestep); about {_hms(cost)} at "
+            f"{PHYSICS_STEPS_PER_S:.2g} steps/s")
+
+
+def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
+    """Step counts, array sizes and MuJoCo's body limits: what would crash or never end after the build."""
+    dt, h, dur = f["control_period"], f["timestep"], f["duration"]
+    per_period = dt / h
+    if per_period > MAX_PHYSICS_STEPS:
+        raise err("timestep", f"{h!r} s gives {per_period:.3g} physics steps per control period "
+                              f"(control_period / timestep); the limit for a whole run is {MAX_PHYSICS_STEPS:.0e}")
+    periods = dur / dt
+    steps, cost = run_cost(f)
+    if steps > MAX_PHYSICS_STEPS:
+        key = "duration" if periods > MAX_PHYSICS_STEPS else "timestep"
+        raise err(key, f"the run would take {steps:.3g} physics steps (duration / timestep = {dur!r} / {h!r}), "
+                       f"about {_hms(cost)} at {PHYSICS_STEPS_PER_S:.2g} steps/s; the limit is "
+                       f"{MAX_PHYSICS_STEPS:.0e} (shorten duration or lengthen timestep)")
+    n_steps = round(periods)
+    dec = f["log.decimation"]
+    if dec > max(n_steps, 1):
+        raise err("log.decimation", f"{dec:.6g} control periods per logged sample is more than the run has "
+                                    f"({n_steps}: duration / control_period)")
+    n_log = -(-n_steps // dec)
+    nbytes = 8 * (2 * n_steps + LOG_ROWS * n_log)
+    if nbytes > MEMORY_BUDGET:
+        key = "duration" if 16 * n_steps > MEMORY_BUDGET // 2 else "log.decimation"
+        raise err(key, f"the run's arrays would take {nbytes / 2**30:.3g} GiB ({n_steps} control periods, "
+                       f"{n_log} logged samples of {LOG_ROWS} rows) and the memory budget is "
+                       f"{MEMORY_BUDGET / 2**30:g} GiB; shorten duration or raise log.decimation")
+    fs = 1.0 / (dt * dec)
+    if f["analysis.min_peak_frequency"] >= 0.5 * fs:
+        raise err("analysis.min_peak_frequency",
+                  f"{f['analysis.min_peak_frequency']!r} Hz is not below the log's Nyquist frequency "
+                  f"1 / (2 control_period log.decimation) = {0.5 * fs:.6g} Hz")
+    if f["platform.contact_hold_time"] > dur:
+        why = "the platform could never start" if f["platform.start"] == "contact" else \
+            "unused with platform.start: time, but it must still fit the run"
+        raise err("platform.contact_hold_time", f"{f['platform.contact_hold_time']!r} s is longer than the run "
+                                                f"(duration = {dur!r} s): {why}")
+    travel = f["platform.velocity"] * dur
+    if not travel <= MAX_TRAVEL:
+        raise err("platform.velocity", f"the platform would travel {travel:.3g} m (platform.velocity * duration); the model's "
+                       f"surface is built along the travel, at most {MAX_TRAVEL:g} m")
+    if f["contact.model"] == "mujoco":
+        span = travel + 2.0 * max(HFIELD_MARGIN, f["surface.wavelength"])
+        cols = span / f["contact.hfield_resolution"]
+        if cols > MAX_HFIELD_COLUMNS:
+            raise err("contact.hfield_resolution",
+                      f"{f['contact.hfield_resolution']!r} m gives {cols:.3g} hfield samples over the "
+                      f"{span:.3g} m surface; the limit is {MAX_HFIELD_COLUMNS:.0e} (at least "
+                      f"{span / MAX_HFIELD_COLUMNS:.3g} m)")
+    # MuJoCo refuses a moving body whose mass or principal inertia is below mjMINVAL, and a
+    # diagonal inertia that breaks A + B >= C. model.py builds the arm as mass m with
+    # J = m r^2 about the hinge, I_com = J - m l_c^2 about x and z and 0.01 J about y (the arm's
+    # axis): I_com + I_com >= 0.01 J holds while l_c <= r sqrt(0.995).
+    for key in ("master.mass", "replica.mass", "platform.mass"):
+        if f[key] < MJ_MINVAL:
+            raise err(key, f"{f[key]!r} kg is below MuJoCo's minimum body mass (mjMINVAL = {MJ_MINVAL:g} kg)")
+    m, r, lc = f["replica.mass"], f["replica.arm_radius"], f["replica.com_distance"]
+    inertia = m * r * r
+    i_com = inertia - m * lc * lc
+    if 0.01 * inertia < MJ_MINVAL:
+        raise err("replica.arm_radius", f"the arm's inertia 0.01 replica.mass arm_radius^2 = {0.01 * inertia:.3g} "
+                                        f"kg m^2 is below MuJoCo's minimum (mjMINVAL = {MJ_MINVAL:g})")
+    if lc < r and (i_com < MJ_MINVAL or i_com + i_com < 0.01 * inertia):
+        raise err("replica.com_distance",
+                  f"{lc!r} m leaves the arm an inertia about its centre of mass (J - mass com_distance^2 = "
+                  f"{i_com:.3g} kg m^2) that MuJoCo refuses (A + B >= C with 0.01 J about the arm's axis); "
+                  f"com_distance must be at most arm_radius * sqrt(0.995) = {r * math.sqrt(0.995):.6g} m")
+    if not math.isfinite(f["replica.model_gravity_force"]):
+        raise err("replica.model_gravity_force", "replica.mass * physics.gravity * replica.com_distance / "
+                                                 "replica.arm_radius is not a finite number; give it, or smaller "
+                                                 "values")
+
+
 def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
     """Raise err(key, message) for the first combination of values that cannot run."""
     dt = f["control_period"]
     h = f["timestep"]
     ratio = dt / h
+    if ratio > MAX_PHYSICS_STEPS:  # round() below would overflow for 1e-308
+        _size_checks(f, err)
     n = round(ratio)
     if n < 1 or abs(ratio - n) > 1e-9 * ratio:
         raise err("control_period", f"must be an integer multiple of timestep: control_period = {dt!r} s, "
                                     f"timestep = {h!r} s, ratio {ratio:.12g}")
+    _size_checks(f, err)
 
     sinusoid = f["surface.kind"] == "sinusoid"
     lam = f["surface.wavelength"]
