@@ -72,6 +72,7 @@ from . import interrupts
 from .errors import HapampError, ScenarioError, SimulationDiverged, SimulationError
 from .scenario import Scenario
 from .sweep import Case, Sweep, expand, load_sweep
+from .sweep import ID_LENGTH
 
 __all__ = ["run_batch", "BatchResult", "CaseTask", "run_case", "BatchUsageError", "add_arguments", "cli_main",
            "main", "sweep_figure", "METRICS", "RESULT_COLUMNS"]
@@ -775,43 +776,98 @@ def _fmt(v: Any) -> Any:
 
 # =========================================================================== the batch
 def _prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = False) -> None:
-    """Refuse an --out that exists and is neither empty nor a batch folder, or that is the batch folder of a
-    different sweep (its marker names the sweep) unless `replace` (exit 2, nothing touched)."""
+    """Refuse an --out that exists and is neither empty nor a batch folder of ours (its marker: JSON naming this
+    package, or the format-1 marker of earlier versions), or that is the batch folder of a different sweep
+    unless `replace` (exit 2, nothing touched). A folder holding only the lock file counts as empty (a batch
+    stopped before it wrote anything)."""
     if out.exists() or out.is_symlink():
-        if not out.is_dir():
+        if out.is_symlink() or not out.is_dir():
             raise BatchUsageError(f"{out}: --out exists and is not a folder")
-        if any(out.iterdir()) and not (out / MARKER).is_file():
+        names = {p.name for p in out.iterdir()}
+        if not names - {LOCK}:
+            return
+        if MARKER not in names:
             raise BatchUsageError(f"{out}: --out folder is not empty and is not a batch folder (no {MARKER}); "
                                   "choose another --out or empty it")
-        if sweep_name is not None and not replace and (out / MARKER).is_file():
-            other = _marker_sweep(out)
-            if other is not None and other != sweep_name:
+        doc = _read_marker(out)
+        if doc is None:
+            raise BatchUsageError(f"{out}: --out folder is not empty and its {MARKER} is not a hapamp-sim batch "
+                                  "marker; choose another --out or empty it")
+        if sweep_name is not None and not replace:
+            other = _marker_sweep(out, doc)
+            if other is None:
+                raise BatchUsageError(f"{out}: --out is a batch folder whose sweep cannot be told (no name in its "
+                                      f"{MARKER}, sweep.yaml or results.json); choose another --out, or add "
+                                      "--replace to remove that batch's results")
+            if other != sweep_name:
                 raise BatchUsageError(f"{out}: --out is the batch folder of sweep {other!r}, not {sweep_name!r}; "
                                       "choose another --out, or add --replace to remove that batch's results")
 
 
-def _marker_sweep(out: Path) -> Optional[str]:
-    """The sweep name a batch folder's marker records (None: a folder from before names were recorded)."""
+def _marker_text(sweep_name: str) -> str:
+    return json.dumps({"package": "hapamp-sim", "format": 2, "sweep": sweep_name}) + "\n"
+
+
+def _read_marker(out: Path) -> Optional[Dict[str, Any]]:
+    """The batch marker's content when it is one of ours: a JSON mapping naming this package, or the
+    {"format": 1} marker earlier versions wrote; None for anything else (an empty file, a link, foreign JSON)."""
+    p = out / MARKER
     try:
-        doc = json.loads((out / MARKER).read_text(encoding="utf-8"))
+        if p.is_symlink() or not p.is_file() or p.stat().st_size > 4096:
+            return None
+        doc = json.loads(p.read_text(encoding="utf-8"))
     except (OSError, ValueError, UnicodeDecodeError):
         return None
+    if not isinstance(doc, dict):
+        return None
+    if doc.get("package") == "hapamp-sim" or (doc.get("format") == 1 and set(doc) <= {"format", "sweep"}):
+        return doc
+    return None
+
+
+def _marker_sweep(out: Path, doc: Optional[Dict[str, Any]] = None) -> Optional[str]:
+    """The sweep a batch folder belongs to: its marker's name, else (a format-1 marker without one) the name in
+    its results.json or sweep.yaml; None when none of them tells."""
+    doc = _read_marker(out) if doc is None else doc
     name = doc.get("sweep") if isinstance(doc, dict) else None
-    return name if isinstance(name, str) else None
+    if isinstance(name, str):
+        return name
+    try:
+        res = json.loads((out / "results.json").read_text(encoding="utf-8"))
+        name = res["sweep"]["name"]
+        if isinstance(name, str):
+            return name
+    except Exception:  # noqa: BLE001 - absent or not ours: try the next
+        pass
+    try:
+        p = out / "sweep.yaml"
+        if p.stat().st_size <= 1 << 20:
+            import yaml
+            name = yaml.safe_load(p.read_text(encoding="utf-8")).get("name")
+            if isinstance(name, str):
+                return name
+    except Exception:  # noqa: BLE001
+        pass
+    return None
 
 
 #: What the batch runner writes at the top of DIR (besides cases/, failed/ and the lock).
 _BATCH_FILES = ("results.csv", "results.json", "sweep.png", "sweep.yaml")
 
 
+def _is_case_id(name: str) -> bool:
+    """A case id as sweep.case_id makes it: ID_LENGTH lower-case hex digits."""
+    return len(name) == ID_LENGTH and all(c in "0123456789abcdef" for c in name)
+
+
 def _is_case_folder(folder: Path) -> bool:
     """A DIR/cases/<id> folder as run_case leaves it: a run folder's files and batch_case.json, nothing else."""
     from .runfolder import FIGURE_FILES, FIGURES, MARKER as RUN_MARKER, RUN_FILES
 
-    if folder.is_symlink() or not folder.is_dir():
+    if not _is_case_id(folder.name) or folder.is_symlink() or not folder.is_dir():
         return False
     names = {p.name for p in folder.iterdir()}
-    if not names <= RUN_FILES | {FIGURES, CASE_META} or not ({CASE_META, RUN_MARKER} & names):
+    if not names <= RUN_FILES | {FIGURES, CASE_META} or CASE_META not in names:  # not a `hapamp run --out` of the user's
         return False
     figures = folder / FIGURES
     return FIGURES not in names or (figures.is_dir() and not figures.is_symlink()
@@ -827,7 +883,7 @@ def _remove_batch(out: Path) -> List[str]:
         if p.is_file() or p.is_symlink():
             p.unlink()
     for sub, ours in ((CASES, _is_case_folder),
-                      (FAILED, lambda p: p.suffix == ".json" and p.is_file() and not p.is_symlink())):
+                      (FAILED, lambda p: p.suffix == ".json" and _is_case_id(p.stem) and p.is_file() and not p.is_symlink())):
         folder = out / sub
         if folder.is_symlink() or not folder.is_dir():
             continue
@@ -944,12 +1000,12 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
     from . import analysis  # noqa: F401  (numpy)
     try:
         with interrupts.handled():  # SIGTERM (a batch job's time limit) stops like Ctrl-C, results so far written
-            if replace and (out_path / MARKER).is_file():
+            if replace and _read_marker(out_path) is not None:
                 kept = _remove_batch(out_path)
                 if kept:
                     notes.append(f"--replace kept what the batch runner did not write: {', '.join(kept[:5])}"
                                  + (" ..." if len(kept) > 5 else ""))
-            (out_path / MARKER).write_text(json.dumps({"format": 1, "sweep": sw.name}) + "\n")
+            _write_atomic(out_path / MARKER, _marker_text(sw.name))
             _write_atomic(out_path / "sweep.yaml", sw.text)
             for sub in (CASES, FAILED):
                 (out_path / sub).mkdir(exist_ok=True)

@@ -1,0 +1,75 @@
+"""Second review of the run-folder rules: what must survive (sentinel files), what must not be left behind."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import sys
+from pathlib import Path
+
+import pytest
+
+from hapamp_sim import batch, cli, interrupts, runfolder
+
+from conftest import MINIMAL_YAML, PAPER  # noqa: E402
+
+SHORT = "set: {analysis.settle_time: 1.0, surface.wavelength: 5.0e-3}\n"
+INVALID = SHORT + "grid: {duration: [1.0, 1.5]}\n"  # too short for the analysis window: no worker needed
+
+
+def sweep_file(folder: Path, name: str, body: str = INVALID) -> Path:
+    p = folder / f"{name}.yaml"
+    p.write_text(f"name: {name}\nbase: {PAPER / 'sbc_surface1.yaml'}\n" + body)
+    return p
+
+
+def files(folder: Path) -> dict:
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+# --------------------------------------------------------------------------- 3: the batch marker is checked
+@pytest.mark.parametrize("replace", [False, True], ids=["plain", "replace"])
+def test_an_empty_file_named_like_the_batch_marker_is_not_ours(tmp_path, capsys, replace):
+    f = tmp_path / "f"
+    (f / "failed").mkdir(parents=True)
+    (f / batch.MARKER).touch()
+    for name in ("results.csv", "sweep.yaml"):
+        (f / name).write_text("mine\n")
+    (f / "failed" / "notes.json").write_text("{}")
+    before = files(f)
+    rc = cli.main(["batch", str(sweep_file(tmp_path, "beta")), "--out", str(f), "--progress", "none"]
+                  + (["--replace"] if replace else []))
+    err = capsys.readouterr().err
+    assert rc == 2 and str(f) in err and batch.MARKER in err and "Traceback" not in err, err
+    assert files(f) == before
+
+
+def test_replace_deletes_only_case_ids_and_case_folders_of_the_runner(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert cli.main(["batch", str(sweep_file(tmp_path, "alpha")), "--out", str(out), "--progress", "none"]) == 1
+    capsys.readouterr()
+    (out / "failed" / "notes.json").write_text("mine")  # a .json, but not a case id
+    user_run = out / "cases" / "0123456789ab"  # a case-id name, but written by `hapamp run` (no batch_case.json)
+    user_run.mkdir()
+    for name in ("summary.json", "scenario.yaml", "signals.npz", runfolder.MARKER):
+        (user_run / name).write_text("{}")
+    assert cli.main(["batch", str(sweep_file(tmp_path, "beta")), "--out", str(out), "--progress", "none",
+                     "--replace"]) == 1
+    capsys.readouterr()
+    assert (out / "failed" / "notes.json").read_text() == "mine"
+    assert (user_run / "summary.json").read_text() == "{}"
+    doc = json.loads((out / batch.MARKER).read_text())
+    assert doc["package"] == "hapamp-sim" and doc["sweep"] == "beta"
+
+
+def test_an_old_marker_takes_the_sweep_name_from_the_folder(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert cli.main(["batch", str(sweep_file(tmp_path, "alpha")), "--out", str(out), "--progress", "none"]) == 1
+    capsys.readouterr()
+    (out / batch.MARKER).write_text(json.dumps({"format": 1}) + "\n")  # as earlier versions wrote it
+    before = files(out)
+    assert cli.main(["batch", str(sweep_file(tmp_path, "beta")), "--out", str(out), "--progress", "none"]) == 2
+    err = capsys.readouterr().err
+    assert "'alpha'" in err and "'beta'" in err, err
+    assert files(out) == before
+    assert cli.main(["batch", str(sweep_file(tmp_path, "alpha")), "--out", str(out), "--progress", "none"]) == 1
