@@ -91,14 +91,8 @@ def simulate_scenario(scenario, engine: str = "auto") -> tuple[Signals, float]:
 
 def _check_out(out: Path, overwrite: bool) -> None:
     """write_run's own refusal, made before the simulation instead of after it."""
-    from .runfolder import not_a_run
-    if out.exists() or out.is_symlink():
-        if not overwrite:
-            raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
-        why = not_a_run(out)
-        if why is not None:
-            raise FileExistsError(f"{out}: exists and is not a complete hapamp run folder ({why}); "
-                                  "refusing to replace it")
+    from .runfolder import check_target
+    check_target(out, overwrite)
 
 
 def run(scenario, out=None, overwrite=False, engine: str = "auto") -> RunResult:

@@ -522,15 +522,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     out = Path(out_dir).absolute()
 
     def check_target():
-        if out.exists() or out.is_symlink():
-            if not overwrite:
-                raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
-            why = runfolder.not_a_run(out)
-            if why is not None:
-                raise FileExistsError(f"{out}: exists and is not a complete hapamp run folder ({why}); "
-                                      "refusing to replace it")
-            return True
-        return False
+        return runfolder.check_target(out, overwrite)
 
     check_target()
     scenario_data = load_yaml_text(scenario_yaml_text)

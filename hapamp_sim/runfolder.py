@@ -82,6 +82,34 @@ def not_a_run(folder: Path) -> Optional[str]:
     return None
 
 
+def _holds_cwd(out: Path) -> bool:
+    """Whether `out` is the current folder or one of its parents (replacing it would pull the folder away from
+    under the user's shell, "." and ".." being made absolute before any check sees them)."""
+    try:
+        here = Path.cwd().resolve()
+        target = Path(out).resolve()
+    except (OSError, RuntimeError):
+        return False
+    return target == here or target in here.parents
+
+
+def check_target(out: Path, overwrite: bool) -> bool:
+    """Whether `out` exists and may be replaced (write_run's rule); FileExistsError naming it when it may not.
+
+    Replaced only with `overwrite`, when it is a complete run folder (not_a_run) and not the current folder
+    or one of its parents."""
+    out = Path(out)
+    if not (out.exists() or out.is_symlink()):
+        return False
+    if not overwrite:
+        raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
+    why = "it is the current folder or holds it" if _holds_cwd(out) else not_a_run(out)
+    if why is not None:
+        raise FileExistsError(f"{out}: exists and is not a complete hapamp run folder ({why}); refusing to "
+                              "replace it")
+    return True
+
+
 def classify(out: Path) -> str:
     """The state of an --out: "new", "empty" (an empty folder) or "run" (a complete run folder, replaced).
 
@@ -90,6 +118,9 @@ def classify(out: Path) -> str:
     out = Path(out)
     if out.name in ("", ".", ".."):
         raise RunFolderError(f"{out}: --out must name a folder, not {str(out)!r}")
+    if _holds_cwd(out):
+        raise RunFolderError(f"{out}: --out is the current folder or one of its parents; nothing was replaced: "
+                             "choose another --out")
     try:
         os.lstat(out)
     except FileNotFoundError:

@@ -73,3 +73,57 @@ def test_an_old_marker_takes_the_sweep_name_from_the_folder(tmp_path, capsys):
     assert "'alpha'" in err and "'beta'" in err, err
     assert files(out) == before
     assert cli.main(["batch", str(sweep_file(tmp_path, "alpha")), "--out", str(out), "--progress", "none"]) == 1
+
+
+# --------------------------------------------------------------------------- 7: --out . is never replaced
+@pytest.fixture
+def scen(tmp_path) -> Path:
+    p = tmp_path / "minimal.yaml"
+    p.write_text(MINIMAL_YAML)
+    return p
+
+
+@pytest.fixture
+def fake_api(monkeypatch):
+    """A stand-in hapamp_sim.api writing a synthetic run through report.write_run (no MuJoCo)."""
+    import types
+
+    import yaml
+
+    from hapamp_sim import analysis, report
+    from test_report import scenario, synthetic_run
+
+    def run(scenario_, out=None, overwrite=False, engine="auto"):
+        s = scenario()
+        sig = synthetic_run(s)
+        path = report.write_run(Path(out), yaml.safe_dump(s), sig, analysis.summarize(sig, s), overwrite=overwrite)
+        return types.SimpleNamespace(out_dir=path, summary={})
+
+    mod = types.ModuleType("hapamp_sim.api")
+    mod.run = run
+    monkeypatch.setitem(sys.modules, "hapamp_sim.api", mod)
+
+
+@pytest.fixture(scope="module")
+def base_run(tmp_path_factory) -> Path:
+    from test_report import make_run
+    out, *_ = make_run(tmp_path_factory.mktemp("base"), "run")
+    return out
+
+
+@pytest.mark.parametrize("where, out", [(".", "."), ("figures", ".."), ("figures", ".")])
+def test_the_current_folder_or_a_parent_is_never_replaced(scen, tmp_path, capsys, monkeypatch, fake_api,
+                                                          base_run, where, out):
+    import shutil
+    run = tmp_path / "runA"
+    shutil.copytree(base_run, run)
+    before, inode = files(run), run.stat().st_ino
+    monkeypatch.chdir(run / where)
+    assert cli.main(["run", str(scen), "--out", out]) == 2
+    err = capsys.readouterr().err
+    assert "current folder" in err and "Traceback" not in err, err
+    assert run.stat().st_ino == inode and files(run) == before
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["minimal.yaml", "runA"]
+    # the same rule below the CLI (api.run, report.write_run): FileExistsError, nothing touched
+    with pytest.raises(FileExistsError, match="current folder"):
+        runfolder.check_target(Path(out), overwrite=True)
