@@ -549,6 +549,11 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
                 old = out.parent / f".{out.name[:200]}.old-{os.getpid()}"
                 _rmtree(old)
                 os.rename(out, old)
+                why = runfolder.not_a_run(old)
+                if why is not None:  # written to between the check and the rename: put it back, delete nothing
+                    os.rename(old, out)
+                    raise FileExistsError(f"{out}: changed while the run was written ({why}); refusing to "
+                                          "replace it")
                 try:
                     os.rename(tmp, out)
                 except BaseException:

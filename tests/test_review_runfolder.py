@@ -127,3 +127,35 @@ def test_the_current_folder_or_a_parent_is_never_replaced(scen, tmp_path, capsys
     # the same rule below the CLI (api.run, report.write_run): FileExistsError, nothing touched
     with pytest.raises(FileExistsError, match="current folder"):
         runfolder.check_target(Path(out), overwrite=True)
+
+
+# --------------------------------------------------------------------------- 11: replace re-checks after the rename
+def test_a_file_added_after_the_check_is_not_deleted(tmp_path, monkeypatch, base_run):
+    """The old folder is checked again once renamed away: a file that arrived after the first check survives."""
+    import shutil
+
+    import yaml
+
+    from hapamp_sim import analysis, report
+    from test_report import scenario, synthetic_run
+
+    out = tmp_path / "run"
+    shutil.copytree(base_run, out)
+    before = files(out)
+    real, calls = runfolder.check_target, []
+
+    def check_then_add(path, overwrite):
+        ok = real(path, overwrite)
+        calls.append(ok)
+        if len(calls) == 2:  # write_run's last check, just before the rename: someone writes meanwhile
+            (out / "thesis.tex").write_text("mine")
+        return ok
+
+    monkeypatch.setattr(runfolder, "check_target", check_then_add)
+    s = scenario()
+    sig = synthetic_run(s)
+    with pytest.raises(FileExistsError, match="thesis.tex"):
+        report.write_run(out, yaml.safe_dump(s), sig, analysis.summarize(sig, s), overwrite=True)
+    assert calls == [True, True]
+    assert files(out) == {**before, "thesis.tex": b"mine"}
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no staging or .old- folder left
