@@ -118,12 +118,13 @@ def _cmd_run(args) -> int:
     state = _check_out_dir(out)
     from .interrupts import deferred
 
-    try:  # the writer's own staging folder, made now: an --out that cannot be written fails before simulating
-        with deferred():  # a signal waits until the folder is made and owned by the try below
-            staging = Staging(out)
-    except RunFolderError as e:
-        raise _UsageError(str(e)) from None
+    staging = None
     try:
+        try:  # the writer's own staging folder, made now: an --out that cannot be written fails before simulating
+            with deferred():  # a signal waits until the folder is made and `staging` names it for the finally
+                staging = Staging(out)
+        except RunFolderError as e:
+            raise _UsageError(str(e)) from None
         api = importlib.import_module("hapamp_sim.api")  # MuJoCo is loaded only now
         if state == "empty":
             out.rmdir()  # the writer renames a complete temporary folder into place; put it back on failure
@@ -135,7 +136,8 @@ def _cmd_run(args) -> int:
             if state == "empty" and not out.exists():
                 out.mkdir()
     finally:  # a failure, Ctrl-C or SIGTERM: no staging folder is left behind
-        staging.release()
+        if staging is not None:
+            staging.release()
     out_dir = getattr(result, "out_dir", None) or out
     print(f"wrote {out_dir}")
     summary = getattr(result, "summary", None) or {}

@@ -159,3 +159,17 @@ def test_a_file_added_after_the_check_is_not_deleted(tmp_path, monkeypatch, base
     assert calls == [True, True]
     assert files(out) == {**before, "thesis.tex": b"mine"}
     assert sorted(p.name for p in tmp_path.iterdir()) == ["run"]  # no staging or .old- folder left
+
+
+# --------------------------------------------------------------------------- 1: a signal while staging
+def test_a_signal_while_the_staging_folder_is_made_leaves_nothing(scen, tmp_path, monkeypatch):
+    real = runfolder.Staging.__init__
+
+    def init(self, out):
+        real(self, out)
+        signal.raise_signal(signal.SIGTERM)  # held by deferred(), raised as the section ends
+
+    monkeypatch.setattr(runfolder.Staging, "__init__", init)
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["run", str(scen), "--out", "deep/new/out"]) == 143
+    assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*")) == ["minimal.yaml"]
