@@ -982,6 +982,15 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
     if out_path is None:
         raise BatchUsageError("--out DIR is required")
     _prepare_out(out_path, sw.name, replace)
+    # Everything the parent imports while cases finish, imported now, before anything is written, with signals
+    # held (the CLI's handlers are already installed): a signal must never land inside an import (a
+    # half-imported numpy cannot be imported again in this process); one that arrives meanwhile stops the
+    # batch here, with nothing written.
+    with interrupts.deferred():
+        import concurrent.futures.process  # noqa: F401
+        import multiprocessing  # noqa: F401
+
+        from . import analysis  # noqa: F401  (numpy)
     client = None
     if scheduler and any(c.valid and not (out_path / CASES / c.id / "summary.json").is_file() for c in ucases):
         client = _dask_client(scheduler)  # before anything is written: an unreachable scheduler writes nothing
@@ -992,12 +1001,6 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         if client is not None:
             client.close()
         raise
-    # Everything the parent imports while cases finish, imported before the handlers are installed: a signal
-    # must never land inside an import (a half-imported numpy cannot be imported again in this process).
-    import concurrent.futures.process  # noqa: F401
-    import multiprocessing  # noqa: F401
-
-    from . import analysis  # noqa: F401  (numpy)
     try:
         with interrupts.handled():  # SIGTERM (a batch job's time limit) stops like Ctrl-C, results so far written
             if replace and _read_marker(out_path) is not None:

@@ -173,3 +173,30 @@ def test_a_signal_while_the_staging_folder_is_made_leaves_nothing(scen, tmp_path
     monkeypatch.chdir(tmp_path)
     assert cli.main(["run", str(scen), "--out", "deep/new/out"]) == 143
     assert sorted(str(p.relative_to(tmp_path)) for p in tmp_path.rglob("*")) == ["minimal.yaml"]
+
+
+# --------------------------------------------------------------------------- 2: a signal during the batch's imports
+def test_a_signal_during_the_batch_imports_writes_nothing_and_the_rerun_works(tmp_path):
+    import subprocess
+    sweep = sweep_file(tmp_path, "alpha")
+    code = ("import signal, sys\n"
+            "class Finder:\n"
+            "    def find_spec(self, name, path=None, target=None):\n"
+            "        if name == 'hapamp_sim.analysis':\n"
+            "            signal.raise_signal(signal.SIGTERM)  # while the parent imports analysis (numpy)\n"
+            "        return None\n"
+            "sys.meta_path.insert(0, Finder())\n"
+            "from hapamp_sim import cli\n"
+            "sys.exit(cli.main(sys.argv[1:]))\n")
+    args = ["batch", str(sweep), "--out", "L", "--progress", "none"]
+    res = subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True, timeout=120,
+                         cwd=tmp_path)
+    assert res.returncode == 143 and "Traceback" not in res.stderr, res.stderr
+    assert not (tmp_path / "L").exists()
+    # a batch stopped after it took the lock (an older version, a kill -9): the lock file alone is no obstacle
+    (tmp_path / "L").mkdir()
+    (tmp_path / "L" / batch.LOCK).touch()
+    res = subprocess.run([sys.executable, "-m", "hapamp_sim", *args], capture_output=True, text=True, timeout=120,
+                         cwd=tmp_path)
+    assert res.returncode == 1 and "Traceback" not in res.stderr, res.stderr  # both cases invalid: exit 1
+    assert (tmp_path / "L" / "results.csv").is_file()
