@@ -1019,7 +1019,8 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         if client is not None:
             client.close()
         try:
-            shutil.rmtree(out_path / STAGING, ignore_errors=True)
+            with interrupts.deferred():  # a second Ctrl-C does not cut the cleanup short
+                shutil.rmtree(out_path / STAGING, ignore_errors=True)
         finally:
             lock.release()
 

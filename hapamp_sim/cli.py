@@ -126,9 +126,9 @@ def _cmd_run(args) -> int:
         except RunFolderError as e:
             raise _UsageError(str(e)) from None
         api = importlib.import_module("hapamp_sim.api")  # MuJoCo is loaded only now
-        if state == "empty":
-            out.rmdir()  # the writer renames a complete temporary folder into place; put it back on failure
         try:
+            if state == "empty":
+                out.rmdir()  # the writer renames a complete temporary folder into place; put back on failure
             result = api.run(sc, out=str(out), overwrite=(state == "run"), engine=args.engine)
         except FileExistsError as e:  # someone else wrote there meanwhile
             raise _UsageError(str(e)) from None

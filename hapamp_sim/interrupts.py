@@ -19,6 +19,7 @@ as soon as that call returns.
 from __future__ import annotations
 
 import signal
+import sys
 import threading
 from contextlib import contextmanager
 from typing import Iterator, Optional
@@ -86,8 +87,10 @@ def handled() -> Iterator[None]:
 
 @contextmanager
 def deferred() -> Iterator[None]:
-    """A section no signal interrupts: one that arrives meanwhile is raised when the outermost section ends
-    (unless the section itself raised)."""
+    """A section no signal interrupts: one that arrives meanwhile is raised when the outermost section ends,
+    unless the section itself raised or it is a cleanup run while an Interrupted propagates (then the signal
+    is dropped: the command is stopping already). Cleanups (removing a staging folder) run inside one, so a
+    second Ctrl-C cannot cut them short."""
     global _depth, _pending
     _depth += 1
     try:
@@ -98,4 +101,6 @@ def deferred() -> Iterator[None]:
     _depth -= 1
     if _depth == 0 and _pending is not None:
         signum, _pending = _pending, None
+        if isinstance(sys.exc_info()[1], KeyboardInterrupt):  # a cleanup while stopping for a signal already
+            return  # (a second Ctrl-C during it): the stop under way is the one reported
         raise Interrupted(signum)

@@ -563,6 +563,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
             else:
                 os.rename(tmp, out)
     except BaseException:
-        _rmtree(tmp)
+        with interrupts.deferred():  # a second Ctrl-C does not cut the cleanup short
+            _rmtree(tmp)
         raise
     return out

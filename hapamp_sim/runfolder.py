@@ -182,12 +182,16 @@ class Staging:
             raise
 
     def release(self) -> None:
-        """Remove the staging folder if still there, and the parents made here if they are empty."""
-        if self.path.exists() and not self.path.is_symlink():
-            shutil.rmtree(self.path, ignore_errors=True)
-        for q in reversed(self.made):
-            try:
-                q.rmdir()
-            except OSError:
-                break
-        self.made = []
+        """Remove the staging folder if still there, and the parents made here if they are empty (signals
+        held meanwhile: a second Ctrl-C does not cut the cleanup short)."""
+        from .interrupts import deferred
+
+        with deferred():
+            if self.path.exists() and not self.path.is_symlink():
+                shutil.rmtree(self.path, ignore_errors=True)
+            for q in reversed(self.made):
+                try:
+                    q.rmdir()
+                except OSError:
+                    break
+            self.made = []

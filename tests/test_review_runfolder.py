@@ -200,3 +200,65 @@ def test_a_signal_during_the_batch_imports_writes_nothing_and_the_rerun_works(tm
                          cwd=tmp_path)
     assert res.returncode == 1 and "Traceback" not in res.stderr, res.stderr  # both cases invalid: exit 1
     assert (tmp_path / "L" / "results.csv").is_file()
+
+
+# --------------------------------------------------------------------------- 6: a second Ctrl-C during the cleanup
+def fake_api_raising(monkeypatch, before_write: bool):
+    """api.run that gets a SIGINT while "simulating" (before_write) or while write_run draws a figure."""
+    import types
+
+    import yaml
+
+    from hapamp_sim import analysis, report
+    from test_report import scenario, synthetic_run
+
+    def run(scenario_, out=None, overwrite=False, engine="auto"):
+        if before_write:
+            signal.raise_signal(signal.SIGINT)
+        s = scenario()
+        sig = synthetic_run(s)
+        monkeypatch.setattr(report, "figure_fft", lambda *a, **k: signal.raise_signal(signal.SIGINT))
+        report.write_run(Path(out), yaml.safe_dump(s), sig, analysis.summarize(sig, s), overwrite=overwrite)
+
+    mod = types.ModuleType("hapamp_sim.api")
+    mod.run = run
+    monkeypatch.setitem(sys.modules, "hapamp_sim.api", mod)
+
+
+@pytest.mark.parametrize("before_write", [True, False], ids=["simulating", "writing"])
+def test_a_second_ctrl_c_during_the_cleanup_leaves_nothing(scen, tmp_path, capsys, monkeypatch, before_write):
+    import shutil
+    fake_api_raising(monkeypatch, before_write)
+    real, seen = shutil.rmtree, []
+
+    def rmtree(p, *a, **k):
+        seen.append(Path(p).name)
+        signal.raise_signal(signal.SIGINT)  # the second Ctrl-C, as the cleanup starts
+        return real(p, *a, **k)
+
+    monkeypatch.setattr(shutil, "rmtree", rmtree)
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["run", str(scen), "--out", "o2"]) == 130
+    monkeypatch.setattr(shutil, "rmtree", real)
+    assert seen and all(".o2.tmp-" in n for n in seen), seen
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["minimal.yaml"]
+    err = capsys.readouterr().err
+    assert err.count("interrupted") == 1 and "Traceback" not in err, err
+
+
+def test_a_signal_as_an_empty_out_is_removed_puts_it_back(scen, tmp_path, monkeypatch):
+    """The empty --out is removed for the rename; a signal right after that still gets it back."""
+    fake_api_raising(monkeypatch, before_write=False)
+    out = tmp_path / "empty"
+    out.mkdir()
+    real = Path.rmdir
+
+    def rmdir(self):
+        real(self)
+        if self == out:
+            signal.raise_signal(signal.SIGTERM)
+
+    monkeypatch.setattr(Path, "rmdir", rmdir)
+    assert cli.main(["run", str(scen), "--out", str(out)]) == 143
+    assert out.is_dir() and not any(out.iterdir())
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["empty", "minimal.yaml"]
