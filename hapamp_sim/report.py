@@ -546,7 +546,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
 
         with interrupts.deferred():  # a signal waits until the old folder is either back or replaced
             if check_target():
-                old = out.parent / f".{out.name[:200]}.old-{os.getpid()}"
+                old = runfolder.beside(out, "old")
                 _rmtree(old)
                 os.rename(out, old)
                 why = runfolder.not_a_run(old)

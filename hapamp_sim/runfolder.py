@@ -143,10 +143,17 @@ def classify(out: Path) -> str:
                          "replaced: choose another --out, or empty or remove it yourself")
 
 
+def beside(path: Path, kind: str = "tmp") -> Path:
+    """A temporary name next to `path`, this process's own: <parent>/.<name>.<kind>-<pid>, the name cut to
+    200 bytes (not characters: a legal 255-byte name of multi-byte characters stays legal)."""
+    path = Path(path)
+    head = os.fsdecode(os.fsencode(path.name)[:200])  # a cut inside a character: surrogate escapes, same bytes
+    return path.parent / f".{head}.{kind}-{os.getpid()}"
+
+
 def staging_path(out: Path) -> Path:
     """The temporary folder a run is written into before the rename: <parent>/.<name>.tmp-<pid>."""
-    out = Path(out).absolute()
-    return out.parent / f".{out.name[:200]}.tmp-{os.getpid()}"
+    return beside(Path(out).absolute(), "tmp")
 
 
 class Staging:
@@ -187,8 +194,11 @@ class Staging:
         from .interrupts import deferred
 
         with deferred():
-            if self.path.exists() and not self.path.is_symlink():
-                shutil.rmtree(self.path, ignore_errors=True)
+            try:
+                if self.path.exists() and not self.path.is_symlink():
+                    shutil.rmtree(self.path, ignore_errors=True)
+            except OSError:  # a path that cannot even be looked at was never made
+                pass
             for q in reversed(self.made):
                 try:
                     q.rmdir()

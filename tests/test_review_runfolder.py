@@ -262,3 +262,17 @@ def test_a_signal_as_an_empty_out_is_removed_puts_it_back(scen, tmp_path, monkey
     assert cli.main(["run", str(scen), "--out", str(out)]) == 143
     assert out.is_dir() and not any(out.iterdir())
     assert sorted(p.name for p in tmp_path.iterdir()) == ["empty", "minimal.yaml"]
+
+
+# --------------------------------------------------------------------------- 4: a legal 255-byte name
+def test_a_255_byte_name_of_multibyte_characters_is_written_and_replaced(scen, tmp_path, capsys, fake_api):
+    name = "\u20ac" * 85  # 3 bytes each: 255 bytes, the longest legal name
+    assert len(os.fsencode(name)) == 255
+    out = tmp_path / name
+    for _ in range(2):  # new, then replaced (the .old- name)
+        rc = cli.main(["run", str(scen), "--out", str(out)])
+        err = capsys.readouterr().err
+        assert rc == 0 and "Traceback" not in err, err
+        assert runfolder.not_a_run(out) is None
+        assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["minimal.yaml", name])
+    assert len(os.fsencode(runfolder.staging_path(out).name)) <= 255
