@@ -132,6 +132,11 @@ def _cmd_run(args) -> int:
             result = api.run(sc, out=str(out), overwrite=(state == "run"), engine=args.engine)
         except FileExistsError as e:  # someone else wrote there meanwhile
             raise _UsageError(str(e)) from None
+        except OSError as e:  # simulated, then the disk is full, a quota ... (write_run removed its staging)
+            where = f" ({e.filename})" if getattr(e, "filename", None) else ""
+            print(f"error: {out}: the run folder could not be written: {_one_line(e.strerror or e)}{where}; "
+                  "nothing was written", file=sys.stderr)
+            return 1
         finally:
             if state == "empty" and not out.exists():
                 out.mkdir()

@@ -276,3 +276,22 @@ def test_a_255_byte_name_of_multibyte_characters_is_written_and_replaced(scen, t
         assert runfolder.not_a_run(out) is None
         assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["minimal.yaml", name])
     assert len(os.fsencode(runfolder.staging_path(out).name)) <= 255
+
+
+# --------------------------------------------------------------------------- 5: a full disk after simulating
+def test_a_full_disk_while_writing_is_one_line_and_leaves_nothing(scen, tmp_path, capsys, monkeypatch, fake_api):
+    import errno
+
+    from hapamp_sim import report
+
+    def full(*a, **k):
+        raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
+
+    monkeypatch.setattr(report, "figure_force", full)
+    monkeypatch.chdir(tmp_path)
+    assert cli.main(["run", str(scen), "--out", "full_out"]) == 1
+    err = capsys.readouterr().err
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    assert "full_out" in lines[0] and os.strerror(errno.ENOSPC) in lines[0]
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["minimal.yaml"]
