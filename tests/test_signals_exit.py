@@ -34,21 +34,55 @@ def listing(folder: Path):
 
 
 # --------------------------------------------------------------------------- hapamp run and signals
+# The child marks the moment it enters the stage (a file), and records where the Interrupted went through: the
+# test signals only once the stage has begun, and checks that the signal landed there (not in an import).
+_STAGED = """\
+import sys, time
+from pathlib import Path
+from hapamp_sim import cli, report, simulate
+mark, stage = Path(sys.argv[1]), sys.argv[2]
+
+def hooked(real, blocking):
+    def f(*a, **k):
+        mark.write_text("entered")
+        try:
+            if blocking:  # the stage would be over in milliseconds: wait in it for the signal
+                while True:
+                    time.sleep(0.01)
+            return real(*a, **k)
+        except KeyboardInterrupt:
+            mark.write_text("interrupted in " + stage)
+            raise
+    return f
+
+if stage == "simulation":  # the closed loop itself (the reference engine: seconds of Python)
+    simulate.closed_loop = hooked(simulate.closed_loop, False)
+else:  # write_run, drawing a figure into the staging folder
+    report.figure_force = hooked(report.figure_force, True)
+sys.exit(cli.main(sys.argv[3:]))
+"""
+
+
+@pytest.mark.parametrize("stage", ["simulation", "writing"])
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGINT], ids=["SIGTERM", "SIGINT"])
-def test_a_signal_during_run_removes_the_staging_folder(tmp_path, sig):
+def test_a_signal_during_run_removes_the_staging_folder(tmp_path, sig, stage):
+    from conftest import MINIMAL_YAML
+
     (tmp_path / "sentinel.txt").write_text("keep")
+    scen = tmp_path / "minimal.yaml"
+    scen.write_text(MINIMAL_YAML)
+    mark = tmp_path.parent / f"{tmp_path.name}.mark"
     out = tmp_path / "out"
-    # The reference engine simulates for minutes: the signal lands long before the run could end.
-    proc = subprocess.Popen([sys.executable, "-m", "hapamp_sim", "run", str(SBC), "--out", str(out),
+    proc = subprocess.Popen([sys.executable, "-c", _STAGED, str(mark), stage, "run", str(scen), "--out", str(out),
                              "--engine", "reference"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
                             cwd=tmp_path)
-    staging = tmp_path / f".out.tmp-{proc.pid}"
     try:
         deadline = time.monotonic() + 120
-        while not staging.is_dir():  # the state the test needs: the staging folder exists (made before simulating)
+        while not mark.is_file():  # the stage has begun: the closed loop runs, or write_run draws
             assert proc.poll() is None, proc.communicate()
-            assert time.monotonic() < deadline, "no staging folder within 120 s"
+            assert time.monotonic() < deadline, f"the {stage} did not start within 120 s"
             time.sleep(0.01)
+        assert (tmp_path / f".out.tmp-{proc.pid}").is_dir()  # made before simulating
         os.kill(proc.pid, sig)
         stdout, stderr = proc.communicate(timeout=120)
     finally:
@@ -56,9 +90,10 @@ def test_a_signal_during_run_removes_the_staging_folder(tmp_path, sig):
             proc.kill()
             proc.wait()
     assert proc.returncode == 128 + sig, stderr
+    assert mark.read_text() == f"interrupted in {stage}"
     assert stdout == ""
     assert stderr.splitlines() == [f"interrupted ({signal.Signals(sig).name})"], stderr
-    assert listing(tmp_path) == ["sentinel.txt"]  # no out, no staging, no MUJOCO_LOG.TXT
+    assert listing(tmp_path) == ["minimal.yaml", "sentinel.txt"]  # no out, no staging, no MUJOCO_LOG.TXT
 
 
 def test_interrupted_exit_codes():
