@@ -97,6 +97,8 @@ def deferred() -> Iterator[None]:
         yield
     except BaseException:
         _depth -= 1
+        if _depth == 0:  # the section's own error stops the caller; the held signal must not replace it later
+            _pending = None  # (in the next deferred section, turning a real OSError into "interrupted")
         raise
     _depth -= 1
     if _depth == 0 and _pending is not None:

@@ -295,3 +295,39 @@ def test_a_full_disk_while_writing_is_one_line_and_leaves_nothing(scen, tmp_path
     assert len(lines) == 1 and "Traceback" not in err, err
     assert "full_out" in lines[0] and os.strerror(errno.ENOSPC) in lines[0]
     assert sorted(p.name for p in tmp_path.iterdir()) == ["minimal.yaml"]
+
+
+# --------------------------------------------------------------------------- 10: deferred() edge cases
+def test_a_signal_held_while_a_section_fails_does_not_resurface_later():
+    with interrupts.handled():
+        with pytest.raises(OSError, match="disk full"):
+            with interrupts.deferred():
+                signal.raise_signal(signal.SIGTERM)
+                raise OSError("disk full")  # the real error is what the caller sees
+        with interrupts.deferred():  # the next section (a cleanup, the next case's record) is not interrupted
+            pass
+
+
+def test_a_second_signal_while_the_batch_writes_its_results_is_reported_once(tmp_path, monkeypatch, capsys):
+    calls = []
+    real_update, real_write = batch._Progress.update, batch._Table.write
+
+    def update(self, case, rec, label):
+        calls.append(case.id)
+        real_update(self, case, rec, label)
+        if len(calls) == 1:
+            signal.raise_signal(signal.SIGTERM)  # the first: held, raised once the case is recorded
+
+    def write(self, force=False):
+        if force:
+            signal.raise_signal(signal.SIGINT)  # the second, while the results so far are written
+        return real_write(self, force=force)
+
+    monkeypatch.setattr(batch._Progress, "update", update)
+    monkeypatch.setattr(batch._Table, "write", write)
+    out = tmp_path / "out"
+    assert cli.main(["batch", str(sweep_file(tmp_path, "alpha")), "--out", str(out), "--progress", "lines"]) == 143
+    err = capsys.readouterr().err
+    assert err.count("interrupted") == 1 and "interrupted (SIGTERM)" in err and "Traceback" not in err, err
+    rows = json.loads((out / "results.json").read_text())["cases"]
+    assert [r["status"] for r in rows] == ["failed", "pending"]
