@@ -63,6 +63,7 @@ import sys
 import threading
 import time
 import traceback
+import warnings
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -175,11 +176,11 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
             staged.parent.mkdir(parents=True, exist_ok=True)
             if staged.exists():
                 shutil.rmtree(staged, ignore_errors=True)
-            res = api.run(task.scenario, out=staged, engine=task.engine)  # the same folder as `hapamp run`
+            res, said = _run_noting_mujoco(api, task, staged)  # the same folder as `hapamp run`
         wall = time.perf_counter() - t0
         meta = {"case": task.case_id, "wall_time_s": wall, "host": socket.gethostname(), "pid": os.getpid(),
                 "started": _iso(started), "finished": _iso(time.time()), "engine": res.summary.get("engine"),
-                "hapamp_version": version}
+                "hapamp_version": version, "warnings": said}
         (staged / CASE_META).write_text(json.dumps(meta, indent=2) + "\n")
         final.parent.mkdir(parents=True, exist_ok=True)
         try:
@@ -189,13 +190,31 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
                 raise
             shutil.rmtree(staged, ignore_errors=True)
         from .analysis import to_jsonable
-        return _record(task.case_id, "ok", wall_time_s=wall, hapamp_version=version,
+        return _record(task.case_id, "ok", wall_time_s=wall, hapamp_version=version, warnings=said,
                        summary=to_jsonable(res.summary))
     except Exception as e:  # noqa: BLE001 - every failure of a case is recorded, the batch goes on
         shutil.rmtree(staged, ignore_errors=True)
         return _record(task.case_id, "failed", error_kind=_error_kind(e), error=_one_line(f"{type(e).__name__}: {e}"),
                        traceback=traceback.format_exc(), wall_time_s=time.perf_counter() - t0,
                        hapamp_version=version)
+
+
+def _run_noting_mujoco(api, task: CaseTask, staged: Path):
+    """api.run, with the MujocoWarning of a case that completed despite a MuJoCo warning kept (one line each)
+    for batch_case.json and the parent's one-line note, instead of Python's `sys:1: MujocoWarning` in the
+    worker's stderr; other warnings are shown as usual."""
+    from .mjlog import MujocoWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = api.run(task.scenario, out=staged, engine=task.engine)
+    said = []
+    for w in caught:
+        if issubclass(w.category, MujocoWarning):
+            said.append(_one_line(w.message))
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return res, said
 
 
 def _iso(t: float) -> str:
@@ -1091,6 +1110,8 @@ def _execute(sw: Sweep, ucases: List[Case], out: Path, workers, scheduler, clien
         if wv and wv != version and not warned:
             warned.append(wv)
             prog.note(f"warning: a worker runs hapamp-sim {wv}, this process {version}")
+        for w in rec.get("warnings") or ():  # a case that completed despite a MuJoCo warning: one line each
+            prog.note(f"warning: case {cid}: {w}")
         if rec["status"] == "ok":
             stale = failed_dir / f"{cid}.json"
             if stale.exists():

@@ -84,7 +84,12 @@ def run_compiled(setup: simulate.LoopSetup) -> simulate.LoopResult:
                            "(see hapamp_sim.jit); use engine='reference'")
     data = mujoco.MjData(setup.model)
     cs, co, pf, log, t_log, status = simulate.new_buffers(setup)
-    _kernel(setup.model._address, data._address, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
-            data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf, log,
-            t_log, status)
+    try:
+        _kernel(setup.model._address, data._address, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
+                data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf,
+                log, t_log, status)
+    except BaseException:  # as in simulate.run_reference: stop collecting MuJoCo's warnings on this thread
+        from . import mjlog
+        mjlog.end()
+        raise
     return simulate.finish(setup, data, log, t_log, status)

@@ -23,7 +23,10 @@ from importlib import resources
 import mujoco
 import numpy as np
 
+from . import mjlog
 from .surface import height, height_array
+
+mjlog.install()  # every model compiled (hapamp model, render, view, run): no MUJOCO_LOG.TXT, no console lines
 
 PIVOT_Z = 0.1  # m, hinge height
 MASTER_OFFSET = (0.0, 0.15, PIVOT_Z)  # m, where the master stands (no interaction with the rest)

@@ -337,7 +337,11 @@ def run_reference(setup: LoopSetup) -> LoopResult:
     """The plain-Python closed loop (reference path)."""
     data = mujoco.MjData(setup.model)
     cs, co, pf, log, t_log, status = new_buffers(setup)
-    closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act, data.sensordata,
-                setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf, log, t_log,
-                status)
+    try:
+        closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
+                    data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf,
+                    log, t_log, status)
+    except BaseException:  # Ctrl-C inside the loop: stop collecting, or later warnings would vanish into it
+        mjlog.end()
+        raise
     return finish(setup, data, log, t_log, status)

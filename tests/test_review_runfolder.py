@@ -331,3 +331,79 @@ def test_a_second_signal_while_the_batch_writes_its_results_is_reported_once(tmp
     assert err.count("interrupted") == 1 and "interrupted (SIGTERM)" in err and "Traceback" not in err, err
     rows = json.loads((out / "results.json").read_text())["cases"]
     assert [r["status"] for r in rows] == ["failed", "pending"]
+
+
+# --------------------------------------------------------------------------- 9: MuJoCo's warnings
+def test_a_run_that_completes_despite_a_mujoco_warning_gives_one_mujoco_warning():
+    import types
+    import warnings
+
+    import numpy as np
+
+    from hapamp_sim import mjlog, simulate
+
+    mjlog.begin()
+    mjlog._on_warning("Pretend warning.  Time = 0.1000.")  # as MuJoCo calls the handler during a step
+    status = np.zeros(simulate.ST_SIZE)
+    status[simulate.ST_CODE] = simulate.CODE_OK
+    quiet = types.SimpleNamespace(warning={w: types.SimpleNamespace(number=0) for w, _ in simulate._MUJOCO_WARNINGS})
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        simulate.finish(None, quiet, np.zeros((1, 1)), np.zeros(1), status)
+    assert [(w.category, str(w.message)) for w in caught] == [
+        (mjlog.MujocoWarning, "MuJoCo warned during the run: Pretend warning. Time = 0.1000")]
+    assert mjlog._local.kept is None  # collection ended
+
+
+def test_a_loop_that_raises_stops_collecting_mujoco_warnings(monkeypatch):
+    from conftest import make_scenario
+
+    from hapamp_sim import mjlog, simulate
+
+    setup = simulate.prepare(make_scenario())
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(simulate, "closed_loop", interrupted)
+    with pytest.raises(KeyboardInterrupt):
+        simulate.run_reference(setup)
+    assert getattr(mjlog._local, "kept", None) is None  # a later warning is a warning again, not swallowed
+
+
+def test_a_batch_case_with_a_mujoco_warning_records_it_and_prints_nothing(tmp_path, monkeypatch):
+    import types
+    import warnings
+
+    import yaml
+
+    from hapamp_sim import analysis, mjlog, report
+    from test_report import scenario, synthetic_run
+
+    def run(scenario_, out=None, overwrite=False, engine="auto"):
+        s = scenario()
+        sig = synthetic_run(s)
+        summary = analysis.summarize(sig, s)
+        report.write_run(Path(out), yaml.safe_dump(s), sig, summary)
+        mjlog.warn("; MuJoCo warned: Pretend warning")  # as simulate.finish does for a completed run
+        return types.SimpleNamespace(out_dir=Path(out), summary=summary)
+
+    mod = types.ModuleType("hapamp_sim.api")
+    mod.run = run
+    monkeypatch.setitem(sys.modules, "hapamp_sim.api", mod)
+    task = batch.CaseTask("0123456789ab", {}, str(tmp_path), "auto")
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        rec = batch.run_case(task)
+    assert rec["status"] == "ok", rec
+    assert not [w for w in caught if issubclass(w.category, mjlog.MujocoWarning)]  # nothing escapes to stderr
+    said = ["MuJoCo warned during the run: Pretend warning"]
+    assert rec["warnings"] == said
+    assert json.loads((tmp_path / "cases" / "0123456789ab" / batch.CASE_META).read_text())["warnings"] == said
+
+
+def test_the_model_command_routes_mujoco_warnings():
+    import subprocess
+    res = subprocess.run([sys.executable, "-c", "import hapamp_sim.model, hapamp_sim.mjlog as m; print(m._installed)"],
+                         capture_output=True, text=True, timeout=60)
+    assert res.stdout.strip() == "True", res.stderr
