@@ -544,20 +544,10 @@ def _hms(seconds: float) -> str:
 
 
 # =========================================================================== results
-def _write_atomic(path: Path, data: Union[str, bytes]) -> None:
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        if isinstance(data, bytes):
-            tmp.write_bytes(data)
-        else:
-            tmp.write_text(data, encoding="utf-8")
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            tmp.unlink()
-        except OSError:
-            pass
-        raise
+def _write_atomic(path: Path, data: Union[str, bytes, Callable[[Path], None]]) -> None:
+    from .runfolder import write_atomic
+
+    write_atomic(path, data)
 
 
 def _csv_value(v: Any) -> Any:
@@ -761,13 +751,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
     fig.subplots_adjust(left=0.09 if nc > 1 else 0.2, right=0.98, bottom=0.9 / (2.0 * nr + 1.0),
                         top=1 - 0.45 / (2.0 * nr + 1.0), wspace=0.3, hspace=0.15)
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        fig.savefig(tmp, format="png")
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    _write_atomic(path, lambda tmp: fig.savefig(tmp, format="png"))
     return path
 
 
@@ -824,12 +808,17 @@ def _prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = Fa
 
 
 def _marker_text(sweep_name: str) -> str:
-    return json.dumps({"package": "hapamp-sim", "format": 2, "sweep": sweep_name}) + "\n"
+    from .runfolder import marker_text
+    return marker_text(sweep=sweep_name)
 
 
 def _read_marker(out: Path) -> Optional[Dict[str, Any]]:
-    """The batch marker's content when it is one of ours: a JSON mapping naming this package, or the
+    """The batch marker's content when it is one of ours: the run marker's rule (runfolder.read_marker), or the
     {"format": 1} marker earlier versions wrote; None for anything else (an empty file, a link, foreign JSON)."""
+    from .runfolder import read_marker
+    doc = read_marker(out / MARKER)
+    if doc is not None:
+        return doc
     p = out / MARKER
     try:
         if p.is_symlink() or not p.is_file() or p.stat().st_size > 4096:
@@ -837,11 +826,7 @@ def _read_marker(out: Path) -> Optional[Dict[str, Any]]:
         doc = json.loads(p.read_text(encoding="utf-8"))
     except (OSError, ValueError, UnicodeDecodeError):
         return None
-    if not isinstance(doc, dict):
-        return None
-    if doc.get("package") == "hapamp-sim" or (doc.get("format") == 1 and set(doc) <= {"format", "sweep"}):
-        return doc
-    return None
+    return doc if isinstance(doc, dict) and doc.get("format") == 1 and set(doc) <= {"format", "sweep"} else None
 
 
 def _marker_sweep(out: Path, doc: Optional[Dict[str, Any]] = None) -> Optional[str]:

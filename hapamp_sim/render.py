@@ -39,7 +39,6 @@ import dataclasses
 import math
 import os
 import sys
-import tempfile
 from pathlib import Path
 from typing import Optional
 
@@ -53,6 +52,7 @@ import numpy as np  # noqa: E402
 from . import model as model_mod  # noqa: E402
 from . import simulate  # noqa: E402
 from .errors import HapampError, ScenarioError  # noqa: E402
+from .runfolder import write_atomic  # noqa: E402
 
 __all__ = ["render", "RenderError", "RenderInputError", "FORMATS", "RenderModel", "build_render_model",
            "frame_qpos", "simulate_for_render"]
@@ -405,13 +405,6 @@ def _check_args(d, out: Path, time, start, stop, fps, exaggerate, width, height)
             raise RenderError(f"{out}: MP4 needs imageio-ffmpeg: {MP4_HINT}") from None
 
 
-def _tmp_beside(out: Path):
-    fd, tmp = tempfile.mkstemp(prefix=f".{out.stem}.", suffix=out.suffix, dir=out.parent if str(out.parent)
-                               else ".")
-    os.close(fd)
-    return Path(tmp)
-
-
 def render(scenario, out_path, time: Optional[float] = None, start: Optional[float] = None,
            stop: Optional[float] = None, fps: float = 30.0, exaggerate: float = 1.0, width: int = 640,
            height: int = 480, engine: str = "auto") -> Path:
@@ -445,21 +438,15 @@ def render(scenario, out_path, time: Optional[float] = None, start: Optional[flo
         t, sig, _ = simulate_for_render(d, float(t_frames[-1]), frame_period, engine)
         idx = np.clip(np.searchsorted(t, t_frames - 0.5 * (t[1] - t[0]) if t.size > 1 else t_frames), 0,
                       t.size - 1)
-        tmp = _tmp_beside(out)
-        try:
+        def write(tmp: Path) -> None:
             if ext == ".png":
                 frames.frame(t[idx[0]], idx[0], sig).save(tmp, format="PNG", optimize=True)
             elif ext == ".gif":
                 _write_gif(tmp, (frames.frame(t[i], i, sig) for i in idx), frame_period)
             else:
                 _write_mp4(tmp, (frames.frame(t[i], i, sig) for i in idx), fps, int(width), int(height))
-            umask = os.umask(0)
-            os.umask(umask)
-            os.chmod(tmp, 0o666 & ~umask)  # mkstemp made it 0600; give it an ordinary file's mode
-            os.replace(tmp, out)
-        finally:
-            if tmp.exists():
-                tmp.unlink()
+
+        write_atomic(out, write)
     finally:
         frames.close()
     return out

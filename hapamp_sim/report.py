@@ -317,21 +317,10 @@ def _figure_format(path: Path) -> str:
 
 
 def _save_atomic(fig: Figure, path: Path, fmt: str) -> Path:
-    """Write fig to path through <folder>/.<name>.tmp-<pid> and os.replace (never a half-written figure)."""
+    """Write fig to path through a temporary file beside it (runfolder.write_atomic: never half-written)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name[:200]}.tmp-{os.getpid()}")
     FigureCanvasAgg(fig)
-    try:
-        with open(tmp, "wb") as fh:
-            fig.savefig(fh, dpi=_DPI, format=fmt)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
+    return runfolder.write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=_DPI, format=fmt))
 
 
 def compare_figure(run_dirs: Sequence, out_path) -> Path:

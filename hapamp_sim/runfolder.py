@@ -14,11 +14,12 @@ the parent exists or can be made, is writable and that the name is legal.
 """
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import shutil
 from pathlib import Path
-from typing import List, Optional
+from typing import Callable, List, Optional, Union
 
 MARKER = ".hapamp-run"
 PACKAGE = "hapamp-sim"
@@ -35,10 +36,24 @@ class RunFolderError(Exception):
     """An --out that may not be written or replaced (the CLI: exit 2, one line)."""
 
 
-def marker_text() -> str:
-    """The marker's content: package name, version and format, one JSON line."""
+def marker_text(**extra) -> str:
+    """A marker's content: package name, version and format (and `extra`, e.g. a batch's sweep), one JSON line.
+    The run folder's .hapamp-run and the batch folder's .hapamp-batch follow this one rule (read_marker)."""
     from . import __version__
-    return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT}) + "\n"
+    return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT, **extra}) + "\n"
+
+
+def read_marker(path: Path) -> Optional[dict]:
+    """A marker file's content when it is one of ours (a plain file, JSON, a mapping naming this package);
+    None for anything else: absent, a link or a FIFO, empty, foreign, huge."""
+    path = Path(path)
+    try:
+        if path.is_symlink() or not path.is_file() or path.stat().st_size > 4096:
+            return None
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError, UnicodeDecodeError):
+        return None
+    return doc if isinstance(doc, dict) and doc.get("package") == PACKAGE else None
 
 
 def not_a_run(folder: Path) -> Optional[str]:
@@ -52,15 +67,9 @@ def not_a_run(folder: Path) -> Optional[str]:
         names = sorted(p.name for p in folder.iterdir())
     except OSError as e:
         return f"it cannot be listed ({e.strerror or e})"
-    marker = folder / MARKER
     if MARKER not in names:
         return f"it has no {MARKER} marker, the file a complete run writes last"
-    try:
-        doc = json.loads(marker.read_text(encoding="utf-8")) if marker.is_file() and not marker.is_symlink() \
-            else None
-    except (OSError, ValueError, UnicodeDecodeError):
-        doc = None
-    if not isinstance(doc, dict) or doc.get("package") != PACKAGE:
+    if read_marker(folder / MARKER) is None:
         return f"its {MARKER} is not a {PACKAGE} run marker"
     foreign = [n for n in names if n not in RUN_FILES and n != FIGURES]
     if foreign:
@@ -149,6 +158,40 @@ def beside(path: Path, kind: str = "tmp") -> Path:
     path = Path(path)
     head = os.fsdecode(os.fsencode(path.name)[:200])  # a cut inside a character: surrogate escapes, same bytes
     return path.parent / f".{head}.{kind}-{os.getpid()}"
+
+
+_serial = itertools.count()
+
+
+def write_atomic(path: Path, data: Union[str, bytes, Callable[[Path], None]]) -> Path:
+    """Write `path` whole or not at all: into a new temporary file beside it, then os.replace.
+
+    data: text (UTF-8), bytes, or a function that writes the file at the Path it is given (that name ends
+    with path's suffix, for writers that pick a format by it). The temporary file is created with an
+    ordinary file's mode (0666 less the umask) and removed, signals held, on any exception."""
+    from .interrupts import deferred
+
+    path = Path(path)
+    suffix = path.suffix if len(os.fsencode(path.suffix)) <= 16 else ""
+    tmp = beside(path, "tmp")
+    tmp = tmp.with_name(f"{tmp.name}-{next(_serial)}{suffix}")  # unique in this process, threads included
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        if callable(data):
+            os.close(fd)
+            data(tmp)
+        else:
+            with os.fdopen(fd, "wb") as f:
+                f.write(data.encode("utf-8") if isinstance(data, str) else data)
+        os.replace(tmp, path)
+    except BaseException:
+        with deferred():
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        raise
+    return path
 
 
 def staging_path(out: Path) -> Path:

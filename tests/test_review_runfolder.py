@@ -407,3 +407,50 @@ def test_the_model_command_routes_mujoco_warnings():
     res = subprocess.run([sys.executable, "-c", "import hapamp_sim.model, hapamp_sim.mjlog as m; print(m._installed)"],
                          capture_output=True, text=True, timeout=60)
     assert res.stdout.strip() == "True", res.stderr
+
+
+# --------------------------------------------------------------------------- 12: one atomic writer, one marker rule
+def test_one_atomic_writer_for_every_file_beside_a_long_name(tmp_path, capsys, base_run):
+    """compare's figure, model's XML: a legal 255-byte name is written (the temporary name is cut in bytes)."""
+    fig = tmp_path / ("\u20ac" * 83 + ".png")  # 253 bytes
+    assert cli.main(["compare", str(base_run), "--out", str(fig)]) == 0, capsys.readouterr().err
+    assert fig.read_bytes()[:4] == b"\x89PNG"
+    xml = tmp_path / ("\u20ac" * 83 + ".xml")
+    scen = tmp_path / "minimal.yaml"
+    scen.write_text(MINIMAL_YAML)
+    assert cli.main(["model", str(scen), "--out", str(xml)]) == 0, capsys.readouterr().err
+    assert xml.read_text().lstrip().startswith("<mujoco")
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted([fig.name, xml.name, "minimal.yaml"])
+    umask = os.umask(0)
+    os.umask(umask)
+    assert fig.stat().st_mode & 0o777 == 0o666 & ~umask  # an ordinary file's mode
+
+
+def test_write_atomic_keeps_the_old_file_on_failure(tmp_path):
+    p = tmp_path / "results.csv"
+    p.write_text("old")
+
+    def fails(tmp):
+        tmp.write_text("half")
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        runfolder.write_atomic(p, fails)
+    assert p.read_text() == "old" and sorted(q.name for q in tmp_path.iterdir()) == ["results.csv"]
+    runfolder.write_atomic(p, "new")
+    assert p.read_text() == "new" and sorted(q.name for q in tmp_path.iterdir()) == ["results.csv"]
+
+
+def test_the_batch_marker_follows_the_run_marker_rule(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert cli.main(["batch", str(sweep_file(tmp_path, "alpha")), "--out", str(out), "--progress", "none"]) == 1
+    capsys.readouterr()
+    doc = runfolder.read_marker(out / batch.MARKER)
+    from hapamp_sim import __version__
+    assert doc == {"package": "hapamp-sim", "version": __version__, "format": runfolder.FORMAT, "sweep": "alpha"}
+    (out / batch.MARKER).unlink()
+    os.mkfifo(out / batch.MARKER)  # named like the marker, but not a file: not read (no hang), refused
+    before = {p.name for p in out.iterdir()}
+    assert cli.main(["batch", str(sweep_file(tmp_path, "alpha")), "--out", str(out), "--progress", "none"]) == 2
+    assert batch.MARKER in capsys.readouterr().err
+    assert {p.name for p in out.iterdir()} == before
