@@ -391,6 +391,8 @@ def test_a_batch_case_with_a_mujoco_warning_records_it_and_prints_nothing(tmp_pa
     mod = types.ModuleType("hapamp_sim.api")
     mod.run = run
     monkeypatch.setitem(sys.modules, "hapamp_sim.api", mod)
+    import hapamp_sim
+    monkeypatch.setattr(hapamp_sim, "api", mod, raising=False)  # `from . import api` reads the attribute first
     task = batch.CaseTask("0123456789ab", {}, str(tmp_path), "auto")
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
