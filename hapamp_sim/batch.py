@@ -64,6 +64,7 @@ import sys
 import threading
 import time
 import traceback
+import warnings
 from collections import deque
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -72,7 +73,7 @@ from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Unio
 from . import interrupts
 from .errors import HapampError, ScenarioError, SimulationDiverged, SimulationError
 from .scenario import Scenario
-from .sweep import Case, Sweep, iter_cases, load_sweep
+from .sweep import ID_LENGTH, Case, Sweep, iter_cases, load_sweep
 
 __all__ = ["run_batch", "BatchResult", "CaseTask", "run_case", "BatchUsageError", "add_arguments", "cli_main",
            "main", "sweep_figure", "METRICS", "RESULT_COLUMNS"]
@@ -180,11 +181,11 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
             staged.parent.mkdir(parents=True, exist_ok=True)
             if staged.exists():
                 shutil.rmtree(staged, ignore_errors=True)
-            res = api.run(task.scenario, out=staged, engine=task.engine)  # the same folder as `hapamp run`
+            res, said = _run_noting_mujoco(api, task, staged)  # the same folder as `hapamp run`
         wall = time.perf_counter() - t0
         meta = {"case": task.case_id, "wall_time_s": wall, "host": socket.gethostname(), "pid": os.getpid(),
                 "started": _iso(started), "finished": _iso(time.time()), "engine": res.summary.get("engine"),
-                "hapamp_version": version}
+                "hapamp_version": version, "warnings": said}
         (staged / CASE_META).write_text(json.dumps(meta, indent=2) + "\n")
         final.parent.mkdir(parents=True, exist_ok=True)
         try:
@@ -194,13 +195,31 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
                 raise
             shutil.rmtree(staged, ignore_errors=True)
         from .analysis import to_jsonable
-        return _record(task.case_id, "ok", wall_time_s=wall, hapamp_version=version,
+        return _record(task.case_id, "ok", wall_time_s=wall, hapamp_version=version, warnings=said,
                        summary=to_jsonable(res.summary))
     except Exception as e:  # noqa: BLE001 - every failure of a case is recorded, the batch goes on
         shutil.rmtree(staged, ignore_errors=True)
         return _record(task.case_id, "failed", error_kind=_error_kind(e), error=_one_line(f"{type(e).__name__}: {e}"),
                        traceback=traceback.format_exc(), wall_time_s=time.perf_counter() - t0,
                        hapamp_version=version)
+
+
+def _run_noting_mujoco(api, task: CaseTask, staged: Path):
+    """api.run, with the MujocoWarning of a case that completed despite a MuJoCo warning kept (one line each)
+    for batch_case.json and the parent's one-line note, instead of Python's `sys:1: MujocoWarning` in the
+    worker's stderr; other warnings are shown as usual."""
+    from .mjlog import MujocoWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = api.run(task.scenario, out=staged, engine=task.engine)
+    said = []
+    for w in caught:
+        if issubclass(w.category, MujocoWarning):
+            said.append(_one_line(w.message))
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return res, said
 
 
 def _iso(t: float) -> str:
@@ -548,20 +567,10 @@ def _hms(seconds: float) -> str:
 
 
 # =========================================================================== results
-def _write_atomic(path: Path, data: Union[str, bytes]) -> None:
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        if isinstance(data, bytes):
-            tmp.write_bytes(data)
-        else:
-            tmp.write_text(data, encoding="utf-8")
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            tmp.unlink()
-        except OSError:
-            pass
-        raise
+def _write_atomic(path: Path, data: Union[str, bytes, Callable[[Path], None]]) -> None:
+    from .runfolder import write_atomic
+
+    write_atomic(path, data)
 
 
 def _csv_value(v: Any) -> Any:
@@ -769,13 +778,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
     fig.subplots_adjust(left=0.09 if nc > 1 else 0.2, right=0.98, bottom=0.9 / (2.0 * nr + 1.0),
                         top=1 - 0.45 / (2.0 * nr + 1.0), wspace=0.3, hspace=0.15)
     path = Path(path)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
-    try:
-        fig.savefig(tmp, format="png")
-        os.replace(tmp, path)
-    finally:
-        if tmp.exists():
-            tmp.unlink()
+    _write_atomic(path, lambda tmp: fig.savefig(tmp, format="png"))
     return path
 
 
@@ -803,43 +806,99 @@ def _fmt(v: Any) -> Any:
 
 # =========================================================================== the batch
 def _prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = False) -> None:
-    """Refuse an --out that exists and is neither empty nor a batch folder, or that is the batch folder of a
-    different sweep (its marker names the sweep) unless `replace` (exit 2, nothing touched)."""
+    """Refuse an --out that exists and is neither empty nor a batch folder of ours (its marker: JSON naming this
+    package, or the format-1 marker of earlier versions), or that is the batch folder of a different sweep
+    unless `replace` (exit 2, nothing touched). A folder holding only the lock file counts as empty (a batch
+    stopped before it wrote anything)."""
     if out.exists() or out.is_symlink():
-        if not out.is_dir():
+        if out.is_symlink() or not out.is_dir():
             raise BatchUsageError(f"{out}: --out exists and is not a folder")
-        if any(out.iterdir()) and not (out / MARKER).is_file():
+        names = {p.name for p in out.iterdir()}
+        if not names - {LOCK}:
+            return
+        if MARKER not in names:
             raise BatchUsageError(f"{out}: --out folder is not empty and is not a batch folder (no {MARKER}); "
                                   "choose another --out or empty it")
-        if sweep_name is not None and not replace and (out / MARKER).is_file():
-            other = _marker_sweep(out)
-            if other is not None and other != sweep_name:
+        doc = _read_marker(out)
+        if doc is None:
+            raise BatchUsageError(f"{out}: --out folder is not empty and its {MARKER} is not a hapamp-sim batch "
+                                  "marker; choose another --out or empty it")
+        if sweep_name is not None and not replace:
+            other = _marker_sweep(out, doc)
+            if other is None:
+                raise BatchUsageError(f"{out}: --out is a batch folder whose sweep cannot be told (no name in its "
+                                      f"{MARKER}, sweep.yaml or results.json); choose another --out, or add "
+                                      "--replace to remove that batch's results")
+            if other != sweep_name:
                 raise BatchUsageError(f"{out}: --out is the batch folder of sweep {other!r}, not {sweep_name!r}; "
                                       "choose another --out, or add --replace to remove that batch's results")
 
 
-def _marker_sweep(out: Path) -> Optional[str]:
-    """The sweep name a batch folder's marker records (None: a folder from before names were recorded)."""
+def _marker_text(sweep_name: str) -> str:
+    from .runfolder import marker_text
+    return marker_text(sweep=sweep_name)
+
+
+def _read_marker(out: Path) -> Optional[Dict[str, Any]]:
+    """The batch marker's content when it is one of ours: the run marker's rule (runfolder.read_marker), or the
+    {"format": 1} marker earlier versions wrote; None for anything else (an empty file, a link, foreign JSON)."""
+    from .runfolder import read_marker
+    doc = read_marker(out / MARKER)
+    if doc is not None:
+        return doc
+    p = out / MARKER
     try:
-        doc = json.loads((out / MARKER).read_text(encoding="utf-8"))
+        if p.is_symlink() or not p.is_file() or p.stat().st_size > 4096:
+            return None
+        doc = json.loads(p.read_text(encoding="utf-8"))
     except (OSError, ValueError, UnicodeDecodeError):
         return None
+    return doc if isinstance(doc, dict) and doc.get("format") == 1 and set(doc) <= {"format", "sweep"} else None
+
+
+def _marker_sweep(out: Path, doc: Optional[Dict[str, Any]] = None) -> Optional[str]:
+    """The sweep a batch folder belongs to: its marker's name, else (a format-1 marker without one) the name in
+    its results.json or sweep.yaml; None when none of them tells."""
+    doc = _read_marker(out) if doc is None else doc
     name = doc.get("sweep") if isinstance(doc, dict) else None
-    return name if isinstance(name, str) else None
+    if isinstance(name, str):
+        return name
+    try:
+        res = json.loads((out / "results.json").read_text(encoding="utf-8"))
+        name = res["sweep"]["name"]
+        if isinstance(name, str):
+            return name
+    except Exception:  # noqa: BLE001 - absent or not ours: try the next
+        pass
+    try:
+        p = out / "sweep.yaml"
+        if p.stat().st_size <= 1 << 20:
+            import yaml
+            name = yaml.safe_load(p.read_text(encoding="utf-8")).get("name")
+            if isinstance(name, str):
+                return name
+    except Exception:  # noqa: BLE001
+        pass
+    return None
 
 
 #: What the batch runner writes at the top of DIR (besides cases/, failed/ and the lock).
 _BATCH_FILES = ("results.csv", "results.json", "sweep.png", "sweep.yaml")
 
 
+def _is_case_id(name: str) -> bool:
+    """A case id as sweep.case_id makes it: ID_LENGTH lower-case hex digits."""
+    return len(name) == ID_LENGTH and all(c in "0123456789abcdef" for c in name)
+
+
 def _is_case_folder(folder: Path) -> bool:
     """A DIR/cases/<id> folder as run_case leaves it: a run folder's files and batch_case.json, nothing else."""
     from .runfolder import FIGURE_FILES, FIGURES, MARKER as RUN_MARKER, RUN_FILES
 
-    if folder.is_symlink() or not folder.is_dir():
+    if not _is_case_id(folder.name) or folder.is_symlink() or not folder.is_dir():
         return False
     names = {p.name for p in folder.iterdir()}
-    if not names <= RUN_FILES | {FIGURES, CASE_META} or not ({CASE_META, RUN_MARKER} & names):
+    if not names <= RUN_FILES | {FIGURES, CASE_META} or CASE_META not in names:  # not a `hapamp run --out` of the user's
         return False
     figures = folder / FIGURES
     return FIGURES not in names or (figures.is_dir() and not figures.is_symlink()
@@ -855,7 +914,7 @@ def _remove_batch(out: Path) -> List[str]:
         if p.is_file() or p.is_symlink():
             p.unlink()
     for sub, ours in ((CASES, _is_case_folder),
-                      (FAILED, lambda p: p.suffix == ".json" and p.is_file() and not p.is_symlink())):
+                      (FAILED, lambda p: p.suffix == ".json" and _is_case_id(p.stem) and p.is_file() and not p.is_symlink())):
         folder = out / sub
         if folder.is_symlink() or not folder.is_dir():
             continue
@@ -952,6 +1011,15 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
     if out_path is None:
         raise BatchUsageError("--out DIR is required")
     _prepare_out(out_path, sw.name, replace)
+    # Everything the parent imports while cases finish, imported now, before anything is written, with signals
+    # held (the CLI's handlers are already installed): a signal must never land inside an import (a
+    # half-imported numpy cannot be imported again in this process); one that arrives meanwhile stops the
+    # batch here, with nothing written.
+    with interrupts.deferred():
+        import concurrent.futures.process  # noqa: F401
+        import multiprocessing  # noqa: F401
+
+        from . import analysis  # noqa: F401  (numpy)
     # The first PRESCAN distinct cases are resolved now: a sweep that small is summed up exactly
     # before it starts (as many complete, as many to run); a larger one goes on lazily.
     ucases = list(itertools.islice(cases, PRESCAN + 1))
@@ -968,20 +1036,14 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         if client is not None:
             client.close()
         raise
-    # Everything the parent imports while cases finish, imported before the handlers are installed: a signal
-    # must never land inside an import (a half-imported numpy cannot be imported again in this process).
-    import concurrent.futures.process  # noqa: F401
-    import multiprocessing  # noqa: F401
-
-    from . import analysis  # noqa: F401  (numpy)
     try:
         with interrupts.handled():  # SIGTERM (a batch job's time limit) stops like Ctrl-C, results so far written
-            if replace and (out_path / MARKER).is_file():
+            if replace and _read_marker(out_path) is not None:
                 kept = _remove_batch(out_path)
                 if kept:
                     notes.append(f"--replace kept what the batch runner did not write: {', '.join(kept[:5])}"
                                  + (" ..." if len(kept) > 5 else ""))
-            (out_path / MARKER).write_text(json.dumps({"format": 1, "sweep": sw.name}) + "\n")
+            _write_atomic(out_path / MARKER, _marker_text(sw.name))
             _write_atomic(out_path / "sweep.yaml", sw.text)
             for sub in (CASES, FAILED):
                 (out_path / sub).mkdir(exist_ok=True)
@@ -992,7 +1054,8 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         if client is not None:
             client.close()
         try:
-            shutil.rmtree(out_path / STAGING, ignore_errors=True)
+            with interrupts.deferred():  # a second Ctrl-C does not cut the cleanup short
+                shutil.rmtree(out_path / STAGING, ignore_errors=True)
         finally:
             lock.release()
 
@@ -1104,6 +1167,8 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
         if wv and wv != version and not warned:
             warned.append(wv)
             prog.note(f"warning: a worker runs hapamp-sim {wv}, this process {version}")
+        for w in rec.get("warnings") or ():  # a case that completed despite a MuJoCo warning: one line each
+            prog.note(f"warning: case {cid}: {w}")
         if rec["status"] == "ok":
             stale = failed_dir / f"{cid}.json"
             if stale.exists():

@@ -21,7 +21,6 @@ import importlib
 import os
 import re
 import sys
-import tempfile
 import time
 import warnings
 from pathlib import Path
@@ -123,24 +122,31 @@ def _cmd_run(args) -> int:
     state = _check_out_dir(out)
     from .interrupts import deferred
 
-    try:  # the writer's own staging folder, made now: an --out that cannot be written fails before simulating
-        with deferred():  # a signal waits until the folder is made and owned by the try below
-            staging = Staging(out)
-    except RunFolderError as e:
-        raise _UsageError(str(e)) from None
+    staging = None
     try:
+        try:  # the writer's own staging folder, made now: an --out that cannot be written fails before simulating
+            with deferred():  # a signal waits until the folder is made and `staging` names it for the finally
+                staging = Staging(out)
+        except RunFolderError as e:
+            raise _UsageError(str(e)) from None
         api = importlib.import_module("hapamp_sim.api")  # MuJoCo is loaded only now
-        if state == "empty":
-            out.rmdir()  # the writer renames a complete temporary folder into place; put it back on failure
         try:
+            if state == "empty":
+                out.rmdir()  # the writer renames a complete temporary folder into place; put back on failure
             result = api.run(sc, out=str(out), overwrite=(state == "run"), engine=args.engine)
         except FileExistsError as e:  # someone else wrote there meanwhile
             raise _UsageError(str(e)) from None
+        except OSError as e:  # simulated, then the disk is full, a quota ... (write_run removed its staging)
+            where = f" ({e.filename})" if getattr(e, "filename", None) else ""
+            print(f"error: {out}: the run folder could not be written: {_one_line(e.strerror or e)}{where}; "
+                  "nothing was written", file=sys.stderr)
+            return 1
         finally:
             if state == "empty" and not out.exists():
                 out.mkdir()
     finally:  # a failure, Ctrl-C or SIGTERM: no staging folder is left behind
-        staging.release()
+        if staging is not None:
+            staging.release()
     out_dir = getattr(result, "out_dir", None) or out
     print(f"wrote {out_dir}")
     summary = getattr(result, "summary", None) or {}
@@ -162,20 +168,9 @@ def _write_atomic(path: Path, text: str) -> None:
     folder = path.parent if str(path.parent) else Path(".")
     if not folder.is_dir():
         raise _UsageError(f"{path}: folder {folder} does not exist")
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=folder)
-    try:
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
+    from .runfolder import write_atomic
+
+    write_atomic(path, text)
 
 
 def _cmd_identify(args) -> int:

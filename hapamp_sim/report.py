@@ -317,21 +317,10 @@ def _figure_format(path: Path) -> str:
 
 
 def _save_atomic(fig: Figure, path: Path, fmt: str) -> Path:
-    """Write fig to path through <folder>/.<name>.tmp-<pid> and os.replace (never a half-written figure)."""
+    """Write fig to path through a temporary file beside it (runfolder.write_atomic: never half-written)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name[:200]}.tmp-{os.getpid()}")
     FigureCanvasAgg(fig)
-    try:
-        with open(tmp, "wb") as fh:
-            fig.savefig(fh, dpi=_DPI, format=fmt)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
+    return runfolder.write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=_DPI, format=fmt))
 
 
 def compare_figure(run_dirs: Sequence, out_path) -> Path:
@@ -528,15 +517,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     out = Path(out_dir).absolute()
 
     def check_target():
-        if out.exists() or out.is_symlink():
-            if not overwrite:
-                raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
-            why = runfolder.not_a_run(out)
-            if why is not None:
-                raise FileExistsError(f"{out}: exists and is not a complete hapamp run folder ({why}); "
-                                      "refusing to replace it")
-            return True
-        return False
+        return runfolder.check_target(out, overwrite)
 
     check_target()
     scenario_data = load_yaml_text(scenario_yaml_text)
@@ -560,9 +541,14 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
 
         with interrupts.deferred():  # a signal waits until the old folder is either back or replaced
             if check_target():
-                old = out.parent / f".{out.name[:200]}.old-{os.getpid()}"
+                old = runfolder.beside(out, "old")
                 _rmtree(old)
                 os.rename(out, old)
+                why = runfolder.not_a_run(old)
+                if why is not None:  # written to between the check and the rename: put it back, delete nothing
+                    os.rename(old, out)
+                    raise FileExistsError(f"{out}: changed while the run was written ({why}); refusing to "
+                                          "replace it")
                 try:
                     os.rename(tmp, out)
                 except BaseException:
@@ -572,6 +558,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
             else:
                 os.rename(tmp, out)
     except BaseException:
-        _rmtree(tmp)
+        with interrupts.deferred():  # a second Ctrl-C does not cut the cleanup short
+            _rmtree(tmp)
         raise
     return out

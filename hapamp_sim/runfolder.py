@@ -14,11 +14,12 @@ the parent exists or can be made, is writable and that the name is legal.
 """
 from __future__ import annotations
 
+import itertools
 import json
 import os
 import shutil
 from pathlib import Path
-from typing import List, Optional
+from typing import Callable, List, Optional, Union
 
 MARKER = ".hapamp-run"
 PACKAGE = "hapamp-sim"
@@ -35,10 +36,24 @@ class RunFolderError(Exception):
     """An --out that may not be written or replaced (the CLI: exit 2, one line)."""
 
 
-def marker_text() -> str:
-    """The marker's content: package name, version and format, one JSON line."""
+def marker_text(**extra) -> str:
+    """A marker's content: package name, version and format (and `extra`, e.g. a batch's sweep), one JSON line.
+    The run folder's .hapamp-run and the batch folder's .hapamp-batch follow this one rule (read_marker)."""
     from . import __version__
-    return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT}) + "\n"
+    return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT, **extra}) + "\n"
+
+
+def read_marker(path: Path) -> Optional[dict]:
+    """A marker file's content when it is one of ours (a plain file, JSON, a mapping naming this package);
+    None for anything else: absent, a link or a FIFO, empty, foreign, huge."""
+    path = Path(path)
+    try:
+        if path.is_symlink() or not path.is_file() or path.stat().st_size > 4096:
+            return None
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError, UnicodeDecodeError):
+        return None
+    return doc if isinstance(doc, dict) and doc.get("package") == PACKAGE else None
 
 
 def not_a_run(folder: Path) -> Optional[str]:
@@ -52,15 +67,9 @@ def not_a_run(folder: Path) -> Optional[str]:
         names = sorted(p.name for p in folder.iterdir())
     except OSError as e:
         return f"it cannot be listed ({e.strerror or e})"
-    marker = folder / MARKER
     if MARKER not in names:
         return f"it has no {MARKER} marker, the file a complete run writes last"
-    try:
-        doc = json.loads(marker.read_text(encoding="utf-8")) if marker.is_file() and not marker.is_symlink() \
-            else None
-    except (OSError, ValueError, UnicodeDecodeError):
-        doc = None
-    if not isinstance(doc, dict) or doc.get("package") != PACKAGE:
+    if read_marker(folder / MARKER) is None:
         return f"its {MARKER} is not a {PACKAGE} run marker"
     foreign = [n for n in names if n not in RUN_FILES and n != FIGURES]
     if foreign:
@@ -82,6 +91,34 @@ def not_a_run(folder: Path) -> Optional[str]:
     return None
 
 
+def _holds_cwd(out: Path) -> bool:
+    """Whether `out` is the current folder or one of its parents (replacing it would pull the folder away from
+    under the user's shell, "." and ".." being made absolute before any check sees them)."""
+    try:
+        here = Path.cwd().resolve()
+        target = Path(out).resolve()
+    except (OSError, RuntimeError):
+        return False
+    return target == here or target in here.parents
+
+
+def check_target(out: Path, overwrite: bool) -> bool:
+    """Whether `out` exists and may be replaced (write_run's rule); FileExistsError naming it when it may not.
+
+    Replaced only with `overwrite`, when it is a complete run folder (not_a_run) and not the current folder
+    or one of its parents."""
+    out = Path(out)
+    if not (out.exists() or out.is_symlink()):
+        return False
+    if not overwrite:
+        raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
+    why = "it is the current folder or holds it" if _holds_cwd(out) else not_a_run(out)
+    if why is not None:
+        raise FileExistsError(f"{out}: exists and is not a complete hapamp run folder ({why}); refusing to "
+                              "replace it")
+    return True
+
+
 def classify(out: Path) -> str:
     """The state of an --out: "new", "empty" (an empty folder) or "run" (a complete run folder, replaced).
 
@@ -90,6 +127,9 @@ def classify(out: Path) -> str:
     out = Path(out)
     if out.name in ("", ".", ".."):
         raise RunFolderError(f"{out}: --out must name a folder, not {str(out)!r}")
+    if _holds_cwd(out):
+        raise RunFolderError(f"{out}: --out is the current folder or one of its parents; nothing was replaced: "
+                             "choose another --out")
     try:
         os.lstat(out)
     except FileNotFoundError:
@@ -112,10 +152,51 @@ def classify(out: Path) -> str:
                          "replaced: choose another --out, or empty or remove it yourself")
 
 
+def beside(path: Path, kind: str = "tmp") -> Path:
+    """A temporary name next to `path`, this process's own: <parent>/.<name>.<kind>-<pid>, the name cut to
+    200 bytes (not characters: a legal 255-byte name of multi-byte characters stays legal)."""
+    path = Path(path)
+    head = os.fsdecode(os.fsencode(path.name)[:200])  # a cut inside a character: surrogate escapes, same bytes
+    return path.parent / f".{head}.{kind}-{os.getpid()}"
+
+
+_serial = itertools.count()
+
+
+def write_atomic(path: Path, data: Union[str, bytes, Callable[[Path], None]]) -> Path:
+    """Write `path` whole or not at all: into a new temporary file beside it, then os.replace.
+
+    data: text (UTF-8), bytes, or a function that writes the file at the Path it is given (that name ends
+    with path's suffix, for writers that pick a format by it). The temporary file is created with an
+    ordinary file's mode (0666 less the umask) and removed, signals held, on any exception."""
+    from .interrupts import deferred
+
+    path = Path(path)
+    suffix = path.suffix if len(os.fsencode(path.suffix)) <= 16 else ""
+    tmp = beside(path, "tmp")
+    tmp = tmp.with_name(f"{tmp.name}-{next(_serial)}{suffix}")  # unique in this process, threads included
+    try:
+        fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+        if callable(data):
+            os.close(fd)
+            data(tmp)
+        else:
+            with os.fdopen(fd, "wb") as f:
+                f.write(data.encode("utf-8") if isinstance(data, str) else data)
+        os.replace(tmp, path)
+    except BaseException:
+        with deferred():
+            try:
+                os.unlink(tmp)
+            except OSError:
+                pass
+        raise
+    return path
+
+
 def staging_path(out: Path) -> Path:
     """The temporary folder a run is written into before the rename: <parent>/.<name>.tmp-<pid>."""
-    out = Path(out).absolute()
-    return out.parent / f".{out.name[:200]}.tmp-{os.getpid()}"
+    return beside(Path(out).absolute(), "tmp")
 
 
 class Staging:
@@ -151,12 +232,19 @@ class Staging:
             raise
 
     def release(self) -> None:
-        """Remove the staging folder if still there, and the parents made here if they are empty."""
-        if self.path.exists() and not self.path.is_symlink():
-            shutil.rmtree(self.path, ignore_errors=True)
-        for q in reversed(self.made):
+        """Remove the staging folder if still there, and the parents made here if they are empty (signals
+        held meanwhile: a second Ctrl-C does not cut the cleanup short)."""
+        from .interrupts import deferred
+
+        with deferred():
             try:
-                q.rmdir()
-            except OSError:
-                break
-        self.made = []
+                if self.path.exists() and not self.path.is_symlink():
+                    shutil.rmtree(self.path, ignore_errors=True)
+            except OSError:  # a path that cannot even be looked at was never made
+                pass
+            for q in reversed(self.made):
+                try:
+                    q.rmdir()
+                except OSError:
+                    break
+            self.made = []
