@@ -21,6 +21,7 @@ import importlib
 import os
 import re
 import sys
+import tempfile
 import time
 import warnings
 from pathlib import Path
