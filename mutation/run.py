@@ -1,6 +1,6 @@
 """Mutation testing of the kernel modules with cosmic-ray (docs/mutation.md).
 
-    python mutation/run.py [MODULE ...] [--jobs N] [--survivors]
+    python mutation/run.py [MODULE ...] [--jobs N] [--survivors] [--without TEST ...] [--report]
 
 Each MODULE (default: the six kernel modules) is mutated in its own copy of the tree,
 mutants/<module>/ (so runs of different modules can go in parallel and the working tree is
@@ -10,6 +10,9 @@ never touched; cosmic-ray mutates files in place), with that module's targeted t
 --survivors: re-run only the mutants that survived the previous run of a module (tests
 refreshed from the working tree), keeping the killed ones; valid while the module's source is
 unchanged (otherwise the module is re-initialised from scratch). Adding tests can only kill more.
+
+--without TEST: leave TEST out of the module's test list (the "before" counts: the new exact
+tests left out). --report: print the counts of the sessions already in mutants/.
 
 Prints, and writes to mutants/summary.txt, total / killed / timeout / survived per module; the
 survivors' diffs go to mutants/<module>/survivors.txt.
@@ -53,8 +56,11 @@ def env() -> dict:
     return e
 
 
+WITHOUT: list = []  # test paths left out (--without), e.g. to measure the "before" counts
+
+
 def test_command(module: str) -> str:
-    args = " ".join(CONF["tests"][module])
+    args = " ".join(t for t in CONF["tests"][module] if t not in WITHOUT)
     return f"{sys.executable} -m pytest -x -q -p no:cacheprovider -m 'not slow' {args}"
 
 
@@ -156,12 +162,23 @@ def main(argv=None) -> int:
     ap.add_argument("modules", nargs="*", default=list(MODULES))
     ap.add_argument("--jobs", type=int, default=1, help="modules run in parallel (default 1)")
     ap.add_argument("--survivors", action="store_true", help="re-run only the previous survivors")
+    ap.add_argument("--without", action="append", default=[], metavar="TEST",
+                    help="leave this entry of the module's test list out (repeatable)")
+    ap.add_argument("--report", action="store_true", help="only print the counts of the existing sessions")
     a = ap.parse_args(argv)
+    WITHOUT.extend(a.without)
     bad = [m for m in a.modules if m not in MODULES]
     if bad:
         ap.error(f"unknown module(s) {bad}; choose from {MODULES}")
-    with ThreadPoolExecutor(a.jobs) as pool:
-        results = dict(zip(a.modules, pool.map(lambda m: run_module(m, a.survivors), a.modules)))
+    if a.report:
+        results = {}
+        for m in a.modules:
+            if (OUT / m / "session.sqlite").exists():
+                write_survivors(OUT / m)
+                results[m] = dict(counts(OUT / m / "session.sqlite"), minutes=0.0, mode="report")
+    else:
+        with ThreadPoolExecutor(a.jobs) as pool:
+            results = dict(zip(a.modules, pool.map(lambda m: run_module(m, a.survivors), a.modules)))
     lines = [f"{'module':12s} {'total':>6s} {'killed':>7s} {'timeout':>8s} {'survived':>9s} {'incomp.':>8s} "
              f"{'pending':>8s} {'min':>5s}  mode"]
     for m, c in results.items():
