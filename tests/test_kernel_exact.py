@@ -376,3 +376,16 @@ def test_sphere_sunk_below_a_slope_is_pushed_out_along_the_outward_normal(cu):
     assert abs(hp) > 0.05
     assert nu == pytest.approx(-hp / math.sqrt(1 + hp * hp), abs=1e-8)
     assert nz == pytest.approx(1 / math.sqrt(1 + hp * hp), abs=1e-8)
+
+
+@pytest.mark.parametrize("gap", [1e-9, 1e-6, 0.1e-3])
+def test_sphere_apart_feels_no_force_even_approaching_fast(gap):
+    """Centre over a trough, below R + |A| (so the closest point is searched) but `gap` clear of
+    the profile, approaching at 1 m/s: k delta + c d(delta)/dt would be +150 N, yet there is no
+    contact, so no force; the penetration is minus the gap (brentq reference to 1e-12 m)."""
+    R, cu = 0.5e-3, (1.5 * math.pi - PHASE) / K  # a trough: h(cu) = -A
+    cz = -AMP + R + gap
+    assert cz - R - AMP < 0  # not ruled out by the crest clearance
+    fn, _, _, pen, _ = sphere_contact(cu, cz, 0.0, -1.0, R, AMP, K, PHASE, 3e6, 150.0, cu)
+    assert fn == 0.0
+    assert pen == pytest.approx(-gap, abs=1e-12)

@@ -111,6 +111,11 @@ def test_time_start_and_platform_ramp():
     assert res.t_platform_start == k0 * T
     t_last = (n - 1) * T + (setup.n_sub - 1) * setup.lp.h
     assert data.ctrl[setup.info.act_p] == pytest.approx((t_last - k0 * T) * 5e-3, rel=1e-13)
+    # Before the start only the contact reaction acts on the servo-held platform: at most
+    # twice the static deflection max|F| / k_servo (a step into a spring overshoots to 2x).
+    before = res.t < k0 * T
+    bound = 2 * np.max(res.log[IDX["f_contact"]]) / sc["platform.servo_stiffness"]
+    assert 0 < np.max(np.abs(res.log[IDX["x_platform"]][before])) < bound
     # At start_time = 0 the platform starts at t = 0.
     res0, _, _ = _run(_setup(_short(platform__start_time=0.0)))
     assert res0.t_platform_start == 0.0
@@ -168,7 +173,7 @@ def test_prepare_derives_the_loop_constants():
     np.testing.assert_array_equal(s.noise_m, rng.normal(0.0, 1e-7, 200000))
     np.testing.assert_array_equal(s.noise_r, rng.normal(0.0, 2e-6, 200000))
     # An exact multiple: 0.007 s = 200 periods (the 1e-9 guard keeps round-off from adding one).
-    s2 = sim.prepare(make_scenario(duration=7.0, platform__contact_hold_time=200 * 35e-6))
+    s2 = sim.prepare(make_scenario(duration=7.0, platform__contact_hold_time=200 * 35e-6).data)  # a plain dict
     assert s2.lp.hold_steps == 200 and s2.lp.delayed == 0 and s2.lp.start_on_contact == 1
     assert not s2.noise_m.any() and not s2.noise_r.any()
     for dec, n_log in ((1, 200000), (10, 20000), (7, 28572), (200001, 1)):
