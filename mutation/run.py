@@ -7,6 +7,9 @@ mutants/<module>/ (so runs of different modules can go in parallel and the worki
 never touched; cosmic-ray mutates files in place), with that module's targeted tests from
 [tool.hapamp-mutation.tests] in pyproject.toml, on the reference path (NUMBA_DISABLE_JIT=1).
 
+--max-minutes M: time box per module; mutants not reached are recorded as "not run" (and a
+later --survivors run leaves them so).
+
 --survivors: re-run only the mutants that survived the previous run of a module (tests
 refreshed from the working tree), keeping the killed ones; valid while the module's source is
 unchanged (otherwise the module is re-initialised from scratch). Adding tests can only kill more.
@@ -86,11 +89,12 @@ def sh(cmd, work: Path, log) -> None:
 
 def counts(db: Path) -> dict:
     """total / killed / timeout / survived / incompetent over the mutants actually run."""
-    c = {"total": 0, "killed": 0, "timeout": 0, "survived": 0, "incompetent": 0}
+    c = {"total": 0, "killed": 0, "timeout": 0, "survived": 0, "incompetent": 0, "not run": 0}
     with sqlite3.connect(db) as con:
         for worker, test, output in con.execute("select lower(worker_outcome), lower(test_outcome), output "
                                                 "from work_results"):
             if worker == "skipped":
+                c["not run"] += (output or "").startswith(NOT_RUN)
                 continue
             c["total"] += 1
             if worker == "normal" and test == "survived":
@@ -107,6 +111,17 @@ def counts(db: Path) -> dict:
     return c
 
 
+NOT_RUN = "not run"
+
+
+def mark_pending_not_run(db: Path) -> None:
+    """Mutants never run (a time-boxed run stopped first): recorded as such, not re-run later."""
+    with sqlite3.connect(db) as con:
+        con.execute("insert into work_results (worker_outcome, output, test_outcome, diff, job_id) "
+                    f"select 'SKIPPED', '{NOT_RUN} (time box)', NULL, NULL, s.job_id from mutation_specs s "
+                    "left join work_results r on s.job_id = r.job_id where r.job_id is null")
+
+
 def write_survivors(work: Path) -> None:
     with sqlite3.connect(work / "session.sqlite") as con:
         rows = con.execute(
@@ -118,7 +133,7 @@ def write_survivors(work: Path) -> None:
             f.write(f"### line {row}: {op} #{occ}\n{diff}\n")
 
 
-def run_module(module: str, survivors_only: bool) -> dict:
+def run_module(module: str, survivors_only: bool, max_minutes: float | None) -> dict:
     work = OUT / module
     work.mkdir(parents=True, exist_ok=True)
     db = work / "session.sqlite"
@@ -137,6 +152,7 @@ def run_module(module: str, survivors_only: bool) -> dict:
         timeout = max(30.0, 4.0 * (time.time() - t))
         cfg = write_config(work, module, timeout)
         if resume:
+            mark_pending_not_run(db)
             with sqlite3.connect(db) as con:
                 con.execute("delete from work_results where lower(worker_outcome) = 'normal' "
                             "and lower(test_outcome) = 'survived'")
@@ -146,7 +162,13 @@ def run_module(module: str, survivors_only: bool) -> dict:
             sh([BIN + "cosmic-ray", "init", cfg.name, db.name], work, log)
             sh([BIN + "cr-filter-operators", db.name, cfg.name], work, log)
             stamp.write_text(digest)
-        sh([BIN + "cosmic-ray", "exec", cfg.name, db.name], work, log)
+        try:
+            subprocess.run([BIN + "cosmic-ray", "exec", cfg.name, db.name], cwd=work, env=env(), stdout=log,
+                           stderr=subprocess.STDOUT, timeout=None if max_minutes is None else 60.0 * max_minutes,
+                           check=True)
+        except subprocess.TimeoutExpired:  # time box: the mutant in progress is left unrun
+            mark_pending_not_run(db)
+            copy_tree(work)  # it may have been stopped with a mutant applied
     # cosmic-ray restores each file after its mutant; check the copy is the source again.
     if (work / "hapamp_sim" / f"{module}.py").read_bytes() != src.read_bytes():
         raise RuntimeError(f"{module}: the copy was left mutated")
@@ -164,6 +186,8 @@ def main(argv=None) -> int:
     ap.add_argument("--survivors", action="store_true", help="re-run only the previous survivors")
     ap.add_argument("--without", action="append", default=[], metavar="TEST",
                     help="leave this entry of the module's test list out (repeatable)")
+    ap.add_argument("--max-minutes", type=float, default=None,
+                    help="time box per module: mutants not reached are recorded as not run")
     ap.add_argument("--report", action="store_true", help="only print the counts of the existing sessions")
     a = ap.parse_args(argv)
     WITHOUT.extend(a.without)
@@ -178,12 +202,12 @@ def main(argv=None) -> int:
                 results[m] = dict(counts(OUT / m / "session.sqlite"), minutes=0.0, mode="report")
     else:
         with ThreadPoolExecutor(a.jobs) as pool:
-            results = dict(zip(a.modules, pool.map(lambda m: run_module(m, a.survivors), a.modules)))
+            results = dict(zip(a.modules, pool.map(lambda m: run_module(m, a.survivors, a.max_minutes), a.modules)))
     lines = [f"{'module':12s} {'total':>6s} {'killed':>7s} {'timeout':>8s} {'survived':>9s} {'incomp.':>8s} "
-             f"{'pending':>8s} {'min':>5s}  mode"]
+             f"{'not run':>8s} {'pending':>8s} {'min':>5s}  mode"]
     for m, c in results.items():
         lines.append(f"{m:12s} {c['total']:6d} {c['killed']:7d} {c['timeout']:8d} {c['survived']:9d} "
-                     f"{c['incompetent']:8d} {c['pending']:8d} {c['minutes']:5.1f}  {c['mode']}")
+                     f"{c['incompetent']:8d} {c['not run']:8d} {c['pending']:8d} {c['minutes']:5.1f}  {c['mode']}")
     text = "\n".join(lines)
     print(text)
     with open(OUT / "summary.txt", "a") as f:

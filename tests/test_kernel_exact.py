@@ -389,3 +389,14 @@ def test_sphere_apart_feels_no_force_even_approaching_fast(gap):
     fn, _, _, pen, _ = sphere_contact(cu, cz, 0.0, -1.0, R, AMP, K, PHASE, 3e6, 150.0, cu)
     assert fn == 0.0
     assert pen == pytest.approx(-gap, abs=1e-12)
+
+
+def test_sensor_contact_reads_the_force_on_the_tip_after_the_found_flag():
+    """MuJoCo route: sensordata[adr] is `found`, [adr+1 .. adr+3] the force exerted by the tip
+    on the surface (world frame); the force on the tip is its negative. Read at adr = 2 of a
+    longer array so a neighbouring sensor's values cannot stand in."""
+    th = 0.2
+    sd = np.array([5.0, -6.0, 1.0, 0.3, -0.4, -1.2, 7.0, 8.0])
+    fn, f_r = plt.sensor_contact(sd, 2, th)
+    assert fn == pytest.approx(math.sqrt(0.3**2 + 0.4**2 + 1.2**2), rel=1e-15)
+    assert f_r == pytest.approx(math.cos(th) * 1.2, rel=1e-15)
