@@ -178,3 +178,42 @@ def test_prepare_derives_the_loop_constants():
     assert not s2.noise_m.any() and not s2.noise_r.any()
     for dec, n_log in ((1, 200000), (10, 20000), (7, 28572), (200001, 1)):
         assert sim.prepare(make_scenario(duration=7.0, log__decimation=dec)).n_log == n_log
+
+
+def test_replica_delay_and_lag_act_as_modelled():
+    """The replica axis alone: with the delay its first applied current is 0 and then the previous
+    reference; with its amplifier lag only (the master without one, so the replica's actuator
+    state is the first), i[k+1] = i[k] + (1 - exp(-T / tau)) (u[k] - i[k]) (MuJoCo filterexact)."""
+    res, _, _ = _run(_setup(_short(controller__computation_delay=True)))
+    i, ref = res.log[IDX["i_r"]], res.log[IDX["i_r_ref"]]
+    assert i[0] == 0.0 and ref[0] != 0.0
+    np.testing.assert_array_equal(i[1:], ref[:-1])
+    tau = 2e-4
+    setup = _setup(_short(replica__amplifier_time_constant=tau))
+    assert setup.lp.actadr_m < 0 and setup.lp.actadr_r == 0
+    res, _, _ = _run(setup)
+    a = 1.0 - math.exp(-T / tau)
+    u, i = res.log[IDX["i_r_ref"]], res.log[IDX["i_r"]]
+    assert np.max(np.abs(i - u)) > 1e-3  # the lag shows
+    np.testing.assert_allclose(i[1:], i[:-1] + a * (u[:-1] - i[:-1]), rtol=0, atol=1e-14)
+
+
+def test_divergence_stops_the_loop_at_the_first_period_out_of_range():
+    """An unstable force loop (C_f = 2000): the loop stops at the first period whose master
+    position or hinge angle is beyond its limit, reports that period's time and value, and has
+    logged every period before it, all within the limits."""
+    sc = _short(controller__kind="force", controller__cf=2000.0, platform__start_time=0.5)
+    setup = _setup(sc, n_steps=round(1.7 / T))
+    data = mujoco.MjData(setup.model)
+    cs, co, pf, log, t_log, status = sim.new_buffers(setup)
+    row = sim.closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
+                          data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r,
+                          cs, co, pf, log, t_log, status)
+    assert 0 < row < setup.n_steps
+    code = int(status[sim.ST_CODE])
+    assert code in (sim.CODE_X_M, sim.CODE_THETA)
+    assert status[sim.ST_TIME] == row * T
+    lim = setup.lp.xlim_m if code == sim.CODE_X_M else setup.lp.thlim
+    assert not abs(status[sim.ST_VALUE]) <= lim
+    assert np.all(np.abs(log[IDX["x_m"], :row]) <= setup.lp.xlim_m)
+    assert np.all(np.abs(log[IDX["x_r"], :row]) / sc["replica.arm_radius"] <= setup.lp.thlim)
