@@ -146,7 +146,8 @@ def run_module(module: str, survivors_only: bool, max_minutes: float | None) -> 
     with open(work / "run.log", "a") as log:
         # Unmutated tests must pass; their time sets the per-mutant timeout.
         t = time.time()
-        r = subprocess.run(test_command(module), shell=True, cwd=work, env=env(), stdout=log, stderr=subprocess.STDOUT)
+        r = subprocess.run(test_command(module), shell=True, cwd=work, env=env(), stdout=log,
+                           stderr=subprocess.STDOUT)
         if r.returncode != 0:
             raise RuntimeError(f"{module}: the unmutated tests fail (see {work / 'run.log'})")
         timeout = max(30.0, 4.0 * (time.time() - t))

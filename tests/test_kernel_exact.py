@@ -137,12 +137,12 @@ def _reference_controller(d, counts_m, counts_r):
 def test_controller_step_matches_the_documented_controller(kind):
     """controller_step over 600 periods of random encoder motion vs the re-derivation.
 
-    Counts: the replica around 0.3 rad, the master near s_x x_r, and a seeded random walk of up to 3 counts per period (up to 9 mm/s on the master,
-    1 count, 9 mm/s, on the replica tip: the Coulomb term both saturated and not); cos theta != 1;
-    so every term and the current limits are exercised. Both compute the same sums in
-    nearly the same order; the filters are stable (|a| < 1) and sum rounding of at most
-    1 / (1 - a) ~ 2 / (g T) < 400 steps: 1e-10 relative to each signal's scale is 1e3 times the
-    worst case (400 * 8 eps = 7e-13).
+    Counts: the replica around 0.3 rad, the master near s_x x_r, and a seeded random walk of up
+    to 3 counts per period (up to 9 mm/s on the master, 1 count, 9 mm/s, on the replica tip: the
+    Coulomb term both saturated and not); cos theta != 1; so every term and the current limits
+    are exercised. Both compute the same sums in nearly the same order; the filters are stable
+    (|a| < 1) and remember rounding for about 1 / (1 - a) ~ 2 / (g T) < 400 steps, so the two
+    differ by at most ~400 * 8 eps = 7e-13 of each signal's scale: checked to 1e-10.
     """
     d = _mismatched_scenario(kind)
     p = ctl.make_params(d)
