@@ -104,8 +104,9 @@ def test_log_rows_are_their_physical_quantities():
 def test_time_start_and_platform_ramp():
     """start = time: the first period with k T >= start_time; the drive's last reference is
     (t_last_substep - t_start) v, and nothing moves the platform before the start."""
-    sc = _short(platform__start_time=0.0123)
+    sc = _short(platform__start_time=0.0123, timestep=T / 2)  # two physics steps per period
     setup = _setup(sc)
+    assert setup.n_sub == 2
     res, data, n = _run(setup)
     k0 = int(np.argmax(np.arange(n) * T >= 0.0123))
     assert res.t_platform_start == k0 * T
@@ -157,6 +158,10 @@ def test_contact_start_needs_the_rfob_force_held_above_threshold():
     lp3 = lp._replace(t_min_start=k_min * T)
     res3, _, _ = _run(sim.LoopSetup(**{**setup.__dict__, "lp": lp3}))
     assert res3.t_platform_start == _expected_contact_start(f_r, thr, hold, k_min) * T
+    # Every reading above the threshold: the hold is reached at period hold - 1 (the count
+    # starts at zero and the first period counts).
+    res4, _, _ = _run(sim.LoopSetup(**{**setup.__dict__, "lp": lp._replace(f_thr=-1e9)}))
+    assert res4.t_platform_start == (hold - 1) * T
 
 
 def test_prepare_derives_the_loop_constants():
@@ -210,10 +215,22 @@ def test_divergence_stops_the_loop_at_the_first_period_out_of_range():
                           data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r,
                           cs, co, pf, log, t_log, status)
     assert 0 < row < setup.n_steps
-    code = int(status[sim.ST_CODE])
-    assert code in (sim.CODE_X_M, sim.CODE_THETA)
+    # The state it stopped on is still in MjData: x_m is checked first, then theta.
+    x_m, th = data.qpos[setup.lp.qadr_m], data.qpos[setup.lp.qadr_r]
+    code, value = (sim.CODE_X_M, x_m) if not abs(x_m) <= setup.lp.xlim_m else (sim.CODE_THETA, th)
+    assert status[sim.ST_CODE] == code and status[sim.ST_VALUE] == value
     assert status[sim.ST_TIME] == row * T
-    lim = setup.lp.xlim_m if code == sim.CODE_X_M else setup.lp.thlim
-    assert not abs(status[sim.ST_VALUE]) <= lim
+    assert math.isnan(status[sim.ST_T_START])  # it diverged before the platform's start at 0.5 s
     assert np.all(np.abs(log[IDX["x_m"], :row]) <= setup.lp.xlim_m)
     assert np.all(np.abs(log[IDX["x_r"], :row]) / sc["replica.arm_radius"] <= setup.lp.thlim)
+
+
+def test_mujoco_route_logs_the_contact_sensor():
+    """contact.model = mujoco: the logged contact force is MuJoCo's tip sensor (the only sensor,
+    at address 0), positive in contact, and f_r_true = cos(theta) F_z is at most it."""
+    setup = _setup(_short(contact__model="mujoco"))
+    assert setup.lp.sens_adr == 0 and setup.pp.analytic == 0
+    res, _, _ = _run(setup)
+    f_c, f_rt = res.log[IDX["f_contact"]], res.log[IDX["f_r_true"]]
+    assert np.max(f_c) > 0.1
+    assert np.all(f_rt <= f_c * (1 + 1e-12)) and np.all(f_c >= 0)
