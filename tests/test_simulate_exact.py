@@ -17,6 +17,7 @@ import pytest
 from conftest import make_scenario
 from hapamp_sim import controllers as ctl
 from hapamp_sim import simulate as sim
+from hapamp_sim.errors import SimulationDiverged
 
 IDX = sim.SIGNAL_INDEX
 T = 35e-6
@@ -53,11 +54,11 @@ def test_log_rows_are_their_physical_quantities():
     """Row by row, from the run's own inputs: the controller outputs re-run from the logged
     encoder counts, the encoder rows the floor of the true positions plus the seeded noise,
     the operator's ramp, f_m_true = -f_h, the applied currents, the profile under the tip."""
-    sc = _short()
+    sc = _short(timestep=T / 2)  # two physics steps per period: rows are sampled at the first
     setup = _setup(sc)
     res, data, n = _run(setup)
     log = res.log
-    assert n == setup.n_steps == len(res.t) == N
+    assert n == setup.n_steps == len(res.t) == N and setup.n_sub == 2
     np.testing.assert_array_equal(res.t, np.arange(n) * T)
     r, res_m, res_r = sc["replica.arm_radius"], sc["master.encoder_resolution"], sc["replica.encoder_resolution"]
     x_m, x_r = log[IDX["x_m"]], log[IDX["x_r"]]
@@ -112,10 +113,12 @@ def test_time_start_and_platform_ramp():
     assert res.t_platform_start == k0 * T
     t_last = (n - 1) * T + (setup.n_sub - 1) * setup.lp.h
     assert data.ctrl[setup.info.act_p] == pytest.approx((t_last - k0 * T) * 5e-3, rel=1e-13)
-    # Before the start only the contact reaction acts on the servo-held platform: at most
-    # twice the static deflection max|F| / k_servo (a step into a spring overshoots to 2x).
+    # Before the start only the contact reaction's travel component, F |n_u| <= F A k / sqrt(1 +
+    # (A k)^2), acts on the servo-held platform: at most twice its static deflection / k_servo
+    # (a step into a spring overshoots to 2x).
     before = res.t < k0 * T
-    bound = 2 * np.max(res.log[IDX["f_contact"]]) / sc["platform.servo_stiffness"]
+    ak = sc["surface.amplitude"] * 2 * math.pi / sc["surface.wavelength"]
+    bound = 2 * np.max(res.log[IDX["f_contact"]]) * ak / math.sqrt(1 + ak * ak) / sc["platform.servo_stiffness"]
     assert 0 < np.max(np.abs(res.log[IDX["x_platform"]][before])) < bound
     # At start_time = 0 the platform starts at t = 0.
     res0, _, _ = _run(_setup(_short(platform__start_time=0.0)))
@@ -221,6 +224,12 @@ def test_divergence_stops_the_loop_at_the_first_period_out_of_range():
     assert status[sim.ST_CODE] == code and status[sim.ST_VALUE] == value
     assert status[sim.ST_TIME] == row * T
     assert math.isnan(status[sim.ST_T_START])  # it diverged before the platform's start at 0.5 s
+    # finish() names that signal, its value and its own limit.
+    lim = setup.lp.xlim_m if code == sim.CODE_X_M else setup.lp.thlim
+    with pytest.raises(SimulationDiverged) as err:
+        sim.finish(setup, data, log, t_log, status)
+    assert err.value.signal == sim._DIVERGED[code] and err.value.value == value and err.value.time == row * T
+    assert f"beyond the limit {lim!r}" in str(err.value)
     assert np.all(np.abs(log[IDX["x_m"], :row]) <= setup.lp.xlim_m)
     assert np.all(np.abs(log[IDX["x_r"], :row]) / sc["replica.arm_radius"] <= setup.lp.thlim)
 
