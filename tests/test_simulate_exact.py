@@ -105,7 +105,7 @@ def test_log_rows_are_their_physical_quantities():
 def test_time_start_and_platform_ramp():
     """start = time: the first period with k T >= start_time; the drive's last reference is
     (t_last_substep - t_start) v, and nothing moves the platform before the start."""
-    sc = _short(platform__start_time=0.0123, timestep=T / 2)  # two physics steps per period
+    sc = _short(platform__start_time=0.0123, timestep=T / 2, replica__initial_gap=1e-3)  # 2 substeps
     setup = _setup(sc)
     assert setup.n_sub == 2
     res, data, n = _run(setup)
@@ -113,13 +113,11 @@ def test_time_start_and_platform_ramp():
     assert res.t_platform_start == k0 * T
     t_last = (n - 1) * T + (setup.n_sub - 1) * setup.lp.h
     assert data.ctrl[setup.info.act_p] == pytest.approx((t_last - k0 * T) * 5e-3, rel=1e-13)
-    # Before the start only the contact reaction's travel component, F |n_u| <= F A k / sqrt(1 +
-    # (A k)^2), acts on the servo-held platform: at most twice its static deflection / k_servo
-    # (a step into a spring overshoots to 2x).
+    # Out of contact (1 mm initial gap) nothing acts on the platform before the start: no
+    # drive reference, no feed-forward, no contact reaction; it stays exactly at 0.
     before = res.t < k0 * T
-    ak = sc["surface.amplitude"] * 2 * math.pi / sc["surface.wavelength"]
-    bound = 2 * np.max(res.log[IDX["f_contact"]]) * ak / math.sqrt(1 + ak * ak) / sc["platform.servo_stiffness"]
-    assert 0 < np.max(np.abs(res.log[IDX["x_platform"]][before])) < bound
+    assert not np.any(res.log[IDX["f_contact"]][before])
+    assert not np.any(res.log[IDX["x_platform"]][before]) and np.any(res.log[IDX["x_platform"]])
     # At start_time = 0 the platform starts at t = 0.
     res0, _, _ = _run(_setup(_short(platform__start_time=0.0)))
     assert res0.t_platform_start == 0.0
