@@ -227,6 +227,7 @@ def test_divergence_stops_the_loop_at_the_first_period_out_of_range():
     with pytest.raises(SimulationDiverged) as err:
         sim.finish(setup, data, log, t_log, status)
     assert err.value.signal == sim._DIVERGED[code] and err.value.value == value and err.value.time == row * T
+    assert err.value.signal.startswith("x_m" if code == sim.CODE_X_M else "theta")
     assert f"beyond the limit {lim!r}" in str(err.value)
     assert np.all(np.abs(log[IDX["x_m"], :row]) <= setup.lp.xlim_m)
     assert np.all(np.abs(log[IDX["x_r"], :row]) / sc["replica.arm_radius"] <= setup.lp.thlim)
@@ -241,3 +242,40 @@ def test_mujoco_route_logs_the_contact_sensor():
     f_c, f_rt = res.log[IDX["f_contact"]], res.log[IDX["f_r_true"]]
     assert np.max(f_c) > 0.1
     assert np.all(f_rt <= f_c * (1 + 1e-12)) and np.all(f_c >= 0)
+
+
+def _stop(setup):
+    data = mujoco.MjData(setup.model)
+    cs, co, pf, log, t_log, status = sim.new_buffers(setup)
+    row = sim.closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
+                          data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r,
+                          cs, co, pf, log, t_log, status)
+    return data, log, t_log, status, row
+
+
+def test_a_master_runaway_is_named_x_m_and_stops_there():
+    """Force control with no position terms yields to a constant hand force: the master
+    accelerates at up to F / m_m = 3.7 m/s^2 (F ramped over 30 ms) and leaves a 1 mm travel
+    limit within the 60 ms run.
+    The loop stops at that period (the first with |x_m| > 1 mm) and the error names x_m."""
+    sc = _short(controller__kind="force", controller__kp=0.0, controller__kd=0.0, platform__start_time=0.5,
+                replica__initial_gap=1e-3)  # out of contact: f_r = 0, so the law drives f_m to 0
+    setup = _setup(sc, xlim_m=1e-3)
+    data, log, t_log, status, row = _stop(setup)
+    assert 0 < row < setup.n_steps
+    x_m = data.qpos[setup.lp.qadr_m]
+    assert abs(x_m) > 1e-3 and np.all(np.abs(log[IDX["x_m"], :row]) <= 1e-3)
+    assert status[sim.ST_CODE] == sim.CODE_X_M != sim.CODE_OK and status[sim.ST_VALUE] == x_m
+    with pytest.raises(SimulationDiverged) as err:
+        sim.finish(setup, data, log, t_log, status)
+    assert err.value.signal.startswith("x_m") and err.value.time == row * T
+
+
+def test_mujoco_warnings_fail_the_run():
+    """A run MuJoCo warned about (here a bad-acceleration warning set by hand) is an error."""
+    setup = _setup(_short())
+    data = mujoco.MjData(setup.model)
+    cs, co, pf, log, t_log, status = sim.new_buffers(setup)
+    data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 2
+    with pytest.raises(sim.SimulationError, match="non-finite or huge accelerations 2 time"):
+        sim.finish(setup, data, log, t_log, status)
