@@ -182,8 +182,8 @@ def test_prepare_derives_the_loop_constants():
     s2 = sim.prepare(make_scenario(duration=7.0, platform__contact_hold_time=200 * 35e-6).data)  # a plain dict
     assert s2.lp.hold_steps == 200 and s2.lp.delayed == 0 and s2.lp.start_on_contact == 1
     assert not s2.noise_m.any() and not s2.noise_r.any()
-    for dec, n_log in ((1, 200000), (10, 20000), (7, 28572), (200001, 1)):
-        assert sim.prepare(make_scenario(duration=7.0, log__decimation=dec)).n_log == n_log
+    for dec, n_log in ((1, 200000), (10, 20000), (7, 28572), (200000, 1)):  # more than the run has: refused
+        assert sim.prepare(make_scenario(duration=7.0, log__decimation=dec, analysis__min_peak_frequency=0.0)).n_log == n_log
 
 
 def test_replica_delay_and_lag_act_as_modelled():
