@@ -562,6 +562,8 @@ LOG_ROWS = 23  # simulate.SIGNALS rows + the time row (tests/test_hostile_input.
 #: Samples of the MuJoCo-route hfield along the travel; the platform travel velocity * duration.
 MAX_HFIELD_COLUMNS = 10**6
 MAX_TRAVEL = 100.0  # m
+#: Largest encoder count: floats hold every integer up to 2**53 exactly.
+COUNT_MAX = float(2**53)
 HFIELD_MARGIN = 5e-3  # m, model.SURFACE_MARGIN: profile beyond the travel on each side
 
 
@@ -637,6 +639,23 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
     if not travel <= MAX_TRAVEL:
         raise err("platform.velocity", f"the platform would travel {travel:.3g} m (platform.velocity * duration); the model's "
                        f"surface is built along the travel, at most {MAX_TRAVEL:g} m")
+    # Encoder counts floor((x + n) / resolution): the loop stops before |x| passes travel_limit, and
+    # |n| < 10 rms (P = 1.5e-23 a sample). Up to 2**53 the float count is exact and the compiled
+    # path's int64 (2**63) cannot overflow, so both paths count alike; past it they do not.
+    for side in ("master", "replica"):
+        lim, res, rms = (f[f"{side}.travel_limit"], f[f"{side}.encoder_resolution"],
+                         f[f"{side}.position_noise"])
+        if rms > lim:
+            raise err(f"{side}.position_noise", f"{rms!r} is more than the travel limit "
+                                                f"({side}.travel_limit = {lim!r}): the counts would be noise")
+        counts = (lim + 10.0 * rms) / res
+        if not counts <= COUNT_MAX:
+            raise err(f"{side}.encoder_resolution",
+                      f"{res!r} gives up to {counts:.3g} counts over travel_limit + 10 position_noise = "
+                      f"{lim + 10.0 * rms:.6g}; counts are exact only up to 2^53 = {COUNT_MAX:.3g} (at least "
+                      f"{(lim + 10.0 * rms) / COUNT_MAX:.3g})")
+    if not 0.5 * f["surface.width"] > 0.0:  # MuJoCo refuses an hfield or box half-size that rounds to 0
+        raise err("surface.width", f"{f['surface.width']!r} m: half of it rounds to 0, a size MuJoCo refuses")
     if f["contact.model"] == "mujoco":
         span = travel + 2.0 * max(HFIELD_MARGIN, f["surface.wavelength"])
         cols = span / f["contact.hfield_resolution"]

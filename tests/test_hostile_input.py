@@ -230,7 +230,8 @@ def test_a_long_run_is_accepted_with_its_cost(capsys):
 NEW_CHECK_KEYS = ["master.mass", "replica.mass", "platform.mass", "replica.com_distance", "replica.arm_radius",
                   "duration", "timestep", "control_period", "platform.velocity", "platform.contact_hold_time",
                   "log.decimation", "analysis.min_peak_frequency", "contact.hfield_resolution", "physics.gravity",
-                  "surface.wavelength", "seed"]
+                  "surface.wavelength", "seed", "master.encoder_resolution", "master.position_noise",
+                  "replica.encoder_resolution", "replica.position_noise", "surface.width"]
 PROBES = ["0", "-1", "1e308", "1e-308", BIG_INT, "-" + BIG_INT, "abc", ".inf", ".nan", "[1]", "{a: 1}", "~"]
 
 
