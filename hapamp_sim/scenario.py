@@ -552,6 +552,8 @@ AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required)
 # Limits that keep every accepted scenario runnable (checked before any simulation):
 #: MuJoCo's mjMINVAL: the compiler refuses a moving body whose mass or any inertia is below it.
 MJ_MINVAL = 1e-15
+#: MuJoCo's mjMAXVAL: it resets a state whose position, velocity or acceleration passes it.
+MJ_MAXVAL = 1e10
 #: Physics steps (duration / timestep) one run may take, and the rate the estimate in the message
 #: uses (one core: timestep = 1e-7 s took 2e8 steps in 119 s).
 MAX_PHYSICS_STEPS = 10**9
@@ -710,7 +712,7 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
         # radius of curvature 1/(A k^2); otherwise it bridges them and the profile is lost.
         radius = f["replica.tip_radius"]
         k = 2.0 * math.pi / lam
-        if radius * amp * k * k >= 1.0:
+        if not radius * amp * k * k < 1.0:  # NaN (0 * inf of an underflowed product) is refused too
             lam_min = 2.0 * math.pi * math.sqrt(radius * amp)
             raise err("surface.wavelength",
                       f"the tip (radius {radius:g} m) cannot follow the troughs: tip_radius * amplitude * "
@@ -741,6 +743,32 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
             raise err("contact.hfield_resolution",
                       f"{f['contact.hfield_resolution']!r} m is too coarse for the profile: it must be "
                       f"<= wavelength / 8 = {lam / 8.0:.4g} m")
+
+    if sinusoid and not amp <= f["replica.arm_radius"]:
+        # The tip swings on a circle of radius arm_radius: it cannot reach a relief taller than that
+        # (and 2 amplitude, MuJoCo's hfield elevation range, must be finite).
+        raise err("surface.amplitude", f"{amp!r} m is more than the arm can reach (replica.arm_radius = "
+                                       f"{f['replica.arm_radius']!r} m)")
+    # The kernel evaluates sin(2 pi / wavelength * u + phase) for |u| up to MuJoCo's mjMAXVAL = 1e10
+    # (it resets a larger position): sin of an infinite argument is an error (reference) or NaN (compiled).
+    arg = 2.0 * math.pi / lam * MJ_MAXVAL + abs(f["surface.phase"])
+    if not math.isfinite(arg):
+        raise err("surface.wavelength" if not math.isfinite(2.0 * math.pi / lam * MJ_MAXVAL) else "surface.phase",
+                  f"the profile's argument 2 pi / wavelength * u + phase overflows for |u| up to 1e10 m "
+                  f"(wavelength = {lam!r} m, phase = {f['surface.phase']!r} rad)")
+    # The platform's position servo is applied explicitly each physics step, like the analytic contact
+    # below: resolve its oscillator (sqrt(k / m) h < 1) and damping (c h / m < 1).
+    mp, h = f["platform.mass"], f["timestep"]
+    wh = math.sqrt(f["platform.servo_stiffness"] / mp) * h
+    if not wh < 1.0:
+        raise err("platform.servo_stiffness", f"the platform servo is not resolved by the timestep: "
+                  f"sqrt(platform.servo_stiffness / platform.mass) * timestep = {wh:.4g} >= 1; lower it below "
+                  f"{mp / (h * h):.4g} N/m")
+    ch = f["platform.servo_damping"] * h / mp
+    if not ch < 1.0:
+        raise err("platform.servo_damping", f"the platform servo damping is not resolved by the timestep: "
+                  f"platform.servo_damping * timestep / platform.mass = {ch:.4g} >= 1; lower it below "
+                  f"{mp / h:.4g} N s/m")
 
     if f["replica.tip_radius"] >= f["replica.arm_radius"]:
         raise err("replica.tip_radius", f"{f['replica.tip_radius']!r} m must be smaller than "

@@ -10,6 +10,7 @@ import pytest
 
 from conftest import PAPER
 from hapamp_sim import cli, scenario, simulate
+from hapamp_sim.errors import ScenarioError
 from hapamp_sim.scenario import COUNT_MAX, load_scenario
 from hapamp_sim.sensors import encoder_count
 
@@ -61,3 +62,113 @@ def test_position_noise_is_at_most_the_travel_limit(capsys, side):
 def test_surface_width_whose_half_is_zero_is_refused(capsys):
     steps(load_scenario(SBC, {"surface.width": 1e-320, "contact.model": "mujoco"}))
     one_error(capsys, ["validate", SBC, "--set", "surface.width=5e-324"], "surface.width", "half")
+
+
+# --------------------------------------------------------------------------- property: validates => runs
+import os  # noqa: E402
+
+from hypothesis import HealthCheck, event, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+from hapamp_sim.errors import ScenarioError, SimulationError  # noqa: E402
+from hapamp_sim.schema import KEYS  # noqa: E402
+
+#: The review's short base: 0.2 s of force_surface1-like timing, the platform started at once.
+SHORT = {"duration": 0.2, "platform.contact_hold_time": 0.01, "analysis.settle_time": 0.0,
+         "platform.start_time": 0.0, "surface.wavelength": 3e-3, "platform.velocity": 0.05,
+         "analysis.min_peak_frequency": 0.0}
+NUMERIC = [k for k in KEYS if k.type in ("float", "int")]
+TINY, HUGE = 5e-324, 1.7976931348623157e308
+MAX_SUB = 2000  # physics steps per control period the property test steps through (one control period at most)
+
+
+def in_range(key):
+    """Values of one numeric key over its whole allowed range: log-uniform magnitudes, its bounds and the
+    float extremes (the schema's own range check refuses the rest)."""
+    if key.type == "int":
+        lo = int(key.ge if key.ge is not None else 0)
+        return st.one_of(st.sampled_from([lo, lo + 1, 2**63 - 1]),
+                         st.integers(0, 62).flatmap(lambda e: st.integers(max(lo, 2**e), 2**(e + 1))))
+    lo = key.gt if key.gt is not None else key.ge
+    hi = key.le if key.le is not None else HUGE
+    edges = [hi, TINY, 1e-300, HUGE] + ([0.0] if key.ge == 0 else []) + ([-HUGE, -1.0] if lo is None else [])
+    top = math.log10(hi)
+    mags = st.floats(-323.0, min(top, 308.25)).map(lambda e: min(10.0 ** e, hi))  # 10^308.26 overflows
+    if lo is None:
+        mags = st.tuples(mags, st.booleans()).map(lambda t: -t[0] if t[1] else t[0])
+    return st.one_of(st.sampled_from(edges), mags)
+
+
+@st.composite
+def overrides(draw):
+    keys = draw(st.lists(st.sampled_from(NUMERIC), min_size=1, max_size=3, unique_by=lambda k: k.path))
+    out = {"contact.model": draw(st.sampled_from(["analytic", "mujoco"]))}
+    out.update({k.path: draw(in_range(k)) for k in keys})
+    return draw(st.sampled_from(["force_surface1.yaml", "sbc_surface1.yaml", "position_surface1.yaml"])), out
+
+
+PROP_N = int(os.environ.get("HAPAMP_PROPERTY_EXAMPLES", "150"))
+
+
+@settings(max_examples=PROP_N, deadline=None, database=None, derandomize=not os.environ.get("HAPAMP_FUZZ_RANDOM"),
+          suppress_health_check=[HealthCheck.too_slow])
+@given(case=overrides())
+def test_a_scenario_that_validates_runs_or_stops_with_a_simulation_error(case):
+    """Validation passes => prepare and the first 10 reference control periods end OK or in SimulationError."""
+    validates_then_runs(case)
+
+
+#: What the property test found (each validated, then raised in prepare or the loop): now refused.
+FOUND = [
+    ("force_surface1.yaml", {"contact.model": "analytic", "replica.initial_gap": TINY, "platform.servo_stiffness": HUGE},
+     "platform.servo_stiffness"),  # sin(inf) in the analytic contact: math domain error
+    ("force_surface1.yaml", {"contact.model": "analytic", "replica.tip_radius": TINY, "surface.wavelength": TINY},
+     "surface.wavelength"),  # trough check 0 * inf = NaN passed; hfield of NaN
+    ("force_surface1.yaml", {"contact.model": "analytic", "replica.tip_radius": TINY, "surface.amplitude": HUGE},
+     "surface.amplitude"),  # hfield elevation range 2 amplitude = inf
+    ("sbc_surface1.yaml", {"surface.kind": "flat", "surface.wavelength": 1e-300}, "surface.wavelength"),
+    ("sbc_surface1.yaml", {"surface.kind": "flat", "surface.phase": HUGE, "surface.wavelength": 1e-297},
+     "surface.phase"),
+    ("sbc_surface1.yaml", {"platform.servo_damping": 1e9}, "platform.servo_damping"),
+]
+
+
+@pytest.mark.parametrize("base, over, key", FOUND)
+def test_what_the_property_test_found_is_refused_naming_the_key(base, over, key):
+    with pytest.raises(ScenarioError, match=key.replace(".", r"\.")):
+        load_scenario(PAPER / base, {**SHORT, **over})
+
+
+def test_the_new_bounds_leave_the_paper_values_and_their_edges_runnable():
+    d = load_scenario(SBC).data
+    h, mp = d["timestep"], d["platform"]["mass"]
+    for over in ({"platform.servo_stiffness": 0.99 * mp / h**2}, {"platform.servo_damping": 0.99 * mp / h},
+                 {"surface.amplitude": 1e-4, "surface.wavelength": 0.05}, {"surface.phase": 1e280}):
+        validates_then_runs((SBC.name, over))
+
+
+def _event(what):
+    try:
+        event(what)
+    except Exception:  # outside a hypothesis test
+        pass
+
+
+def validates_then_runs(case):
+    base, over = case
+    try:
+        sc = load_scenario(PAPER / base, {**SHORT, **over})
+    except ScenarioError:
+        _event("refused")
+        return
+    _event("validated")
+    setup = simulate.prepare(sc)
+    n = min(setup.lp.n_steps, 10 if setup.lp.n_sub * 10 <= MAX_SUB else 1)
+    if setup.lp.n_sub > MAX_SUB:
+        return  # prepared; too many physics steps per control period to step through here
+    setup = dataclasses.replace(setup, lp=setup.lp._replace(n_steps=n))
+    try:
+        simulate.run_reference(setup)
+        _event("ran")
+    except SimulationError:
+        _event("SimulationError")
