@@ -312,13 +312,18 @@ def load_sweep(path: Union[str, Path]) -> Sweep:
         raise ScenarioError(file, "base", "required: the scenario file to start from (relative to this file)")
     if not isinstance(base, str) or not base.strip():
         raise ScenarioError(file, "base", f"expected a path to a scenario file, got {_describe(base)}")
-    base_path = Path(base).expanduser()
-    if not base_path.is_absolute():
-        base_path = path.parent / base_path
-    base_path = Path(_abspath(base_path))
-    if not base_path.exists():
+    try:  # a name too long (ENAMETOOLONG) or ~unknown_user raise here, not just a missing file
+        base_path = Path(base).expanduser()
+        if not base_path.is_absolute():
+            base_path = path.parent / base_path
+        base_path = Path(_abspath(base_path))
+        exists, is_file = base_path.exists(), base_path.is_file()
+    except (OSError, RuntimeError) as e:
+        raise ScenarioError(file, "base", f"{base[:80]}: cannot be looked up: "
+                                          f"{getattr(e, 'strerror', None) or e}") from None
+    if not exists:
         raise ScenarioError(file, "base", f"{base}: no such file (looked for {base_path})")
-    if not base_path.is_file():
+    if not is_file:
         raise ScenarioError(file, "base", f"{base}: not a file ({base_path})")
 
     name = data.get("name", path.name[:-5] if path.name.endswith(".yaml") else path.stem)

@@ -1,6 +1,6 @@
 """Fuzzing the scenario and sweep loaders (hypothesis): mutated YAML text, random key paths and
-values, structural mutations. Every input either loads (exit 0; a sweep dry run may say 1 for a
-case that is invalid after expansion) or gives exit 2 with exactly one stderr line and no traceback;
+values, structural mutations. Every input either loads (exit 0; a sweep dry run says 1, with nothing
+on stderr, only when it lists a case that is invalid after expansion) or gives exit 2 with exactly one stderr line and no traceback;
 none may hang (each input runs under a generous alarm, a guard against hangs, not a timing).
 
 Run in-process through `hapamp_sim.cli.main`. CI runs a fixed, derandomised set of examples;
@@ -21,7 +21,7 @@ from conftest import PAPER, REPO
 from hapamp_sim import cli
 from hapamp_sim.schema import KEYS, SECTIONS
 
-N = int(os.environ.get("HAPAMP_FUZZ_EXAMPLES", "150"))
+N = int(os.environ.get("HAPAMP_FUZZ_EXAMPLES", "500"))
 SETTINGS = settings(max_examples=N, deadline=None, database=None,
                     derandomize=not os.environ.get("HAPAMP_FUZZ_RANDOM"),
                     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow,
@@ -52,9 +52,12 @@ def check(capsys, argv, ok=(0,)):
     capsys.readouterr()
     with hang_guard():
         rc = cli.main(argv)
-    err = capsys.readouterr().err.splitlines()
+    cap = capsys.readouterr()
+    err = cap.err.splitlines()
     if rc == 2:
         assert len(err) == 1 and err[0].startswith("error: "), err
+    elif rc == 1 and 1 in ok:  # a dry run's invalid case: listed on stdout, not an error of the run
+        assert not err and any(ln.split()[1:2] == ["invalid"] for ln in cap.out.splitlines()), (err, cap.out)
     else:
         assert rc in ok, (rc, err)
     return rc

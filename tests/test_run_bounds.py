@@ -172,3 +172,11 @@ def validates_then_runs(case):
         _event("ran")
     except SimulationError:
         _event("SimulationError")
+
+
+@pytest.mark.parametrize("base", ["1" * 5000 + "/x.yaml", "~no_such_user_hapamp/x.yaml"])
+def test_a_sweep_base_that_cannot_be_looked_up_is_one_line(tmp_path, capsys, base):
+    """Found by the loader fuzz test at 500 examples: Path.exists() raised ENAMETOOLONG."""
+    p = tmp_path / "s.yaml"
+    p.write_text(f"base: {base}\ngrid: {{seed: [1, 2]}}\n")
+    one_error(capsys, ["batch", p, "--dry-run"], "base", "cannot be looked up")
