@@ -88,10 +88,11 @@ def _with_float_resolver(resolvers: Dict[str, list]) -> Dict[str, list]:
 
 #: Loader limits (scenario, sweep files and --set values): a file is at most MAX_FILE_BYTES,
 #: nested at most MAX_DEPTH collections deep, with at most MAX_NODES YAML nodes and aliases
-#: (a scenario has ~200, a large sweep a few thousand); an integer has at most MAX_INT_DIGITS.
+#: (a scenario has ~200; a 10,000-case list ~50,000; 1 MiB of text holds at most ~350,000, so the
+#: node bound is a backstop for aliases); an integer has at most MAX_INT_DIGITS.
 MAX_FILE_BYTES = 1 << 20
 MAX_DEPTH = 32
-MAX_NODES = 50_000
+MAX_NODES = 1_000_000
 MAX_INT_DIGITS = 400
 
 
@@ -632,11 +633,10 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
         raise err("analysis.min_peak_frequency",
                   f"{f['analysis.min_peak_frequency']!r} Hz is not below the log's Nyquist frequency "
                   f"1 / (2 control_period log.decimation) = {0.5 * fs:.6g} Hz")
-    if f["platform.contact_hold_time"] > dur:
-        why = "the platform could never start" if f["platform.start"] == "contact" else \
-            "unused with platform.start: time, but it must still fit the run"
+    if f["platform.start"] == "contact" and f["platform.contact_hold_time"] > dur:
+        # (unused with platform.start: time; simulate.prepare bounds its step count)
         raise err("platform.contact_hold_time", f"{f['platform.contact_hold_time']!r} s is longer than the run "
-                                                f"(duration = {dur!r} s): {why}")
+                                                f"(duration = {dur!r} s): the platform could never start")
     travel = f["platform.velocity"] * dur
     if not travel <= MAX_TRAVEL:
         raise err("platform.velocity", f"the platform would travel {travel:.3g} m (platform.velocity * duration); the model's "

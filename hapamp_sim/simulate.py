@@ -149,6 +149,17 @@ class LoopSetup:
         return (self.lp.n_steps + self.lp.decimation - 1) // self.lp.decimation
 
 
+def _hold_steps(hold_time: float, period: float, n_steps: int) -> int:
+    """Control periods the contact must hold: ceil(hold_time / period), at most n_steps + 1.
+
+    The hold counter rises by at most one a period, so it never passes n_steps: any count above
+    n_steps means "never starts", as n_steps + 1 does (no signal changes), and stays an int64
+    (contact_hold_time is unused and unbounded with platform.start: time).
+    """
+    steps = hold_time / period - 1e-9
+    return int(math.ceil(steps)) if steps <= n_steps else n_steps + 1
+
+
 def prepare(scenario) -> LoopSetup:
     """Build the model and parameter tuples of a (resolved) scenario."""
     d = scenario.data if hasattr(scenario, "data") else scenario
@@ -176,7 +187,7 @@ def prepare(scenario) -> LoopSetup:
         xlim_m=d["master"]["travel_limit"], thlim=d["replica"]["travel_limit"],
         start_on_contact=1 if plat["start"] == "contact" else 0, t_min_start=plat["start_time"],
         f_thr=plat["contact_force_threshold"],
-        hold_steps=int(math.ceil(plat["contact_hold_time"] / period - 1e-9)), v_plat=plat["velocity"],
+        hold_steps=_hold_steps(plat["contact_hold_time"], period, n_steps), v_plat=plat["velocity"],
         radius=info.arm_radius,
     )
     return LoopSetup(d=d, model=model, info=info, cp=ctl.make_params(d), pp=plt.make_params(d, info),

@@ -56,7 +56,11 @@ def test_a_file_over_the_size_cap_is_refused_before_it_is_read(tmp_path, capsys)
     one_error(capsys, ["validate", p], str(p), "too large", str(scenario.MAX_FILE_BYTES))
 
 
-def test_a_long_list_under_the_cap_stops_at_the_node_limit(tmp_path, capsys):
+def test_a_long_list_under_the_cap_stops_at_the_node_limit(tmp_path, capsys, monkeypatch):
+    # 1 MiB holds fewer than MAX_NODES values ('1, ' is 3 bytes): the file cap binds first, so the
+    # backstop is checked at a lowered limit.
+    assert scenario.MAX_FILE_BYTES / 3 < scenario.MAX_NODES
+    monkeypatch.setattr(scenario, "MAX_NODES", 1000)
     p = tmp_path / "long.yaml"
     p.write_text("bogus: [" + "1, " * (scenario.MAX_NODES + 10) + "]\n")
     assert p.stat().st_size < scenario.MAX_FILE_BYTES

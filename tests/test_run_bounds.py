@@ -180,3 +180,32 @@ def test_a_sweep_base_that_cannot_be_looked_up_is_one_line(tmp_path, capsys, bas
     p = tmp_path / "s.yaml"
     p.write_text(f"base: {base}\ngrid: {{seed: [1, 2]}}\n")
     one_error(capsys, ["batch", p, "--dry-run"], "base", "cannot be looked up")
+
+
+# --------------------------------------------------------------------------- legitimate input accepted
+def test_a_generated_10000_case_list_loads():
+    """10,000 cases of 2 keys (~0.5 MB, ~50,000 YAML values) were refused by a 50,000-node limit."""
+    text = "cases:\n" + "".join(f"  - {{seed: {i}, master.mass: {0.5 + i * 1e-5!r}}}\n" for i in range(10_000))
+    assert len(text) < scenario.MAX_FILE_BYTES
+    doc = scenario.yaml_load(text)
+    assert len(doc["cases"]) == 10_000 and doc["cases"][-1]["seed"] == 9999
+
+
+def test_contact_hold_time_is_unused_with_a_time_start(capsys):
+    """platform.start: time ignores the hold: any value validates; prepare bounds the step count."""
+    for hold in (30.0, 1e308):
+        sc = load_scenario(SBC, {**SHORT, "platform.start": "time", "platform.contact_hold_time": hold})
+        setup = simulate.prepare(sc)
+        assert setup.lp.hold_steps == setup.lp.n_steps + 1
+        steps(sc)
+    one_error(capsys, ["validate", SBC, "--set", "platform.contact_hold_time=30"],
+              "platform.contact_hold_time", "never start")
+
+
+def test_the_hold_step_clamp_changes_no_count_a_run_can_reach():
+    """The counter reaches at most n_steps: below the clamp the count is ceil(hold / period) as before."""
+    period, n = 35e-6, 1000
+    for hold in (0.0, 0.2, 35e-6, 3 * 35e-6, n * period, (n + 0.5) * period):
+        old = int(math.ceil(hold / period - 1e-9))
+        new = simulate._hold_steps(hold, period, n)
+        assert new == old if old <= n else new == n + 1
