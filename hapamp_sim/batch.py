@@ -598,6 +598,7 @@ class _Table:
             self.add(c)
         self._summary_cols: List[str] = []
         self._last_write = 0.0
+        self.unexpanded = 0  # grid cases not expanded yet (an interrupted lazy sweep), duplicates included
 
     def add(self, c: Case) -> None:
         """A pending row for a case (expansion order: cases are added as they are expanded)."""
@@ -634,7 +635,7 @@ class _Table:
         rows = list(self.rows.values())
         return {"cases": len(rows), "ok": sum(r["status"] == "ok" for r in rows),
                 "failed": sum(r["status"] == "failed" for r in rows),
-                "pending": sum(r["status"] == "pending" for r in rows),
+                "pending": sum(r["status"] == "pending" for r in rows) + self.unexpanded,
                 "resumed": sum(bool(r["resumed"]) for r in rows)}
 
     def write(self, force: bool = True) -> None:
@@ -961,11 +962,14 @@ class _Distinct:
 
 
 def _dry_run(sw: Sweep, cases: "_Distinct", out: Optional[Path], notes, stream) -> BatchResult:
-    # Each case is printed as soon as it is resolved; the header's count is the grid's shape.
+    # A sweep of up to PRESCAN distinct cases is counted exactly (duplicates out); a larger one is
+    # printed case by case as it resolves, its header giving the grid's shape.
     keys = sw.swept_keys
     rows = []
-    print(f"sweep {sw.name}: {sw.n_cases} case(s) from {sw.base}", file=sys.stdout, flush=True)
-    for c in cases:
+    first = list(itertools.islice(cases, PRESCAN + 1))
+    count = f"{len(first)} case(s)" if cases.done else f"{sw.n_cases} case(s) (duplicates not yet known)"
+    print(f"sweep {sw.name}: {count} from {sw.base}", file=sys.stdout, flush=True)
+    for c in itertools.chain(first, cases):
         if not c.valid:
             status = "invalid"
         elif out is not None and (out / CASES / c.id / "summary.json").is_file():
@@ -1013,7 +1017,8 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
         prog.note(f"note: {n}")
     if lazy:
         where = f"dask scheduler {scheduler}" if scheduler else f"{workers or default_workers()} local worker(s)"
-        prog.note(f"batch {sw.name}: {sw.n_cases} case(s), resolved as they run on {where}")
+        prog.note(f"batch {sw.name}: {sw.n_cases} case(s), {n_resumed} already complete of the first "
+                  f"{len(ucases)}, the rest resolved as they run on {where}")
     else:
         where = f"dask scheduler {scheduler}" if scheduler else \
             f"{min(workers or default_workers(), max(1, len(todo)))} local worker(s)"
@@ -1085,18 +1090,21 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
         raise
     finally:
         prog.close()
+        table.unexpanded = rest.n_cases - rest.taken  # not expanded yet (a lazy sweep cut short)
         table.write(force=True)
         counts = table.counts()
-        counts["pending"] += rest.n_cases - rest.taken  # not expanded yet (a lazy sweep cut short)
         figure = None
         try:
             figure = sweep_figure(table.as_rows(), keys, out / "sweep.png",
                                   title=f"{sw.name}: {counts['ok']} ok, {counts['failed']} failed"
-                                        + (f", {counts['pending']} not run" if counts["pending"] else ""))
+                                        + (f", {'at most ' * bool(table.unexpanded)}{counts['pending']} not run"
+                                           if counts["pending"] else ""))
         except Exception as e:  # noqa: BLE001 - a figure problem must not hide the results
             print(f"warning: sweep.png not written: {type(e).__name__}: {_one_line(e)}", file=stream)
         if interrupted:
-            print(f"interrupted: {counts['ok']} ok, {counts['failed']} failed, {counts['pending']} not run; "
+            left = f"at most {counts['pending']} not run (duplicates not yet known)" if table.unexpanded else \
+                f"{counts['pending']} not run"
+            print(f"interrupted: {counts['ok']} ok, {counts['failed']} failed, {left}; "
                   f"rerun the same command to resume", file=stream)
     return BatchResult(out, table.as_rows(), counts, keys, figure=figure, notes=notes)
 

@@ -1,0 +1,54 @@
+"""An interrupted lazy sweep (more than batch.PRESCAN distinct cases): the counts on disk, in the
+message and in the start line agree (review of the loaders branch, item 4)."""
+from __future__ import annotations
+
+import io
+import json
+
+import pytest
+
+from conftest import PAPER
+from hapamp_sim import batch, cli
+
+GRID = "base: {base}\nset: {{duration: 4.0, analysis.settle_time: 1.0, surface.wavelength: 5.0e-3}}\ngrid: {{seed: [{seeds}]}}\n"
+SEEDS = list(range(20)) + [0, 1, 2, 3]  # 24 grid cases, 20 distinct: the 4 duplicates come last
+
+
+def sweep(tmp_path):
+    p = tmp_path / "lazy.yaml"
+    p.write_text(GRID.format(base=PAPER / "sbc_surface1.yaml", seeds=", ".join(map(str, SEEDS))))
+    return p
+
+
+def test_an_interrupted_lazy_batch_writes_the_counts_it_reports(tmp_path, monkeypatch):
+    monkeypatch.setattr(batch, "PRESCAN", 4)
+    taken = []
+
+    def run_some(tasks, workers, runner, done):
+        """Fail 6 cases without running them, then a Ctrl-C."""
+        for task in tasks:
+            taken.append(task.case_id)
+            done(task, batch._record(task.case_id, "failed", error_kind="error", error="x", host=None, pid=None))
+            if len(taken) == 6:
+                raise KeyboardInterrupt
+
+    monkeypatch.setattr(batch, "_run_local", run_some)
+    err = io.StringIO()
+    out = tmp_path / "out"
+    with pytest.raises(KeyboardInterrupt):
+        batch.run_batch(sweep(tmp_path), out, workers=1, progress="lines", stream=err)
+    counts = json.loads((out / "results.json").read_text())["counts"]
+    # 6 failed; 24 - 6 grid cases left, of which the 4 duplicates are not yet known: at most 18
+    assert counts["failed"] == 6 and counts["ok"] == 0 and counts["pending"] == 18, counts
+    assert "interrupted: 0 ok, 6 failed, at most 18 not run (duplicates not yet known)" in err.getvalue()
+    assert "0 already complete of the first 5" in err.getvalue()
+
+
+def test_a_dry_run_counts_a_small_sweep_without_its_duplicates(tmp_path, capsys, monkeypatch):
+    assert cli.main(["batch", str(sweep(tmp_path)), "--dry-run"]) == 0
+    head = capsys.readouterr().out.splitlines()[0]
+    assert head.startswith("sweep lazy: 20 case(s) from "), head
+    monkeypatch.setattr(batch, "PRESCAN", 4)
+    assert cli.main(["batch", str(sweep(tmp_path)), "--dry-run"]) == 0
+    head = capsys.readouterr().out.splitlines()[0]
+    assert head.startswith("sweep lazy: 24 case(s) (duplicates not yet known) from "), head
