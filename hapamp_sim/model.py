@@ -23,11 +23,11 @@ from importlib import resources
 import mujoco
 import numpy as np
 
+from .layout import surface_margin
 from .surface import height, height_array
 
 PIVOT_Z = 0.1  # m, hinge height
 MASTER_OFFSET = (0.0, 0.15, PIVOT_Z)  # m, where the master stands (no interaction with the rest)
-SURFACE_MARGIN = 5e-3  # m of profile beyond the travel on each side
 RENDER_HFIELD_COLUMNS = 20_000  # most hfield samples along the travel on the analytic route (drawn only)
 CONTACT_SENSOR_DATA = 0b11  # mjCONDATA_FOUND | mjCONDATA_FORCE
 CONTACT_SENSOR_NETFORCE = 3  # mjtConReduce netforce: one result, world frame
@@ -168,7 +168,7 @@ def _configure_surface(platform: mujoco.MjSpec, d) -> None:
     amp = s["amplitude"] if s["kind"] == "sinusoid" else 0.0
     k = 2 * math.pi / s["wavelength"]
     travel = d["platform"]["velocity"] * d["duration"]
-    margin = max(SURFACE_MARGIN, s["wavelength"])
+    margin = surface_margin(s["kind"], s["wavelength"])
     half_len = 0.5 * (travel + 2 * margin)
     centre = -0.5 * travel  # the tip sees u from 0 down to -travel
     dx = c["hfield_resolution"]

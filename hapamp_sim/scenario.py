@@ -34,6 +34,7 @@ from typing import Any, Callable, Dict, Iterable, Mapping, Optional, Tuple, Unio
 import yaml
 
 from .errors import ScenarioError
+from .layout import SIGNALS, surface_margin
 from .schema import KEY_BY_PATH, KEYS, SECTIONS, Key
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
@@ -561,13 +562,12 @@ MAX_PHYSICS_STEPS = 10**9
 PHYSICS_STEPS_PER_S = 1.7e6
 #: Bytes of the per-run arrays (log rows, sample times, two noise streams) a run may allocate.
 MEMORY_BUDGET = 2 << 30
-LOG_ROWS = 23  # simulate.SIGNALS rows + the time row (tests/test_hostile_input.py checks it)
+LOG_ROWS = len(SIGNALS) + 1  # the logged signals and the time row
 #: Samples of the MuJoCo-route hfield along the travel; the platform travel velocity * duration.
 MAX_HFIELD_COLUMNS = 10**6
 MAX_TRAVEL = 100.0  # m
 #: Largest encoder count: floats hold every integer up to 2**53 exactly.
 COUNT_MAX = float(2**53)
-HFIELD_MARGIN = 5e-3  # m, model.SURFACE_MARGIN: profile beyond the travel on each side
 
 
 def _hms(seconds: float) -> str:
@@ -659,7 +659,7 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
     if not 0.5 * f["surface.width"] > 0.0:  # MuJoCo refuses an hfield or box half-size that rounds to 0
         raise err("surface.width", f"{f['surface.width']!r} m: half of it rounds to 0, a size MuJoCo refuses")
     if f["contact.model"] == "mujoco":
-        span = travel + 2.0 * max(HFIELD_MARGIN, f["surface.wavelength"])
+        span = travel + 2.0 * surface_margin(f["surface.kind"], f["surface.wavelength"])
         cols = span / f["contact.hfield_resolution"]
         if cols > MAX_HFIELD_COLUMNS:
             raise err("contact.hfield_resolution",

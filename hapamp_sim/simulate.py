@@ -35,34 +35,9 @@ from . import plant as plt
 from .actuators import amplifier_input, applied_current
 from .errors import SimulationDiverged, SimulationError
 from .jit import jitable, physics_step
+from .layout import SIGNALS  # the logged rows; scenario.py sizes the log from them
 from .sensors import encoder_count
 
-# Logged signals: (name, unit, description), in the order of the log's rows; the write at the
-# end of closed_loop follows this order (tests check each row against its physical meaning).
-SIGNALS = (
-    ("x_m", "m", "true master position"),
-    ("x_r", "m", "true replica tip-equivalent position r*theta"),
-    ("x_m_enc", "m", "master encoder position (what the controller sees)"),
-    ("x_r_enc", "m", "replica encoder position r*theta_enc"),
-    ("v_m", "m/s", "master pseudo-derivative velocity"),
-    ("v_r", "m/s", "replica pseudo-derivative velocity"),
-    ("f_m", "N", "master RFOB reaction force estimate"),
-    ("f_r", "N", "replica RFOB reaction force estimate"),
-    ("f_dis_m", "N", "master DOB disturbance estimate"),
-    ("f_dis_r", "N", "replica DOB disturbance estimate"),
-    ("f_r_true", "N", "true contact reaction on the replica, hinge torque / r"),
-    ("f_contact", "N", "true contact normal force"),
-    ("f_h", "N", "operator force on the master, +x push"),
-    ("f_m_true", "N", "true master reaction force, -f_h"),
-    ("i_m_ref", "A", "master current reference"),
-    ("i_r_ref", "A", "replica current reference"),
-    ("i_m", "A", "master current applied"),
-    ("i_r", "A", "replica current applied"),
-    ("x_platform", "m", "platform position"),
-    ("surface_height", "m", "surface height under the tip, up positive"),
-    ("xdd_m_ref", "m/s^2", "master acceleration reference"),
-    ("xdd_r_ref", "m/s^2", "replica acceleration reference"),
-)
 SIGNAL_INDEX = {name: i for i, (name, _, _) in enumerate(SIGNALS)}
 
 

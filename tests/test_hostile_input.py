@@ -270,9 +270,9 @@ def test_the_mass_and_inertia_bounds_are_exactly_mujocos():
 
 
 def test_constants_shared_with_the_physics_modules():
-    from hapamp_sim import model, simulate
-    assert scenario.LOG_ROWS == len(simulate.SIGNALS) + 1
-    assert scenario.HFIELD_MARGIN == model.SURFACE_MARGIN
+    from hapamp_sim import layout, model, simulate
+    assert scenario.LOG_ROWS == len(simulate.SIGNALS) + 1 and simulate.SIGNALS is layout.SIGNALS
+    assert scenario.surface_margin is model.surface_margin is layout.surface_margin
 
 
 def test_the_analytic_route_builds_a_bounded_render_hfield():
