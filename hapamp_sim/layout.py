@@ -34,5 +34,8 @@ SURFACE_MARGIN = 5e-3
 
 
 def surface_margin(kind: str, wavelength: float) -> float:
-    """Surface beyond the travel on each side (m): SURFACE_MARGIN, or a whole wavelength if longer."""
+    """Surface beyond the travel on each side (m): SURFACE_MARGIN, or a whole wavelength if longer.
+
+    A flat surface is padded by its (unused) wavelength too: its contact depends on the hfield's
+    extent, and runnable flat scenarios must keep their results bit for bit."""
     return max(SURFACE_MARGIN, wavelength)

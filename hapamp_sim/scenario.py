@@ -34,7 +34,7 @@ from typing import Any, Callable, Dict, Iterable, Mapping, Optional, Tuple, Unio
 import yaml
 
 from .errors import ScenarioError
-from .layout import SIGNALS, surface_margin
+from .layout import SIGNALS, SURFACE_MARGIN, surface_margin
 from .schema import KEY_BY_PATH, KEYS, SECTIONS, Key
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
@@ -659,13 +659,20 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
     if not 0.5 * f["surface.width"] > 0.0:  # MuJoCo refuses an hfield or box half-size that rounds to 0
         raise err("surface.width", f"{f['surface.width']!r} m: half of it rounds to 0, a size MuJoCo refuses")
     if f["contact.model"] == "mujoco":
-        span = travel + 2.0 * surface_margin(f["surface.kind"], f["surface.wavelength"])
+        margin = surface_margin(f["surface.kind"], f["surface.wavelength"])
+        span = travel + 2.0 * margin
         cols = span / f["contact.hfield_resolution"]
-        if cols > MAX_HFIELD_COLUMNS:
+        if cols > MAX_HFIELD_COLUMNS * (1.0 + 1e-9):  # span / resolution exactly at the limit rounds either way
+            if margin > SURFACE_MARGIN and 2.0 * margin > travel:
+                # the wavelength of profile shown beyond each end alone needs too many samples
+                raise err("surface.wavelength",
+                          f"{f['surface.wavelength']!r} m: the hfield shows a wavelength beyond each end of "
+                          f"the travel, {span:.6g} m in all, {cols:.6g} samples at contact.hfield_resolution = "
+                          f"{f['contact.hfield_resolution']!r} m; the limit is {MAX_HFIELD_COLUMNS:.0e}")
             raise err("contact.hfield_resolution",
-                      f"{f['contact.hfield_resolution']!r} m gives {cols:.3g} hfield samples over the "
-                      f"{span:.3g} m surface; the limit is {MAX_HFIELD_COLUMNS:.0e} (at least "
-                      f"{span / MAX_HFIELD_COLUMNS:.3g} m)")
+                      f"{f['contact.hfield_resolution']!r} m gives {cols:.6g} hfield samples over the "
+                      f"{span:.6g} m surface; the limit is {MAX_HFIELD_COLUMNS:.0e} (at least "
+                      f"{span / MAX_HFIELD_COLUMNS:.6g} m)")
     # MuJoCo refuses a moving body whose mass or principal inertia is below mjMINVAL, and a
     # diagonal inertia that breaks A + B >= C. model.py builds the arm as mass m with
     # J = m r^2 about the hinge, I_com = J - m l_c^2 about x and z and 0.01 J about y (the arm's

@@ -209,3 +209,24 @@ def test_the_hold_step_clamp_changes_no_count_a_run_can_reach():
         old = int(math.ceil(hold / period - 1e-9))
         new = simulate._hold_steps(hold, period, n)
         assert new == old if old <= n else new == n + 1
+
+
+# --------------------------------------------------------------------------- hfield size messages
+def test_hfield_messages_name_the_key_that_dominates(capsys):
+    mj = ["--set", "contact.model=mujoco"]
+    # 0.12 m / 1.2e-7 m is the limit itself (it was refused as "1e+06 ... limit 1e+06" by rounding)
+    assert cli.main(["validate", str(SBC), *mj, "--set", "contact.hfield_resolution=1.2e-7"]) == 0
+    one_error(capsys, ["validate", SBC, *mj, "--set", "contact.hfield_resolution=1.1e-7"],
+              "contact.hfield_resolution", "gives 1.09091e+06 hfield samples", "at least 1.2e-07 m")
+    # a 50 m wavelength shown beyond each end of a 0.1 m travel: the wavelength is named
+    one_error(capsys, ["validate", SBC, *mj, "--set", "surface.wavelength=50"], "surface.wavelength",
+              "beyond each end", "1.001e+06 samples")
+
+
+def test_a_flat_surface_with_a_huge_wavelength():
+    """The analytic route runs it (its drawn hfield is bounded); the mujoco route names the wavelength, which
+    pads the hfield (kept for flat surfaces too: their contact depends on the extent, results stay bit for bit)."""
+    over = {**SHORT, "surface.kind": "flat", "surface.wavelength": 1e300}
+    steps(load_scenario(SBC, {**over, "contact.model": "analytic"}))
+    with pytest.raises(ScenarioError, match="surface.wavelength: 1e[+]300 m: the hfield shows a wavelength"):
+        load_scenario(SBC, {**over, "contact.model": "mujoco"})
