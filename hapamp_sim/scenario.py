@@ -556,10 +556,17 @@ AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required)
 MJ_MINVAL = 1e-15
 #: MuJoCo's mjMAXVAL: it resets a state whose position, velocity or acceleration passes it.
 MJ_MAXVAL = 1e10
-#: Physics steps (duration / timestep) one run may take, and the rate the estimate in the message
-#: uses (one core: timestep = 1e-7 s took 2e8 steps in 119 s).
+#: Physics steps (duration / timestep) one run may take.
 MAX_PHYSICS_STEPS = 10**9
-PHYSICS_STEPS_PER_S = 1.7e6
+#: The run-time estimate, compiled engine on one core: seconds per control period (the controller,
+#: sensors and log) and per physics step, from two runs: timestep = 1e-7 s, 2e8 steps (5.7e5 periods)
+#: in 119 s, and timestep = control_period, 3.12e7 steps and periods in 104 s. (The reference engine
+#: ran 4.7e4-7.6e4 steps/s on a 0.2 s run, about 5-50 times slower.)
+SECONDS_PER_PERIOD = 2.7e-6
+SECONDS_PER_STEP = 5.9e-7
+#: MuJoCo-route hfields above this many samples are named in the note: contact on a 10^6-sample one
+#: made a 0.2 s run take 34 s (review measurement), far above the per-step estimate.
+HFIELD_NOTE_COLUMNS = 10**5
 #: Bytes of the per-run arrays (log rows, sample times, two noise streams) a run may allocate.
 MEMORY_BUDGET = 2 << 30
 LOG_ROWS = len(SIGNALS) + 1  # the logged signals and the time row
@@ -584,9 +591,21 @@ def _hms(seconds: float) -> str:
 
 
 def run_cost(f: Mapping[str, Any]) -> Tuple[float, float]:
-    """(physics steps, estimated seconds on one core) of a resolved scenario's flat values."""
+    """(physics steps, estimated seconds on one core, compiled engine) of a resolved scenario's flat values."""
     steps = f["duration"] / f["timestep"]
-    return steps, steps / PHYSICS_STEPS_PER_S
+    return steps, f["duration"] / f["control_period"] * SECONDS_PER_PERIOD + steps * SECONDS_PER_STEP
+
+
+def _rate_text() -> str:
+    return (f"{SECONDS_PER_PERIOD * 1e6:.2g} us a control period + {SECONDS_PER_STEP * 1e6:.2g} us a physics "
+            "step, compiled engine")
+
+
+def _hfield_columns(f: Mapping[str, Any]) -> float:
+    if f["contact.model"] != "mujoco":
+        return 0.0
+    span = f["platform.velocity"] * f["duration"] + 2.0 * surface_margin(f["surface.kind"], f["surface.wavelength"])
+    return span / f["contact.hfield_resolution"]
 
 
 #: `hapamp run` notes on stderr a run estimated to take longer than this (s).
@@ -596,10 +615,15 @@ LONG_RUN_S = 30.0
 def long_run_note(f: Mapping[str, Any]) -> Optional[str]:
     """One line for stderr when a run is estimated to take more than LONG_RUN_S, else None."""
     steps, cost = run_cost(f)
-    if cost <= LONG_RUN_S:
+    cols = _hfield_columns(f)
+    big = cols > HFIELD_NOTE_COLUMNS
+    if cost <= LONG_RUN_S and not big:
         return None
-    return (f"note: {steps:.3g} physics steps (duration / timestep); about {_hms(cost)} at "
-            f"{PHYSICS_STEPS_PER_S:.2g} steps/s")
+    note = f"note: {steps:.3g} physics steps (duration / timestep); about {_hms(cost)} at {_rate_text()}"
+    if big:
+        note += (f"; the hfield has {cols:.3g} samples (contact.hfield_resolution), which can make each step "
+                 f"far slower (10^6 samples: 34 s for 0.2 s)")
+    return note
 
 
 def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
@@ -614,7 +638,7 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
     if steps > MAX_PHYSICS_STEPS:
         key = "duration" if periods > MAX_PHYSICS_STEPS else "timestep"
         raise err(key, f"the run would take {steps:.3g} physics steps (duration / timestep = {dur!r} / {h!r}), "
-                       f"about {_hms(cost)} at {PHYSICS_STEPS_PER_S:.2g} steps/s; the limit is "
+                       f"about {_hms(cost)} at {_rate_text()}; the limit is "
                        f"{MAX_PHYSICS_STEPS:.0e} (shorten duration or lengthen timestep)")
     n_steps = round(periods)
     dec = f["log.decimation"]

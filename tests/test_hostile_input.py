@@ -201,7 +201,7 @@ CRASHES = [  # (--set, key named, words of the message); each crashed or hung `h
     ("log.decimation=1000000", "log.decimation", "more than the run has (571429"),
     ("analysis.min_peak_frequency=2000", "analysis.min_peak_frequency", "Nyquist frequency"),
     ("duration=1e5", "duration", "2.86e+09 physics steps"),
-    ("timestep=1e-12", "timestep", "about 136 days"),
+    ("timestep=1e-12", "timestep", "about 137 days"),  # 2e13 x 0.59 us
     ("timestep=1e-308", "timestep", "physics steps per control period"),
 ]
 
@@ -226,9 +226,15 @@ def test_the_memory_budget_and_the_hfield_sample_count(capsys):
 def test_a_long_run_is_accepted_with_its_cost(capsys):
     assert cli.main(["validate", str(SBC), "--set", "timestep=1e-7"]) == 0  # 2e8 steps: long but runnable
     sc = load_scenario(SBC, ["timestep=1e-7"])
-    assert scenario.long_run_note(sc.flat) == "note: 2e+08 physics steps (duration / timestep); about 118 s at " \
-                                              "1.7e+06 steps/s"
+    # 5.7e5 periods x 2.7 us + 2e8 steps x 0.59 us = 120 s (measured: 119 s)
+    assert scenario.long_run_note(sc.flat) == "note: 2e+08 physics steps (duration / timestep); about 120 s at " \
+                                              "2.7 us a control period + 0.59 us a physics step, compiled engine"
     assert scenario.long_run_note(load_scenario(SBC).flat) is None
+    # the review's 31.2M-step run (duration 1092 s at timestep = control_period) took 104 s: 3.12e7 x 3.3 us
+    steps, cost = scenario.run_cost(load_scenario(SBC, ["duration=1092", "log.decimation=100"]).flat)
+    assert steps == pytest.approx(3.12e7, rel=1e-3) and cost == pytest.approx(104, rel=0.02)
+    note = scenario.long_run_note(load_scenario(SBC, ["contact.model=mujoco", "contact.hfield_resolution=2e-7"]).flat)
+    assert note and "the hfield has 6" in note, note
 
 
 NEW_CHECK_KEYS = ["master.mass", "replica.mass", "platform.mass", "replica.com_distance", "replica.arm_radius",
