@@ -104,6 +104,8 @@ CASE_WARN = 10_000
 #: Distinct cases resolved before a batch starts (the start line counts complete / to run exactly when
 #: the sweep has no more); the rest are resolved as workers take them.
 PRESCAN = 64
+#: Cases submitted to a Dask cluster ahead of the results, per worker thread (at least this many).
+DASK_WINDOW = 4
 
 
 class BatchUsageError(HapampError):
@@ -431,11 +433,25 @@ def _run_dask(tasks: Iterable[CaseTask], client, address: str, runner: Runner, d
             note("dask: workers run several threads, but a worker process runs one case at a time; for full "
                  "speed start the workers with --nthreads 1 --nworkers N (one process per core)")
         batch_tag = uuid.uuid4().hex[:8]
-        for task in tasks:
+        # A bounded window of submitted cases, so a lazy sweep is resolved as the workers take it
+        # (not all at once before the first result); DASK_WINDOW per worker thread keeps them busy.
+        window = max(DASK_WINDOW, DASK_WINDOW * sum(w.get("nthreads", 1) for w in workers.values()))
+        source = iter(tasks)
+        pending = distributed.as_completed(loop=client.loop)
+
+        def submit_next() -> bool:
+            task = next(source, None)
+            if task is None:
+                return False
             fut = client.submit(runner, task, key=f"hapamp-case-{task.case_id}-{batch_tag}", pure=False)
             futures[fut] = task
-        for fut in distributed.as_completed(list(futures), loop=client.loop):
-            task = futures[fut]
+            pending.add(fut)
+            return True
+
+        while len(futures) < window and submit_next():
+            pass
+        for fut in pending:
+            task = futures.pop(fut)
             try:
                 rec = fut.result()
             except distributed.KilledWorker as e:
@@ -444,6 +460,7 @@ def _run_dask(tasks: Iterable[CaseTask], client, address: str, runner: Runner, d
             except Exception as e:  # noqa: BLE001 - a worker without hapamp_sim, a lost scheduler ...
                 rec = _infra_error(task, e)
             done(task, rec)
+            submit_next()
     except BaseException:
         try:
             client.cancel(list(futures), force=True)

@@ -52,3 +52,25 @@ def test_a_dry_run_counts_a_small_sweep_without_its_duplicates(tmp_path, capsys,
     assert cli.main(["batch", str(sweep(tmp_path)), "--dry-run"]) == 0
     head = capsys.readouterr().out.splitlines()[0]
     assert head.startswith("sweep lazy: 24 case(s) (duplicates not yet known) from "), head
+
+
+def test_the_dask_path_submits_a_bounded_window(monkeypatch):
+    """Cases are resolved as results come back: never more than the window ahead (was: all at once)."""
+    distributed = pytest.importorskip("distributed", reason="the [dask] extra is not installed")
+    pulled, ahead = [], []
+
+    def tasks():
+        for i in range(40):
+            pulled.append(i)
+            yield batch.CaseTask(f"{i:012x}", None, "/nonexistent", "reference")
+
+    def done(task, rec):
+        ahead.append(len(pulled) - len(ahead) - 1)  # submitted but not yet reported
+
+    with distributed.Client(processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None) as client:
+        batch._run_dask(tasks(), client, "inproc", _ok_runner, done, lambda text: None)
+    assert len(ahead) == 40 and max(ahead) <= batch.DASK_WINDOW, ahead
+
+
+def _ok_runner(task):
+    return batch._record(task.case_id, "ok")
