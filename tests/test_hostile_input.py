@@ -241,7 +241,8 @@ NEW_CHECK_KEYS = ["master.mass", "replica.mass", "platform.mass", "replica.com_d
                   "duration", "timestep", "control_period", "platform.velocity", "platform.contact_hold_time",
                   "log.decimation", "analysis.min_peak_frequency", "contact.hfield_resolution", "physics.gravity",
                   "surface.wavelength", "seed", "master.encoder_resolution", "master.position_noise",
-                  "replica.encoder_resolution", "replica.position_noise", "surface.width"]
+                  "replica.encoder_resolution", "replica.position_noise", "surface.width", "surface.amplitude",
+                  "surface.phase", "platform.servo_stiffness", "platform.servo_damping"]
 PROBES = ["0", "-1", "1e308", "1e-308", BIG_INT, "-" + BIG_INT, "abc", ".inf", ".nan", "[1]", "{a: 1}", "~"]
 
 

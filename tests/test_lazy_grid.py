@@ -57,7 +57,7 @@ def test_dry_run_of_a_million_cases_prints_at_once_and_warns_once(tmp_path):
     finally:
         proc.kill()
         _, err = proc.communicate(timeout=60)
-    assert header.startswith("sweep sweep: 1000000 case(s) from ")
+    assert header.startswith("sweep sweep: 1000000 case(s) (duplicates not yet known) from ")
     assert "to run" in first and "controller.kp=1500" in first
     warnings = [line for line in err.splitlines() if line.startswith("warning:")]
     assert len(warnings) == 1 and "1000000 cases" in warnings[0] and str(batch.CASE_WARN) in warnings[0]
