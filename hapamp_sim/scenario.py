@@ -34,6 +34,7 @@ from typing import Any, Callable, Dict, Iterable, Mapping, Optional, Tuple, Unio
 import yaml
 
 from .errors import ScenarioError
+from .layout import SIGNALS, SURFACE_MARGIN, surface_margin
 from .schema import KEY_BY_PATH, KEYS, SECTIONS, Key
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
@@ -88,10 +89,11 @@ def _with_float_resolver(resolvers: Dict[str, list]) -> Dict[str, list]:
 
 #: Loader limits (scenario, sweep files and --set values): a file is at most MAX_FILE_BYTES,
 #: nested at most MAX_DEPTH collections deep, with at most MAX_NODES YAML nodes and aliases
-#: (a scenario has ~200, a large sweep a few thousand); an integer has at most MAX_INT_DIGITS.
+#: (a scenario has ~200; a 10,000-case list ~50,000; 1 MiB of text holds at most ~350,000, so the
+#: node bound is a backstop for aliases); an integer has at most MAX_INT_DIGITS.
 MAX_FILE_BYTES = 1 << 20
 MAX_DEPTH = 32
-MAX_NODES = 50_000
+MAX_NODES = 1_000_000
 MAX_INT_DIGITS = 400
 
 
@@ -550,17 +552,27 @@ AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required)
 # Limits that keep every accepted scenario runnable (checked before any simulation):
 #: MuJoCo's mjMINVAL: the compiler refuses a moving body whose mass or any inertia is below it.
 MJ_MINVAL = 1e-15
-#: Physics steps (duration / timestep) one run may take, and the rate the estimate in the message
-#: uses (one core: timestep = 1e-7 s took 2e8 steps in 119 s).
+#: MuJoCo's mjMAXVAL: it resets a state whose position, velocity or acceleration passes it.
+MJ_MAXVAL = 1e10
+#: Physics steps (duration / timestep) one run may take.
 MAX_PHYSICS_STEPS = 10**9
-PHYSICS_STEPS_PER_S = 1.7e6
+#: The run-time estimate, compiled engine on one core: seconds per control period (the controller,
+#: sensors and log) and per physics step, from two runs: timestep = 1e-7 s, 2e8 steps (5.7e5 periods)
+#: in 119 s, and timestep = control_period, 3.12e7 steps and periods in 104 s. (The reference engine
+#: ran 4.7e4-7.6e4 steps/s on a 0.2 s run, about 5-50 times slower.)
+SECONDS_PER_PERIOD = 2.7e-6
+SECONDS_PER_STEP = 5.9e-7
+#: MuJoCo-route hfields above this many samples are named in the note: contact on a 10^6-sample one
+#: made a 0.2 s run take 34 s (review measurement), far above the per-step estimate.
+HFIELD_NOTE_COLUMNS = 10**5
 #: Bytes of the per-run arrays (log rows, sample times, two noise streams) a run may allocate.
 MEMORY_BUDGET = 2 << 30
-LOG_ROWS = 23  # simulate.SIGNALS rows + the time row (tests/test_hostile_input.py checks it)
+LOG_ROWS = len(SIGNALS) + 1  # the logged signals and the time row
 #: Samples of the MuJoCo-route hfield along the travel; the platform travel velocity * duration.
 MAX_HFIELD_COLUMNS = 10**6
 MAX_TRAVEL = 100.0  # m
-HFIELD_MARGIN = 5e-3  # m, model.SURFACE_MARGIN: profile beyond the travel on each side
+#: Largest encoder count: floats hold every integer up to 2**53 exactly.
+COUNT_MAX = float(2**53)
 
 
 def _hms(seconds: float) -> str:
@@ -577,9 +589,21 @@ def _hms(seconds: float) -> str:
 
 
 def run_cost(f: Mapping[str, Any]) -> Tuple[float, float]:
-    """(physics steps, estimated seconds on one core) of a resolved scenario's flat values."""
+    """(physics steps, estimated seconds on one core, compiled engine) of a resolved scenario's flat values."""
     steps = f["duration"] / f["timestep"]
-    return steps, steps / PHYSICS_STEPS_PER_S
+    return steps, f["duration"] / f["control_period"] * SECONDS_PER_PERIOD + steps * SECONDS_PER_STEP
+
+
+def _rate_text() -> str:
+    return (f"{SECONDS_PER_PERIOD * 1e6:.2g} us a control period + {SECONDS_PER_STEP * 1e6:.2g} us a physics "
+            "step, compiled engine")
+
+
+def _hfield_columns(f: Mapping[str, Any]) -> float:
+    if f["contact.model"] != "mujoco":
+        return 0.0
+    span = f["platform.velocity"] * f["duration"] + 2.0 * surface_margin(f["surface.kind"], f["surface.wavelength"])
+    return span / f["contact.hfield_resolution"]
 
 
 #: `hapamp run` notes on stderr a run estimated to take longer than this (s).
@@ -589,10 +613,15 @@ LONG_RUN_S = 30.0
 def long_run_note(f: Mapping[str, Any]) -> Optional[str]:
     """One line for stderr when a run is estimated to take more than LONG_RUN_S, else None."""
     steps, cost = run_cost(f)
-    if cost <= LONG_RUN_S:
+    cols = _hfield_columns(f)
+    big = cols > HFIELD_NOTE_COLUMNS
+    if cost <= LONG_RUN_S and not big:
         return None
-    return (f"note: {steps:.3g} physics steps (duration / timestep); about {_hms(cost)} at "
-            f"{PHYSICS_STEPS_PER_S:.2g} steps/s")
+    note = f"note: {steps:.3g} physics steps (duration / timestep); about {_hms(cost)} at {_rate_text()}"
+    if big:
+        note += (f"; the hfield has {cols:.3g} samples (contact.hfield_resolution), which can make each step "
+                 f"far slower (10^6 samples: 34 s for 0.2 s)")
+    return note
 
 
 def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
@@ -607,7 +636,7 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
     if steps > MAX_PHYSICS_STEPS:
         key = "duration" if periods > MAX_PHYSICS_STEPS else "timestep"
         raise err(key, f"the run would take {steps:.3g} physics steps (duration / timestep = {dur!r} / {h!r}), "
-                       f"about {_hms(cost)} at {PHYSICS_STEPS_PER_S:.2g} steps/s; the limit is "
+                       f"about {_hms(cost)} at {_rate_text()}; the limit is "
                        f"{MAX_PHYSICS_STEPS:.0e} (shorten duration or lengthen timestep)")
     n_steps = round(periods)
     dec = f["log.decimation"]
@@ -626,23 +655,46 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
         raise err("analysis.min_peak_frequency",
                   f"{f['analysis.min_peak_frequency']!r} Hz is not below the log's Nyquist frequency "
                   f"1 / (2 control_period log.decimation) = {0.5 * fs:.6g} Hz")
-    if f["platform.contact_hold_time"] > dur:
-        why = "the platform could never start" if f["platform.start"] == "contact" else \
-            "unused with platform.start: time, but it must still fit the run"
+    if f["platform.start"] == "contact" and f["platform.contact_hold_time"] > dur:
+        # (unused with platform.start: time; simulate.prepare bounds its step count)
         raise err("platform.contact_hold_time", f"{f['platform.contact_hold_time']!r} s is longer than the run "
-                                                f"(duration = {dur!r} s): {why}")
+                                                f"(duration = {dur!r} s): the platform could never start")
     travel = f["platform.velocity"] * dur
     if not travel <= MAX_TRAVEL:
         raise err("platform.velocity", f"the platform would travel {travel:.3g} m (platform.velocity * duration); the model's "
                        f"surface is built along the travel, at most {MAX_TRAVEL:g} m")
+    # Encoder counts floor((x + n) / resolution): the loop stops before |x| passes travel_limit, and
+    # |n| < 10 rms (P = 1.5e-23 a sample). Up to 2**53 the float count is exact and the compiled
+    # path's int64 (2**63) cannot overflow, so both paths count alike; past it they do not.
+    for side in ("master", "replica"):
+        lim, res, rms = (f[f"{side}.travel_limit"], f[f"{side}.encoder_resolution"],
+                         f[f"{side}.position_noise"])
+        if rms > lim:
+            raise err(f"{side}.position_noise", f"{rms!r} is more than the travel limit "
+                                                f"({side}.travel_limit = {lim!r}): the counts would be noise")
+        counts = (lim + 10.0 * rms) / res
+        if not counts <= COUNT_MAX:
+            raise err(f"{side}.encoder_resolution",
+                      f"{res!r} gives up to {counts:.3g} counts over travel_limit + 10 position_noise = "
+                      f"{lim + 10.0 * rms:.6g}; counts are exact only up to 2^53 = {COUNT_MAX:.3g} (at least "
+                      f"{(lim + 10.0 * rms) / COUNT_MAX:.3g})")
+    if not 0.5 * f["surface.width"] > 0.0:  # MuJoCo refuses an hfield or box half-size that rounds to 0
+        raise err("surface.width", f"{f['surface.width']!r} m: half of it rounds to 0, a size MuJoCo refuses")
     if f["contact.model"] == "mujoco":
-        span = travel + 2.0 * max(HFIELD_MARGIN, f["surface.wavelength"])
+        margin = surface_margin(f["surface.kind"], f["surface.wavelength"])
+        span = travel + 2.0 * margin
         cols = span / f["contact.hfield_resolution"]
-        if cols > MAX_HFIELD_COLUMNS:
+        if cols > MAX_HFIELD_COLUMNS * (1.0 + 1e-9):  # span / resolution exactly at the limit rounds either way
+            if margin > SURFACE_MARGIN and 2.0 * margin > travel:
+                # the wavelength of profile shown beyond each end alone needs too many samples
+                raise err("surface.wavelength",
+                          f"{f['surface.wavelength']!r} m: the hfield shows a wavelength beyond each end of "
+                          f"the travel, {span:.6g} m in all, {cols:.6g} samples at contact.hfield_resolution = "
+                          f"{f['contact.hfield_resolution']!r} m; the limit is {MAX_HFIELD_COLUMNS:.0e}")
             raise err("contact.hfield_resolution",
-                      f"{f['contact.hfield_resolution']!r} m gives {cols:.3g} hfield samples over the "
-                      f"{span:.3g} m surface; the limit is {MAX_HFIELD_COLUMNS:.0e} (at least "
-                      f"{span / MAX_HFIELD_COLUMNS:.3g} m)")
+                      f"{f['contact.hfield_resolution']!r} m gives {cols:.6g} hfield samples over the "
+                      f"{span:.6g} m surface; the limit is {MAX_HFIELD_COLUMNS:.0e} (at least "
+                      f"{span / MAX_HFIELD_COLUMNS:.6g} m)")
     # MuJoCo refuses a moving body whose mass or principal inertia is below mjMINVAL, and a
     # diagonal inertia that breaks A + B >= C. model.py builds the arm as mass m with
     # J = m r^2 about the hinge, I_com = J - m l_c^2 about x and z and 0.01 J about y (the arm's
@@ -689,7 +741,7 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
         # radius of curvature 1/(A k^2); otherwise it bridges them and the profile is lost.
         radius = f["replica.tip_radius"]
         k = 2.0 * math.pi / lam
-        if radius * amp * k * k >= 1.0:
+        if not radius * amp * k * k < 1.0:  # NaN (0 * inf of an underflowed product) is refused too
             lam_min = 2.0 * math.pi * math.sqrt(radius * amp)
             raise err("surface.wavelength",
                       f"the tip (radius {radius:g} m) cannot follow the troughs: tip_radius * amplitude * "
@@ -720,6 +772,32 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
             raise err("contact.hfield_resolution",
                       f"{f['contact.hfield_resolution']!r} m is too coarse for the profile: it must be "
                       f"<= wavelength / 8 = {lam / 8.0:.4g} m")
+
+    if sinusoid and not amp <= f["replica.arm_radius"]:
+        # The tip swings on a circle of radius arm_radius: it cannot reach a relief taller than that
+        # (and 2 amplitude, MuJoCo's hfield elevation range, must be finite).
+        raise err("surface.amplitude", f"{amp!r} m is more than the arm can reach (replica.arm_radius = "
+                                       f"{f['replica.arm_radius']!r} m)")
+    # The kernel evaluates sin(2 pi / wavelength * u + phase) for |u| up to MuJoCo's mjMAXVAL = 1e10
+    # (it resets a larger position): sin of an infinite argument is an error (reference) or NaN (compiled).
+    arg = 2.0 * math.pi / lam * MJ_MAXVAL + abs(f["surface.phase"])
+    if not math.isfinite(arg):
+        raise err("surface.wavelength" if not math.isfinite(2.0 * math.pi / lam * MJ_MAXVAL) else "surface.phase",
+                  f"the profile's argument 2 pi / wavelength * u + phase overflows for |u| up to 1e10 m "
+                  f"(wavelength = {lam!r} m, phase = {f['surface.phase']!r} rad)")
+    # The platform's position servo is applied explicitly each physics step, like the analytic contact
+    # below: resolve its oscillator (sqrt(k / m) h < 1) and damping (c h / m < 1).
+    mp, h = f["platform.mass"], f["timestep"]
+    wh = math.sqrt(f["platform.servo_stiffness"] / mp) * h
+    if not wh < 1.0:
+        raise err("platform.servo_stiffness", f"the platform servo is not resolved by the timestep: "
+                  f"sqrt(platform.servo_stiffness / platform.mass) * timestep = {wh:.4g} >= 1; lower it below "
+                  f"{mp / (h * h):.4g} N/m")
+    ch = f["platform.servo_damping"] * h / mp
+    if not ch < 1.0:
+        raise err("platform.servo_damping", f"the platform servo damping is not resolved by the timestep: "
+                  f"platform.servo_damping * timestep / platform.mass = {ch:.4g} >= 1; lower it below "
+                  f"{mp / h:.4g} N s/m")
 
     if f["replica.tip_radius"] >= f["replica.arm_radius"]:
         raise err("replica.tip_radius", f"{f['replica.tip_radius']!r} m must be smaller than "

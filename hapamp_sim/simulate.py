@@ -36,34 +36,9 @@ from . import plant as plt
 from .actuators import amplifier_input, applied_current
 from .errors import SimulationDiverged, SimulationError
 from .jit import jitable, physics_step
+from .layout import SIGNALS  # the logged rows; scenario.py sizes the log from them
 from .sensors import encoder_count
 
-# Logged signals: (name, unit, description), in the order of the log's rows; the write at the
-# end of closed_loop follows this order (tests check each row against its physical meaning).
-SIGNALS = (
-    ("x_m", "m", "true master position"),
-    ("x_r", "m", "true replica tip-equivalent position r*theta"),
-    ("x_m_enc", "m", "master encoder position (what the controller sees)"),
-    ("x_r_enc", "m", "replica encoder position r*theta_enc"),
-    ("v_m", "m/s", "master pseudo-derivative velocity"),
-    ("v_r", "m/s", "replica pseudo-derivative velocity"),
-    ("f_m", "N", "master RFOB reaction force estimate"),
-    ("f_r", "N", "replica RFOB reaction force estimate"),
-    ("f_dis_m", "N", "master DOB disturbance estimate"),
-    ("f_dis_r", "N", "replica DOB disturbance estimate"),
-    ("f_r_true", "N", "true contact reaction on the replica, hinge torque / r"),
-    ("f_contact", "N", "true contact normal force"),
-    ("f_h", "N", "operator force on the master, +x push"),
-    ("f_m_true", "N", "true master reaction force, -f_h"),
-    ("i_m_ref", "A", "master current reference"),
-    ("i_r_ref", "A", "replica current reference"),
-    ("i_m", "A", "master current applied"),
-    ("i_r", "A", "replica current applied"),
-    ("x_platform", "m", "platform position"),
-    ("surface_height", "m", "surface height under the tip, up positive"),
-    ("xdd_m_ref", "m/s^2", "master acceleration reference"),
-    ("xdd_r_ref", "m/s^2", "replica acceleration reference"),
-)
 SIGNAL_INDEX = {name: i for i, (name, _, _) in enumerate(SIGNALS)}
 
 
@@ -150,6 +125,17 @@ class LoopSetup:
         return (self.lp.n_steps + self.lp.decimation - 1) // self.lp.decimation
 
 
+def _hold_steps(hold_time: float, period: float, n_steps: int) -> int:
+    """Control periods the contact must hold: ceil(hold_time / period), at most n_steps + 1.
+
+    The hold counter rises by at most one a period, so it never passes n_steps: any count above
+    n_steps means "never starts", as n_steps + 1 does (no signal changes), and stays an int64
+    (contact_hold_time is unused and unbounded with platform.start: time).
+    """
+    steps = hold_time / period - 1e-9
+    return int(math.ceil(steps)) if steps <= n_steps else n_steps + 1
+
+
 def prepare(scenario) -> LoopSetup:
     """Build the model and parameter tuples of a (resolved) scenario."""
     d = scenario.data if hasattr(scenario, "data") else scenario
@@ -177,7 +163,7 @@ def prepare(scenario) -> LoopSetup:
         xlim_m=d["master"]["travel_limit"], thlim=d["replica"]["travel_limit"],
         start_on_contact=1 if plat["start"] == "contact" else 0, t_min_start=plat["start_time"],
         f_thr=plat["contact_force_threshold"],
-        hold_steps=int(math.ceil(plat["contact_hold_time"] / period - 1e-9)), v_plat=plat["velocity"],
+        hold_steps=_hold_steps(plat["contact_hold_time"], period, n_steps), v_plat=plat["velocity"],
         radius=info.arm_radius,
     )
     return LoopSetup(d=d, model=model, info=info, cp=ctl.make_params(d), pp=plt.make_params(d, info),
