@@ -860,18 +860,13 @@ def _marker_text(sweep_name: str) -> str:
 def _read_marker(out: Path) -> Optional[Dict[str, Any]]:
     """The batch marker's content when it is one of ours: the run marker's rule (runfolder.read_marker), or the
     {"format": 1} marker earlier versions wrote; None for anything else (an empty file, a link, foreign JSON)."""
-    from .runfolder import read_marker
-    doc = read_marker(out / MARKER)
-    if doc is not None:
-        return doc
-    p = out / MARKER
-    try:
-        if p.is_symlink() or not p.is_file() or p.stat().st_size > 4096:
-            return None
-        doc = json.loads(p.read_text(encoding="utf-8"))
-    except (OSError, ValueError, UnicodeDecodeError):
+    from .runfolder import PACKAGE, read_marker_doc
+    doc = read_marker_doc(out / MARKER)
+    if doc is None:
         return None
-    return doc if isinstance(doc, dict) and doc.get("format") == 1 and set(doc) <= {"format", "sweep"} else None
+    if doc.get("package") == PACKAGE:
+        return doc
+    return doc if doc.get("format") == 1 and set(doc) <= {"format", "sweep"} else None
 
 
 def _marker_sweep(out: Path, doc: Optional[Dict[str, Any]] = None) -> Optional[str]:

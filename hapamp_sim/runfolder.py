@@ -43,9 +43,9 @@ def marker_text(**extra) -> str:
     return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT, **extra}) + "\n"
 
 
-def read_marker(path: Path) -> Optional[dict]:
-    """A marker file's content when it is one of ours (a plain file, JSON, a mapping naming this package);
-    None for anything else: absent, a link or a FIFO, empty, foreign, huge."""
+def read_marker_doc(path: Path) -> Optional[dict]:
+    """A marker file's JSON mapping, whoever wrote it: None when absent, a link or a FIFO, huge, not JSON,
+    not a mapping. Callers decide whose it is."""
     path = Path(path)
     try:
         if path.is_symlink() or not path.is_file() or path.stat().st_size > 4096:
@@ -53,7 +53,14 @@ def read_marker(path: Path) -> Optional[dict]:
         doc = json.loads(path.read_text(encoding="utf-8"))
     except (OSError, ValueError, UnicodeDecodeError):
         return None
-    return doc if isinstance(doc, dict) and doc.get("package") == PACKAGE else None
+    return doc if isinstance(doc, dict) else None
+
+
+def read_marker(path: Path) -> Optional[dict]:
+    """A marker file's content when it is one of ours (a plain file, JSON, a mapping naming this package);
+    None for anything else: absent, a link or a FIFO, empty, foreign, huge."""
+    doc = read_marker_doc(path)
+    return doc if doc is not None and doc.get("package") == PACKAGE else None
 
 
 def not_a_run(folder: Path) -> Optional[str]:

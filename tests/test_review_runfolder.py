@@ -76,39 +76,8 @@ def test_an_old_marker_takes_the_sweep_name_from_the_folder(tmp_path, capsys):
 
 
 # --------------------------------------------------------------------------- 7: --out . is never replaced
-@pytest.fixture
-def scen(tmp_path) -> Path:
-    p = tmp_path / "minimal.yaml"
-    p.write_text(MINIMAL_YAML)
-    return p
-
-
-@pytest.fixture
-def fake_api(monkeypatch):
-    """A stand-in hapamp_sim.api writing a synthetic run through report.write_run (no MuJoCo)."""
-    import types
-
-    import yaml
-
-    from hapamp_sim import analysis, report
-    from test_report import scenario, synthetic_run
-
-    def run(scenario_, out=None, overwrite=False, engine="auto"):
-        s = scenario()
-        sig = synthetic_run(s)
-        path = report.write_run(Path(out), yaml.safe_dump(s), sig, analysis.summarize(sig, s), overwrite=overwrite)
-        return types.SimpleNamespace(out_dir=path, summary={})
-
-    mod = types.ModuleType("hapamp_sim.api")
-    mod.run = run
-    monkeypatch.setitem(sys.modules, "hapamp_sim.api", mod)
-
-
-@pytest.fixture(scope="module")
-def base_run(tmp_path_factory) -> Path:
-    from test_report import make_run
-    out, *_ = make_run(tmp_path_factory.mktemp("base"), "run")
-    return out
+# The same synthetic fixtures as tests/test_run_folder.py (no MuJoCo).
+from test_run_folder import api_calls as fake_api, base_run, scen  # noqa: E402,F401
 
 
 @pytest.mark.parametrize("where, out", [(".", "."), ("figures", ".."), ("figures", ".")])
