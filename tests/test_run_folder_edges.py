@@ -1,4 +1,4 @@
-"""Second review of the run-folder rules: what must survive (sentinel files), what must not be left behind."""
+"""Run-folder and batch-folder edge cases: what must survive (sentinel files), what must not be left behind."""
 from __future__ import annotations
 
 import json
