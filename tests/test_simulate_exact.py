@@ -23,13 +23,19 @@ IDX = sim.SIGNAL_INDEX
 T = 35e-6
 
 
-def _run(setup):
-    """run_reference, keeping the MjData (its ctrl holds the last platform reference)."""
+def _loop(setup):
+    """closed_loop on a fresh MjData, as run_reference does: (data, log, t_log, status, rows written)."""
     data = mujoco.MjData(setup.model)
     cs, co, pf, log, t_log, status = sim.new_buffers(setup)
     n = sim.closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
                         data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r,
                         cs, co, pf, log, t_log, status)
+    return data, log, t_log, status, n
+
+
+def _run(setup):
+    """run_reference, keeping the MjData (its ctrl holds the last platform reference)."""
+    data, log, t_log, status, n = _loop(setup)
     return sim.finish(setup, data, log, t_log, status), data, n
 
 
@@ -244,13 +250,7 @@ def test_mujoco_route_logs_the_contact_sensor():
     assert np.all(f_rt <= f_c * (1 + 1e-12)) and np.all(f_c >= 0)
 
 
-def _stop(setup):
-    data = mujoco.MjData(setup.model)
-    cs, co, pf, log, t_log, status = sim.new_buffers(setup)
-    row = sim.closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
-                          data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r,
-                          cs, co, pf, log, t_log, status)
-    return data, log, t_log, status, row
+_stop = _loop  # the loop's raw outcome, before finish() raises
 
 
 def test_a_master_runaway_is_named_x_m_and_stops_there():
