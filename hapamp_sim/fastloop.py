@@ -30,9 +30,8 @@ import mujoco
 from . import simulate
 from .jit import HAVE_NUMBA
 
-# Every module whose functions are compiled into the kernel.
-KERNEL_MODULES = ("simulate", "controllers", "observers", "sensors", "plant", "contact", "surface", "operator",
-                  "actuators", "jit", "fastloop")
+# Every module whose functions are compiled into the kernel (recorded by `jitable`), and the two that build it.
+KERNEL_MODULES = tuple(name.rsplit(".", 1)[-1] for name in simulate.KERNEL_MODULES) + ("jit", "fastloop")
 
 
 def available() -> bool:

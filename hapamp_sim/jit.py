@@ -27,8 +27,15 @@ except ImportError:  # the reference path does not need numba
     HAVE_NUMBA = False
 
 
+#: Modules (dotted names) that define a `jitable` function, in the order they were first seen. The compiled
+#: kernel's disk cache is keyed on their sources (fastloop), so a new block module cannot be left off by hand.
+JITABLE_MODULES: list = []
+
+
 def jitable(fn):
-    """Mark fn as compilable into numba code; fn itself is returned unchanged."""
+    """Mark fn as compilable into numba code; fn itself is returned unchanged. Records fn's module."""
+    if fn.__module__ not in JITABLE_MODULES:
+        JITABLE_MODULES.append(fn.__module__)
     return register_jitable(fn) if HAVE_NUMBA else fn
 
 

@@ -35,7 +35,7 @@ from . import operator as opr
 from . import plant as plt
 from .actuators import amplifier_input, applied_current
 from .errors import SimulationDiverged, SimulationError
-from .jit import jitable, physics_step
+from .jit import JITABLE_MODULES, jitable, physics_step
 from .layout import SIGNALS  # the logged rows; scenario.py sizes the log from them
 from .sensors import encoder_count
 
@@ -331,3 +331,9 @@ def run_reference(setup: LoopSetup) -> LoopResult:
         mjlog.end()
         raise
     return finish(setup, data, log, t_log, status)
+
+
+#: The modules compiled into the closed loop: every module with a `jitable` function that this module's imports
+#: brought in, itself included (recorded by the decorator; taken now, so a module imported later, such as
+#: identify, which keys its own kernel, does not change the closed loop's cache key).
+KERNEL_MODULES = tuple(sorted(JITABLE_MODULES))

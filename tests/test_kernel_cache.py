@@ -1,0 +1,44 @@
+"""The compiled kernel's disk-cache key covers exactly the modules compiled into it.
+
+`jitable` records the module of every function it marks; `simulate.KERNEL_MODULES` is that record as
+simulate's own imports leave it, and `fastloop` keys the cache on those sources. So a new block module
+imported by the loop is keyed without editing a list, and a module imported later (identify, which keys
+its own kernel) does not move the closed loop's key (no recompilation depending on import order).
+"""
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import pytest
+
+PROBE = """
+import json, sys, importlib
+for name in sys.argv[1:]:
+    importlib.import_module(name)
+from hapamp_sim import fastloop, jit, simulate
+import hapamp_sim
+on_disk = sorted(m for m in sys.modules if m.startswith("hapamp_sim.") and m in jit.JITABLE_MODULES
+                 and m != "hapamp_sim.identify")
+print(json.dumps({"kernel": list(simulate.KERNEL_MODULES), "fast": list(fastloop.KERNEL_MODULES),
+                  "jitable_loaded": on_disk, "digest": fastloop._sources_digest()}))
+"""
+
+
+def _probe(*first):
+    out = subprocess.run([sys.executable, "-c", PROBE, *first], capture_output=True, text=True, check=True)
+    return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def test_every_jitable_module_the_loop_imports_is_keyed():
+    p = _probe()
+    assert p["kernel"] == p["jitable_loaded"]  # nothing marked jitable is left out, nothing else is in
+    assert {"hapamp_sim.controllers", "hapamp_sim.observers", "hapamp_sim.sensors", "hapamp_sim.simulate",
+            "hapamp_sim.contact", "hapamp_sim.plant"} <= set(p["kernel"])
+    assert p["fast"] == [m.rsplit(".", 1)[-1] for m in p["kernel"]] + ["jit", "fastloop"]
+
+
+@pytest.mark.parametrize("first", [["hapamp_sim.identify"], ["hapamp_sim.cli", "hapamp_sim.batch"]])
+def test_the_key_does_not_depend_on_what_was_imported_first(first):
+    assert _probe(*first)["digest"] == _probe()["digest"]
