@@ -266,6 +266,11 @@ def _exit_code(procs) -> Optional[int]:
             p.join(timeout=2)
         except Exception:  # noqa: BLE001
             pass
+    # The pool's manager thread reaps the same processes: when its waitpid wins, ours sees ECHILD and reads
+    # None until that thread has stored the code, so wait (briefly) for every code to be stored.
+    deadline = time.monotonic() + 2.0
+    while any(p.exitcode is None for p in procs) and time.monotonic() < deadline:
+        time.sleep(0.01)
     codes = [p.exitcode for p in procs if p.exitcode not in (None, 0)]
     codes.sort(key=lambda c: c == -signal.SIGTERM)
     return codes[0] if codes else None

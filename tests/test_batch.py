@@ -339,7 +339,7 @@ def test_a_worker_crash_is_isolated_and_retried_on_rerun(tmp_path):
     assert res.exit_code == 1
     status = {r["controller.kp"]: (r["status"], r["error_kind"], r["error"]) for r in res.rows}
     assert status[1400.0][0] == "ok" and status[1500.0][0] == "ok"
-    assert status[1450.0][:2] == ("failed", "crashed") and "exit code 7" in status[1450.0][2]
+    assert status[1450.0][:2] == ("failed", "crashed") and "exit code 7" in status[1450.0][2], status
     assert len(complete_cases(out)) == 2
     # the rerun (with a healthy worker) retries only the crashed case and completes
     res2 = batch.run_batch(p, out, workers=2, progress="none")
