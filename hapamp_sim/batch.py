@@ -911,7 +911,7 @@ def _is_case_id(name: str) -> bool:
 
 def _is_case_folder(folder: Path) -> bool:
     """A DIR/cases/<id> folder as run_case leaves it: a run folder's files and batch_case.json, nothing else."""
-    from .runfolder import FIGURE_FILES, FIGURES, MARKER as RUN_MARKER, RUN_FILES
+    from .runfolder import FIGURE_FILES, FIGURES, RUN_FILES
 
     if not _is_case_id(folder.name) or folder.is_symlink() or not folder.is_dir():
         return False

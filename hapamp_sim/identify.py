@@ -45,7 +45,7 @@ from .actuators import amplifier_input
 from .jit import jitable, physics_step
 from .errors import SimulationError
 from .schema import KEY_BY_PATH
-from .scenario import OVERLAY_KEYS, _check_bounds  # noqa: F401 (OVERLAY_KEYS: what identify writes)
+from .scenario import _check_bounds
 from .sensors import encoder_count
 
 SETTLE = 0.15  # s of each segment left out (the position loop's transient)
@@ -128,7 +128,6 @@ def identification_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref
     period), recording encoder counts and current references. Same blocks as controllers.controller_step;
     the operator and the platform are idle (op: zero force). noise_m/r: the scenario's
     sensor noise per period. status as simulate.closed_loop's."""
-    r = lp.radius
     xbar = qpos[lp.qadr_m]
     i_prev_m = 0.0
     i_prev_r = 0.0

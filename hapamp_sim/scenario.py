@@ -138,7 +138,7 @@ class YamlLoader(yaml.SafeLoader):
             return super().construct_object(node, deep=deep)
         except yaml.YAMLError:
             raise
-        except (ValueError, TypeError, KeyError, IndexError, AttributeError, OverflowError) as e:
+        except (ValueError, TypeError, KeyError, IndexError, AttributeError, OverflowError):
             # PyYAML's own constructors raise these for `!!int abc`, `!!timestamp x`, `!!bool x`.
             tag = str(node.tag).replace("tag:yaml.org,2002:", "!!")
             text = node.value if isinstance(node.value, str) else "..."
