@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from conftest import MINIMAL_YAML, make_scenario
-from hapamp_sim import analysis, api, identify
+from hapamp_sim import analysis, api, identify, scenario
 from hapamp_sim.cli import main
 from hapamp_sim.scenario import load_scenario, yaml_load
 
@@ -32,7 +32,7 @@ def true_value(sc, key):
 def test_identify_recovers_friction_and_gravity_in_nominal_force_constant_terms():
     sc = make_scenario(**TRUTH)
     res = identify.identify(sc)
-    assert set(res) == set(identify.OVERLAY_KEYS)
+    assert set(res) == set(scenario.OVERLAY_KEYS)
     for key, (value, sigma) in res.items():
         side = key.split(".")[0]
         kr = sc[f"{side}.nominal_force_constant"] / sc[f"{side}.force_constant"]
