@@ -48,7 +48,7 @@ def one(sweep: Path, workers: int, root: Path) -> float:
 
 def _plain_worker(sweep: str, indices, out: str) -> None:
     from hapamp_sim import api
-    from hapamp_sim.sweep import expand, load_sweep
+    from hapamp_sim.config.sweep import expand, load_sweep
     cases = expand(load_sweep(sweep))
     for i in indices:
         api.run(cases[i].scenario, out=f"{out}/{i}")

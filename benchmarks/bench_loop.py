@@ -42,8 +42,8 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     t0 = time.perf_counter()
-    from hapamp_sim import fastloop, simulate
-    from hapamp_sim.scenario import load_scenario
+    from hapamp_sim.loop import fastloop, simulate
+    from hapamp_sim.config.scenario import load_scenario
     t_import = time.perf_counter() - t0
 
     sc = load_scenario(args.scenario)

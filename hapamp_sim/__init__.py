@@ -10,7 +10,7 @@ Python API (the CLI is a thin layer over it)::
 """
 __version__ = "0.1.0"
 
-from .scenario import Scenario, load_scenario  # noqa: E402  (light: PyYAML and the schema only)
+from .config.scenario import Scenario, load_scenario  # noqa: E402  (light: PyYAML and the schema only)
 
 __all__ = ["Scenario", "load_scenario", "run", "RunResult", "__version__"]
 

@@ -17,8 +17,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-from . import simulate
-from .signals import Signals
+from .loop import simulate
+from .results.signals import Signals
 
 
 @dataclass(frozen=True)
@@ -34,7 +34,7 @@ class RunResult:
 
     def plot(self):
         """The paper-style figures (position, force, FFT) as matplotlib Figures, for notebooks."""
-        from . import report
+        from .results import report
         d = self.scenario.data
         return (report.figure_position(self.signals, d, None), report.figure_force(self.signals, d, None),
                 report.figure_fft(self.signals, d, None))
@@ -66,7 +66,7 @@ ENGINES = ("auto", "compiled", "reference")
 
 def resolve_engine(engine: str = "auto") -> str:
     """'compiled' (numba kernel) or 'reference' (plain Python); 'auto' picks compiled when numba is there."""
-    from . import fastloop
+    from .loop import fastloop
     if engine not in ENGINES:
         raise ValueError(f"engine must be one of {ENGINES}, got {engine!r}")
     if engine == "auto":
@@ -79,7 +79,7 @@ def simulate_scenario(scenario, engine: str = "auto") -> tuple[Signals, float]:
 
     engine: 'compiled', 'reference' or 'auto'; both paths give the same signals to the last bit.
     """
-    from . import fastloop
+    from .loop import fastloop
     engine = resolve_engine(engine)
     setup = simulate.prepare(scenario)
     t0 = time.perf_counter()
@@ -91,7 +91,7 @@ def simulate_scenario(scenario, engine: str = "auto") -> tuple[Signals, float]:
 
 def _check_out(out: Path, overwrite: bool) -> None:
     """write_run's own refusal, made before the simulation instead of after it."""
-    from .runfolder import check_target
+    from .results.runfolder import check_target
     check_target(out, overwrite)
 
 
@@ -102,18 +102,18 @@ def run(scenario, out=None, overwrite=False, engine: str = "auto") -> RunResult:
     engine: 'auto' (compiled when numba is installed), 'compiled' or 'reference'.
     Raises SimulationError (e.g. SimulationDiverged) for a run that cannot complete;
     nothing is written in that case. An existing `out` that may not be replaced (it exists and
-    `overwrite` is false, or it is not a complete run folder: hapamp_sim.runfolder) raises
+    `overwrite` is false, or it is not a complete run folder: hapamp_sim.results.runfolder) raises
     FileExistsError before simulating.
     """
     if out is not None:
         _check_out(Path(out), overwrite)
     # The compiled kernel releases the GIL: import the report stack (matplotlib, ~0.5 s)
     # meanwhile instead of after it.
-    prefetch = threading.Thread(target=importlib.import_module, args=("hapamp_sim.report",), daemon=True)
+    prefetch = threading.Thread(target=importlib.import_module, args=("hapamp_sim.results.report",), daemon=True)
     prefetch.start()
     signals, wall = simulate_scenario(scenario, engine)
     prefetch.join()
-    from . import analysis, report
+    from .results import analysis, report
     summary = analysis.summarize(signals, scenario.data)
     summary["wall_time_s"] = wall
     summary["engine"] = signals.meta["engine"]

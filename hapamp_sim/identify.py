@@ -38,15 +38,15 @@ from typing import Dict, List, NamedTuple, Tuple
 import mujoco
 import numpy as np
 
-from . import controllers as ctl
-from . import plant as plt
-from . import simulate
-from .actuators import amplifier_input
-from .jit import jitable, physics_step
+from .blocks import controllers as ctl
+from .blocks import plant as plt
+from .loop import simulate
+from .blocks.actuators import amplifier_input
+from .loop.jit import jitable, physics_step
 from .errors import SimulationError
-from .schema import KEY_BY_PATH
-from .scenario import _check_bounds
-from .sensors import encoder_count
+from .config.schema import KEY_BY_PATH
+from .config.scenario import _check_bounds
+from .blocks.sensors import encoder_count
 
 SETTLE = 0.15  # s of each segment left out (the position loop's transient)
 HOLD_TIME = 0.4  # s
@@ -174,7 +174,7 @@ _KERNEL = None
 def _kernel():
     """identification_loop compiled by numba (cached on disk), or None without numba / JIT."""
     global _KERNEL
-    from . import fastloop
+    from .loop import fastloop
     if _KERNEL is None and fastloop.available():
         from numba import njit
 

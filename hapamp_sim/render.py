@@ -49,10 +49,10 @@ if ("mujoco" not in sys.modules and not os.environ.get("MUJOCO_GL") and sys.plat
 import mujoco  # noqa: E402  (after the backend choice above)
 import numpy as np  # noqa: E402
 
-from . import model as model_mod  # noqa: E402
-from . import simulate  # noqa: E402
+from .blocks import model as model_mod  # noqa: E402
+from .loop import simulate  # noqa: E402
 from .errors import HapampError, ScenarioError  # noqa: E402
-from .runfolder import write_atomic  # noqa: E402
+from .results.runfolder import write_atomic  # noqa: E402
 
 __all__ = ["render", "RenderError", "RenderInputError", "FORMATS", "RenderModel", "build_render_model",
            "frame_qpos", "simulate_for_render"]
@@ -186,7 +186,8 @@ def simulate_for_render(scenario, t_end: float, frame_period: float, engine: str
     The loop is causal, so stopping it early and logging more often change nothing
     in what it computes. Returns (t, {name: array}, t_platform_start).
     """
-    from . import api, fastloop
+    from . import api
+    from .loop import fastloop
 
     setup = simulate.prepare(scenario)
     period = setup.period

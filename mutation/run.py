@@ -62,6 +62,14 @@ def env() -> dict:
 WITHOUT: list = []  # test paths left out (--without), e.g. to measure the "before" counts
 
 
+def module_file(module: str) -> str:
+    """The module's path relative to the repository (hapamp_sim/<package>/<module>.py)."""
+    found = sorted((REPO / "hapamp_sim").rglob(f"{module}.py"))
+    if len(found) != 1:
+        raise RuntimeError(f"{module}: {len(found)} files named {module}.py under hapamp_sim/")
+    return found[0].relative_to(REPO).as_posix()
+
+
 def test_command(module: str) -> str:
     args = " ".join(t for t in CONF["tests"][module] if t not in WITHOUT)
     return f"{sys.executable} -m pytest -x -q -p no:cacheprovider -m 'not slow' {args}"
@@ -72,7 +80,7 @@ def write_config(work: Path, module: str, timeout: float) -> Path:
     ops = ",\n".join(json.dumps(e) for e in CONF["exclude-operators"])
     cfg.write_text(
         "[cosmic-ray]\n"
-        f'module-path = "hapamp_sim/{module}.py"\n'
+        f'module-path = "{module_file(module)}"\n'
         f"timeout = {timeout:.0f}\n"
         "excluded-modules = []\n"
         f"test-command = {json.dumps(test_command(module))}\n\n"
@@ -137,7 +145,7 @@ def run_module(module: str, survivors_only: bool, max_minutes: float | None) -> 
     work = OUT / module
     work.mkdir(parents=True, exist_ok=True)
     db = work / "session.sqlite"
-    src = REPO / "hapamp_sim" / f"{module}.py"
+    src = REPO / module_file(module)
     digest = hashlib.sha256(src.read_bytes()).hexdigest()
     stamp = work / "source.sha256"
     resume = survivors_only and db.exists() and stamp.exists() and stamp.read_text() == digest
@@ -171,7 +179,7 @@ def run_module(module: str, survivors_only: bool, max_minutes: float | None) -> 
             mark_pending_not_run(db)
             copy_tree(work)  # it may have been stopped with a mutant applied
     # cosmic-ray restores each file after its mutant; check the copy is the source again.
-    if (work / "hapamp_sim" / f"{module}.py").read_bytes() != src.read_bytes():
+    if (work / module_file(module)).read_bytes() != src.read_bytes():
         raise RuntimeError(f"{module}: the copy was left mutated")
     write_survivors(work)
     c = counts(db)

@@ -3,7 +3,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from hapamp_sim.scenario import Scenario
+from hapamp_sim.config.scenario import Scenario
 
 REPO = Path(__file__).resolve().parents[1]
 PAPER = REPO / "scenarios" / "paper"

@@ -23,11 +23,11 @@ import math
 import numpy as np
 import pytest
 
-from hapamp_sim import analysis
-from hapamp_sim.analysis import (amplitude_spectrum, dtft, find_peak, flatten, relative_response,
+from hapamp_sim.results import analysis
+from hapamp_sim.results.analysis import (amplitude_spectrum, dtft, find_peak, flatten, relative_response,
                                  summarize, to_jsonable, wrap180)
 from hapamp_sim.errors import SimulationError
-from hapamp_sim.signals import Signals
+from hapamp_sim.results.signals import Signals
 
 AMP_TOL = 1e-3     # relative, see module docstring
 PHASE_TOL = 1e-3   # rad

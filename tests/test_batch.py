@@ -1,4 +1,4 @@
-"""Batch runs (hapamp_sim.sweep, hapamp_sim.batch): sweep files, expansion, bad files (exit 2), failing
+"""Batch runs (hapamp_sim.config.sweep, hapamp_sim.batch): sweep files, expansion, bad files (exit 2), failing
 and crashing cases isolated, resume, a kill mid-batch followed by a clean resume, and a sweep on a real
 loopback Dask cluster (scheduler and worker processes).
 
@@ -23,7 +23,7 @@ import pytest
 
 from conftest import PAPER, REPO
 from hapamp_sim import batch
-from hapamp_sim.sweep import case_id, expand, load_sweep
+from hapamp_sim.config.sweep import case_id, expand, load_sweep
 
 BASE = PAPER / "sbc_surface1.yaml"
 SHORT = "set: {duration: 4.0, analysis.settle_time: 1.0, surface.wavelength: 5.0e-3}\n"

@@ -16,7 +16,7 @@ import pytest
 
 from hapamp_sim import cli
 from hapamp_sim.errors import SimulationDiverged
-from hapamp_sim.schema import markdown_table
+from hapamp_sim.config.schema import markdown_table
 
 from conftest import MINIMAL_YAML as MINIMAL  # noqa: E402  (the file form of conftest.MINIMAL)
 
@@ -183,7 +183,7 @@ def test_python_m_validate(scen, bad_scen):
 
 def test_validate_does_not_import_mujoco(scen):
     code = ("import sys; from hapamp_sim.cli import main; rc = main(['validate', sys.argv[1]]); "
-            "heavy = [m for m in ('mujoco', 'hapamp_sim.api', 'hapamp_sim.model', 'matplotlib') if m in sys.modules]; "
+            "heavy = [m for m in ('mujoco', 'hapamp_sim.api', 'hapamp_sim.blocks.model', 'matplotlib') if m in sys.modules]; "
             "print('HEAVY', heavy); sys.exit(rc)")
     r = _python("-c", code, str(scen))
     assert r.returncode == 0, r.stderr
@@ -240,7 +240,7 @@ def test_run_calls_api(scen, tmp_path, capsys, fake_api):
 
 
 def test_run_may_replace_previous_run_folder_and_empty_folder(scen, tmp_path, fake_api):
-    from hapamp_sim import runfolder
+    from hapamp_sim.results import runfolder
 
     prev = tmp_path / "prev"
     prev.mkdir()
@@ -308,9 +308,9 @@ def test_run_simulation_error_exit_1(scen, tmp_path, capsys, monkeypatch):
 # --- model, compare, keys ---------------------------------------------------------
 
 def test_model_writes_xml(scen, tmp_path, monkeypatch, capsys):
-    mod = types.ModuleType("hapamp_sim.model")
+    mod = types.ModuleType("hapamp_sim.blocks.model")
     mod.compose_xml = lambda sc: f"<mujoco model='{sc.name}'/>\n"
-    monkeypatch.setitem(sys.modules, "hapamp_sim.model", mod)
+    monkeypatch.setitem(sys.modules, "hapamp_sim.blocks.model", mod)
     out = tmp_path / "model.xml"
     assert cli.main(["model", str(scen), "--out", str(out)]) == 0
     assert out.read_text() == "<mujoco model='minimal'/>\n"
@@ -342,9 +342,9 @@ def test_compare_calls_report(tmp_path, monkeypatch, capsys):
         (d / "summary.json").write_text("{}")
         runs.append(str(d))
     seen = []
-    mod = types.ModuleType("hapamp_sim.report")
+    mod = types.ModuleType("hapamp_sim.results.report")
     mod.compare_figure = lambda run_dirs, out_path: seen.append((list(run_dirs), out_path))
-    monkeypatch.setitem(sys.modules, "hapamp_sim.report", mod)
+    monkeypatch.setitem(sys.modules, "hapamp_sim.results.report", mod)
     out = tmp_path / "c.png"
     assert cli.main(["compare", *runs, "--out", str(out)]) == 0
     assert seen == [(runs, str(out))]

@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim import api, simulate
-from hapamp_sim import model as model_mod
+from hapamp_sim import api
+from hapamp_sim.loop import simulate
+from hapamp_sim.blocks import model as model_mod
 from hapamp_sim.errors import SimulationDiverged
 
 SHORT = dict(duration=1.7, platform__start="time", platform__start_time=0.4, analysis__settle_time=0.0,
@@ -126,7 +127,7 @@ def test_force_controller_master_runs_away_without_hand_impedance():
 def test_controller_outputs_follow_from_encoder_counts_alone(kind):
     """Honesty: replaying the logged encoder counts through a fresh controller reproduces every
     current reference exactly, so nothing else (MuJoCo truth) entered the controller."""
-    from hapamp_sim import controllers as ctl
+    from hapamp_sim.blocks import controllers as ctl
     gains = {"position": dict(controller__kp=1210.0, controller__kd=900.0)}.get(kind, {})
     sc = make_scenario(controller__kind=kind, log__decimation=1, master__position_noise=1e-7,
                        replica__position_noise=2e-6, **gains, **SHORT)

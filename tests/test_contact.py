@@ -6,7 +6,7 @@ import pytest
 
 from conftest import make_scenario
 from hapamp_sim import api
-from hapamp_sim.contact import NEWTON_TOL, closest_point, sphere_contact
+from hapamp_sim.blocks.contact import NEWTON_TOL, closest_point, sphere_contact
 
 A, LAM = 0.3e-3, 5e-3
 K = 2 * math.pi / LAM
@@ -109,8 +109,8 @@ def test_mujoco_contact_sensor_matches_mj_contact_force(x_platform):
     import mujoco
 
     from conftest import make_scenario
-    from hapamp_sim import model as model_mod
-    from hapamp_sim.plant import sensor_contact
+    from hapamp_sim.blocks import model as model_mod
+    from hapamp_sim.blocks.plant import sensor_contact
 
     _, m, info = model_mod.build(make_scenario(contact__model="mujoco", surface__wavelength=5e-3))
     d = mujoco.MjData(m)

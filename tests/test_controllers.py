@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim import controllers as ctl
+from hapamp_sim.blocks import controllers as ctl
 
 GAMMA = 0.106 / 0.643
 ALPHA = 3.0 * GAMMA

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim import api, fastloop, simulate
+from hapamp_sim import api
+from hapamp_sim.loop import fastloop, simulate
 from hapamp_sim.errors import SimulationDiverged
 
 
@@ -90,8 +91,8 @@ _PROBE = """
 import json, os, sys, time
 sys.path.insert(0, sys.argv[1])
 import numpy as np
-from hapamp_sim import fastloop, simulate
-from hapamp_sim.scenario import Scenario
+from hapamp_sim.loop import fastloop, simulate
+from hapamp_sim.config.scenario import Scenario
 if len(sys.argv) > 3:  # imported (old sources in memory); wait for the go file
     open(sys.argv[3] + ".ready", "w").close()
     while not os.path.exists(sys.argv[3]):
@@ -138,7 +139,7 @@ def test_disk_cache_never_serves_a_kernel_built_from_other_sources(tmp_path):
         assert old.poll() is None
         time.sleep(0.05)
     assert first["file"].startswith(str(pkg)) and first["fast"] == first["ref"]
-    sensors = pkg / "hapamp_sim" / "sensors.py"
+    sensors = pkg / "hapamp_sim" / "blocks" / "sensors.py"
     text = sensors.read_text()
     assert "return math.floor((x + noise) / resolution)" in text
     sensors.write_text(text.replace("return math.floor((x + noise) / resolution)",

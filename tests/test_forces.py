@@ -25,9 +25,11 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim import analysis, api, simulate
-from hapamp_sim.observers import COULOMB_VELOCITY, lowpass_coeffs
-from hapamp_sim.sensors import pseudo_derivative_coeffs
+from hapamp_sim.results import analysis
+from hapamp_sim import api
+from hapamp_sim.loop import simulate
+from hapamp_sim.blocks.observers import COULOMB_VELOCITY, lowpass_coeffs
+from hapamp_sim.blocks.sensors import pseudo_derivative_coeffs
 
 BASE = dict(duration=5.0, platform__start="time", platform__start_time=0.5, analysis__settle_time=1.0,
             surface__wavelength=3e-3, log__decimation=1)  # 1.67 Hz: 5.8 surface periods in the window
@@ -170,7 +172,7 @@ def test_controller_knows_only_nominal_and_model_values():
 
 
 def test_report_md_shows_force_bias_and_gain(tmp_path):
-    from hapamp_sim import report
+    from hapamp_sim.results import report
     sc, sig = run(**CASES["masses"])
     summ = analysis.summarize(sig, sc.data)
     text = report.write_report_md(tmp_path, summ, sc.data).read_text()

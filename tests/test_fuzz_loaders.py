@@ -19,7 +19,7 @@ from hypothesis import strategies as st
 
 from conftest import PAPER, REPO
 from hapamp_sim import cli
-from hapamp_sim.schema import KEYS, SECTIONS
+from hapamp_sim.config.schema import KEYS, SECTIONS
 
 N = int(os.environ.get("HAPAMP_FUZZ_EXAMPLES", "500"))
 SETTINGS = settings(max_examples=N, deadline=None, database=None,

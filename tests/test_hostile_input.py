@@ -1,6 +1,6 @@
 """Hostile input (issue 8): every file or value below gives exit 2 with one line naming the file and
 the key, before any simulation and with nothing written; the limits are the loader's and the
-cross-key checks' of hapamp_sim.scenario (documented in scenarios/README.md)."""
+cross-key checks' of hapamp_sim.config.scenario (documented in scenarios/README.md)."""
 from __future__ import annotations
 
 import math
@@ -12,8 +12,9 @@ from pathlib import Path
 import pytest
 
 from conftest import PAPER, REPO
-from hapamp_sim import cli, scenario
-from hapamp_sim.scenario import load_scenario
+from hapamp_sim import cli
+from hapamp_sim.config import scenario
+from hapamp_sim.config.scenario import load_scenario
 
 SBC = PAPER / "sbc_surface1.yaml"
 BIG_INT = "1" + "0" * 399  # a 400-digit integer
@@ -257,7 +258,7 @@ def test_probe_values_are_accepted_or_one_line(capsys, key):
 
 # =========================================================================== the bounds are MuJoCo's own
 def test_the_mass_and_inertia_bounds_are_exactly_mujocos():
-    from hapamp_sim import model
+    from hapamp_sim.blocks import model
     d = load_scenario(SBC).data
     r = d["replica"]["arm_radius"]
     bound = r * math.sqrt(0.995)
@@ -277,13 +278,14 @@ def test_the_mass_and_inertia_bounds_are_exactly_mujocos():
 
 
 def test_constants_shared_with_the_physics_modules():
-    from hapamp_sim import layout, model, simulate
+    from hapamp_sim.loop import layout, simulate
+    from hapamp_sim.blocks import model
     assert scenario.LOG_ROWS == len(simulate.SIGNALS) + 1 and simulate.SIGNALS is layout.SIGNALS
     assert scenario.surface_margin is model.surface_margin is layout.surface_margin
 
 
 def test_the_analytic_route_builds_a_bounded_render_hfield():
-    from hapamp_sim import model
+    from hapamp_sim.blocks import model
     sc = load_scenario(SBC, ["contact.hfield_resolution=1e-9"])  # 1.2e8 samples if taken literally
     assert sc["contact.model"] == "analytic"
     _, m, info = model.build(sc)

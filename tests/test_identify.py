@@ -13,9 +13,11 @@ import numpy as np
 import pytest
 
 from conftest import MINIMAL_YAML, make_scenario
-from hapamp_sim import analysis, api, identify, scenario
+from hapamp_sim.results import analysis
+from hapamp_sim import api, identify
+from hapamp_sim.config import scenario
 from hapamp_sim.cli import main
-from hapamp_sim.scenario import load_scenario, yaml_load
+from hapamp_sim.config.scenario import load_scenario, yaml_load
 
 TRUTH = dict(replica__mass=0.15, replica__viscous_friction=1.0, replica__coulomb_friction=0.05,
              master__viscous_friction=2.0, master__coulomb_friction=0.1,
@@ -226,7 +228,7 @@ def test_batch_overlay_applies_to_the_base_and_is_checked(tmp_path, capsys):
     ov = tmp_path / "ov.yaml"
     ov.write_text("replica:\n  model_gravity_force: 0.7\n")
     from hapamp_sim import batch
-    from hapamp_sim.sweep import expand, load_sweep
+    from hapamp_sim.config.sweep import expand, load_sweep
     cases = expand(load_sweep(sweep, [ov]))
     assert [c.scenario["replica.model_gravity_force"] for c in cases] == [0.7, 0.7]
     assert main(["batch", str(sweep), "--dry-run", "--overlay", str(ov)]) == 0

@@ -17,7 +17,7 @@ PROBE = """
 import json, sys, importlib
 for name in sys.argv[1:]:
     importlib.import_module(name)
-from hapamp_sim import fastloop, jit, simulate
+from hapamp_sim.loop import fastloop, jit, simulate
 import hapamp_sim
 on_disk = sorted(m for m in sys.modules if m.startswith("hapamp_sim.") and m in jit.JITABLE_MODULES
                  and m != "hapamp_sim.identify")
@@ -34,9 +34,9 @@ def _probe(*first):
 def test_every_jitable_module_the_loop_imports_is_keyed():
     p = _probe()
     assert p["kernel"] == p["jitable_loaded"]  # nothing marked jitable is left out, nothing else is in
-    assert {"hapamp_sim.controllers", "hapamp_sim.observers", "hapamp_sim.sensors", "hapamp_sim.simulate",
-            "hapamp_sim.contact", "hapamp_sim.plant"} <= set(p["kernel"])
-    assert p["fast"] == [m.rsplit(".", 1)[-1] for m in p["kernel"]] + ["jit", "fastloop"]
+    assert {"hapamp_sim.blocks.controllers", "hapamp_sim.blocks.observers", "hapamp_sim.blocks.sensors",
+            "hapamp_sim.loop.simulate", "hapamp_sim.blocks.contact", "hapamp_sim.blocks.plant"} <= set(p["kernel"])
+    assert p["fast"] == p["kernel"] + ["hapamp_sim.loop.jit", "hapamp_sim.loop.fastloop"]
 
 
 @pytest.mark.parametrize("first", [["hapamp_sim.identify"], ["hapamp_sim.cli", "hapamp_sim.batch"]])

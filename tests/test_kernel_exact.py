@@ -14,11 +14,11 @@ import pytest
 from scipy.optimize import brentq
 
 from conftest import make_scenario
-from hapamp_sim import controllers as ctl
-from hapamp_sim import plant as plt
-from hapamp_sim.contact import closest_point, sphere_contact
-from hapamp_sim.observers import f_error_model
-from hapamp_sim.operator import OperatorParams
+from hapamp_sim.blocks import controllers as ctl
+from hapamp_sim.blocks import plant as plt
+from hapamp_sim.blocks.contact import closest_point, sphere_contact
+from hapamp_sim.blocks.observers import f_error_model
+from hapamp_sim.blocks.operator import OperatorParams
 
 EPS = np.finfo(float).eps
 

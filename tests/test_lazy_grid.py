@@ -10,7 +10,8 @@ import sys
 from pathlib import Path
 
 from conftest import PAPER, REPO
-from hapamp_sim import batch, sweep
+from hapamp_sim import batch
+from hapamp_sim.config import sweep
 
 BASE = PAPER / "sbc_surface1.yaml"
 # 10^6 cases: six axes of ten values (each value valid on its own and in combination).

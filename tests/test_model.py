@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim import model as model_mod
+from hapamp_sim.blocks import model as model_mod
 from hapamp_sim.cli import main
 
 

@@ -6,8 +6,8 @@ import mujoco
 import numpy as np
 import pytest
 
-from hapamp_sim.observers import f_error_model, lowpass_coeffs, lowpass_step, observer_step
-from hapamp_sim.sensors import encoder_count, pseudo_derivative, pseudo_derivative_coeffs
+from hapamp_sim.blocks.observers import f_error_model, lowpass_coeffs, lowpass_step, observer_step
+from hapamp_sim.blocks.sensors import encoder_count, pseudo_derivative, pseudo_derivative_coeffs
 
 T = 35e-6
 G = 300.0

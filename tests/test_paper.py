@@ -86,7 +86,7 @@ def test_sbc_force_scale_follows_the_common_mode_closed_form(paper_runs, name):
     bandwidth (w / g ~ 1-2 %) and the DOB's residual, hence 3 %."""
     import math
 
-    from hapamp_sim import analysis
+    from hapamp_sim.results import analysis
     res = paper_runs[name]
     w = res.signals.window(res.signals.meta["t_steady_start"])
     fs = analysis.sample_rate(w.t)

@@ -7,9 +7,9 @@ import numpy as np
 import pytest
 import yaml
 
-from hapamp_sim import analysis, report
+from hapamp_sim.results import analysis, report
 from hapamp_sim.errors import ScenarioError
-from hapamp_sim.signals import Signals
+from hapamp_sim.results.signals import Signals
 
 PNG = b"\x89PNG\r\n\x1a\n"
 FS = 500.0

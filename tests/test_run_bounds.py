@@ -9,10 +9,12 @@ import math
 import pytest
 
 from conftest import PAPER
-from hapamp_sim import cli, scenario, simulate
+from hapamp_sim import cli
+from hapamp_sim.config import scenario
+from hapamp_sim.loop import simulate
 from hapamp_sim.errors import ScenarioError
-from hapamp_sim.scenario import COUNT_MAX, load_scenario
-from hapamp_sim.sensors import encoder_count
+from hapamp_sim.config.scenario import COUNT_MAX, load_scenario
+from hapamp_sim.blocks.sensors import encoder_count
 
 SBC = PAPER / "sbc_surface1.yaml"
 
@@ -71,7 +73,7 @@ from hypothesis import HealthCheck, event, given, settings  # noqa: E402
 from hypothesis import strategies as st  # noqa: E402
 
 from hapamp_sim.errors import ScenarioError, SimulationError  # noqa: E402
-from hapamp_sim.schema import KEYS  # noqa: E402
+from hapamp_sim.config.schema import KEYS  # noqa: E402
 
 #: The review's short base: 0.2 s of force_surface1-like timing, the platform started at once.
 SHORT = {"duration": 0.2, "platform.contact_hold_time": 0.01, "analysis.settle_time": 0.0,

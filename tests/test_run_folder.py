@@ -13,7 +13,8 @@ import numpy as np
 import pytest
 import yaml
 
-from hapamp_sim import cli, report, runfolder
+from hapamp_sim import cli
+from hapamp_sim.results import report, runfolder
 from hapamp_sim.errors import SimulationDiverged
 
 from conftest import MINIMAL_YAML  # noqa: E402
@@ -37,7 +38,7 @@ def api_calls(monkeypatch):
         assert runfolder.staging_path(Path(out)).is_dir()  # made before "simulating"
         scen_ = scenario()
         sig = synthetic_run(scen_)
-        from hapamp_sim import analysis
+        from hapamp_sim.results import analysis
         path = report.write_run(Path(out), yaml.safe_dump(scen_), sig, analysis.summarize(sig, scen_),
                                 overwrite=overwrite)
         return types.SimpleNamespace(out_dir=path, summary={})

@@ -9,7 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from hapamp_sim import batch, cli, interrupts, runfolder
+from hapamp_sim import batch, cli, interrupts
+from hapamp_sim.results import runfolder
 
 from conftest import MINIMAL_YAML, PAPER  # noqa: E402
 
@@ -105,7 +106,7 @@ def test_a_file_added_after_the_check_is_not_deleted(tmp_path, monkeypatch, base
 
     import yaml
 
-    from hapamp_sim import analysis, report
+    from hapamp_sim.results import analysis, report
     from test_report import scenario, synthetic_run
 
     out = tmp_path / "run"
@@ -151,7 +152,7 @@ def test_a_signal_during_the_batch_imports_writes_nothing_and_the_rerun_works(tm
     code = ("import signal, sys\n"
             "class Finder:\n"
             "    def find_spec(self, name, path=None, target=None):\n"
-            "        if name == 'hapamp_sim.analysis':\n"
+            "        if name == 'hapamp_sim.results.analysis':\n"
             "            signal.raise_signal(signal.SIGTERM)  # while the parent imports analysis (numpy)\n"
             "        return None\n"
             "sys.meta_path.insert(0, Finder())\n"
@@ -178,7 +179,7 @@ def fake_api_raising(monkeypatch, before_write: bool):
 
     import yaml
 
-    from hapamp_sim import analysis, report
+    from hapamp_sim.results import analysis, report
     from test_report import scenario, synthetic_run
 
     def run(scenario_, out=None, overwrite=False, engine="auto"):
@@ -251,7 +252,7 @@ def test_a_255_byte_name_of_multibyte_characters_is_written_and_replaced(scen, t
 def test_a_full_disk_while_writing_is_one_line_and_leaves_nothing(scen, tmp_path, capsys, monkeypatch, fake_api):
     import errno
 
-    from hapamp_sim import report
+    from hapamp_sim.results import report
 
     def full(*a, **k):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
@@ -309,7 +310,7 @@ def test_a_run_that_completes_despite_a_mujoco_warning_gives_one_mujoco_warning(
 
     import numpy as np
 
-    from hapamp_sim import mjlog, simulate
+    from hapamp_sim.loop import mjlog, simulate
 
     mjlog.begin()
     mjlog._on_warning("Pretend warning.  Time = 0.1000.")  # as MuJoCo calls the handler during a step
@@ -327,7 +328,7 @@ def test_a_run_that_completes_despite_a_mujoco_warning_gives_one_mujoco_warning(
 def test_a_loop_that_raises_stops_collecting_mujoco_warnings(monkeypatch):
     from conftest import make_scenario
 
-    from hapamp_sim import mjlog, simulate
+    from hapamp_sim.loop import mjlog, simulate
 
     setup = simulate.prepare(make_scenario())
 
@@ -346,7 +347,8 @@ def test_a_batch_case_with_a_mujoco_warning_records_it_and_prints_nothing(tmp_pa
 
     import yaml
 
-    from hapamp_sim import analysis, mjlog, report
+    from hapamp_sim.results import analysis, report
+    from hapamp_sim.loop import mjlog
     from test_report import scenario, synthetic_run
 
     def run(scenario_, out=None, overwrite=False, engine="auto"):
@@ -375,7 +377,7 @@ def test_a_batch_case_with_a_mujoco_warning_records_it_and_prints_nothing(tmp_pa
 
 def test_the_model_command_routes_mujoco_warnings():
     import subprocess
-    res = subprocess.run([sys.executable, "-c", "import hapamp_sim.model, hapamp_sim.mjlog as m; print(m._installed)"],
+    res = subprocess.run([sys.executable, "-c", "import hapamp_sim.blocks.model, hapamp_sim.loop.mjlog as m; print(m._installed)"],
                          capture_output=True, text=True, timeout=60)
     assert res.stdout.strip() == "True", res.stderr
 

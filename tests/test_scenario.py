@@ -1,4 +1,4 @@
-"""Scenario loading, validation, resolution and round trip (hapamp_sim.scenario)."""
+"""Scenario loading, validation, resolution and round trip (hapamp_sim.config.scenario)."""
 from __future__ import annotations
 
 import dataclasses
@@ -10,9 +10,9 @@ from pathlib import Path
 
 import pytest
 
-from hapamp_sim import schema
+from hapamp_sim.config import schema
 from hapamp_sim.errors import ScenarioError
-from hapamp_sim.scenario import AUTO_KEYS, Scenario, _AUTO, load_scenario, yaml_load
+from hapamp_sim.config.scenario import AUTO_KEYS, Scenario, _AUTO, load_scenario, yaml_load
 
 from conftest import MINIMAL_YAML as MINIMAL  # noqa: E402  (the file form of conftest.MINIMAL)
 

@@ -4,7 +4,7 @@ import math
 import numpy as np
 import pytest
 
-from hapamp_sim.sensors import encoder_count, pseudo_derivative, pseudo_derivative_coeffs
+from hapamp_sim.blocks.sensors import encoder_count, pseudo_derivative, pseudo_derivative_coeffs
 
 
 def test_quantisation_is_floor_of_position_over_resolution():

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from scipy.io import loadmat
 
-from hapamp_sim.signals import FORMAT_NAME, Signals
+from hapamp_sim.results.signals import FORMAT_NAME, Signals
 
 
 def make(n=50, **kw):

@@ -39,7 +39,9 @@ def listing(folder: Path):
 _STAGED = """\
 import sys, time
 from pathlib import Path
-from hapamp_sim import cli, report, simulate
+from hapamp_sim import cli
+from hapamp_sim.results import report
+from hapamp_sim.loop import simulate
 mark, stage = Path(sys.argv[1]), sys.argv[2]
 
 def hooked(real, blocking):
@@ -141,7 +143,7 @@ def test_a_diverging_run_is_one_line_and_writes_no_mujoco_log(tmp_path, engine):
 def test_a_mujoco_warning_outside_a_run_is_a_python_warning(tmp_path, monkeypatch):
     import mujoco
 
-    from hapamp_sim import mjlog, simulate  # noqa: F401  (installs the handler)
+    from hapamp_sim.loop import mjlog, simulate  # noqa: F401  (installs the handler)
 
     monkeypatch.chdir(tmp_path)
     m = mujoco.MjModel.from_xml_string("<mujoco><worldbody><body><freejoint/><geom size='.1'/></body>"
@@ -237,7 +239,7 @@ def test_no_signal_lands_inside_an_import_in_the_batch_parent(tmp_path):
             "seen = {}\n"
             "real = interrupts.handled\n"
             "def handled():\n"
-            "    seen.update({m: m in sys.modules for m in ('numpy', 'hapamp_sim.analysis', 'multiprocessing',"
+            "    seen.update({m: m in sys.modules for m in ('numpy', 'hapamp_sim.results.analysis', 'multiprocessing',"
             " 'concurrent.futures.process')})\n"
             "    return real()\n"
             "interrupts.handled = handled\n"
@@ -245,5 +247,5 @@ def test_no_signal_lands_inside_an_import_in_the_batch_parent(tmp_path):
             "print(seen)\n")
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, cwd=tmp_path)
     assert res.returncode == 0, res.stderr
-    assert res.stdout.strip() == str({"numpy": True, "hapamp_sim.analysis": True, "multiprocessing": True,
+    assert res.stdout.strip() == str({"numpy": True, "hapamp_sim.results.analysis": True, "multiprocessing": True,
                                       "concurrent.futures.process": True})

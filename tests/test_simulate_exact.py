@@ -15,8 +15,8 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim import controllers as ctl
-from hapamp_sim import simulate as sim
+from hapamp_sim.blocks import controllers as ctl
+from hapamp_sim.loop import simulate as sim
 from hapamp_sim.errors import SimulationDiverged
 
 IDX = sim.SIGNAL_INDEX

@@ -3,9 +3,9 @@
     python tools/signals_digest.py dump DIR       # in one checkout (its own venv)
     python tools/signals_digest.py compare DIR_A DIR_B
 
-The set: the four paper scenarios (20 s, analytic contact), sbc_surface1 on the mujoco route, and a run with
+The set: the four paper scenarios (20 s) on both contact routes, and the SBC, position and force laws (7 s) with
 sensor noise, computation delay, amplifier lag, friction, a master-mass error and a replica force-constant error
-(7 s each). Model keys are given explicitly so a change of their defaults does not hide a change of the loop.
+(the SBC on both routes). Model keys are given explicitly so a change of their defaults does not hide a change of the loop.
 Used to show that a refactor leaves the closed loop bit-identical (run `dump` on both commits, then `compare`).
 """
 from __future__ import annotations
@@ -23,13 +23,13 @@ NONIDEAL = {"duration": 7.0, "master.position_noise": 2e-7, "replica.position_no
             "replica.coulomb_friction": 0.02, "master.mass": 0.7, "replica.force_constant": 9.2,
             "master.model_viscous_friction": 0.5, "replica.model_coulomb_friction": 0.02,
             "replica.model_gravity_force": 0.5199}
+PAPER_FILES = {"sbc1": "sbc_surface1.yaml", "sbc2": "sbc_surface2.yaml", "pos1": "position_surface1.yaml",
+               "force1": "force_surface1.yaml"}
 CASES = {
-    "sbc1": ("sbc_surface1.yaml", {}),
-    "sbc2": ("sbc_surface2.yaml", {}),
-    "pos1": ("position_surface1.yaml", {}),
-    "force1": ("force_surface1.yaml", {}),
-    "sbc1_mujoco": ("sbc_surface1.yaml", {"contact.model": "mujoco", "duration": 7.0}),
-    "nonideal": ("sbc_surface1.yaml", NONIDEAL),
+    **{name: (file, {}) for name, file in PAPER_FILES.items()},
+    **{f"{name}_mujoco": (file, {"contact.model": "mujoco"}) for name, file in PAPER_FILES.items()},
+    **{f"{name}_nonideal": (file, NONIDEAL) for name, file in PAPER_FILES.items() if name != "sbc2"},
+    "sbc1_nonideal_mujoco": ("sbc_surface1.yaml", {**NONIDEAL, "contact.model": "mujoco"}),
 }
 
 

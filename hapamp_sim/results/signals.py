@@ -44,7 +44,7 @@ compressed NumPy archive, readable with ``numpy.load(path)`` (no pickle).
 It holds one float64 array per signal under its own name, ``t`` included,
 and a 0-d unicode array ``__meta__`` with a JSON document::
 
-    {"format": "hapamp_sim.signals", "format_version": 1,
+    {"format": "hapamp_sim.results.signals", "format_version": 1,
      "names": [...signal names in order, t excluded...],
      "units": {"t": "s", "x_m": "m", ...},
      "descriptions": {"x_m": "...", ...},
@@ -80,7 +80,7 @@ import numpy as np
 
 __all__ = ["Signals", "FORMAT_NAME", "FORMAT_VERSION"]
 
-FORMAT_NAME = "hapamp_sim.signals"
+FORMAT_NAME = "hapamp_sim.results.signals"
 FORMAT_VERSION = 1
 _NAME_RE = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,62}$")
 _META_KEY = "__meta__"

@@ -35,11 +35,9 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-import numpy as np
-
 from .observers import f_error_model, lowpass_coeffs, observer_step
 from .sensors import pseudo_derivative, pseudo_derivative_coeffs
-from .jit import jitable
+from ..loop.jit import jitable
 
 KIND_POSITION, KIND_FORCE, KIND_SBC = 0, 1, 2
 KIND_CODES = {"position": KIND_POSITION, "force": KIND_FORCE, "sbc": KIND_SBC}
@@ -110,6 +108,7 @@ class ControllerParams(NamedTuple):
 
 def s2_matrix(alpha, beta, gamma):
     """Second-order standardisation matrix S2 of (8), mass-normalised: [[1, beta], [gamma, -alpha]]."""
+    import numpy as np
     return np.array([[1.0, beta], [gamma, -alpha]])
 
 
@@ -119,6 +118,7 @@ def sbc_matrices(alpha, beta, gamma, inverse="exact"):
     exact: numpy's inverse of S2 (replica force term gamma/mu);
     as_printed: the coefficients of (15)(16) as printed, [[alpha, beta], [1, -1]] / mu, mu = alpha + beta gamma.
     """
+    import numpy as np
     if inverse == "exact":
         return np.linalg.inv(s2_matrix(alpha, beta, gamma))
     if inverse == "as_printed":
@@ -157,6 +157,7 @@ def make_params(d) -> ControllerParams:
 
 def initial_state():
     """Controller state at rest with zero encoder readings and zero currents."""
+    import numpy as np
     return np.zeros(CS_SIZE)
 
 

@@ -23,8 +23,8 @@ from importlib import resources
 import mujoco
 import numpy as np
 
-from . import mjlog
-from .layout import surface_margin
+from ..loop import mjlog
+from ..loop.layout import surface_margin
 from .surface import height, height_array
 
 mjlog.install()  # every model compiled (hapamp model, render, view, run): no MUJOCO_LOG.TXT, no console lines

@@ -20,7 +20,7 @@ import math
 from typing import NamedTuple
 
 from .contact import sphere_contact
-from .jit import jitable
+from ..loop.jit import jitable
 from .operator import hand_force
 from .surface import height
 

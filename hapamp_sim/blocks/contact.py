@@ -20,7 +20,7 @@ from __future__ import annotations
 import math
 
 from .surface import height, height_derivatives
-from .jit import jitable
+from ..loop.jit import jitable
 
 NEWTON_MAX_ITER = 8
 NEWTON_TOL = 1e-13  # m; six orders below the 1e-7 m encoder resolution

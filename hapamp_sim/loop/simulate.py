@@ -28,16 +28,16 @@ from typing import NamedTuple
 import mujoco
 import numpy as np
 
-from . import controllers as ctl
+from ..blocks import controllers as ctl
 from . import mjlog
-from . import model as model_mod
-from . import operator as opr
-from . import plant as plt
-from .actuators import amplifier_input, applied_current
-from .errors import SimulationDiverged, SimulationError
+from ..blocks import model as model_mod
+from ..blocks import operator as opr
+from ..blocks import plant as plt
+from ..blocks.actuators import amplifier_input, applied_current
+from ..errors import SimulationDiverged, SimulationError
 from .jit import JITABLE_MODULES, jitable, physics_step
 from .layout import SIGNALS  # the logged rows; scenario.py sizes the log from them
-from .sensors import encoder_count
+from ..blocks.sensors import encoder_count
 
 SIGNAL_INDEX = {name: i for i, (name, _, _) in enumerate(SIGNALS)}
 

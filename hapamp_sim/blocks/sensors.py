@@ -15,7 +15,7 @@ here, apart from the physics:
 from __future__ import annotations
 
 import math
-from .jit import jitable
+from ..loop.jit import jitable
 
 
 @jitable

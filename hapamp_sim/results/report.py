@@ -6,7 +6,7 @@ A run folder, written atomically by :func:`write_run`::
       scenario.yaml        the fully resolved scenario (text as given)
       summary.json         analysis.summarize() output, indent 2, NaN -> null
       versions.json        package and dependency versions
-      signals.npz          Signals.to_npz (format: hapamp_sim.signals docstring)
+      signals.npz          Signals.to_npz (format: hapamp_sim.results.signals docstring)
       signals.mat          optional, Signals.to_mat
       figures/position.png (a) x_m and s_x x_r vs time, mm        (paper Figs. 9-11 a)
       figures/force.png    (b) f_m and -beta f_r vs time, N       (paper Figs. 9-11 b)
@@ -37,9 +37,10 @@ import yaml
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from . import analysis, interrupts, runfolder
-from .errors import ScenarioError
-from .scenario import yaml_load
+from . import analysis, runfolder
+from .. import interrupts
+from ..errors import ScenarioError
+from ..config.scenario import yaml_load
 from .signals import Signals
 
 __all__ = [
@@ -501,7 +502,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     """Write a complete run folder at ``out_dir``, atomically; return its path.
 
     Everything is written into ``<parent>/.<name>.tmp-<pid>`` first (see
-    hapamp_sim.runfolder.staging_path), the marker ``.hapamp-run`` last, and
+    hapamp_sim.results.runfolder.staging_path), the marker ``.hapamp-run`` last, and
     renamed into place only when complete, so ``out_dir`` either does not
     exist or is complete; on any exception (KeyboardInterrupt included) the
     temporary folder is removed and the exception re-raised.

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from typing import NamedTuple
-from .jit import jitable
+from ..loop.jit import jitable
 
 
 class OperatorParams(NamedTuple):

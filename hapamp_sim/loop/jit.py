@@ -3,7 +3,13 @@
 `jitable` marks a plain per-step function (sensors, observers, controllers,
 plant, the closed loop itself) as compilable by numba: called from Python it is
 the unchanged Python function (the reference path), called from compiled code
-numba compiles it into the caller. Without numba installed it is a no-op.
+numba compiles it into the caller. Marking imports nothing: the block modules
+stay light (numpy, numba and MuJoCo are not loaded by `hapamp validate` or a
+batch's parent). `enable()`, called by the compiled path (fastloop) before it
+defines a kernel, imports numba and registers every marked function with it
+(`numba.extending.register_jitable` returns the function unchanged, so the
+names the modules already bound stay valid); functions marked later are
+registered as they are marked.
 
 `physics_step(model, data)` advances MuJoCo by one step: from Python it is
 `mujoco.mj_step(model, data)`; in compiled code `model` and `data` are the
@@ -15,33 +21,45 @@ from __future__ import annotations
 
 import ctypes
 import glob
+import importlib.util
 import os
 
-import mujoco
-
-try:
-    import numba  # noqa: F401
-    from numba.extending import register_jitable
-    HAVE_NUMBA = True
-except ImportError:  # the reference path does not need numba
-    HAVE_NUMBA = False
-
+#: numba is installed (not imported: `enable` does that).
+HAVE_NUMBA = importlib.util.find_spec("numba") is not None
 
 #: Modules (dotted names) that define a `jitable` function, in the order they were first seen. The compiled
 #: kernel's disk cache is keyed on their sources (fastloop), so a new block module cannot be left off by hand.
 JITABLE_MODULES: list = []
+
+_MARKED: list = []  # every marked function, registered with numba by enable()
+_ENABLED = False
 
 
 def jitable(fn):
     """Mark fn as compilable into numba code; fn itself is returned unchanged. Records fn's module."""
     if fn.__module__ not in JITABLE_MODULES:
         JITABLE_MODULES.append(fn.__module__)
-    return register_jitable(fn) if HAVE_NUMBA else fn
+    _MARKED.append(fn)
+    if _ENABLED:
+        _register(fn)
+    return fn
+
+
+def _register(fn):
+    from numba.extending import register_jitable
+    register_jitable(fn)
+
+
+_mj_step = None
 
 
 def physics_step(model, data):
     """One MuJoCo step (reference path: the Python bindings)."""
-    mujoco.mj_step(model, data)
+    global _mj_step
+    if _mj_step is None:  # bound on first use, so importing the blocks does not load MuJoCo
+        import mujoco
+        _mj_step = mujoco.mj_step
+    _mj_step(model, data)
 
 
 def libmujoco_path() -> str:
@@ -51,6 +69,7 @@ def libmujoco_path() -> str:
     whose mj_version() equals the bindings' is taken (a stale library of another version
     would have another struct layout). Raises RuntimeError when none matches.
     """
+    import mujoco
     here = os.path.dirname(mujoco.__file__)
     found = (glob.glob(os.path.join(here, "libmujoco.so*")) + glob.glob(os.path.join(here, "libmujoco*.dylib"))
              + glob.glob(os.path.join(here, "mujoco.dll")))
@@ -68,40 +87,51 @@ _LIBMUJOCO = None
 
 
 def libmujoco_bound() -> bool:
-    """True once libmujoco's symbols are loaded for compiled code (done at import when possible)."""
+    """True once libmujoco's symbols are loaded for compiled code (by `enable`, when possible)."""
     return _LIBMUJOCO is not None
 
 
-if HAVE_NUMBA:
-    import llvmlite.binding as _llvm
-    from llvmlite import ir as _ir
-    from numba import types as _types
-    from numba.core import cgutils as _cgutils
-    from numba.extending import intrinsic as _intrinsic
-    from numba.extending import overload as _overload
+def enable() -> bool:
+    """Import numba, register every `jitable` function and the compiled `physics_step`, load libmujoco's
+    symbols. Idempotent; False without numba (the reference path still works)."""
+    global _ENABLED, _LIBMUJOCO
+    if _ENABLED:
+        return True
+    if not HAVE_NUMBA:
+        return False
+    import llvmlite.binding as llvm
+    from llvmlite import ir
+    from numba import types
+    from numba.core import cgutils
+    from numba.extending import intrinsic, overload
 
     try:
         _LIBMUJOCO = libmujoco_path()
-        _llvm.load_library_permanently(_LIBMUJOCO)
+        llvm.load_library_permanently(_LIBMUJOCO)
     except (RuntimeError, OSError):  # e.g. a mujoco build that keeps the library elsewhere
         _LIBMUJOCO = None  # the reference path still works; fastloop.available() says no
 
-    @_intrinsic
+    @intrinsic
     def _mj_step_c(typingctx, model_addr, data_addr):
         """Call `void mj_step(const mjModel*, mjData*)` by symbol name."""
-        sig = _types.void(_types.intp, _types.intp)
+        sig = types.void(types.intp, types.intp)
 
         def codegen(context, builder, signature, args):
-            ptr = _ir.IntType(8).as_pointer()
-            fnty = _ir.FunctionType(_ir.VoidType(), [ptr, ptr])
-            fn = _cgutils.get_or_insert_function(builder.module, fnty, "mj_step")
+            ptr = ir.IntType(8).as_pointer()
+            fnty = ir.FunctionType(ir.VoidType(), [ptr, ptr])
+            fn = cgutils.get_or_insert_function(builder.module, fnty, "mj_step")
             builder.call(fn, [builder.inttoptr(args[0], ptr), builder.inttoptr(args[1], ptr)])
             return context.get_dummy_value()
 
         return sig, codegen
 
-    @_overload(physics_step)
+    @overload(physics_step)
     def _physics_step_compiled(model, data):
-        if isinstance(model, _types.Integer) and isinstance(data, _types.Integer):
+        if isinstance(model, types.Integer) and isinstance(data, types.Integer):
             return lambda model, data: _mj_step_c(model, data)
         return None
+
+    for fn in _MARKED:
+        _register(fn)
+    _ENABLED = True
+    return True

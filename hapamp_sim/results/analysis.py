@@ -39,7 +39,7 @@ from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
-from .errors import ScenarioError, SimulationError
+from ..errors import ScenarioError, SimulationError
 
 __all__ = [
     "amplitude_spectrum", "dtft", "find_peak", "relative_response", "wrap180", "rms",
@@ -299,7 +299,7 @@ def _get(d: Mapping, dotted: str, default: Any = KeyError):
 
 def versions() -> Dict[str, Optional[str]]:
     """Versions of the package and its main dependencies (None where not importable)."""
-    from . import __version__
+    from .. import __version__
 
     out: Dict[str, Optional[str]] = {"package": __version__}
     for mod in ("mujoco", "numpy", "scipy", "matplotlib"):

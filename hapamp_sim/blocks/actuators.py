@@ -9,7 +9,7 @@ Here: the optional one-sample computation delay (the reference computed at
 step k is applied at step k+1) and the current actually flowing, for logging.
 """
 from __future__ import annotations
-from .jit import jitable
+from ..loop.jit import jitable
 
 
 @jitable

@@ -1,6 +1,6 @@
 """What a run folder is, so that only a complete one of ours is ever replaced (light: stdlib only).
 
-A run folder (see hapamp_sim.report) carries its own marker, ``.hapamp-run``
+A run folder (see hapamp_sim.results.report) carries its own marker, ``.hapamp-run``
 (JSON: package, version, format), written last into the staging folder before
 that folder is renamed into place. An existing ``--out`` is replaced only when
 it is recognisably such a folder: a real folder (not a link) whose marker
@@ -39,7 +39,7 @@ class RunFolderError(Exception):
 def marker_text(**extra) -> str:
     """A marker's content: package name, version and format (and `extra`, e.g. a batch's sweep), one JSON line.
     The run folder's .hapamp-run and the batch folder's .hapamp-batch follow this one rule (read_marker)."""
-    from . import __version__
+    from .. import __version__
     return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT, **extra}) + "\n"
 
 
@@ -176,7 +176,7 @@ def write_atomic(path: Path, data: Union[str, bytes, Callable[[Path], None]]) ->
     data: text (UTF-8), bytes, or a function that writes the file at the Path it is given (that name ends
     with path's suffix, for writers that pick a format by it). The temporary file is created with an
     ordinary file's mode (0666 less the umask) and removed, signals held, on any exception."""
-    from .interrupts import deferred
+    from ..interrupts import deferred
 
     path = Path(path)
     suffix = path.suffix if len(os.fsencode(path.suffix)) <= 16 else ""
@@ -241,7 +241,7 @@ class Staging:
     def release(self) -> None:
         """Remove the staging folder if still there, and the parents made here if they are empty (signals
         held meanwhile: a second Ctrl-C does not cut the cleanup short)."""
-        from .interrupts import deferred
+        from ..interrupts import deferred
 
         with deferred():
             try:

@@ -48,7 +48,7 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 
 import yaml
 
-from .errors import ScenarioError
+from ..errors import ScenarioError
 from .scenario import (Scenario, _check_bounds, _coerce, _describe, _hint, _read_file, _yaml_problem,
                        read_mapping_node)
 from .schema import KEY_BY_PATH, SECTIONS

@@ -2,7 +2,7 @@
 
 Without a user handler MuJoCo appends each warning to ``MUJOCO_LOG.TXT`` in
 the current folder and prints it. :func:`install` (done when
-hapamp_sim.simulate is imported) sets ``mujoco.set_mju_user_warning`` and
+hapamp_sim.loop.simulate is imported) sets ``mujoco.set_mju_user_warning`` and
 turns MuJoCo's own log file and console output off. A warning raised during a
 run (between :func:`begin` and :func:`end`, on that thread: MuJoCo calls the
 handler on the thread that steps, the compiled kernel included) is collected

@@ -12,8 +12,7 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
-from .jit import jitable
+from ..loop.jit import jitable
 
 
 @jitable
@@ -32,6 +31,7 @@ def height_derivatives(u, amplitude, wavenumber, phase):
 
 def height_array(u, amplitude, wavenumber, phase):
     """Vectorised h(u) for model building and analysis (numpy array in m)."""
+    import numpy as np
     return amplitude * np.sin(wavenumber * np.asarray(u, dtype=float) + phase)
 
 

@@ -27,11 +27,11 @@ from pathlib import Path
 
 import mujoco
 
-from . import simulate
+from . import jit, simulate
 from .jit import HAVE_NUMBA
 
 # Every module whose functions are compiled into the kernel (recorded by `jitable`), and the two that build it.
-KERNEL_MODULES = tuple(name.rsplit(".", 1)[-1] for name in simulate.KERNEL_MODULES) + ("jit", "fastloop")
+KERNEL_MODULES = tuple(simulate.KERNEL_MODULES) + (f"{__package__}.jit", __name__)
 
 
 def available() -> bool:
@@ -47,9 +47,7 @@ def _sources_digest() -> str:
     """sha256 of the kernel modules' sources (as loaded: module __file__) and MuJoCo's version."""
     h = hashlib.sha256()
     for name in KERNEL_MODULES:
-        module = sys.modules.get(f"{__package__}.{name}")
-        path = module.__file__ if module is not None else str(Path(__file__).with_name(f"{name}.py"))
-        h.update(Path(path).read_bytes())
+        h.update(Path(sys.modules[name].__file__).read_bytes())
     h.update(mujoco.__version__.encode())
     return h.hexdigest()
 
@@ -65,7 +63,7 @@ def key_cache_on_sources(kernel, *extra: str) -> None:
     if cache_file is not None and hasattr(cache_file, "_source_stamp"):
         cache_file._source_stamp = (cache_file._source_stamp, SOURCES_DIGEST, *extra)
 
-if HAVE_NUMBA:
+if jit.enable():
     from numba import njit
 
     SOURCES_DIGEST = _sources_digest()
@@ -83,7 +81,7 @@ def run_compiled(setup: simulate.LoopSetup) -> simulate.LoopResult:
     """The compiled closed loop; same inputs and outputs as simulate.run_reference."""
     if not available():
         raise RuntimeError("the compiled loop needs numba with JIT enabled and libmujoco "
-                           "(see hapamp_sim.jit); use engine='reference'")
+                           "(see hapamp_sim.loop.jit); use engine='reference'")
     data = mujoco.MjData(setup.model)
     cs, co, pf, log, t_log, status = simulate.new_buffers(setup)
     try:

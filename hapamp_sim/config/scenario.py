@@ -33,8 +33,8 @@ from typing import Any, Callable, Dict, Iterable, Mapping, Optional, Tuple, Unio
 
 import yaml
 
-from .errors import ScenarioError
-from .layout import SIGNALS, SURFACE_MARGIN, surface_margin
+from ..errors import ScenarioError
+from ..loop.layout import SIGNALS, SURFACE_MARGIN, surface_margin
 from .schema import KEY_BY_PATH, KEYS, SECTIONS, Key
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]

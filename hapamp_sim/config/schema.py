@@ -2,7 +2,7 @@
 
 This table is the single source of truth for scenario keys. `scenario.py`
 validates against it, `hapamp validate` reports against it, and
-`scenarios/README.md` is generated from it (`python -m hapamp_sim.schema`).
+`scenarios/README.md` is generated from it (`python -m hapamp_sim.config.schema`).
 
 A key is `required` when the scenario file (after `--set` overrides) must give
 it; every other key has a default that is written out in the resolved

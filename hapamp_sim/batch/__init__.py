@@ -5,7 +5,7 @@
 
 The sweep file format and what counts as an error of the file (exit 2, nothing
 written) or as a case that is invalid after expansion (a failed case) are in
-`hapamp_sim.sweep`.
+`hapamp_sim.config.sweep`.
 
 Where the cases run:
 
@@ -28,7 +28,7 @@ DIR layout::
 
     DIR/.hapamp-batch          marks a batch folder and names its sweep (a rerun of that sweep resumes it)
     DIR/sweep.yaml             the sweep file as given (last run)
-    DIR/cases/<id>/            one complete run folder per finished case (see hapamp_sim.report),
+    DIR/cases/<id>/            one complete run folder per finished case (see hapamp_sim.results.report),
                                plus batch_case.json (host, pid, wall time of the case)
     DIR/failed/<id>.json       one record per failed case: kind, error, traceback; retried on rerun
     DIR/results.csv            one row per case (also results.json)
@@ -70,10 +70,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, List, Optional, Sequence, Union
 
-from . import interrupts
-from .errors import HapampError, ScenarioError, SimulationDiverged, SimulationError
-from .scenario import Scenario
-from .sweep import ID_LENGTH, Case, Sweep, iter_cases, load_sweep
+from .. import interrupts
+from ..errors import HapampError, ScenarioError, SimulationDiverged, SimulationError
+from ..config.scenario import Scenario
+from ..config.sweep import ID_LENGTH, Case, Sweep, iter_cases, load_sweep
 
 __all__ = ["run_batch", "BatchResult", "CaseTask", "run_case", "BatchUsageError", "add_arguments", "cli_main",
            "main", "sweep_figure", "METRICS", "RESULT_COLUMNS"]
@@ -156,7 +156,7 @@ def _record(task_id: str, status: str, **kw) -> Dict[str, Any]:
 
 
 def _package_version() -> str:
-    from . import __version__
+    from .. import __version__
     return __version__
 
 
@@ -178,7 +178,7 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
                        summary=json.loads((final / "summary.json").read_text()))
     staged = out / STAGING / f"{task.case_id}.{socket.gethostname()}.{os.getpid()}.{threading.get_ident()}"
     try:
-        from . import api  # the physics: imported in the worker only
+        from .. import api  # the physics: imported in the worker only
         with _RUN_LOCK:
             staged.parent.mkdir(parents=True, exist_ok=True)
             if staged.exists():
@@ -196,7 +196,7 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
             if not (final / "summary.json").is_file():  # not a concurrent duplicate: a real failure
                 raise
             shutil.rmtree(staged, ignore_errors=True)
-        from .analysis import to_jsonable
+        from ..results.analysis import to_jsonable
         return _record(task.case_id, "ok", wall_time_s=wall, hapamp_version=version, warnings=said,
                        summary=to_jsonable(res.summary))
     except Exception as e:  # noqa: BLE001 - every failure of a case is recorded, the batch goes on
@@ -210,7 +210,7 @@ def _run_noting_mujoco(api, task: CaseTask, staged: Path):
     """api.run, with the MujocoWarning of a case that completed despite a MuJoCo warning kept (one line each)
     for batch_case.json and the parent's one-line note, instead of Python's `sys:1: MujocoWarning` in the
     worker's stderr; other warnings are shown as usual."""
-    from .mjlog import MujocoWarning
+    from ..loop.mjlog import MujocoWarning
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
@@ -240,7 +240,9 @@ def _worker_init(parent_pid: int) -> None:
     if os.getppid() != parent_pid:  # the parent died before prctl took effect
         os._exit(1)
     try:  # warm up; a failure here shows in the first case's own record instead
-        from . import api, fastloop, report  # noqa: F401
+        from .. import api  # noqa: F401
+        from ..loop import fastloop  # noqa: F401
+        from ..results import report  # noqa: F401
     except Exception:  # noqa: BLE001
         pass
 
@@ -590,7 +592,7 @@ def _hms(seconds: float) -> str:
 
 # =========================================================================== results
 def _write_atomic(path: Path, data: Union[str, bytes, Callable[[Path], None]]) -> None:
-    from .runfolder import write_atomic
+    from ..results.runfolder import write_atomic
 
     write_atomic(path, data)
 
@@ -646,7 +648,7 @@ class _Table:
         self.rows[c.id] = row
 
     def set(self, case_id: str, rec: Dict[str, Any], resumed: bool = False) -> None:
-        from .analysis import flatten
+        from ..results.analysis import flatten
         row = self.rows[case_id]
         row.update(status=rec["status"], error_kind=rec.get("error_kind"), error=rec.get("error"),
                    wall_time_s=rec.get("wall_time_s"), resumed=resumed, host=rec.get("host"),
@@ -679,7 +681,7 @@ class _Table:
         if not force and now - self._last_write < _RESULTS_EVERY_S:
             return
         self._last_write = now
-        from .analysis import to_jsonable
+        from ..results.analysis import to_jsonable
         cols = self.columns()
         rows = self.as_rows()
         buf = io.StringIO()
@@ -858,14 +860,14 @@ def _prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = Fa
 
 
 def _marker_text(sweep_name: str) -> str:
-    from .runfolder import marker_text
+    from ..results.runfolder import marker_text
     return marker_text(sweep=sweep_name)
 
 
 def _read_marker(out: Path) -> Optional[Dict[str, Any]]:
     """The batch marker's content when it is one of ours: the run marker's rule (runfolder.read_marker), or the
     {"format": 1} marker earlier versions wrote; None for anything else (an empty file, a link, foreign JSON)."""
-    from .runfolder import PACKAGE, read_marker_doc
+    from ..results.runfolder import PACKAGE, read_marker_doc
     doc = read_marker_doc(out / MARKER)
     if doc is None:
         return None
@@ -911,7 +913,7 @@ def _is_case_id(name: str) -> bool:
 
 def _is_case_folder(folder: Path) -> bool:
     """A DIR/cases/<id> folder as run_case leaves it: a run folder's files and batch_case.json, nothing else."""
-    from .runfolder import FIGURE_FILES, FIGURES, RUN_FILES
+    from ..results.runfolder import FIGURE_FILES, FIGURES, RUN_FILES
 
     if not _is_case_id(folder.name) or folder.is_symlink() or not folder.is_dir():
         return False
@@ -1037,7 +1039,7 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         import concurrent.futures.process  # noqa: F401
         import multiprocessing  # noqa: F401
 
-        from . import analysis  # noqa: F401  (numpy)
+        from ..results import analysis  # noqa: F401  (numpy)
     # The first PRESCAN distinct cases are resolved now: a sweep that small is summed up exactly
     # before it starts (as many complete, as many to run); a larger one goes on lazily.
     ucases = list(itertools.islice(cases, PRESCAN + 1))
@@ -1310,10 +1312,6 @@ def cli_main(args: argparse.Namespace) -> int:
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
     """`python -m hapamp_sim.batch`: the same as `hapamp batch` (the CLI's parser and error handling)."""
-    from .cli import main as hapamp_main
+    from ..cli import main as hapamp_main
     return hapamp_main(["batch", *(sys.argv[1:] if argv is None else argv)])
 
-
-if __name__ == "__main__":  # pragma: no cover
-    from hapamp_sim.batch import main as _main  # the module itself, not __main__, so workers unpickle its names
-    sys.exit(_main())

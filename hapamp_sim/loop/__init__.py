@@ -1,0 +1,1 @@
+"""The closed loop: jit support, the loop and its log layout, the compiled path."""

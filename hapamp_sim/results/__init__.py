@@ -1,0 +1,1 @@
+"""Results: the signals container, analysis, report and figures, the run folder."""
