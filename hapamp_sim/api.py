@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-from .loop import simulate
+from .loop import ENGINES, simulate
 from .results.signals import Signals
 
 
@@ -59,9 +59,6 @@ def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult, engin
         "engine": engine,
     }
     return Signals(res.t, data, units, descriptions=desc, meta=meta, copy=False)
-
-
-ENGINES = ("auto", "compiled", "reference")
 
 
 def resolve_engine(engine: str = "auto") -> str:

@@ -23,6 +23,7 @@ import pytest
 
 from conftest import PAPER, REPO
 from hapamp_sim import batch
+from hapamp_sim.batch import executors
 from hapamp_sim.config.sweep import case_id, expand, load_sweep
 
 BASE = PAPER / "sbc_surface1.yaml"
@@ -472,7 +473,7 @@ def test_sweep_on_a_loopback_dask_cluster(tmp_path):
 
 def test_unreachable_scheduler_exits_2(tmp_path, capsys, monkeypatch):
     pytest.importorskip("distributed", reason="the [dask] extra (dask[distributed]) is not installed")
-    monkeypatch.setattr(batch, "CONNECT_TIMEOUT_S", 2.0)
+    monkeypatch.setattr(executors, "CONNECT_TIMEOUT_S", 2.0)
     import socket
     s = socket.socket()
     s.bind(("127.0.0.1", 0))

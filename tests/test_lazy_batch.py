@@ -9,6 +9,7 @@ import pytest
 
 from conftest import PAPER
 from hapamp_sim import batch, cli
+from hapamp_sim.batch import case, executors, run
 
 GRID = "base: {base}\nset: {{duration: 4.0, analysis.settle_time: 1.0, surface.wavelength: 5.0e-3}}\ngrid: {{seed: [{seeds}]}}\n"
 SEEDS = list(range(20)) + [0, 1, 2, 3]  # 24 grid cases, 20 distinct: the 4 duplicates come last
@@ -21,18 +22,18 @@ def sweep(tmp_path):
 
 
 def test_an_interrupted_lazy_batch_writes_the_counts_it_reports(tmp_path, monkeypatch):
-    monkeypatch.setattr(batch, "PRESCAN", 4)
+    monkeypatch.setattr(run, "PRESCAN", 4)
     taken = []
 
     def run_some(tasks, workers, runner, done):
         """Fail 6 cases without running them, then a Ctrl-C."""
         for task in tasks:
             taken.append(task.case_id)
-            done(task, batch._record(task.case_id, "failed", error_kind="error", error="x", host=None, pid=None))
+            done(task, case._record(task.case_id, "failed", error_kind="error", error="x", host=None, pid=None))
             if len(taken) == 6:
                 raise KeyboardInterrupt
 
-    monkeypatch.setattr(batch, "_run_local", run_some)
+    monkeypatch.setattr(run, "_run_local", run_some)
     err = io.StringIO()
     out = tmp_path / "out"
     with pytest.raises(KeyboardInterrupt):
@@ -48,7 +49,7 @@ def test_a_dry_run_counts_a_small_sweep_without_its_duplicates(tmp_path, capsys,
     assert cli.main(["batch", str(sweep(tmp_path)), "--dry-run"]) == 0
     head = capsys.readouterr().out.splitlines()[0]
     assert head.startswith("sweep lazy: 20 case(s) from "), head
-    monkeypatch.setattr(batch, "PRESCAN", 4)
+    monkeypatch.setattr(run, "PRESCAN", 4)
     assert cli.main(["batch", str(sweep(tmp_path)), "--dry-run"]) == 0
     head = capsys.readouterr().out.splitlines()[0]
     assert head.startswith("sweep lazy: 24 case(s) (duplicates not yet known) from "), head
@@ -68,9 +69,9 @@ def test_the_dask_path_submits_a_bounded_window(monkeypatch):
         ahead.append(len(pulled) - len(ahead) - 1)  # submitted but not yet reported
 
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None) as client:
-        batch._run_dask(tasks(), client, "inproc", _ok_runner, done, lambda text: None)
+        executors._run_dask(tasks(), client, "inproc", _ok_runner, done, lambda text: None)
     assert len(ahead) == 40 and max(ahead) <= batch.DASK_WINDOW, ahead
 
 
 def _ok_runner(task):
-    return batch._record(task.case_id, "ok")
+    return case._record(task.case_id, "ok")

@@ -11,6 +11,7 @@ from pathlib import Path
 
 from conftest import PAPER, REPO
 from hapamp_sim import batch
+from hapamp_sim.batch import case, run
 from hapamp_sim.config import sweep
 
 BASE = PAPER / "sbc_surface1.yaml"
@@ -71,7 +72,7 @@ def fake_runner(task):
     (folder / "summary.json").write_text(json.dumps({"kp": task.scenario["controller.kp"]}) + "\n")
     with open(Path(task.out_dir).parent / "ran.log", "a") as f:
         f.write(task.case_id + "\n")
-    return batch._record(task.case_id, "ok", wall_time_s=0.0, summary={"kp": task.scenario["controller.kp"]})
+    return case._record(task.case_id, "ok", wall_time_s=0.0, summary={"kp": task.scenario["controller.kp"]})
 
 
 LAZY = """\
@@ -83,7 +84,7 @@ cases:
 
 
 def test_lazy_batch_records_every_case_once_and_resumes(tmp_path, monkeypatch):
-    monkeypatch.setattr(batch, "PRESCAN", 1)  # everything after the first distinct case is resolved lazily
+    monkeypatch.setattr(run, "PRESCAN", 1)  # everything after the first distinct case is resolved lazily
     p = write_sweep(tmp_path, LAZY)
     out = tmp_path / "out"
     err = __import__("io").StringIO()

@@ -1,0 +1,170 @@
+"""One case: run it in a worker (its run folder written to DIR/.staging, renamed into DIR/cases/<id> when
+complete) and its record (what the parent's results table and DIR/failed/<id>.json are made of).
+
+The functions a process pool runs (run_case, _worker_init) are module-level, so the workers unpickle them.
+This module is light to import; run_case imports the physics in the worker.
+"""
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import signal
+import socket
+import sys
+import threading
+import time
+import traceback
+import warnings
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Dict
+
+from ..errors import ScenarioError, SimulationDiverged, SimulationError
+from ..config.scenario import Scenario
+from ..config.sweep import Case, Sweep
+from .folder import CASE_META, CASES, STAGING
+
+
+@dataclass(frozen=True)
+class CaseTask:
+    """What a worker needs to run one case (picklable, small)."""
+
+    case_id: str
+    scenario: Scenario
+    out_dir: str  # absolute DIR
+    engine: str = "auto"
+
+
+# One case at a time per process: a Dask worker with several threads would otherwise draw figures
+# (matplotlib) from several threads at once.
+_RUN_LOCK = threading.Lock()
+
+
+def _one_line(text: Any) -> str:
+    return " ".join(str(text).split())
+
+
+def _error_kind(exc: BaseException) -> str:
+    if isinstance(exc, SimulationDiverged):
+        return "diverged"
+    if isinstance(exc, SimulationError):
+        return "simulation"
+    if isinstance(exc, ScenarioError):
+        return "invalid"
+    return "error"
+
+
+def _record(task_id: str, status: str, **kw) -> Dict[str, Any]:
+    rec = {"case": task_id, "status": status, "error_kind": None, "error": None, "traceback": None,
+           "wall_time_s": None, "host": socket.gethostname(), "pid": os.getpid(), "summary": None}
+    rec.update(kw)
+    return rec
+
+
+def _package_version() -> str:
+    from .. import __version__
+    return __version__
+
+
+def run_case(task: CaseTask) -> Dict[str, Any]:
+    """Run one case and write DIR/cases/<id>/ atomically; never raises for a case that fails.
+
+    Returns a record: case, status ("ok" | "failed"), error_kind, error (one line),
+    traceback, wall_time_s, host, pid, hapamp_version and summary (the summary.json
+    content) when ok. The run folder is written to DIR/.staging first and renamed
+    into DIR/cases/ when complete.
+    """
+    t0 = time.perf_counter()
+    started = time.time()
+    out = Path(task.out_dir)
+    final = out / CASES / task.case_id
+    version = _package_version()
+    if (final / "summary.json").is_file():
+        return _record(task.case_id, "ok", already=True, hapamp_version=version,
+                       summary=json.loads((final / "summary.json").read_text()))
+    staged = out / STAGING / f"{task.case_id}.{socket.gethostname()}.{os.getpid()}.{threading.get_ident()}"
+    try:
+        from .. import api  # the physics: imported in the worker only
+        with _RUN_LOCK:
+            staged.parent.mkdir(parents=True, exist_ok=True)
+            if staged.exists():
+                shutil.rmtree(staged, ignore_errors=True)
+            res, said = _run_noting_mujoco(api, task, staged)  # the same folder as `hapamp run`
+        wall = time.perf_counter() - t0
+        meta = {"case": task.case_id, "wall_time_s": wall, "host": socket.gethostname(), "pid": os.getpid(),
+                "started": _iso(started), "finished": _iso(time.time()), "engine": res.summary.get("engine"),
+                "hapamp_version": version, "warnings": said}
+        (staged / CASE_META).write_text(json.dumps(meta, indent=2) + "\n")
+        final.parent.mkdir(parents=True, exist_ok=True)
+        try:
+            os.rename(staged, final)
+        except OSError:
+            if not (final / "summary.json").is_file():  # not a concurrent duplicate: a real failure
+                raise
+            shutil.rmtree(staged, ignore_errors=True)
+        from ..results.analysis import to_jsonable
+        return _record(task.case_id, "ok", wall_time_s=wall, hapamp_version=version, warnings=said,
+                       summary=to_jsonable(res.summary))
+    except Exception as e:  # noqa: BLE001 - every failure of a case is recorded, the batch goes on
+        shutil.rmtree(staged, ignore_errors=True)
+        return _record(task.case_id, "failed", error_kind=_error_kind(e), error=_one_line(f"{type(e).__name__}: {e}"),
+                       traceback=traceback.format_exc(), wall_time_s=time.perf_counter() - t0,
+                       hapamp_version=version)
+
+
+def _run_noting_mujoco(api, task: CaseTask, staged: Path):
+    """api.run, with the MujocoWarning of a case that completed despite a MuJoCo warning kept (one line each)
+    for batch_case.json and the parent's one-line note, instead of Python's `sys:1: MujocoWarning` in the
+    worker's stderr; other warnings are shown as usual."""
+    from ..loop.mjlog import MujocoWarning
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        res = api.run(task.scenario, out=staged, engine=task.engine)
+    said = []
+    for w in caught:
+        if issubclass(w.category, MujocoWarning):
+            said.append(_one_line(w.message))
+        else:
+            warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
+    return res, said
+
+
+def _iso(t: float) -> str:
+    return time.strftime("%Y-%m-%dT%H:%M:%S%z", time.localtime(t))
+
+
+def _worker_init(parent_pid: int) -> None:
+    """Local pool workers: leave Ctrl-C to the parent, die with it, and load the physics up front."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if sys.platform.startswith("linux"):
+        try:  # PR_SET_PDEATHSIG: SIGTERM when the parent dies, even by SIGKILL
+            import ctypes
+            ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGTERM)
+        except Exception:  # noqa: BLE001
+            pass
+    if os.getppid() != parent_pid:  # the parent died before prctl took effect
+        os._exit(1)
+    try:  # warm up; a failure here shows in the first case's own record instead
+        from .. import api  # noqa: F401
+        from ..loop import fastloop  # noqa: F401
+        from ..results import report  # noqa: F401
+    except Exception:  # noqa: BLE001
+        pass
+
+
+def _resumed_record(folder: Path) -> Dict[str, Any]:
+    summary = json.loads((folder / "summary.json").read_text())
+    meta: Dict[str, Any] = {}
+    try:
+        meta = json.loads((folder / CASE_META).read_text())
+    except (OSError, ValueError):
+        pass
+    return _record(folder.name, "ok", wall_time_s=meta.get("wall_time_s"), host=meta.get("host"), summary=summary)
+
+
+def _failed_doc(case: Case, rec: Dict[str, Any], sweep: Sweep) -> Dict[str, Any]:
+    return {"case": case.id, "sweep": sweep.file, "origin": case.origin, "overrides": case.overrides,
+            "error_kind": rec.get("error_kind"), "error": rec.get("error"), "traceback": rec.get("traceback"),
+            "host": rec.get("host"), "pid": rec.get("pid"), "time": _iso(time.time())}

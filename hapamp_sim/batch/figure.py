@@ -1,0 +1,153 @@
+"""DIR/sweep.png: each summary metric (METRICS) against each swept key (matplotlib, imported when drawn)."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+from typing import Any, Dict, List, Optional, Sequence
+
+from ..results.runfolder import write_atomic as _write_atomic
+
+#: (summary key, axis label) drawn in sweep.png, one row of panels each.
+METRICS = (
+    ("position_scale_realized", "position scale |X_m|/|X_r|"),
+    ("force_scale_realized", "force scale |F_m|/|F_r|"),
+    ("force_phase_deg", "force phase (deg)"),
+    ("master.position.peak_frequency_hz", "master x peak (Hz)"),
+    ("position_tracking_rms", "x tracking rms (m)"),
+    ("force_tracking_rms", "f tracking rms (N)"),
+    ("contact_lost_fraction", "contact lost fraction"),
+)
+#: Dashed reference drawn with a metric: the summary key of its target.
+_TARGETS = {"position_scale_realized": "position_scale_target", "force_scale_realized": "force_scale_target",
+            "master.position.peak_frequency_hz": "surface_frequency_hz"}
+
+
+def _is_number(v: Any) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path, title: str = "") -> Optional[Path]:
+    """Each summary metric (METRICS, rows of panels) against each swept key (columns), written to path.
+
+    A column's points that share the values of the other swept keys are joined by a line (one
+    line per combination, legend when there are few). Failed cases are red crosses on the x
+    axis. Numeric keys spanning a factor of 50 or more get a log axis; others (choices,
+    booleans) are categorical. Returns None when there is no swept key.
+    """
+    if not swept_keys:
+        return None
+    swept_keys = _independent_keys(rows, swept_keys)
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    ok = [r for r in rows if r.get("status") == "ok"]
+    bad = [r for r in rows if r.get("status") == "failed"]
+    # contact_lost_fraction only where contact was lost at all (it is 0 in a healthy sweep)
+    metrics = [(m, label) for m, label in METRICS
+               if any(_is_number(r.get(m)) and (m != "contact_lost_fraction" or r.get(m)) for r in ok)]
+    metrics = metrics or list(METRICS[:1])
+    nr, nc = len(metrics), len(swept_keys)
+    fig = Figure(figsize=(3.6 * nc + 0.9, 2.0 * nr + 1.0), dpi=100)
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(nr, nc, squeeze=False, sharex="col")
+    for j, key in enumerate(swept_keys):
+        values = [r.get(key) for r in rows]
+        numeric = all(_is_number(v) for v in values if v is not None) and any(v is not None for v in values)
+        if numeric:
+            xs_all = [float(v) for v in values if v is not None]
+            log = min(xs_all) > 0 and max(xs_all) / min(xs_all) >= 50
+            cats = None
+        else:
+            cats = []
+            for v in values:
+                if str(v) not in cats:
+                    cats.append(str(v))
+            log = False
+
+        def xpos(v):
+            if v is None:
+                return None
+            return float(v) if cats is None else float(cats.index(str(v)))
+
+        # Lines join the points that share the values of the other swept keys (those that vary).
+        others = [k for k in swept_keys if k != key and len({str(_fmt(r.get(k))) for r in ok}) > 1]
+        groups: Dict[tuple, List[Dict[str, Any]]] = {}
+        for r in ok:
+            groups.setdefault(tuple(str(_fmt(r.get(k))) for k in others), []).append(r)
+        legend = 1 < len(groups) <= 6
+        leaves = [k.rsplit(".", 1)[-1] for k in others]
+        short = [leaf if leaves.count(leaf) == 1 else k for k, leaf in zip(others, leaves)]
+        for i, (metric, label) in enumerate(metrics):
+            ax = axes[i][j]
+            for g, (gkey, grows) in enumerate(groups.items()):
+                pts = sorted((xpos(r.get(key)), r.get(metric)) for r in grows
+                             if xpos(r.get(key)) is not None and _is_number(r.get(metric))
+                             and math.isfinite(r.get(metric)))
+                if not pts:
+                    continue
+                name = ", ".join(f"{k}={v}" for k, v in zip(short, gkey)) if others else None
+                ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color=_COLORS[g % len(_COLORS)], ms=4, lw=1.2,
+                        label=name if (legend and i == 0) else None)
+                tkey = _TARGETS.get(metric)
+                if tkey:
+                    tp = sorted((xpos(r.get(key)), r.get(tkey)) for r in grows
+                                if xpos(r.get(key)) is not None and _is_number(r.get(tkey))
+                                and math.isfinite(r.get(tkey)))
+                    if tp:
+                        ax.plot([p[0] for p in tp], [p[1] for p in tp], "--", color=_COLORS[g % len(_COLORS)],
+                                lw=0.8, alpha=0.6)
+            fx = [xpos(r.get(key)) for r in bad if xpos(r.get(key)) is not None]
+            if fx:
+                ax.plot(fx, [0.0] * len(fx), "x", color="red", ms=7, mew=1.5, transform=ax.get_xaxis_transform(),
+                        clip_on=False, label="failed" if i == 0 else None)
+            if log:
+                ax.set_xscale("log")
+            elif cats is None:
+                ax.ticklabel_format(axis="x", useOffset=False)
+            ax.ticklabel_format(axis="y", useOffset=False)
+            if cats is not None:
+                ax.set_xticks(range(len(cats)))
+                ax.set_xticklabels(cats, rotation=20 if max(len(c) for c in cats) > 6 else 0)
+                ax.set_xlim(-0.5, len(cats) - 0.5)
+            lo, hi = ax.get_ylim()
+            floor = 0.01 * max(abs(lo), abs(hi))  # a flat metric reads flat, not as a trend in the 5th digit
+            if not log and hi - lo < floor:
+                mid = 0.5 * (lo + hi)
+                ax.set_ylim(mid - floor / 2, mid + floor / 2)
+            if j == 0:
+                ax.set_ylabel(label, fontsize=8)
+            if i == nr - 1:
+                ax.set_xlabel(key)
+            ax.tick_params(labelsize=7)
+            ax.grid(True, alpha=0.3)
+        handles, labels = axes[0][j].get_legend_handles_labels()
+        if labels:
+            axes[0][j].legend(fontsize=6, loc="best", framealpha=0.6)
+    fig.suptitle((title or "sweep") + "   (dashed: target; red x: failed case)", fontsize=10)
+    fig.subplots_adjust(left=0.09 if nc > 1 else 0.2, right=0.98, bottom=0.9 / (2.0 * nr + 1.0),
+                        top=1 - 0.45 / (2.0 * nr + 1.0), wspace=0.3, hspace=0.15)
+    path = Path(path)
+    _write_atomic(path, lambda tmp: fig.savefig(tmp, format="png"))
+    return path
+
+
+def _independent_keys(rows: Sequence[Dict[str, Any]], keys: Sequence[str]) -> List[str]:
+    """keys without those that move one-to-one with an earlier one (paired values: one column each pair)."""
+    kept: List[str] = []
+    for k in keys:
+        vk = [str(_fmt(r.get(k))) for r in rows]
+        for j in kept:
+            vj = [str(_fmt(r.get(j))) for r in rows]
+            pairs = set(zip(vj, vk))
+            if len(pairs) == len(set(vj)) == len(set(vk)):
+                break
+        else:
+            kept.append(k)
+    return kept
+
+
+_COLORS = ("C0", "C1", "C2", "C4", "C5", "C6", "C8", "C9", "C7")  # no red: red crosses are failed cases
+
+
+def _fmt(v: Any) -> Any:
+    return f"{v:.6g}" if isinstance(v, float) else v

@@ -1,0 +1,54 @@
+"""How a command ends: its exit status and one-line error (shared by `hapamp` and `python -m hapamp_sim.batch`).
+
+Exit status: 0 ok; 2 bad input (ScenarioError, UsageError, argparse's usage errors); 1 any other HapampError
+(a run that failed); 130 SIGINT (Ctrl-C), 143 SIGTERM (hapamp_sim.interrupts). Light: stdlib only.
+"""
+from __future__ import annotations
+
+import argparse
+import sys
+import warnings
+from typing import Optional, Sequence
+
+from .errors import HapampError, ScenarioError
+
+
+class UsageError(Exception):
+    """Bad command-line input that is not a scenario key (a path, a folder): exit 2."""
+
+
+def one_line(text) -> str:
+    return " ".join(str(text).split())
+
+
+def main(parser: argparse.ArgumentParser, argv: Optional[Sequence[str]] = None) -> int:
+    """Parse argv with `parser` and run the chosen command (args.func(args)); returns the exit status.
+
+    Errors a user can cause are one line on stderr, no traceback; SIGINT and SIGTERM stop cleanly."""
+    try:
+        args = parser.parse_args(list(argv) if argv is not None else None)
+    except SystemExit as e:  # usage errors (2), --help / --version (0)
+        return e.code if isinstance(e.code, int) else (0 if e.code is None else 2)
+    from . import interrupts
+
+    # A warning (e.g. MuJoCo's, outside the error path of a run) is one line too.
+    formatwarning = warnings.formatwarning
+    warnings.formatwarning = lambda message, category, *a, **k: f"warning: {one_line(message)}\n"
+    try:
+        with interrupts.handled():  # SIGINT and SIGTERM: the same clean stop (finally blocks run)
+            return args.func(args)
+    except ScenarioError as e:
+        print(f"error: {one_line(e)}", file=sys.stderr)
+        return 2
+    except UsageError as e:
+        print(f"error: {one_line(e)}", file=sys.stderr)
+        return 2
+    except HapampError as e:
+        print(f"error: {one_line(e)}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt as e:  # 130 for SIGINT (Ctrl-C), 143 for SIGTERM
+        if not getattr(e, "reported", False):
+            print(f"interrupted ({getattr(e, 'name', 'SIGINT')})", file=sys.stderr)
+        return getattr(e, "exit_code", 130)
+    finally:
+        warnings.formatwarning = formatwarning
