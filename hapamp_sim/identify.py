@@ -45,7 +45,7 @@ from .blocks.actuators import amplifier_input
 from .loop.jit import jitable, physics_step
 from .errors import SimulationError
 from .config.schema import KEY_BY_PATH
-from .config.scenario import _check_bounds
+from .config.yamlio import check_bounds
 from .blocks.sensors import encoder_count
 
 SETTLE = 0.15  # s of each segment left out (the position loop's transient)
@@ -338,7 +338,7 @@ def analyse(cp, period: float, prog: Program, counts_m, counts_r, iref_m, iref_r
         try:
             if not (math.isfinite(value) and math.isfinite(sigma)):
                 raise ValueError(f"not finite ({value!r} +- {sigma!r})")
-            _check_bounds(KEY_BY_PATH[key], max(value, 0.0))
+            check_bounds(KEY_BY_PATH[key], max(value, 0.0))
         except ValueError as e:
             raise IdentificationError(f"{key}: identified value unusable: {e}") from None
     return out

@@ -13,7 +13,7 @@ import pytest
 
 from conftest import PAPER, REPO
 from hapamp_sim import cli
-from hapamp_sim.config import scenario
+from hapamp_sim.config import scenario, yamlio
 from hapamp_sim.config.scenario import load_scenario
 
 SBC = PAPER / "sbc_surface1.yaml"
@@ -53,30 +53,30 @@ def test_a_file_over_the_size_cap_is_refused_before_it_is_read(tmp_path, capsys)
     p = tmp_path / "big.yaml"
     with open(p, "w") as f:  # 10 MB, a 5-million-element list under an unknown key
         f.write("name: x\nbogus:\n")
-        f.write("- 1\n" * (scenario.MAX_FILE_BYTES // 4 + 10))
-    one_error(capsys, ["validate", p], str(p), "too large", str(scenario.MAX_FILE_BYTES))
+        f.write("- 1\n" * (yamlio.MAX_FILE_BYTES // 4 + 10))
+    one_error(capsys, ["validate", p], str(p), "too large", str(yamlio.MAX_FILE_BYTES))
 
 
 def test_a_long_list_under_the_cap_stops_at_the_node_limit(tmp_path, capsys, monkeypatch):
     # 1 MiB holds fewer than MAX_NODES values ('1, ' is 3 bytes): the file cap binds first, so the
     # backstop is checked at a lowered limit.
-    assert scenario.MAX_FILE_BYTES / 3 < scenario.MAX_NODES
-    monkeypatch.setattr(scenario, "MAX_NODES", 1000)
+    assert yamlio.MAX_FILE_BYTES / 3 < yamlio.MAX_NODES
+    monkeypatch.setattr(yamlio, "MAX_NODES", 1000)
     p = tmp_path / "long.yaml"
-    p.write_text("bogus: [" + "1, " * (scenario.MAX_NODES + 10) + "]\n")
-    assert p.stat().st_size < scenario.MAX_FILE_BYTES
-    one_error(capsys, ["validate", p], str(p), f"more than {scenario.MAX_NODES} YAML values", "line 1")
+    p.write_text("bogus: [" + "1, " * (yamlio.MAX_NODES + 10) + "]\n")
+    assert p.stat().st_size < yamlio.MAX_FILE_BYTES
+    one_error(capsys, ["validate", p], str(p), f"more than {yamlio.MAX_NODES} YAML values", "line 1")
 
 
 def test_an_unknown_key_is_named_before_its_value_is_built(tmp_path, capsys, monkeypatch):
     p = tmp_path / "s.yaml"
     p.write_text(scenario_text() + "bogus: [" + "[1, 2], " * 1000 + "]\n")
     built = []
-    real = scenario.YamlLoader.construct_object
-    monkeypatch.setattr(scenario.YamlLoader, "construct_object",
+    real = yamlio.YamlLoader.construct_object
+    monkeypatch.setattr(yamlio.YamlLoader, "construct_object",
                         lambda self, node, deep=False: built.append(node) or real(self, node, deep))
     one_error(capsys, ["validate", p], str(p), "bogus: unknown key")
-    assert not any(isinstance(n, scenario.yaml.SequenceNode) for n in built)
+    assert not any(isinstance(n, yamlio.yaml.SequenceNode) for n in built)
 
 
 @pytest.mark.parametrize("text", ["bad: " + "[" * 2000 + "]" * 2000, "bad:\n" + "".join(
@@ -84,7 +84,7 @@ def test_an_unknown_key_is_named_before_its_value_is_built(tmp_path, capsys, mon
 def test_deep_nesting_stops_at_the_depth_limit(tmp_path, capsys, text):
     p = tmp_path / "deep.yaml"
     p.write_text("name: x\n" + text + "\n")
-    one_error(capsys, ["validate", p], str(p), f"nested deeper than {scenario.MAX_DEPTH} levels", "at line ")
+    one_error(capsys, ["validate", p], str(p), f"nested deeper than {yamlio.MAX_DEPTH} levels", "at line ")
 
 
 @pytest.mark.parametrize("char", ["\x00", "\x07", "\x1b", "\x7f", "\ufffe"])
@@ -125,7 +125,7 @@ def test_huge_integers_are_exit_2_for_float_and_int_keys(tmp_path, capsys):
 def test_set_values_meet_the_same_limits(capsys):
     one_error(capsys, ["validate", SBC, "--set", "description=" + "[" * 100 + "]" * 100], "description",
               "nested deeper")
-    one_error(capsys, ["validate", SBC, "--set", "description=" + "x" * (scenario.MAX_FILE_BYTES + 1)],
+    one_error(capsys, ["validate", SBC, "--set", "description=" + "x" * (yamlio.MAX_FILE_BYTES + 1)],
               "description", "too large")
 
 

@@ -49,8 +49,9 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 import yaml
 
 from ..errors import ScenarioError
-from .scenario import (Scenario, _check_bounds, _coerce, _describe, _hint, _read_file, _yaml_problem,
-                       read_mapping_node)
+from .scenario import Scenario
+from .yamlio import (check_bounds, coerce, describe_value, did_you_mean, read_file, read_mapping_node,
+                     yaml_problem)
 from .schema import KEY_BY_PATH, SECTIONS
 
 __all__ = ["Sweep", "Case", "load_sweep", "expand", "iter_cases", "case_id", "SWEEP_KEYS", "ID_LENGTH"]
@@ -147,7 +148,7 @@ def _read_sweep_yaml(path: Path) -> Tuple[str, Dict[str, Any]]:
         _check_no_repeats(file, loader, node, "")
         data = loader.construct_document(node)
     except yaml.YAMLError as e:
-        raise ScenarioError(file, None, _yaml_problem(e)) from None
+        raise ScenarioError(file, None, yaml_problem(e)) from None
     finally:
         loader.dispose()
     return text, data
@@ -188,9 +189,9 @@ def _check_value(file: str, label: str, path: str, value: Any) -> None:
         raise ScenarioError(file, label, "no value (null)" + ("" if key.required else
                                                                f"; leave it out for the default {key.default!r}"))
     try:
-        v = _coerce(key, value)
+        v = coerce(key, value)
         if key.type in ("float", "int"):
-            _check_bounds(key, v)
+            check_bounds(key, v)
     except ValueError as e:
         raise ScenarioError(file, label, str(e)) from None
 
@@ -204,10 +205,10 @@ def _flatten(file: str, label: str, obj: Any, out: Optional[Overrides] = None, p
     if obj is None:
         return out
     if not isinstance(obj, Mapping):
-        raise ScenarioError(file, label, f"expected a mapping of scenario keys, got {_describe(obj)}")
+        raise ScenarioError(file, label, f"expected a mapping of scenario keys, got {describe_value(obj)}")
     for k, v in obj.items():
         if not isinstance(k, str):
-            raise ScenarioError(file, label, f"keys must be names, got {_describe(k)}")
+            raise ScenarioError(file, label, f"keys must be names, got {describe_value(k)}")
         path = f"{prefix}{k}"
         where = f"{label}.{path}"
         if path in KEY_BY_PATH:
@@ -219,10 +220,10 @@ def _flatten(file: str, label: str, obj: Any, out: Optional[Overrides] = None, p
             if v is None:
                 continue
             if not isinstance(v, Mapping):
-                raise ScenarioError(file, where, f"is a section and needs a mapping of keys, got {_describe(v)}")
+                raise ScenarioError(file, where, f"is a section and needs a mapping of keys, got {describe_value(v)}")
             _flatten(file, label, v, out, f"{path}.")
         else:
-            raise ScenarioError(file, where, "unknown scenario key" + _hint(path))
+            raise ScenarioError(file, where, "unknown scenario key" + did_you_mean(path))
     return out
 
 
@@ -232,7 +233,7 @@ def _grid_axes(file: str, grid: Any, set_keys: Mapping[str, Any]) -> List[Tuple[
         return []
     if not isinstance(grid, Mapping):
         raise ScenarioError(file, "grid",
-                            f"expected a mapping of dotted keys to lists of values, got {_describe(grid)}")
+                            f"expected a mapping of dotted keys to lists of values, got {describe_value(grid)}")
     axes: List[Tuple[str, Tuple[Overrides, ...]]] = []
     owner: Dict[str, str] = {}
 
@@ -240,7 +241,7 @@ def _grid_axes(file: str, grid: Any, set_keys: Mapping[str, Any]) -> List[Tuple[
         where = f"grid.{path}"
         if path in KEY_BY_PATH:
             if not isinstance(value, list):
-                raise ScenarioError(file, where, f"expected a list of values, got {_describe(value)}")
+                raise ScenarioError(file, where, f"expected a list of values, got {describe_value(value)}")
             if not value:
                 raise ScenarioError(file, where, "expected a non-empty list of values")
             choices = []
@@ -252,17 +253,17 @@ def _grid_axes(file: str, grid: Any, set_keys: Mapping[str, Any]) -> List[Tuple[
             if isinstance(value, Mapping):  # nested form: each child is an axis of its own
                 for k, v in value.items():
                     if not isinstance(k, str):
-                        raise ScenarioError(file, where, f"keys must be names, got {_describe(k)}")
+                        raise ScenarioError(file, where, f"keys must be names, got {describe_value(k)}")
                     add(f"{path}.{k}", v)
                 return
             if not isinstance(value, list) or not value:
                 raise ScenarioError(file, where, "a section in grid needs a mapping of keys to lists, or a non-empty "
-                                                 f"list of mappings (paired values), got {_describe(value)}")
+                                                 f"list of mappings (paired values), got {describe_value(value)}")
             choices = []
             for i, item in enumerate(value):
                 if not isinstance(item, Mapping) or not item:
                     raise ScenarioError(file, f"{where}[{i}]", f"expected a mapping of {path} keys, got "
-                                                               f"{_describe(item)}")
+                                                               f"{describe_value(item)}")
                 choices.append(_flatten(file, f"{where}[{i}]", item, prefix=f"{path}."))
             keys = []
             for ch in choices:
@@ -273,7 +274,7 @@ def _grid_axes(file: str, grid: Any, set_keys: Mapping[str, Any]) -> List[Tuple[
                     raise ScenarioError(file, f"{where}[{i}]", f"paired values must give the same keys in every entry; "
                                                                f"missing {', '.join(missing)}")
         else:
-            raise ScenarioError(file, where, "unknown scenario key" + _hint(path))
+            raise ScenarioError(file, where, "unknown scenario key" + did_you_mean(path))
         for k in keys:
             if k in owner:
                 raise ScenarioError(file, where, f"{k} is already swept by grid.{owner[k]}")
@@ -285,7 +286,7 @@ def _grid_axes(file: str, grid: Any, set_keys: Mapping[str, Any]) -> List[Tuple[
 
     for k, v in grid.items():
         if not isinstance(k, str):
-            raise ScenarioError(file, "grid", f"keys must be names, got {_describe(k)}")
+            raise ScenarioError(file, "grid", f"keys must be names, got {describe_value(k)}")
         add(k, v)
     return axes
 
@@ -314,7 +315,7 @@ def load_sweep(path: Union[str, Path], overlays=()) -> Sweep:
     if base is None:
         raise ScenarioError(file, "base", "required: the scenario file to start from (relative to this file)")
     if not isinstance(base, str) or not base.strip():
-        raise ScenarioError(file, "base", f"expected a path to a scenario file, got {_describe(base)}")
+        raise ScenarioError(file, "base", f"expected a path to a scenario file, got {describe_value(base)}")
     try:  # a name too long (ENAMETOOLONG) or ~unknown_user raise here, not just a missing file
         base_path = Path(base).expanduser()
         if not base_path.is_absolute():
@@ -331,15 +332,15 @@ def load_sweep(path: Union[str, Path], overlays=()) -> Sweep:
 
     name = data.get("name", path.name[:-5] if path.name.endswith(".yaml") else path.stem)
     if not isinstance(name, str) or not name.strip():
-        raise ScenarioError(file, "name", f"expected a non-empty string, got {_describe(name)}")
+        raise ScenarioError(file, "name", f"expected a non-empty string, got {describe_value(name)}")
     description = data.get("description", "")
     if description is None:
         description = ""
     if not isinstance(description, str):
-        raise ScenarioError(file, "description", f"expected a string, got {_describe(description)}")
+        raise ScenarioError(file, "description", f"expected a string, got {describe_value(description)}")
 
     # The base file: its own keys must be right on their own (named as the base file's errors).
-    base_items = _read_file(base_path)
+    base_items = read_file(base_path)
     for k, (v, where) in base_items.items():
         _check_value(str(base_path), k, k, v)
     for overlay in overlays or ():
@@ -355,12 +356,13 @@ def load_sweep(path: Union[str, Path], overlays=()) -> Sweep:
     cases: List[Overrides] = []
     if cases_raw is not None:
         if not isinstance(cases_raw, list):
-            raise ScenarioError(file, "cases", f"expected a list of mappings of overrides, got {_describe(cases_raw)}")
+            raise ScenarioError(file, "cases",
+                                f"expected a list of mappings of overrides, got {describe_value(cases_raw)}")
         for i, c in enumerate(cases_raw):
             if c is None:
                 c = {}
             if not isinstance(c, Mapping):
-                raise ScenarioError(file, f"cases[{i}]", f"expected a mapping of overrides, got {_describe(c)}")
+                raise ScenarioError(file, f"cases[{i}]", f"expected a mapping of overrides, got {describe_value(c)}")
             cases.append(_flatten(file, f"cases[{i}]", c))
 
     return Sweep(file=file, name=name, description=description, base=base_path, set=set_ov,
@@ -384,7 +386,7 @@ def _invalid_id(base: Path, overrides: Mapping[str, Any]) -> str:
 
 
 def _resolve(sweep: Sweep, overrides: Overrides) -> Scenario:
-    items = dict(sweep._base_items) if sweep._base_items else _read_file(sweep.base)
+    items = dict(sweep._base_items) if sweep._base_items else read_file(sweep.base)
     for k, v in overrides.items():
         items[k] = (v, "")
     return Scenario._build(items, str(sweep.base))
