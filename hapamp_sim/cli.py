@@ -210,13 +210,15 @@ def _cmd_model(args) -> int:
 
 
 def _cmd_compare(args) -> int:
+    from .results.runfolder import is_complete
+
     for d in args.run_dirs:
         p = Path(d)
         if not p.exists():
             raise _UsageError(f"{d}: no such run folder")
         if not p.is_dir():
             raise _UsageError(f"{d}: not a folder")
-        if not (p / "summary.json").is_file():
+        if not is_complete(p):
             raise _UsageError(f"{d}: not a run folder (no summary.json)")
     out = Path(args.out)
     folder = out.parent if str(out.parent) else Path(".")

@@ -224,7 +224,7 @@ def test_compare_refuses_an_unsupported_suffix_and_writes_atomically(tmp_path, c
     fig.write_bytes(b"old figure")
     replaced = []
     real_replace = os.replace
-    monkeypatch.setattr(report.os, "replace", lambda a, b: (replaced.append((Path(a), Path(b))),
+    monkeypatch.setattr(os, "replace", lambda a, b: (replaced.append((Path(a), Path(b))),
                                                             real_replace(a, b)))
     assert cli.main(["compare", str(d1), "--out", str(fig)]) == 0
     (tmp, dst), = replaced

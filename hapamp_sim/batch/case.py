@@ -23,6 +23,7 @@ from typing import Any, Dict
 from ..errors import ScenarioError, SimulationDiverged, SimulationError
 from ..config.scenario import Scenario
 from ..config.sweep import Case, Sweep
+from ..results.runfolder import is_complete, read_summary
 from .folder import CASE_META, CASES, STAGING
 
 
@@ -80,9 +81,8 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
     out = Path(task.out_dir)
     final = out / CASES / task.case_id
     version = _package_version()
-    if (final / "summary.json").is_file():
-        return _record(task.case_id, "ok", already=True, hapamp_version=version,
-                       summary=json.loads((final / "summary.json").read_text()))
+    if is_complete(final):
+        return _record(task.case_id, "ok", already=True, hapamp_version=version, summary=read_summary(final))
     staged = out / STAGING / f"{task.case_id}.{socket.gethostname()}.{os.getpid()}.{threading.get_ident()}"
     try:
         from .. import api  # the physics: imported in the worker only
@@ -100,7 +100,7 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
         try:
             os.rename(staged, final)
         except OSError:
-            if not (final / "summary.json").is_file():  # not a concurrent duplicate: a real failure
+            if not is_complete(final):  # not a concurrent duplicate: a real failure
                 raise
             shutil.rmtree(staged, ignore_errors=True)
         from ..results.analysis import to_jsonable
@@ -155,7 +155,7 @@ def _worker_init(parent_pid: int) -> None:
 
 
 def _resumed_record(folder: Path) -> Dict[str, Any]:
-    summary = json.loads((folder / "summary.json").read_text())
+    summary = read_summary(folder)
     meta: Dict[str, Any] = {}
     try:
         meta = json.loads((folder / CASE_META).read_text())

@@ -21,6 +21,7 @@ from .folder import (CASES, FAILED, MARKER, STAGING, BatchUsageError, _Lock, _cl
                      _prepare_out, _read_marker, _remove_batch)
 from .progress import _Progress
 from .results import BatchResult, _Table
+from ..results.runfolder import is_complete
 from ..results.runfolder import write_atomic as _write_atomic
 
 #: A sweep with more cases warns (one line on stderr) that it is large; its cases are expanded lazily.
@@ -86,7 +87,7 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
     if cases.done and cases.dupes:
         notes.append(cases.dupes_note())
     client = None
-    if scheduler and (not cases.done or any(c.valid and not (out_path / CASES / c.id / "summary.json").is_file()
+    if scheduler and (not cases.done or any(c.valid and not is_complete(out_path / CASES / c.id)
                                             for c in ucases)):
         client = _dask_client(scheduler)  # before anything is written: an unreachable scheduler writes nothing
     try:
@@ -161,7 +162,7 @@ def _dry_run(sw: Sweep, cases: "_Distinct", out: Optional[Path], notes, stream) 
     for c in itertools.chain(first, cases):
         if not c.valid:
             status = "invalid"
-        elif out is not None and (out / CASES / c.id / "summary.json").is_file():
+        elif out is not None and is_complete(out / CASES / c.id):
             status = "done"
         else:
             status = "to run"
@@ -190,7 +191,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
     todo: List[CaseTask] = []
     for c in ucases:
         folder = out / CASES / c.id
-        if c.valid and (folder / "summary.json").is_file():
+        if c.valid and is_complete(folder):
             table.set(c.id, _resumed_record(folder), resumed=True)
             stale = failed_dir / f"{c.id}.json"
             if stale.exists():
@@ -223,7 +224,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
     def _done(rec: Dict[str, Any]) -> None:
         cid = rec["case"]
         case = by_id.pop(cid) if lazy else by_id[cid]
-        if rec["status"] == "ok" and not (out / CASES / cid / "summary.json").is_file():
+        if rec["status"] == "ok" and not is_complete(out / CASES / cid):
             rec = _record(cid, "failed", error_kind="error", host=rec.get("host"), pid=rec.get("pid"),
                           error=f"the worker on {rec.get('host')} reported success but {out / CASES / cid} is not "
                                 "there; with --scheduler, --out must be on a file system shared with the workers")
@@ -253,7 +254,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
             table.add(c)
             by_id[c.id] = c
             folder = out / CASES / c.id
-            if c.valid and (folder / "summary.json").is_file():
+            if c.valid and is_complete(folder):
                 table.set(c.id, _resumed_record(folder), resumed=True)
                 by_id.pop(c.id)
                 resumed += 1

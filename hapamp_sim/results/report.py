@@ -1,6 +1,6 @@
-"""Figures, report.md and the run folder (spec section 5).
+"""Figures, report.md and the files of a run folder (spec section 5; the folder itself: runfolder).
 
-A run folder, written atomically by :func:`write_run`::
+A run folder, its files written here by :func:`write_run` and published by runfolder.publish::
 
     DIR/
       scenario.yaml        the fully resolved scenario (text as given)
@@ -27,20 +27,15 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import shutil
 from pathlib import Path
 from typing import Any, Mapping, Optional, Sequence
 
 import numpy as np
-import yaml
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from . import analysis, runfolder
-from .. import interrupts
 from ..errors import ScenarioError
-from ..config.scenario import yaml_load
 from .signals import Signals
 
 __all__ = [
@@ -59,12 +54,7 @@ _MARGINS = dict(left=0.1, right=0.97, bottom=0.12, top=0.92)
 
 
 # --------------------------------------------------------------------------- small helpers
-def load_yaml_text(text: str) -> dict:
-    """Parse scenario YAML text to a dict, reading 5e-3-style numbers as floats (scenario.yaml_load)."""
-    data = yaml_load(text)
-    if not isinstance(data, dict):
-        raise ValueError("scenario YAML must be a mapping at the top level")
-    return data
+load_yaml_text = runfolder.load_yaml_text  # the run's scenario.yaml read back (numbers as a user means them)
 
 
 def _get(d: Mapping, dotted: str, default: Any = None) -> Any:
@@ -276,33 +266,8 @@ def _why(exc: BaseException) -> str:
 
 
 def _read_run(run_dir) -> tuple:
-    """(signals, scenario dict, summary dict) of a run folder; ScenarioError naming the folder and the file
-    for anything malformed (truncated or foreign signals.npz, a summary that is not a mapping ...)."""
-    run_dir = Path(run_dir)
-    if not run_dir.is_dir():
-        raise ScenarioError(run_dir, None, "not a run folder (it does not exist or is not a directory)")
-    for fname in ("signals.npz", "scenario.yaml", "summary.json"):
-        if not (run_dir / fname).is_file():
-            raise ScenarioError(run_dir, None, f"incomplete run folder: {fname} is missing")
-    try:
-        signals = Signals.from_npz(run_dir / "signals.npz")
-        if not isinstance(signals.meta, Mapping):
-            raise ValueError(f"__meta__ 'meta' is a {type(signals.meta).__name__}, not a mapping")
-        if len(signals.t) < 2:
-            raise ValueError(f"{len(signals.t)} sample(s)")
-    except Exception as exc:  # noqa: BLE001 - truncated zip, bad JSON header, wrong types: all the file's fault
-        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {_why(exc)}") from None
-    try:
-        scenario = load_yaml_text((run_dir / "scenario.yaml").read_text(encoding="utf-8"))
-    except Exception as exc:  # noqa: BLE001 - YAML, encoding, not a mapping
-        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {_why(exc)}") from None
-    try:
-        summary = json.loads((run_dir / "summary.json").read_text(encoding="utf-8"))
-    except Exception as exc:  # noqa: BLE001
-        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {_why(exc)}") from None
-    if not isinstance(summary, dict):
-        raise ScenarioError(run_dir, None, f"summary.json is a {type(summary).__name__}, not a mapping")
-    return signals, scenario, summary
+    """(signals, scenario dict, summary dict) of a run folder (runfolder.read_run)."""
+    return runfolder.read_run(run_dir)
 
 
 def _figure_format(path: Path) -> str:
@@ -492,74 +457,38 @@ def _dump_json(obj, path: Path) -> None:
     path.write_text(json.dumps(analysis.to_jsonable(obj), indent=2, allow_nan=False) + "\n")
 
 
-def _rmtree(path: Path) -> None:
-    if path.exists() or path.is_symlink():
-        shutil.rmtree(path, ignore_errors=True)
-
-
 def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mapping,
               write_mat: bool = False, overwrite: bool = False) -> Path:
     """Write a complete run folder at ``out_dir``, atomically; return its path.
 
-    Everything is written into ``<parent>/.<name>.tmp-<pid>`` first (see
-    hapamp_sim.results.runfolder.staging_path), the marker ``.hapamp-run`` last, and
-    renamed into place only when complete, so ``out_dir`` either does not
-    exist or is complete; on any exception (KeyboardInterrupt included) the
-    temporary folder is removed and the exception re-raised.
+    The files are drawn and formatted here and written into the staging folder that
+    hapamp_sim.results.runfolder.publish then completes (marker last) and renames into
+    place: ``out_dir`` either does not exist or is complete; on any exception
+    (KeyboardInterrupt included) nothing is left behind and the exception re-raised.
 
     If ``out_dir`` exists: with ``overwrite`` and a complete run folder there
-    (its marker, nothing but what a run writes: runfolder.not_a_run) the old
-    folder is renamed away, the new one renamed in and the old one deleted;
-    otherwise FileExistsError, and nothing is touched.
+    (its marker, nothing but what a run writes: runfolder.not_a_run) it is replaced;
+    otherwise FileExistsError, and nothing is touched (checked before drawing and again
+    just before the rename).
 
     Figures are drawn from ``load_yaml_text(scenario_yaml_text)``, i.e. from
     the same resolved scenario that is stored.
     """
     out = Path(out_dir).absolute()
-
-    def check_target():
-        return runfolder.check_target(out, overwrite)
-
-    check_target()
+    runfolder.check_target(out, overwrite)
     scenario_data = load_yaml_text(scenario_yaml_text)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = runfolder.staging_path(out)
-    _rmtree(tmp)
-    try:
-        tmp.mkdir()
+
+    def fill(tmp: Path) -> None:
         (tmp / "scenario.yaml").write_text(scenario_yaml_text)
-        _dump_json(summary, tmp / "summary.json")
+        _dump_json(summary, tmp / runfolder.SUMMARY)
         _dump_json(summary.get("versions") or analysis.versions(), tmp / "versions.json")
         signals.to_npz(tmp / "signals.npz")
         if write_mat:
             signals.to_mat(tmp / "signals.mat")
-        (tmp / "figures").mkdir()
-        figure_position(signals, scenario_data, tmp / "figures" / "position.png")
-        figure_force(signals, scenario_data, tmp / "figures" / "force.png")
-        figure_fft(signals, scenario_data, tmp / "figures" / "fft.png")
+        (tmp / runfolder.FIGURES).mkdir()
+        figure_position(signals, scenario_data, tmp / runfolder.FIGURES / "position.png")
+        figure_force(signals, scenario_data, tmp / runfolder.FIGURES / "force.png")
+        figure_fft(signals, scenario_data, tmp / runfolder.FIGURES / "fft.png")
         write_report_md(tmp, summary, scenario_data)
-        (tmp / runfolder.MARKER).write_text(runfolder.marker_text())  # last: the folder is complete
 
-        with interrupts.deferred():  # a signal waits until the old folder is either back or replaced
-            if check_target():
-                old = runfolder.beside(out, "old")
-                _rmtree(old)
-                os.rename(out, old)
-                why = runfolder.not_a_run(old)
-                if why is not None:  # written to between the check and the rename: put it back, delete nothing
-                    os.rename(old, out)
-                    raise FileExistsError(f"{out}: changed while the run was written ({why}); refusing to "
-                                          "replace it")
-                try:
-                    os.rename(tmp, out)
-                except BaseException:
-                    os.rename(old, out)
-                    raise
-                _rmtree(old)
-            else:
-                os.rename(tmp, out)
-    except BaseException:
-        with interrupts.deferred():  # a second Ctrl-C does not cut the cleanup short
-            _rmtree(tmp)
-        raise
-    return out
+    return runfolder.publish(out, fill, overwrite)

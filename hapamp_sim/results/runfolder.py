@@ -11,6 +11,17 @@ refused, and nothing is deleted.
 Before simulating, :class:`Staging` creates the very temporary folder the
 writer will use (``<parent>/.<name>.tmp-<pid>``): that checks, at once, that
 the parent exists or can be made, is writable and that the name is legal.
+
+The one owner of the run folder on disk (report draws and formats its files):
+
+- writing: :func:`publish` fills the staging folder through the caller's function, writes the
+  marker last, and renames the folder into place (replacing an old run folder only by the rule of
+  :func:`check_target`, checked again just before the rename); :func:`write_atomic` writes one file
+  whole or not at all (results.csv, a figure, an overlay);
+- complete means summary.json: a folder only ever appears at its final name by the rename of a complete
+  staging folder, so one whose summary.json is there is finished (:func:`is_complete`; the batch's resume
+  rule, ``hapamp compare``'s check); :func:`read_summary` reads it;
+- reading back: :func:`read_run` (signals, scenario, summary), every defect a one-line ScenarioError.
 """
 from __future__ import annotations
 
@@ -25,11 +36,12 @@ MARKER = ".hapamp-run"
 PACKAGE = "hapamp-sim"
 FORMAT = 1
 #: Everything a run writes at the top of its folder, and in figures/.
-RUN_FILES = frozenset({MARKER, "scenario.yaml", "summary.json", "versions.json", "signals.npz", "signals.mat",
+SUMMARY = "summary.json"
+RUN_FILES = frozenset({MARKER, "scenario.yaml", SUMMARY, "versions.json", "signals.npz", "signals.mat",
                        "report.md"})
 FIGURES = "figures"
 FIGURE_FILES = frozenset({"position.png", "force.png", "fft.png"})
-REQUIRED = (MARKER, "scenario.yaml", "summary.json", "signals.npz")
+REQUIRED = (MARKER, "scenario.yaml", SUMMARY, "signals.npz")
 
 
 class RunFolderError(Exception):
@@ -255,3 +267,114 @@ class Staging:
                 except OSError:
                     break
             self.made = []
+
+
+def _rmtree(path: Path) -> None:
+    if path.exists() or path.is_symlink():
+        shutil.rmtree(path, ignore_errors=True)
+
+
+def publish(out: Path, fill: Callable[[Path], None], overwrite: bool = False) -> Path:
+    """Write the run folder `out` whole or not at all; return its (absolute) path.
+
+    fill(tmp) writes the run's files into the staging folder ``<parent>/.<name>.tmp-<pid>``
+    (staging_path); the marker is written last, then the folder is renamed into place. An
+    existing `out` is replaced only by check_target's rule (the caller checks it first, before its
+    expensive work; it is checked again here just before the rename), and the old folder, once
+    renamed away, is checked once more: written to meanwhile, it is put back and nothing deleted
+    (FileExistsError). On any exception (KeyboardInterrupt included) the staging folder is removed,
+    signals held, and the exception re-raised."""
+    from ..interrupts import deferred
+
+    out = Path(out).absolute()
+    out.parent.mkdir(parents=True, exist_ok=True)
+    tmp = staging_path(out)
+    _rmtree(tmp)
+    try:
+        tmp.mkdir()
+        fill(tmp)
+        (tmp / MARKER).write_text(marker_text())  # last: the folder is complete
+
+        with deferred():  # a signal waits until the old folder is either back or replaced
+            if check_target(out, overwrite):
+                old = beside(out, "old")
+                _rmtree(old)
+                os.rename(out, old)
+                why = not_a_run(old)
+                if why is not None:  # written to between the check and the rename: put it back, delete nothing
+                    os.rename(old, out)
+                    raise FileExistsError(f"{out}: changed while the run was written ({why}); refusing to "
+                                          "replace it")
+                try:
+                    os.rename(tmp, out)
+                except BaseException:
+                    os.rename(old, out)
+                    raise
+                _rmtree(old)
+            else:
+                os.rename(tmp, out)
+    except BaseException:
+        with deferred():  # a second Ctrl-C does not cut the cleanup short
+            _rmtree(tmp)
+        raise
+    return out
+
+
+def is_complete(folder: Path) -> bool:
+    """Whether `folder` holds a finished run: its summary.json is there (see the module docstring)."""
+    return (Path(folder) / SUMMARY).is_file()
+
+
+def read_summary(folder: Path) -> dict:
+    """The summary.json of a complete run folder (JSON; OSError or ValueError when unreadable)."""
+    return json.loads((Path(folder) / SUMMARY).read_text())
+
+
+def load_yaml_text(text: str) -> dict:
+    """Parse scenario YAML text to a dict, reading 5e-3-style numbers as floats (config.yamlio.yaml_load)."""
+    from ..config.yamlio import yaml_load
+
+    data = yaml_load(text)
+    if not isinstance(data, dict):
+        raise ValueError("scenario YAML must be a mapping at the top level")
+    return data
+
+
+def _why(exc: BaseException) -> str:
+    return " ".join(f"{type(exc).__name__}: {exc}".split())[:300]
+
+
+def read_run(run_dir) -> tuple:
+    """(signals, scenario dict, summary dict) of a run folder; ScenarioError naming the folder and the file
+    for anything malformed (truncated or foreign signals.npz, a summary that is not a mapping ...).
+    Imports numpy (Signals) when called."""
+    from collections.abc import Mapping
+
+    from ..errors import ScenarioError
+    from .signals import Signals
+
+    run_dir = Path(run_dir)
+    if not run_dir.is_dir():
+        raise ScenarioError(run_dir, None, "not a run folder (it does not exist or is not a directory)")
+    for fname in ("signals.npz", "scenario.yaml", SUMMARY):
+        if not (run_dir / fname).is_file():
+            raise ScenarioError(run_dir, None, f"incomplete run folder: {fname} is missing")
+    try:
+        signals = Signals.from_npz(run_dir / "signals.npz")
+        if not isinstance(signals.meta, Mapping):
+            raise ValueError(f"__meta__ 'meta' is a {type(signals.meta).__name__}, not a mapping")
+        if len(signals.t) < 2:
+            raise ValueError(f"{len(signals.t)} sample(s)")
+    except Exception as exc:  # noqa: BLE001 - truncated zip, bad JSON header, wrong types: all the file's fault
+        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {_why(exc)}") from None
+    try:
+        scenario = load_yaml_text((run_dir / "scenario.yaml").read_text(encoding="utf-8"))
+    except Exception as exc:  # noqa: BLE001 - YAML, encoding, not a mapping
+        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {_why(exc)}") from None
+    try:
+        summary = json.loads((run_dir / SUMMARY).read_text(encoding="utf-8"))
+    except Exception as exc:  # noqa: BLE001
+        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {_why(exc)}") from None
+    if not isinstance(summary, dict):
+        raise ScenarioError(run_dir, None, f"summary.json is a {type(summary).__name__}, not a mapping")
+    return signals, scenario, summary
