@@ -133,3 +133,20 @@ def test_the_pool_entry_points_pickle_by_reference():
     from hapamp_sim.batch import case
     for fn in (case.run_case, case._worker_init):
         assert fn.__module__ == "hapamp_sim.batch.case" and pickle.loads(pickle.dumps(fn)) is fn
+
+
+def test_the_run_folder_is_written_by_runfolder_only():
+    """report draws and formats: renames, replaces and deletions are runfolder's (the batch case's own rename
+    into cases/ is the batch's), and "complete means summary.json" is runfolder's (no path built from the
+    name elsewhere; messages that mention it are whole strings, not this constant)."""
+    moves = {"rename", "replace", "rmtree", "unlink", "mkstemp"}
+    found = []
+    for name, path, tree in _modules():
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Attribute) and node.attr in moves and name in (
+                    "hapamp_sim.results.report", "hapamp_sim.cli", "hapamp_sim.api"):
+                found.append(f"{name}:{node.lineno} {node.attr}")
+            if isinstance(node, ast.Constant) and node.value == "summary.json" \
+                    and name != "hapamp_sim.results.runfolder":
+                found.append(f"{name}:{node.lineno} summary.json")
+    assert found == []

@@ -28,7 +28,7 @@ DIR layout::
 
     DIR/.hapamp-batch          marks a batch folder and names its sweep (a rerun of that sweep resumes it)
     DIR/sweep.yaml             the sweep file as given (last run)
-    DIR/cases/<id>/            one complete run folder per finished case (see hapamp_sim.results.report),
+    DIR/cases/<id>/            one complete run folder per finished case (hapamp_sim.results.runfolder),
                                plus batch_case.json (host, pid, wall time of the case)
     DIR/failed/<id>.json       one record per failed case: kind, error, traceback; retried on rerun
     DIR/results.csv            one row per case (also results.json)

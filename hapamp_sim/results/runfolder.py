@@ -1,6 +1,6 @@
 """What a run folder is, so that only a complete one of ours is ever replaced (light: stdlib only).
 
-A run folder (see hapamp_sim.results.report) carries its own marker, ``.hapamp-run``
+A run folder (its files: hapamp_sim.results.report) carries its own marker, ``.hapamp-run``
 (JSON: package, version, format), written last into the staging folder before
 that folder is renamed into place. An existing ``--out`` is replaced only when
 it is recognisably such a folder: a real folder (not a link) whose marker
