@@ -88,19 +88,16 @@ CASE_META = "batch_case.json"
 #: The fixed leading columns of results.csv; the swept keys and the flattened summary follow.
 RESULT_COLUMNS = ("case", "status", "error_kind", "error", "wall_time_s", "resumed", "origin", "folder", "host")
 
-#: (summary key, axis label) drawn in sweep.png, one row of panels each.
-METRICS = (
-    ("position_scale_realized", "position scale |X_m|/|X_r|"),
-    ("force_scale_realized", "force scale |F_m|/|F_r|"),
-    ("force_phase_deg", "force phase (deg)"),
-    ("master.position.peak_frequency_hz", "master x peak (Hz)"),
-    ("position_tracking_rms", "x tracking rms (m)"),
-    ("force_tracking_rms", "f tracking rms (N)"),
-    ("contact_lost_fraction", "contact lost fraction"),
-)
-#: Dashed reference drawn with a metric: the summary key of its target.
-_TARGETS = {"position_scale_realized": "position_scale_target", "force_scale_realized": "force_scale_target",
-            "master.position.peak_frequency_hz": "surface_frequency_hz"}
+# The metrics drawn in sweep.png (a row of panels each, their targets dashed) are those registered with a
+# batch rank in hapamp_sim.results.metrics (light: no numpy); METRICS lists them when asked.
+
+
+def __getattr__(name: str):
+    if name == "METRICS":  # (summary key, axis label) of each sweep.png row, read from the registry now
+        from ..results.metrics import batch_panels
+        return tuple((m.key, m.axis_label) for m in batch_panels())
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
 
 _RESULTS_EVERY_S = 5.0  # rewrite results.csv/json at most this often while the batch runs
 #: How long --scheduler waits for the scheduler to answer before giving up (exit 2).
@@ -703,7 +700,7 @@ def _is_number(v: Any) -> bool:
 
 
 def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path, title: str = "") -> Optional[Path]:
-    """Each summary metric (METRICS, rows of panels) against each swept key (columns), written to path.
+    """Each summary metric with a batch rank (hapamp_sim.results.metrics, rows of panels) against each swept key (columns), written to path.
 
     A column's points that share the values of the other swept keys are joined by a line (one
     line per combination, legend when there are few). Failed cases are red crosses on the x
@@ -718,10 +715,13 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
 
     ok = [r for r in rows if r.get("status") == "ok"]
     bad = [r for r in rows if r.get("status") == "failed"]
-    # contact_lost_fraction only where contact was lost at all (it is 0 in a healthy sweep)
-    metrics = [(m, label) for m, label in METRICS
-               if any(_is_number(r.get(m)) and (m != "contact_lost_fraction" or r.get(m)) for r in ok)]
-    metrics = metrics or list(METRICS[:1])
+    from ..results.metrics import batch_panels
+    panels = batch_panels()
+    targets = {m.key: m.target for m in panels}
+    # a batch_nonzero metric (contact_lost_fraction) only where some case has it non-zero (0 when healthy)
+    metrics = [(m.key, m.axis_label) for m in panels
+               if any(_is_number(r.get(m.key)) and (not m.batch_nonzero or r.get(m.key)) for r in ok)]
+    metrics = metrics or [(m.key, m.axis_label) for m in panels[:1]]
     nr, nc = len(metrics), len(swept_keys)
     fig = Figure(figsize=(3.6 * nc + 0.9, 2.0 * nr + 1.0), dpi=100)
     FigureCanvasAgg(fig)
@@ -764,7 +764,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
                 name = ", ".join(f"{k}={v}" for k, v in zip(short, gkey)) if others else None
                 ax.plot([p[0] for p in pts], [p[1] for p in pts], "o-", color=_COLORS[g % len(_COLORS)], ms=4, lw=1.2,
                         label=name if (legend and i == 0) else None)
-                tkey = _TARGETS.get(metric)
+                tkey = targets.get(metric)
                 if tkey:
                     tp = sorted((xpos(r.get(key)), r.get(tkey)) for r in grows
                                 if xpos(r.get(key)) is not None and _is_number(r.get(tkey))

@@ -317,21 +317,42 @@ def _require(signals, *names):
         raise SimulationError(f"signals lack {', '.join(missing)}, needed by the analysis")
 
 
-def _block(x_m, x_r, f_m, f_r, fs, f_surf, s_x, beta, textured):
-    if textured:
-        ps, pp = relative_response(x_m, x_r, fs, f_surf)
-        fsc, fp = relative_response(f_m, f_r, fs, f_surf)
-        pp = wrap180(pp)
-    else:
-        ps = pp = fsc = fp = math.nan
-    return {
-        "position_scale_realized": ps,
-        "position_phase_deg": pp,
-        "force_scale_realized": fsc,
-        "force_phase_deg": fp,
-        "position_tracking_rms": rms(x_m - s_x * x_r),
-        "force_tracking_rms": rms(f_m + beta * f_r),
-    }
+class Run:
+    """The analysis context a summary metric computes from (hapamp_sim.results.metrics).
+
+    Attributes: ``signals`` (the whole log), ``w`` (the steady window), ``scenario`` (the resolved nested
+    mapping), ``name``, ``kind`` (controller.kind), ``surface_kind``, ``s_x``, ``beta`` (the configured
+    scales), ``v`` (m/s), ``lam`` (m), ``fmin`` (Hz), ``textured`` (not flat), ``f_surf`` (Hz, v / lambda;
+    NaN on a flat surface), ``window_start`` (s), ``duration`` (s), ``n`` (samples), ``fs`` (Hz).
+    ``peak`` and ``relative`` are cached per signal, so metrics sharing a spectrum compute it once.
+    """
+
+    def __init__(self, signals, w, scenario_data: Mapping, **context: Any):
+        self.signals, self.w, self.scenario = signals, w, scenario_data
+        self.__dict__.update(context)
+        self._cache: Dict[tuple, Any] = {}
+
+    def peak(self, name: str) -> Tuple[float, float]:
+        """(frequency Hz, amplitude) of the largest peak of window signal `name` (find_peak, fmin)."""
+        key = ("peak", name)
+        if key not in self._cache:
+            self._cache[key] = find_peak(self.w[name], self.fs, self.fmin)
+        return self._cache[key]
+
+    def relative(self, num: str, den: str) -> Tuple[float, float]:
+        """relative_response of window signals num over den at the surface frequency."""
+        key = ("relative", num, den)
+        if key not in self._cache:
+            self._cache[key] = relative_response(self.w[num], self.w[den], self.fs, self.f_surf)
+        return self._cache[key]
+
+    rms = staticmethod(rms)
+    wrap180 = staticmethod(wrap180)
+
+    @staticmethod
+    def mean(x) -> float:
+        """Mean of x as a Python float."""
+        return float(np.mean(x))
 
 
 def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
@@ -350,7 +371,8 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
 
     Returns
     -------
-    dict, nested (``summary["master"]["position"]["peak_frequency_hz"]``):
+    dict, nested (``summary["master"]["position"]["peak_frequency_hz"]``): one entry per metric
+    registered in :mod:`hapamp_sim.results.metrics`, computed from a :class:`Run`, in declaration order:
     scenario, controller, surface_kind, surface_frequency_hz (Hz, v/lambda;
     NaN on a flat surface), window_start (s), window_duration_s (s),
     window_samples, sample_rate_hz, position_scale_target, force_scale_target,
@@ -410,35 +432,15 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
             f"{MIN_SURFACE_PERIODS:g} are needed (lengthen duration or shorten analysis.settle_time)")
     fs = sample_rate(w.t)
 
-    def peaks(x):
-        f, a = find_peak(x, fs, fmin)
-        return {"peak_frequency_hz": f, "peak_amplitude": a}
+    from . import metrics
 
-    meas = _block(w["x_m_enc"], w["x_r_enc"], w["f_m"], w["f_r"], fs, f_surf, s_x, beta, textured)
-    truth = _block(w["x_m"], w["x_r"], w["f_m_true"], w["f_r_true"], fs, f_surf, s_x, beta, textured)
-
-    return {
-        "scenario": name,
-        "controller": kind,
-        "surface_kind": surface_kind,
-        "surface_frequency_hz": f_surf,
-        "window_start": float(w.t[0]),
-        "window_duration_s": duration,
-        "window_samples": n,
-        "sample_rate_hz": fs,
-        "position_scale_target": s_x,
-        "force_scale_target": beta,
-        "master": {"position": peaks(w["x_m_enc"]), "force": peaks(w["f_m"])},
-        "replica": {"position": peaks(w["x_r_enc"]), "force": peaks(w["f_r"])},
-        **meas,
-        "contact_lost_fraction": float(np.mean(w["f_contact"] <= 0.0)),
-        "force_bias": {side: float(np.mean(w[f"f_{s}"]) - np.mean(w[f"f_{s}_true"]))
-                       for side, s in (("master", "m"), ("replica", "r"))},
-        "force_gain": {side: (relative_response(w[f"f_{s}"], w[f"f_{s}_true"], fs, f_surf)[0] if textured
-                              else math.nan) for side, s in (("master", "m"), ("replica", "r"))},
-        "truth": truth,
-        "versions": versions(),
-    }
+    run = Run(signals, w, scenario_data, name=name, kind=kind, surface_kind=surface_kind, s_x=s_x, beta=beta,
+              v=v, lam=lam, fmin=fmin, textured=textured, f_surf=f_surf, window_start=float(w.t[0]),
+              duration=duration, n=n, fs=fs)
+    out: Dict[str, Any] = {}
+    for m in metrics.registered():
+        metrics.put(out, m.key, m.compute(run))
+    return out
 
 
 # --------------------------------------------------------------------------- helpers

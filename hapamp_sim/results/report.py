@@ -37,7 +37,7 @@ import yaml
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from . import analysis, runfolder
+from . import analysis, metrics, runfolder
 from .. import interrupts
 from ..errors import ScenarioError
 from ..config.scenario import yaml_load
@@ -398,62 +398,21 @@ _PAPER_CLAIMS = {
 }
 
 
-def _fmt(v, unit: str = "", scale: float = 1.0, digits: int = 4) -> str:
-    if v is None or (isinstance(v, float) and not math.isfinite(v)):
-        return "n/a"
-    if isinstance(v, (int, float)) and not isinstance(v, bool):
-        return f"{v * scale:.{digits}g}{(' ' + unit) if unit else ''}"
-    return str(v)
+_fmt = metrics.fmt
 
 
 def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
     """Write ``out_dir/report.md``: the three figures and a table of the summary numbers.
 
     Figures are linked relative to out_dir (``figures/position.png`` ...);
-    where the paper makes a claim (scales, phase 180 deg, surface frequency)
-    it is given next to the measured value.
+    the table's rows are the registered metrics that name a report row
+    (:func:`hapamp_sim.results.metrics.report_rows`), each with the paper's
+    claim or the target next to the measured value.
     """
     out_dir = Path(out_dir)
     g = lambda k: _get(summary, k)  # noqa: E731
     kind = g("controller")
-    s_x = _get(scenario_data, "controller.position_scale")
-    beta = _get(scenario_data, "controller.force_scale")
-    f_surf = g("surface_frequency_hz")
-    paper_f = "paper: 0.5 Hz (surface 1), 1 Hz (surface 2)"
-    peak_claim = {"sbc": "the surface frequency, amplitude 3 x replica (Figs. 11c, 12)",
-                  "position": "the surface frequency (Fig. 10c)",
-                  "force": "0.5 Hz not prominent (Fig. 9c)"}.get(kind, "")
-    rows = [
-        ("surface frequency v / lambda", _fmt(f_surf, "Hz"), paper_f),
-        ("master position peak", _fmt(g("master.position.peak_frequency_hz"), "Hz") + ", "
-         + _fmt(g("master.position.peak_amplitude"), "mm", 1e3), peak_claim),
-        ("replica position peak", _fmt(g("replica.position.peak_frequency_hz"), "Hz") + ", "
-         + _fmt(g("replica.position.peak_amplitude"), "mm", 1e3), "the surface: 0.3 mm amplitude"),
-        ("master force peak", _fmt(g("master.force.peak_frequency_hz"), "Hz") + ", "
-         + _fmt(g("master.force.peak_amplitude"), "N"), ""),
-        ("replica force peak", _fmt(g("replica.force.peak_frequency_hz"), "Hz") + ", "
-         + _fmt(g("replica.force.peak_amplitude"), "N"), ""),
-        ("position scale realised abs(X_m / X_r)", _fmt(g("position_scale_realized")),
-         f"target s_x = {_fmt(s_x)}" + (" (paper: 3, held by position control and SBC)" if kind != "force"
-                                        else " (paper: force control fails it)")),
-        ("position phase X_m vs X_r", _fmt(g("position_phase_deg"), "deg"), "0 deg"),
-        ("force scale realised abs(F_m / F_r)", _fmt(g("force_scale_realized")),
-         f"target beta = {_fmt(beta)}" + (" (paper: position control only partly)" if kind == "position"
-                                         else " (paper: 3)")),
-        ("force phase F_m vs F_r", _fmt(g("force_phase_deg"), "deg"), "180 deg (action-reaction, Fig. 11b)"),
-        ("position tracking rms x_m - s_x x_r", _fmt(g("position_tracking_rms"), "mm", 1e3), "0"),
-        ("force tracking rms f_m + beta f_r", _fmt(g("force_tracking_rms"), "N"), "0"),
-        ("contact lost fraction", _fmt(g("contact_lost_fraction")), "0"),
-        ("force bias RFOB - true, master / replica",
-         " / ".join(_fmt(g(f"force_bias.{s}"), "N") for s in ("master", "replica")),
-         "0 when the f_error model and K_fn are right"),
-        ("force gain abs(F_RFOB / F_true), master / replica",
-         " / ".join(_fmt(g(f"force_gain.{s}")) for s in ("master", "replica")),
-         "1 (a force-constant error makes it K_fn / K_f,true)"),
-        ("truth: position scale / force scale / force phase",
-         " / ".join(_fmt(g(k)) for k in ("truth.position_scale_realized", "truth.force_scale_realized",
-                                         "truth.force_phase_deg")), "from true x_m, x_r, f_m, f_r"),
-    ]
+    rows = metrics.report_rows(summary, scenario_data)
     lines = [
         f"# Run report: {g('scenario')} ({kind} controller)",
         "",

@@ -1,0 +1,326 @@
+"""Summary metrics, declared once: the registry that summary.json, report.md, the batch and the CLI read.
+
+Every key of ``summary.json`` is one :class:`Metric`, registered by decorating the function that computes
+its value::
+
+    @metric("position_scale_realized", label="position scale realised abs(X_m / X_r)", unit="",
+            doc="|X_m| / |X_r| at the surface frequency", target="position_scale_target", cli=True)
+    def _position_scale(run):
+        return run.relative("x_m_enc", "x_r_enc")[0] if run.textured else math.nan
+
+The function receives the analysis context (:class:`hapamp_sim.results.analysis.Run`: the steady window
+``run.w``, its sample rate ``run.fs``, the surface frequency ``run.f_surf``, the scales ``run.s_x`` and
+``run.beta``, the scenario ``run.scenario``, cached spectral helpers ``run.peak`` and ``run.relative``) and
+returns the value (NaN where it is not defined; it becomes ``null`` in summary.json). Who reads the registry:
+
+- ``analysis.summarize`` computes every registered metric, in declaration order; a dotted key is nested
+  (``master.position.peak_frequency_hz`` is ``summary["master"]["position"]["peak_frequency_hz"]``), so
+  declaration order is the order of summary.json, of its flattened columns in the batch's results.csv
+  (every metric is a column there) and of the rows of report.md's table;
+- ``report.write_report_md``: one table row per ``report`` row name (metrics naming the same row share it,
+  their values joined by ``report_sep``), with the metric's ``claim`` in the "paper / target" column;
+- ``batch.sweep_figure``: a row of panels per metric with a ``batch`` rank (smallest first), its ``target``
+  drawn dashed;
+- the CLI's ``hapamp run``: the ``cli`` metrics, one line each;
+- ``python -m hapamp_sim.results.doctables --update docs/contract.md``: the summary key table.
+
+This module is light to import (no numpy): the batch's parent and the docs generator read it. The
+computations import what they need when they run.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple, Union
+
+__all__ = ["Metric", "metric", "unregister", "registered", "get", "put", "fmt", "report_rows",
+           "cli_fields", "batch_panels", "markdown_table"]
+
+#: claim: a fixed text, or a function (controller kind, resolved scenario mapping) -> text.
+Claim = Union[str, Callable[[Any, Mapping], str]]
+
+
+class Metric(NamedTuple):
+    """One summary.json entry, declared once."""
+
+    key: str                     #: dotted key in summary.json
+    label: str                   #: what it is, in words (report.md's row label)
+    unit: str                    #: SI unit of the stored value ("" dimensionless)
+    doc: str                     #: meaning, for the summary key table of docs/contract.md
+    compute: Callable[[Any], Any]  #: value from the analysis context (analysis.Run)
+    target: Optional[str] = None  #: summary key of the value it should reach (drawn dashed in sweep.png)
+    claim: Claim = ""            #: what the paper (or the design) expects: report.md's "paper / target" column
+    figure: str = ""             #: the paper figure(s) the claim is read from, e.g. "Fig. 11b"
+    report: Union[bool, str] = False  #: report.md row: False none, True its own row (label), a str a shared row
+    report_unit: Optional[str] = None  #: unit printed in report.md (None: unit)
+    report_scale: float = 1.0    #: factor applied before printing in report.md (1e3: m -> mm)
+    report_sep: str = " / "      #: separator before this value when it joins a shared row
+    cli: bool = False            #: printed by `hapamp run` after the run
+    batch: Optional[float] = None  #: rank of its row of panels in the batch's sweep.png (None: not drawn)
+    batch_label: str = ""        #: the sweep.png axis label before the unit (default label)
+    batch_nonzero: bool = False  #: drawn only when some case has a non-zero value (0 in a healthy sweep)
+
+    @property
+    def axis_label(self) -> str:
+        """sweep.png's axis label: batch_label (or label) and the unit in parentheses."""
+        base = self.batch_label or self.label
+        return f"{base} ({self.unit})" if self.unit else base
+
+    @property
+    def row(self) -> Optional[str]:
+        """The report.md row this metric is printed on, or None."""
+        if self.report is True:
+            return self.label
+        return self.report or None
+
+
+_REGISTRY: Dict[str, Metric] = {}
+
+
+def metric(key: str, *, label: str, unit: str, doc: str, **fields: Any) -> Callable[[Callable], Callable]:
+    """Decorator: register the decorated function as the computation of summary key ``key``.
+
+    ``fields`` are the other :class:`Metric` fields. Metrics are computed and stored in the order they
+    are registered. A key already registered, or a key that would nest under (or over) a registered
+    one, is refused (ValueError)."""
+    def register(fn: Callable) -> Callable:
+        if key in _REGISTRY:
+            raise ValueError(f"summary metric {key!r} is already registered")
+        for other in _REGISTRY:
+            if other.startswith(key + ".") or key.startswith(other + "."):
+                raise ValueError(f"summary metric {key!r} would nest with {other!r}")
+        _REGISTRY[key] = Metric(key=key, label=label, unit=unit, doc=doc, compute=fn, **fields)
+        return fn
+    return register
+
+
+def unregister(key: str) -> None:
+    """Remove a registered metric (for tests and plugins that registered one); KeyError if absent."""
+    del _REGISTRY[key]
+
+
+def registered() -> Tuple[Metric, ...]:
+    """Every registered metric, in declaration order."""
+    return tuple(_REGISTRY.values())
+
+
+def get(summary: Any, dotted: str, default: Any = None) -> Any:
+    """summary['a.b.c'] if flat, else summary['a']['b']['c']; default when absent."""
+    if isinstance(summary, Mapping) and dotted in summary:
+        return summary[dotted]
+    node = summary
+    for part in dotted.split("."):
+        if not isinstance(node, Mapping) or part not in node:
+            return default
+        node = node[part]
+    return node
+
+
+def put(summary: Dict[str, Any], dotted: str, value: Any) -> None:
+    """Store value at a dotted key, creating the nested dicts on first use (insertion order kept)."""
+    *parents, leaf = dotted.split(".")
+    node = summary
+    for part in parents:
+        node = node.setdefault(part, {})
+    node[leaf] = value
+
+
+# --------------------------------------------------------------------------- views
+def fmt(v: Any, unit: str = "", scale: float = 1.0, digits: int = 4) -> str:
+    """A value as report.md prints it: 4 significant digits and the unit; n/a for None or NaN."""
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "n/a"
+    if isinstance(v, (int, float)) and not isinstance(v, bool):
+        return f"{v * scale:.{digits}g}{(' ' + unit) if unit else ''}"
+    return str(v)
+
+
+def report_rows(summary: Mapping, scenario_data: Mapping) -> List[Tuple[str, str, str]]:
+    """(quantity, this run, paper / target) rows of report.md's table, in declaration order."""
+    kind = get(summary, "controller")
+    rows: Dict[str, List[str]] = {}
+    for m in registered():
+        row = m.row
+        if row is None:
+            continue
+        unit = m.unit if m.report_unit is None else m.report_unit
+        text = fmt(get(summary, m.key), unit, m.report_scale)
+        if row in rows:
+            rows[row][1] += m.report_sep + text
+        else:
+            claim = m.claim(kind, scenario_data) if callable(m.claim) else m.claim
+            rows[row] = [row, text, claim]
+    return [tuple(r) for r in rows.values()]
+
+
+def cli_fields() -> Tuple[str, ...]:
+    """The summary keys `hapamp run` prints, in declaration order."""
+    return tuple(m.key for m in registered() if m.cli)
+
+
+def batch_panels() -> List[Metric]:
+    """The metrics drawn in the batch's sweep.png, by rank (ties in declaration order)."""
+    return sorted((m for m in registered() if m.batch is not None), key=lambda m: m.batch)
+
+
+def markdown_table() -> str:
+    """The summary.json key table of docs/contract.md (doctables writes it there)."""
+    lines = ["| key | unit | meaning | paper / target |", "| --- | --- | --- | --- |"]
+    for m in registered():
+        claim = (m.claim.__doc__ or "") if callable(m.claim) else m.claim
+        paper = claim + (f" ({m.figure})" if m.figure and m.figure not in claim else "")
+        lines.append(f"| `{m.key}` | {_md(m.unit) or '-'} | {_md(m.doc)} | {_md(paper) or '-'} |")
+    return "\n".join(lines) + "\n"
+
+
+def _md(text: str) -> str:
+    return text.replace("|", "\\|")
+
+
+# =========================================================================== the metrics
+# Declaration order is summary.json's order (and report.md's): keep it when adding one.
+_sides = (("master", "m"), ("replica", "r"))
+
+
+def _scenario_entry(key, label, doc, attr, unit=""):
+    metric(key, label=label, unit=unit, doc=doc)(lambda run: getattr(run, attr))
+
+
+_scenario_entry("scenario", "scenario name", "scenario name (`name`)", "name")
+_scenario_entry("controller", "controller", "`controller.kind`: position, force or sbc", "kind")
+_scenario_entry("surface_kind", "surface kind", "`surface.kind`", "surface_kind")
+
+
+@metric("surface_frequency_hz", label="surface frequency v / lambda", unit="Hz",
+        doc="v / wavelength, the frequency of the texture under the tip (null on a flat surface)",
+        claim="paper: 0.5 Hz (surface 1), 1 Hz (surface 2)", figure="Fig. 12", report=True, cli=True)
+def _surface_frequency(run):
+    return run.f_surf
+
+
+_scenario_entry("window_start", "window start", "start of the steady window", "window_start", "s")
+_scenario_entry("window_duration_s", "window duration", "length of the steady window", "duration", "s")
+_scenario_entry("window_samples", "window samples", "logged samples in the steady window", "n")
+_scenario_entry("sample_rate_hz", "sample rate", "rate of the logged samples", "fs", "Hz")
+_scenario_entry("position_scale_target", "position scale target", "s_x as configured "
+                "(`controller.position_scale`)", "s_x")
+_scenario_entry("force_scale_target", "force scale target", "beta as configured (`controller.force_scale`)",
+                "beta")
+
+
+def _peak_claim(kind, scenario_data):
+    """the surface frequency (SBC: amplitude 3 x replica; force control: not prominent)"""
+    return {"sbc": "the surface frequency, amplitude 3 x replica (Figs. 11c, 12)",
+            "position": "the surface frequency (Fig. 10c)",
+            "force": "0.5 Hz not prominent (Fig. 9c)"}.get(kind, "")
+
+
+# Report order: master position, replica position, master force, replica force (summary.json nests them by
+# side all the same: a dotted key joins the dict its first part made).
+_PEAK_FIGURES = {("master", "position"): "Figs. 9-11 c, 12", ("master", "force"): "Figs. 9-11 c"}
+_PEAK_CLAIMS = {("master", "position"): _peak_claim, ("replica", "position"): "the surface: 0.3 mm amplitude"}
+for _quantity, _name, _unit in (("position", "x_{}_enc", "m"), ("force", "f_{}", "N")):
+    for _side, _s in _sides:
+        _sig = _name.format(_s)
+        _row = f"{_side} {_quantity} peak"
+        metric(f"{_side}.{_quantity}.peak_frequency_hz", label=f"{_row} frequency", unit="Hz",
+               doc=f"frequency of the largest spectral peak of {_sig} (at or above analysis.min_peak_frequency)",
+               claim=_PEAK_CLAIMS.get((_side, _quantity), ""), figure=_PEAK_FIGURES.get((_side, _quantity), ""),
+               report=_row, cli=(_side, _quantity) == ("master", "position"),
+               batch=4 if (_side, _quantity) == ("master", "position") else None, batch_label="master x peak",
+               target="surface_frequency_hz" if (_side, _quantity) == ("master", "position") else None,
+               )(lambda run, sig=_sig: run.peak(sig)[0])
+        metric(f"{_side}.{_quantity}.peak_amplitude", label=f"{_row} amplitude", unit=_unit,
+               doc=f"amplitude of that peak of {_sig}", report=_row, report_sep=", ",
+               report_unit="mm" if _unit == "m" else None, report_scale=1e3 if _unit == "m" else 1.0,
+               )(lambda run, sig=_sig: run.peak(sig)[1])
+
+
+def _position_scale_claim(kind, scenario_data):
+    """target s_x (paper: 3, held by position control and SBC, missed by force control)"""
+    s_x = get(scenario_data, "controller.position_scale")
+    return f"target s_x = {fmt(s_x)}" + (" (paper: 3, held by position control and SBC)" if kind != "force"
+                                         else " (paper: force control fails it)")
+
+
+def _force_scale_claim(kind, scenario_data):
+    """target beta (paper: 3, held by SBC, only partly by position control)"""
+    beta = get(scenario_data, "controller.force_scale")
+    return f"target beta = {fmt(beta)}" + (" (paper: position control only partly)" if kind == "position"
+                                          else " (paper: 3)")
+
+
+_TRUTH_ROW = ("position_scale_realized", "force_scale_realized", "force_phase_deg")
+
+
+def _comparisons(prefix: str, x_m: str, x_r: str, f_m: str, f_r: str, truth: bool) -> None:
+    """The six scale, phase and tracking metrics of one set of signals (measured, or true under truth.)."""
+    src = "the true signals"
+    shared = "truth: position scale / force scale / force phase"
+
+    def add(key, label, unit, doc, fn, **kw):
+        if truth:  # no CLI line, no sweep panel; three of them share one report row
+            kw = {"report": shared if key in _TRUTH_ROW else False, "report_unit": "",
+                  "claim": "from true x_m, x_r, f_m, f_r" if key == _TRUTH_ROW[0] else ""}
+            label, doc = "truth: " + label, f"{doc} (from {src})"
+        metric(prefix + key, label=label, unit=unit, doc=doc, **kw)(fn)
+
+    add("position_scale_realized", "position scale realised abs(X_m / X_r)", "",
+        "|X_m| / |X_r| at the surface frequency",
+        lambda run: run.relative(x_m, x_r)[0] if run.textured else math.nan,
+        target="position_scale_target", claim=_position_scale_claim, figure="Figs. 9-11 a", report=True,
+        cli=True, batch=1, batch_label="position scale |X_m|/|X_r|")
+    add("position_phase_deg", "position phase X_m vs X_r", "deg",
+        "phase of X_m relative to X_r there, in (-180, 180]",
+        lambda run: run.wrap180(run.relative(x_m, x_r)[1]) if run.textured else math.nan,
+        claim="0 deg", report=True)
+    add("force_scale_realized", "force scale realised abs(F_m / F_r)", "",
+        "|F_m| / |F_r| at the surface frequency",
+        lambda run: run.relative(f_m, f_r)[0] if run.textured else math.nan,
+        target="force_scale_target", claim=_force_scale_claim, figure="Figs. 9-11 b", report=True,
+        cli=True, batch=2, batch_label="force scale |F_m|/|F_r|")
+    add("force_phase_deg", "force phase F_m vs F_r", "deg",
+        "phase of F_m relative to F_r there, in [0, 360); about 180 when the master mirrors the replica",
+        lambda run: run.relative(f_m, f_r)[1] if run.textured else math.nan,
+        claim="180 deg (action-reaction, Fig. 11b)", figure="Fig. 11b", report=True, cli=True,
+        batch=3, batch_label="force phase")
+    add("position_tracking_rms", "position tracking rms x_m - s_x x_r", "m",
+        "rms of x_m - s_x x_r over the window",
+        lambda run: run.rms(run.w[x_m] - run.s_x * run.w[x_r]),
+        claim="0", report=True, report_unit="mm", report_scale=1e3, cli=True, batch=5,
+        batch_label="x tracking rms")
+    add("force_tracking_rms", "force tracking rms f_m + beta f_r", "N",
+        "rms of f_m + beta f_r over the window",
+        lambda run: run.rms(run.w[f_m] + run.beta * run.w[f_r]),
+        claim="0", report=True, cli=True, batch=6, batch_label="f tracking rms")
+
+
+_comparisons("", "x_m_enc", "x_r_enc", "f_m", "f_r", truth=False)
+
+
+@metric("contact_lost_fraction", label="contact lost fraction", unit="",
+        doc="share of window samples with no contact force (f_contact <= 0)", claim="0", report=True,
+        cli=True, batch=7, batch_nonzero=True)
+def _contact_lost(run):
+    return run.mean(run.w["f_contact"] <= 0.0)
+
+
+for _side, _s in _sides:
+    metric(f"force_bias.{_side}", label=f"force bias RFOB - true, {_side}", unit="N",
+           doc=f"mean RFOB estimate f_{_s} minus mean true force f_{_s}_true over the window",
+           claim="0 when the f_error model and K_fn are right", report="force bias RFOB - true, master / replica",
+           cli=True)(lambda run, s=_s: run.mean(run.w[f"f_{s}"]) - run.mean(run.w[f"f_{s}_true"]))
+for _side, _s in _sides:
+    metric(f"force_gain.{_side}", label=f"force gain abs(F_RFOB / F_true), {_side}", unit="",
+           doc=f"|F_{_s}| / |F_{_s},true| at the surface frequency (RFOB estimate over true force)",
+           claim="1 (a force-constant error makes it K_fn / K_f,true)",
+           report="force gain abs(F_RFOB / F_true), master / replica",
+           )(lambda run, s=_s: run.relative(f"f_{s}", f"f_{s}_true")[0] if run.textured else math.nan)
+
+_comparisons("truth.", "x_m", "x_r", "f_m_true", "f_r_true", truth=True)
+
+
+@metric("versions", label="versions", unit="", doc="`package`, `mujoco`, `numpy`, `scipy`, `matplotlib`, "
+        "`python`: the versions that made the run")
+def _versions(run):
+    from .analysis import versions
+    return versions()
