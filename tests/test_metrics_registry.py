@@ -6,6 +6,8 @@ from __future__ import annotations
 import csv
 import json
 import struct
+import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -125,3 +127,15 @@ def test_toy_in_batch_results_and_sweep_figure(tmp_path, toy):
     finally:
         register_toy()
     assert with_toy - without == 200
+
+
+def test_registry_and_doc_tables_are_light_to_import():
+    """The batch's parent and the docs generator read the registry without numpy (or anything heavy)."""
+    from test_architecture import _loaded_after
+
+    assert _loaded_after("hapamp_sim.results.metrics", "hapamp_sim.results.doctables") == []
+    code = ("import sys, json\nfrom hapamp_sim.results import metrics, doctables\nfrom hapamp_sim import batch\n"
+            "metrics.cli_fields(); batch.METRICS; doctables.signals_table(); doctables.summary_table()\n"
+            "print(json.dumps([m for m in ('numpy', 'numba', 'mujoco', 'scipy', 'matplotlib') if m in sys.modules]))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert json.loads(out.stdout.strip().splitlines()[-1]) == []

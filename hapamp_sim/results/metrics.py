@@ -167,7 +167,7 @@ def markdown_table() -> str:
     lines = ["| key | unit | meaning | paper / target |", "| --- | --- | --- | --- |"]
     for m in registered():
         claim = (m.claim.__doc__ or "") if callable(m.claim) else m.claim
-        paper = claim + (f" ({m.figure})" if m.figure and m.figure not in claim else "")
+        paper = claim if not m.figure or m.figure in claim else (f"{claim} ({m.figure})" if claim else m.figure)
         lines.append(f"| `{m.key}` | {_md(m.unit) or '-'} | {_md(m.doc)} | {_md(paper) or '-'} |")
     return "\n".join(lines) + "\n"
 
