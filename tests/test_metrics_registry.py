@@ -27,7 +27,7 @@ def register_toy() -> None:
     """The whole recipe: the metric's declaration and its computation (mean contact force over the window)."""
     @metrics.metric(TOY, label="toy mean contact force", unit="N", doc="mean of f_contact over the window",
                     claim="the replica force reference", report=True, cli=True, batch=0.5,
-                    target="force_scale_target")
+                    target="force_scale_target", signals=("f_contact",))
     def _toy(run):
         return run.mean(run.w["f_contact"])
 
@@ -89,6 +89,20 @@ def test_registration_refuses_duplicates_and_nesting_clashes(toy):
         with pytest.raises(ValueError):
             metrics.metric(key, label="x", unit="", doc="x")(lambda run: 0.0)
     assert metrics.registered()[-1] is toy
+
+
+def test_a_metric_on_a_signal_the_log_lacks_is_a_clear_error(tmp_path):
+    from hapamp_sim.errors import SimulationError
+    from test_report import scenario, synthetic_run
+
+    metrics.metric("toy_new", label="toy", unit="", doc="x", signals=("x_new",))(lambda run: run.mean(run.w["x_new"]))
+    try:
+        assert metrics.needed_signals()[-1] == "x_new"
+        scen = scenario()
+        with pytest.raises(SimulationError, match="signals lack x_new, needed by the analysis"):
+            analysis.summarize(synthetic_run(scen), scen)
+    finally:
+        metrics.unregister("toy_new")
 
 
 def test_toy_in_cli_summary(tmp_path, capsys, toy):

@@ -361,8 +361,9 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
     Parameters
     ----------
     signals : Signals
-        The logged run; needs x_m_enc, x_r_enc, f_m, f_r, x_m, x_r, f_m_true,
-        f_r_true, f_contact and ``meta['t_steady_start']`` (s).
+        The logged run; needs the signals the registered metrics read
+        (metrics.needed_signals(): x_m_enc, x_r_enc, f_m, f_r, f_contact,
+        f_m_true, f_r_true, x_m, x_r) and ``meta['t_steady_start']`` (s).
     scenario_data : mapping
         The resolved nested scenario: name, controller.kind,
         controller.position_scale (s_x), controller.force_scale (beta),
@@ -417,7 +418,9 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
         raise SimulationError(
             f"scenario {name!r}: the steady window starts at {t_start:.6g} s, after the run ends "
             f"({signals.t[-1]:.6g} s); lengthen duration")
-    _require(signals, "x_m_enc", "x_r_enc", "f_m", "f_r", "x_m", "x_r", "f_m_true", "f_r_true", "f_contact")
+    from . import metrics
+
+    _require(signals, *metrics.needed_signals())  # those the registered metrics read
     w = signals.window(t_start)
     n = len(w)
     duration = float(w.t[-1] - w.t[0]) if n > 1 else 0.0
@@ -431,8 +434,6 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
             f"{duration * f_surf:.3g} surface periods at {f_surf:.4g} Hz; at least "
             f"{MIN_SURFACE_PERIODS:g} are needed (lengthen duration or shorten analysis.settle_time)")
     fs = sample_rate(w.t)
-
-    from . import metrics
 
     run = Run(signals, w, scenario_data, name=name, kind=kind, surface_kind=surface_kind, s_x=s_x, beta=beta,
               v=v, lam=lam, fmin=fmin, textured=textured, f_surf=f_surf, window_start=float(w.t[0]),

@@ -33,7 +33,7 @@ import math
 from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple, Union
 
 __all__ = ["Metric", "metric", "unregister", "registered", "get", "put", "fmt", "report_rows",
-           "cli_fields", "batch_panels", "markdown_table"]
+           "needed_signals", "cli_fields", "batch_panels", "markdown_table"]
 
 #: claim: a fixed text, or a function (controller kind, resolved scenario mapping) -> text.
 Claim = Union[str, Callable[[Any, Mapping], str]]
@@ -47,6 +47,7 @@ class Metric(NamedTuple):
     unit: str                    #: SI unit of the stored value ("" dimensionless)
     doc: str                     #: meaning, for the summary key table of docs/contract.md
     compute: Callable[[Any], Any]  #: value from the analysis context (analysis.Run)
+    signals: Tuple[str, ...] = ()  #: the logged signals it reads (summarize checks the log has them)
     target: Optional[str] = None  #: summary key of the value it should reach (drawn dashed in sweep.png)
     claim: Claim = ""            #: what the paper (or the design) expects: report.md's "paper / target" column
     figure: str = ""             #: the paper figure(s) the claim is read from, e.g. "Fig. 11b"
@@ -152,6 +153,11 @@ def report_rows(summary: Mapping, scenario_data: Mapping) -> List[Tuple[str, str
     return [tuple(r) for r in rows.values()]
 
 
+def needed_signals() -> Tuple[str, ...]:
+    """Every logged signal some registered metric reads, in declaration order."""
+    return tuple(dict.fromkeys(s for m in registered() for s in m.signals))
+
+
 def cli_fields() -> Tuple[str, ...]:
     """The summary keys `hapamp run` prints, in declaration order."""
     return tuple(m.key for m in registered() if m.cli)
@@ -225,12 +231,12 @@ for _quantity, _name, _unit in (("position", "x_{}_enc", "m"), ("force", "f_{}",
         metric(f"{_side}.{_quantity}.peak_frequency_hz", label=f"{_row} frequency", unit="Hz",
                doc=f"frequency of the largest spectral peak of {_sig} (at or above analysis.min_peak_frequency)",
                claim=_PEAK_CLAIMS.get((_side, _quantity), ""), figure=_PEAK_FIGURES.get((_side, _quantity), ""),
-               report=_row, cli=(_side, _quantity) == ("master", "position"),
+               report=_row, cli=(_side, _quantity) == ("master", "position"), signals=(_sig,),
                batch=4 if (_side, _quantity) == ("master", "position") else None, batch_label="master x peak",
                target="surface_frequency_hz" if (_side, _quantity) == ("master", "position") else None,
                )(lambda run, sig=_sig: run.peak(sig)[0])
         metric(f"{_side}.{_quantity}.peak_amplitude", label=f"{_row} amplitude", unit=_unit,
-               doc=f"amplitude of that peak of {_sig}", report=_row, report_sep=", ",
+               doc=f"amplitude of that peak of {_sig}", report=_row, report_sep=", ", signals=(_sig,),
                report_unit="mm" if _unit == "m" else None, report_scale=1e3 if _unit == "m" else 1.0,
                )(lambda run, sig=_sig: run.peak(sig)[1])
 
@@ -258,8 +264,9 @@ def _comparisons(prefix: str, x_m: str, x_r: str, f_m: str, f_r: str, truth: boo
     shared = "truth: position scale / force scale / force phase"
 
     def add(key, label, unit, doc, fn, **kw):
+        kw["signals"] = (x_m, x_r) if "position" in key else (f_m, f_r)
         if truth:  # no CLI line, no sweep panel; three of them share one report row
-            kw = {"report": shared if key in _TRUTH_ROW else False, "report_unit": "",
+            kw = {"signals": kw["signals"], "report": shared if key in _TRUTH_ROW else False, "report_unit": "",
                   "claim": "from true x_m, x_r, f_m, f_r" if key == _TRUTH_ROW[0] else ""}
             label, doc = "truth: " + label, f"{doc} (from {src})"
         metric(prefix + key, label=label, unit=unit, doc=doc, **kw)(fn)
@@ -299,7 +306,7 @@ _comparisons("", "x_m_enc", "x_r_enc", "f_m", "f_r", truth=False)
 
 @metric("contact_lost_fraction", label="contact lost fraction", unit="",
         doc="share of window samples with no contact force (f_contact <= 0)", claim="0", report=True,
-        cli=True, batch=7, batch_nonzero=True)
+        cli=True, batch=7, batch_nonzero=True, signals=("f_contact",))
 def _contact_lost(run):
     return run.mean(run.w["f_contact"] <= 0.0)
 
@@ -308,12 +315,12 @@ for _side, _s in _sides:
     metric(f"force_bias.{_side}", label=f"force bias RFOB - true, {_side}", unit="N",
            doc=f"mean RFOB estimate f_{_s} minus mean true force f_{_s}_true over the window",
            claim="0 when the f_error model and K_fn are right", report="force bias RFOB - true, master / replica",
-           cli=True)(lambda run, s=_s: run.mean(run.w[f"f_{s}"]) - run.mean(run.w[f"f_{s}_true"]))
+           cli=True, signals=(f"f_{_s}", f"f_{_s}_true"))(lambda run, s=_s: run.mean(run.w[f"f_{s}"]) - run.mean(run.w[f"f_{s}_true"]))
 for _side, _s in _sides:
     metric(f"force_gain.{_side}", label=f"force gain abs(F_RFOB / F_true), {_side}", unit="",
            doc=f"|F_{_s}| / |F_{_s},true| at the surface frequency (RFOB estimate over true force)",
            claim="1 (a force-constant error makes it K_fn / K_f,true)",
-           report="force gain abs(F_RFOB / F_true), master / replica",
+           report="force gain abs(F_RFOB / F_true), master / replica", signals=(f"f_{_s}", f"f_{_s}_true"),
            )(lambda run, s=_s: run.relative(f"f_{s}", f"f_{s}_true")[0] if run.textured else math.nan)
 
 _comparisons("truth.", "x_m", "x_r", "f_m_true", "f_r_true", truth=True)
