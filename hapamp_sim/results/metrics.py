@@ -4,14 +4,15 @@ Every key of ``summary.json`` is one :class:`Metric`, registered by decorating t
 its value::
 
     @metric("position_scale_realized", label="position scale realised abs(X_m / X_r)", unit="",
-            doc="|X_m| / |X_r| at the surface frequency", target="position_scale_target", cli=True)
+            doc="|X_m| / |X_r| at the surface frequency", signals=("x_m_enc", "x_r_enc"),
+            target="position_scale_target", report=True, cli=True, batch=1)
     def _position_scale(run):
         return run.relative("x_m_enc", "x_r_enc")[0] if run.textured else math.nan
 
 The function receives the analysis context (:class:`hapamp_sim.results.analysis.Run`: the steady window
 ``run.w``, its sample rate ``run.fs``, the surface frequency ``run.f_surf``, the scales ``run.s_x`` and
-``run.beta``, the scenario ``run.scenario``, cached spectral helpers ``run.peak`` and ``run.relative``) and
-returns the value (NaN where it is not defined; it becomes ``null`` in summary.json). Who reads the registry:
+``run.beta``, the scenario ``run.scenario``, cached spectral helpers ``run.peak`` and ``run.relative``; it
+reads only the logged signals it names in ``signals``) and returns the value (NaN where it is not defined; it becomes ``null`` in summary.json). Who reads the registry:
 
 - ``analysis.summarize`` computes every registered metric, in declaration order; a dotted key is nested
   (``master.position.peak_frequency_hz`` is ``summary["master"]["position"]["peak_frequency_hz"]``), so
@@ -220,25 +221,25 @@ def _peak_claim(kind, scenario_data):
             "force": "0.5 Hz not prominent (Fig. 9c)"}.get(kind, "")
 
 
+def _peaks(side: str, quantity: str, sig: str, unit: str, claim: Claim = "", figure: str = "", **freq) -> None:
+    """The two peak metrics of one signal (find_peak over the window), sharing one report row."""
+    row = f"{side} {quantity} peak"
+    metric(f"{side}.{quantity}.peak_frequency_hz", label=f"{row} frequency", unit="Hz",
+           doc=f"frequency of the largest spectral peak of {sig} (at or above analysis.min_peak_frequency)",
+           claim=claim, figure=figure, report=row, signals=(sig,), **freq)(lambda run: run.peak(sig)[0])
+    metric(f"{side}.{quantity}.peak_amplitude", label=f"{row} amplitude", unit=unit,
+           doc=f"amplitude of that peak of {sig}", report=row, report_sep=", ", signals=(sig,),
+           report_unit="mm" if unit == "m" else None, report_scale=1e3 if unit == "m" else 1.0,
+           )(lambda run: run.peak(sig)[1])
+
+
 # Report order: master position, replica position, master force, replica force (summary.json nests them by
 # side all the same: a dotted key joins the dict its first part made).
-_PEAK_FIGURES = {("master", "position"): "Figs. 9-11 c, 12", ("master", "force"): "Figs. 9-11 c"}
-_PEAK_CLAIMS = {("master", "position"): _peak_claim, ("replica", "position"): "the surface: 0.3 mm amplitude"}
-for _quantity, _name, _unit in (("position", "x_{}_enc", "m"), ("force", "f_{}", "N")):
-    for _side, _s in _sides:
-        _sig = _name.format(_s)
-        _row = f"{_side} {_quantity} peak"
-        metric(f"{_side}.{_quantity}.peak_frequency_hz", label=f"{_row} frequency", unit="Hz",
-               doc=f"frequency of the largest spectral peak of {_sig} (at or above analysis.min_peak_frequency)",
-               claim=_PEAK_CLAIMS.get((_side, _quantity), ""), figure=_PEAK_FIGURES.get((_side, _quantity), ""),
-               report=_row, cli=(_side, _quantity) == ("master", "position"), signals=(_sig,),
-               batch=4 if (_side, _quantity) == ("master", "position") else None, batch_label="master x peak",
-               target="surface_frequency_hz" if (_side, _quantity) == ("master", "position") else None,
-               )(lambda run, sig=_sig: run.peak(sig)[0])
-        metric(f"{_side}.{_quantity}.peak_amplitude", label=f"{_row} amplitude", unit=_unit,
-               doc=f"amplitude of that peak of {_sig}", report=_row, report_sep=", ", signals=(_sig,),
-               report_unit="mm" if _unit == "m" else None, report_scale=1e3 if _unit == "m" else 1.0,
-               )(lambda run, sig=_sig: run.peak(sig)[1])
+_peaks("master", "position", "x_m_enc", "m", claim=_peak_claim, figure="Figs. 9-11 c, 12", cli=True, batch=4,
+       batch_label="master x peak", target="surface_frequency_hz")
+_peaks("replica", "position", "x_r_enc", "m", claim="the surface: 0.3 mm amplitude")
+_peaks("master", "force", "f_m", "N", figure="Figs. 9-11 c")
+_peaks("replica", "force", "f_r", "N")
 
 
 def _position_scale_claim(kind, scenario_data):
