@@ -700,7 +700,9 @@ def _is_number(v: Any) -> bool:
 
 
 def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path, title: str = "") -> Optional[Path]:
-    """Each summary metric with a batch rank (hapamp_sim.results.metrics, rows of panels) against each swept key (columns), written to path.
+    """Each summary metric with a batch rank (rows of panels) against each swept key (columns), written to path.
+
+    The metrics, their order, axis labels and dashed targets are the registry's (hapamp_sim.results.metrics).
 
     A column's points that share the values of the other swept keys are joined by a line (one
     line per combination, legend when there are few). Failed cases are red crosses on the x

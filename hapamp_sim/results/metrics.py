@@ -12,7 +12,8 @@ its value::
 The function receives the analysis context (:class:`hapamp_sim.results.analysis.Run`: the steady window
 ``run.w``, its sample rate ``run.fs``, the surface frequency ``run.f_surf``, the scales ``run.s_x`` and
 ``run.beta``, the scenario ``run.scenario``, cached spectral helpers ``run.peak`` and ``run.relative``; it
-reads only the logged signals it names in ``signals``) and returns the value (NaN where it is not defined; it becomes ``null`` in summary.json). Who reads the registry:
+reads only the logged signals it names in ``signals``) and returns the value (NaN where it is not defined;
+it becomes ``null`` in summary.json). Who reads the registry:
 
 - ``analysis.summarize`` computes every registered metric, in declaration order; a dotted key is nested
   (``master.position.peak_frequency_hz`` is ``summary["master"]["position"]["peak_frequency_hz"]``), so
@@ -316,7 +317,8 @@ for _side, _s in _sides:
     metric(f"force_bias.{_side}", label=f"force bias RFOB - true, {_side}", unit="N",
            doc=f"mean RFOB estimate f_{_s} minus mean true force f_{_s}_true over the window",
            claim="0 when the f_error model and K_fn are right", report="force bias RFOB - true, master / replica",
-           cli=True, signals=(f"f_{_s}", f"f_{_s}_true"))(lambda run, s=_s: run.mean(run.w[f"f_{s}"]) - run.mean(run.w[f"f_{s}_true"]))
+           cli=True, signals=(f"f_{_s}", f"f_{_s}_true"),
+           )(lambda run, s=_s: run.mean(run.w[f"f_{s}"]) - run.mean(run.w[f"f_{s}_true"]))
 for _side, _s in _sides:
     metric(f"force_gain.{_side}", label=f"force gain abs(F_RFOB / F_true), {_side}", unit="",
            doc=f"|F_{_s}| / |F_{_s},true| at the surface frequency (RFOB estimate over true force)",
