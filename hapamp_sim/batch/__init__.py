@@ -55,7 +55,7 @@ The package, one module per job:
     executors    the local process pool (crash isolation, retry one at a time) and the Dask window
     progress     the bar / lines on stderr
     results      the results table, results.csv / results.json, BatchResult
-    figure       sweep.png (METRICS against the swept keys)
+    figure       sweep.png (the registry's batch metrics against the swept keys)
     run          run_batch: prepare, lock, resume, run, record
     commandline  the `hapamp batch` arguments and command; `python -m hapamp_sim.batch` (main)
 
@@ -64,7 +64,7 @@ Run folders themselves (a case's DIR/cases/<id>/) are hapamp_sim.results.runfold
 from .case import CaseTask, run_case
 from .commandline import add_arguments, cli_main, command, main, parser
 from .executors import CONNECT_TIMEOUT_S, DASK_WINDOW, default_workers
-from .figure import METRICS, sweep_figure
+from .figure import sweep_figure
 from .folder import CASE_META, CASES, FAILED, LOCK, MARKER, STAGING, BatchUsageError
 from .results import RESULT_COLUMNS, BatchResult
 from .run import CASE_WARN, PRESCAN, run_batch
@@ -73,3 +73,10 @@ __all__ = ["run_batch", "BatchResult", "CaseTask", "run_case", "BatchUsageError"
            "main", "sweep_figure", "METRICS", "RESULT_COLUMNS", "command", "parser", "default_workers",
            "CONNECT_TIMEOUT_S", "DASK_WINDOW", "CASE_WARN", "PRESCAN", "MARKER", "LOCK", "CASES", "FAILED",
            "STAGING", "CASE_META"]
+
+
+def __getattr__(name: str):
+    if name == "METRICS":  # (summary key, axis label) of each sweep.png row, from the metrics registry
+        from . import figure
+        return figure.METRICS
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
