@@ -54,7 +54,7 @@ def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult, engin
         "t_platform_start": float(t0),
         "t_steady_start": float(t0 + d["analysis"]["settle_time"]),
         "control_period": setup.period, "log_period": setup.period * setup.decimation,
-        "alpha": cp.alpha, "beta": cp.beta, "gamma": cp.gamma,
+        "alpha": cp.law.alpha, "beta": cp.law.beta, "gamma": cp.law.gamma,
         "position_scale": d["controller"]["position_scale"],
         "engine": engine,
     }
@@ -79,11 +79,10 @@ def simulate_scenario(scenario, engine: str = "auto") -> tuple[Signals, float]:
 
     engine: 'compiled', 'reference' or 'auto'; both paths give the same signals to the last bit.
     """
-    from .loop import fastloop
     engine = resolve_engine(engine)
     setup = simulate.prepare(scenario)
     t0 = time.perf_counter()
-    res = fastloop.run_compiled(setup) if engine == "compiled" else simulate.run_reference(setup)
+    res = simulate.run_loop(setup, engine)
     wall = time.perf_counter() - t0
     signals = signals_from_loop(setup, res, engine)
     return signals, wall

@@ -4,7 +4,7 @@ The rig is the scenario's true plant (masses, force constants, friction, gravity
 hand removed (operator force 0) and the surface out of reach (the tip far above it, a flat profile).
 The lab's controller is the project's own robust position controller: encoder counts ->
 pseudo-derivative velocity -> DOB -> PD on a position reference -> I_ref = (M_n a + F_dis) / K_fn
-(the blocks of controllers.py, at the rig's control period). It records encoder counts and its own
+(the axis blocks of blocks/axis.py, at the rig's control period). It records encoder counts and its own
 current references only; nothing of MuJoCo's state is read.
 
 Program, both axes at once (they are mechanically independent): holds at several replica angles,
@@ -38,7 +38,7 @@ from typing import Dict, List, NamedTuple, Tuple
 import mujoco
 import numpy as np
 
-from .blocks import controllers as ctl
+from .blocks import axis as axb  # (`axis` names a side in the analysis below)
 from .blocks import plant as plt
 from .loop import simulate
 from .blocks.actuators import amplifier_input
@@ -122,48 +122,56 @@ def program(period: float, radius: float) -> Program:
 
 
 @jitable
-def identification_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m, vref_m, ref_r, vref_r,
-                        kp, kd, noise_m, noise_r, cs, pf, counts_m, counts_r, iref_m, iref_r, status):
-    """The lab's experiment: robust PD position control of both axes along the references (m, m/s per
-    period), recording encoder counts and current references. Same blocks as controllers.controller_step;
-    the operator and the platform are idle (op: zero force). noise_m/r: the scenario's
-    sensor noise per period. status as simulate.closed_loop's."""
-    xbar = qpos[lp.qadr_m]
+def identification_loop(mh, dh, mj, p, refs, kp, kd, noise, state, rec, status):
+    """The lab's experiment: robust PD position control of both axes along the references refs = (x_m, v_m,
+    x_r, v_r) (m, m/s per period), recording rec = (counts_m, counts_r, iref_m, iref_r). Same axis blocks as
+    controllers.controller_step (axis_sense, axis_current; no RFOB, no channel, no law): mj, p (KernelParams),
+    noise as simulate.closed_loop's; state = (master axis, replica axis, plant forces); the operator and the
+    platform are idle (p.operator: zero force). status as simulate.closed_loop's."""
+    qpos, qvel, ctrl, qfrc, act, sensordata = mj
+    ref_m, vref_m, ref_r, vref_r = refs
+    noise_m, noise_r = noise
+    ax_m, ax_r, pf = state
+    counts_m, counts_r, iref_m, iref_r = rec
+    lp, a, cm, cr = p.loop, p.mj, p.controller.master, p.controller.replica
+    xbar = qpos[a.qadr_m]
     i_prev_m = 0.0
     i_prev_r = 0.0
     n = ref_m.shape[0]
     for k in range(n):
         t = k * lp.period
-        x_m = qpos[lp.qadr_m]
-        th = qpos[lp.qadr_r]
+        x_m = qpos[a.qadr_m]
+        th = qpos[a.qadr_r]
         if not (abs(x_m) <= lp.xlim_m):
             status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = simulate.CODE_X_M, t, x_m
             return k
         if not (abs(th) <= lp.thlim):
             status[simulate.ST_CODE], status[simulate.ST_TIME], status[simulate.ST_VALUE] = simulate.CODE_THETA, t, th
             return k
-        c_m = encoder_count(x_m, lp.res_m, noise_m[k])
-        c_r = encoder_count(th, lp.res_r, noise_r[k])
-        xe_m, xe_r, _, v_m, v_r, fdis_m, fdis_r = ctl.sense_axes(cp, cs, c_m, c_r)
+        c_m = encoder_count(x_m, cm.res, noise_m[k])
+        c_r = encoder_count(th, cr.res, noise_r[k])
+        xe_m, _, v_m, fdis_m = axb.axis_sense(cm, ax_m, c_m)
+        xe_r, _, v_r, fdis_r = axb.axis_sense(cr, ax_r, c_r)
         a_m = kp * (ref_m[k] - xe_m) + kd * (vref_m[k] - v_m)
         a_r = kp * (ref_r[k] - xe_r) + kd * (vref_r[k] - v_r)
-        i_m, i_r = ctl.current_references(cp, cs, a_m, a_r, fdis_m, fdis_r)
+        i_m = axb.axis_current(cm, ax_m, a_m, fdis_m)
+        i_r = axb.axis_current(cr, ax_r, a_r, fdis_r)
         counts_m[k] = c_m
         counts_r[k] = c_r
         iref_m[k] = i_m
         iref_r[k] = i_r
-        ctrl[lp.act_m] = amplifier_input(i_m, i_prev_m, lp.delayed)
-        ctrl[lp.act_r] = amplifier_input(i_r, i_prev_r, lp.delayed)
+        ctrl[a.act_m] = amplifier_input(i_m, i_prev_m, lp.delayed)
+        ctrl[a.act_r] = amplifier_input(i_r, i_prev_r, lp.delayed)
         i_prev_m = i_m
         i_prev_r = i_r
         for j in range(lp.n_sub):
             ts = t + j * lp.h
-            plt.plant_forces(pp, op, ts, qpos[lp.qadr_m], qvel[lp.dadr_m], qpos[lp.qadr_r], qvel[lp.dadr_r],
-                             qpos[lp.qadr_p], qvel[lp.dadr_p], xbar, 0.0, pf)
-            qfrc[lp.dadr_m] = pf[plt.PF_F_H]
-            qfrc[lp.dadr_r] = pf[plt.PF_TAU_R]
-            qfrc[lp.dadr_p] = pf[plt.PF_Q_P]
-            ctrl[lp.act_p] = 0.0
+            plt.plant_forces(p.plant, p.operator, ts, qpos[a.qadr_m], qvel[a.dadr_m], qpos[a.qadr_r],
+                             qvel[a.dadr_r], qpos[a.qadr_p], qvel[a.dadr_p], xbar, 0.0, pf)
+            qfrc[a.dadr_m] = pf[plt.PF_F_H]
+            qfrc[a.dadr_r] = pf[plt.PF_TAU_R]
+            qfrc[a.dadr_p] = pf[plt.PF_Q_P]
+            ctrl[a.act_p] = 0.0
             physics_step(mh, dh)
     return n
 
@@ -179,11 +187,8 @@ def _kernel():
         from numba import njit
 
         @njit(cache=True, nogil=True)
-        def kernel(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m, vref_m, ref_r, vref_r,
-                   kp, kd, noise_m, noise_r, cs, pf, counts_m, counts_r, iref_m, iref_r, status):
-            return identification_loop(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, cp, pp, op, lp, ref_m,
-                                       vref_m, ref_r, vref_r, kp, kd, noise_m, noise_r, cs, pf, counts_m,
-                                       counts_r, iref_m, iref_r, status)
+        def kernel(m_addr, d_addr, mj, p, refs, kp, kd, noise, state, rec, status):
+            return identification_loop(m_addr, d_addr, mj, p, refs, kp, kd, noise, state, rec, status)
         # As fastloop's kernel: the disk cache keyed on every compiled-in source, this module's too.
         fastloop.key_cache_on_sources(kernel, hashlib.sha256(Path(__file__).read_bytes()).hexdigest())
         _KERNEL = kernel
@@ -214,13 +219,11 @@ def record(sc, engine: str = "auto", periods=None):
     n = prog.x_m.size
     setup = simulate.prepare(rig.with_overrides({"duration": n * setup0.period}))
     data = mujoco.MjData(setup.model)
-    cs = ctl.initial_state()
-    pf = np.zeros(plt.PF_SIZE)
+    state = (axb.initial_state(), axb.initial_state(), np.zeros(plt.PF_SIZE))
     out = [np.zeros(n) for _ in range(4)]
     status = np.zeros(simulate.ST_SIZE)
-    args = (data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act, setup.cp, setup.pp, setup.op,
-            setup.lp, prog.x_m, prog.v_m, prog.x_r, prog.v_r, KP, KD, setup.noise_m, setup.noise_r, cs, pf, *out,
-            status)
+    args = (simulate.mj_views(data), setup.params, (prog.x_m, prog.v_m, prog.x_r, prog.v_r), KP, KD, setup.noise,
+            state, tuple(out), status)
     kernel = _kernel() if resolve_engine(engine) == "compiled" else None
     if kernel is not None:
         kernel(setup.model._address, data._address, *args)
@@ -252,13 +255,13 @@ def _segment(cp, T, counts, iref, xref, vref, first, last, axis, kind, label):
     if n < 20:
         raise IdentificationError(f"{axis} {label}: segment too short for its settle time")
     if axis == "master":
-        res, kn, mn, ilim = cp.res_m, cp.kn_m, cp.mn_m, cp.ilim_m
+        res, kn, mn, ilim = cp.master.res, cp.master.kn, cp.master.mn, cp.master.i_limit
         x = counts[a:last] * res
         c = np.ones(n)
     else:
-        res, kn, mn, ilim = cp.radius * cp.res_r, cp.kn_r, cp.mn_r, cp.ilim_r
-        th = counts[a:last] * cp.res_r
-        x = cp.radius * th
+        res, kn, mn, ilim = cp.replica.radius * cp.replica.res, cp.replica.kn, cp.replica.mn, cp.replica.i_limit
+        th = counts[a:last] * cp.replica.res
+        x = cp.replica.radius * th
         c = np.cos(th)
     i = iref[a - 1:last - 1]
     if np.max(np.abs(i)) >= ilim:
@@ -281,7 +284,7 @@ def _segment(cp, T, counts, iref, xref, vref, first, last, axis, kind, label):
     else:
         # the holds resolve gravity only if the arm stands where programmed, to well within the approach
         off = float(np.mean(x) - np.mean(xref[a:last]))
-        if not abs(off) <= 0.1 * APPROACH * cp.radius:
+        if not abs(off) <= 0.1 * APPROACH * cp.replica.radius:
             raise IdentificationError(
                 f"{axis} {label}: held {off:.3g} m from its reference (more than 10 % of the {APPROACH:g} rad "
                 "approach): the arm did not reach its hold (gravity too large, or the encoder too coarse)")
@@ -316,7 +319,7 @@ def analyse(cp, period: float, prog: Program, counts_m, counts_r, iref_m, iref_r
         resid = fp + fg * cpair
         sigma = math.sqrt(np.sum(resid**2) / max(len(fp) - 1, 1) / np.dot(cpair, cpair))
         # cos(theta) from counts: off by at most |sin theta| res_r per sample
-        qc = abs(fg) * math.sin(max(abs(t) for t in HOLD_ANGLES) + APPROACH) * cp.res_r / float(np.min(cpair))
+        qc = abs(fg) * math.sin(max(abs(t) for t in HOLD_ANGLES) + APPROACH) * cp.replica.res / float(np.min(cpair))
         sg = sigma + float(np.dot(np.abs(cpair), qpair) / np.dot(cpair, cpair)) + qc
         out["replica.model_gravity_force"] = (fg, sg)
     for axis in ("master", "replica"):

@@ -187,15 +187,13 @@ def simulate_for_render(scenario, t_end: float, frame_period: float, engine: str
     in what it computes. Returns (t, {name: array}, t_platform_start).
     """
     from . import api
-    from .loop import fastloop
 
     setup = simulate.prepare(scenario)
     period = setup.period
     n_steps = min(setup.lp.n_steps, int(math.ceil(t_end / period - 1e-9)) + 1)
     decim = max(1, min(setup.lp.decimation, int(frame_period / period)))
-    setup = dataclasses.replace(setup, lp=setup.lp._replace(n_steps=n_steps, decimation=decim))
-    engine = api.resolve_engine(engine)
-    res = fastloop.run_compiled(setup) if engine == "compiled" else simulate.run_reference(setup)
+    setup = setup.with_loop(n_steps=n_steps, decimation=decim)
+    res = simulate.run_loop(setup, api.resolve_engine(engine))
     names = ("x_m", "x_r", "x_platform", "f_m", "f_r", "f_contact", "f_h", "surface_height")
     sig = {n: np.asarray(res.log[simulate.SIGNAL_INDEX[n]]) for n in names}
     return np.asarray(res.t), sig, res.t_platform_start

@@ -133,12 +133,12 @@ def test_controller_outputs_follow_from_encoder_counts_alone(kind):
                        replica__position_noise=2e-6, **gains, **SHORT)
     sig, _ = api.simulate_scenario(sc)
     p = ctl.make_params(sc.data)
-    counts_m = np.round(sig["x_m_enc"] / p.res_m)
-    counts_r = np.round(sig["x_r_enc"] / (p.radius * p.res_r))
-    cs, out = ctl.initial_state(), np.zeros(ctl.CO_SIZE)
+    counts_m = np.round(sig["x_m_enc"] / p.master.res)
+    counts_r = np.round(sig["x_r_enc"] / (p.replica.radius * p.replica.res))
+    cs, out = ctl.initial_state(p), np.zeros(ctl.CO_SIZE)
     i_m, i_r = np.empty(len(sig.t)), np.empty(len(sig.t))
     for k in range(len(sig.t)):
-        ctl.controller_step(p, cs, counts_m[k], counts_r[k], out)
+        ctl.controller_step(p, cs, k, counts_m[k], counts_r[k], out)
         i_m[k], i_r[k] = out[ctl.CO_I_M], out[ctl.CO_I_R]
     np.testing.assert_array_equal(i_m, sig["i_m_ref"])
     np.testing.assert_array_equal(i_r, sig["i_r_ref"])

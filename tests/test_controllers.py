@@ -43,7 +43,7 @@ def _params(kind, **kw):
 def test_sbc_is_at_rest_when_both_laws_hold():
     """x_m = s_x x_r and f_m = -beta f_r give zero acceleration references (eqs. 7, 12)."""
     p = _params("sbc")
-    assert p.alpha == pytest.approx(3.0 * GAMMA)
+    assert p.law.alpha == pytest.approx(3.0 * GAMMA)
     a_m, a_r = ctl.control_law(p, 3.0e-3, 1.0e-3, 6e-3, 2e-3, -2.4, 0.8)
     assert a_m == pytest.approx(0.0, abs=1e-12) and a_r == pytest.approx(0.0, abs=1e-12)
 
@@ -54,7 +54,7 @@ def test_sbc_signs_follow_the_spec_conventions():
     p = _params("sbc")
     a_m, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0)
     assert a_m > 0 and a_r > 0
-    assert a_m / a_r == pytest.approx(p.alpha / p.gamma, rel=1e-12)
+    assert a_m / a_r == pytest.approx(p.law.alpha / p.law.gamma, rel=1e-12)
     # Surface reaction (f_r > 0) with no hand force pushes both back.
     a_m, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
     assert a_m < 0 and a_r < 0
@@ -74,7 +74,7 @@ def test_force_controller_mirrors_replica_force_with_action_reaction_sign():
 
 def test_position_controller_tracks_scaled_replica_position():
     p = _params("position", controller__kp=1210.0, controller__kd=900.0)
-    assert p.alpha == 3.0
+    assert p.law.alpha == 3.0
     a_m, _ = ctl.control_law(p, 2.0e-3, 1.0e-3, 0.0, 1e-3, 0.0, 0.8)
     assert a_m == pytest.approx(1210.0 * (3e-3 - 2e-3) + 900.0 * 3e-3)
 
@@ -82,13 +82,13 @@ def test_position_controller_tracks_scaled_replica_position():
 def test_current_reference_is_robust_acceleration_control():
     """One controller step at rest with zero counts: I_ref = (M_n xdd_ref + F_dis) / K_fn, clipped."""
     p = _params("force")
-    cs, out = ctl.initial_state(), np.zeros(ctl.CO_SIZE)
-    ctl.controller_step(p, cs, 0, 0, out)
+    cs, out = ctl.initial_state(p), np.zeros(ctl.CO_SIZE)
+    ctl.controller_step(p, cs, 0, 0, 0, out)
     # Replica: no contact -> xdd_r = C_f F_ref; the RFOB sees the modelled gravity at first.
-    assert out[ctl.CO_I_R] == pytest.approx((p.mn_r * out[ctl.CO_A_R] + out[ctl.CO_FDIS_R]) / p.kn_r)
-    assert out[ctl.CO_I_M] == pytest.approx((p.mn_m * out[ctl.CO_A_M] + out[ctl.CO_FDIS_M]) / p.kn_m)
-    p2 = p._replace(ilim_r=1e-6)
-    cs, out = ctl.initial_state(), np.zeros(ctl.CO_SIZE)
-    ctl.controller_step(p2, cs, 0, 0, out)
+    assert out[ctl.CO_I_R] == pytest.approx((p.replica.mn * out[ctl.CO_A_R] + out[ctl.CO_FDIS_R]) / p.replica.kn)
+    assert out[ctl.CO_I_M] == pytest.approx((p.master.mn * out[ctl.CO_A_M] + out[ctl.CO_FDIS_M]) / p.master.kn)
+    p2 = p._replace(replica=p.replica._replace(i_limit=1e-6))
+    cs, out = ctl.initial_state(p2), np.zeros(ctl.CO_SIZE)
+    ctl.controller_step(p2, cs, 0, 0, 0, out)
     assert abs(out[ctl.CO_I_R]) == pytest.approx(1e-6)
     assert math.isfinite(out[ctl.CO_F_R])

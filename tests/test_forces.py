@@ -157,10 +157,10 @@ def test_controller_knows_only_nominal_and_model_values():
                        replica__viscous_friction=1.0, replica__coulomb_friction=0.05, replica__com_distance=0.02)
     setup = simulate.prepare(sc)
     cp = setup.cp
-    assert (cp.mn_m, cp.mn_r, cp.kn_m, cp.kn_r) == (0.643, 0.106, 24.0, 8.87)
-    assert cp.gamma == 0.106 / 0.643
-    assert (cp.visc_m, cp.coul_m, cp.visc_r, cp.coul_r) == (0.0, 0.0, 0.0, 0.0)
-    assert cp.grav_r == pytest.approx(0.106 * 9.81 * 0.02 / 0.05, rel=1e-15)
+    assert (cp.master.mn, cp.replica.mn, cp.master.kn, cp.replica.kn) == (0.643, 0.106, 24.0, 8.87)
+    assert cp.law.gamma == 0.106 / 0.643
+    assert (cp.master.visc, cp.master.coul, cp.replica.visc, cp.replica.coul) == (0.0, 0.0, 0.0, 0.0)
+    assert cp.replica.grav == pytest.approx(0.106 * 9.81 * 0.02 / 0.05, rel=1e-15)
     m = setup.model
     assert m.body_mass[m.body("master/carriage").id] == 1.0
     assert m.body_mass[m.body("replica/arm").id] == 0.2
@@ -168,7 +168,7 @@ def test_controller_knows_only_nominal_and_model_values():
     # a model the user gives is used as given
     cp2 = simulate.prepare(sc.with_overrides({"replica.model_gravity_force": 0.3,
                                               "master.model_viscous_friction": 1.5})).cp
-    assert (cp2.grav_r, cp2.visc_m) == (0.3, 1.5)
+    assert (cp2.replica.grav, cp2.master.visc) == (0.3, 1.5)
 
 
 def test_report_md_shows_force_bias_and_gain(tmp_path):

@@ -84,19 +84,19 @@ def test_analysis_refuses_a_sweep_or_hold_the_axis_did_not_follow(recorded):
         identify.analyse(setup.cp, setup.period, prog, stuck, cr, im, ir)
     a, b = _segment(prog, "replica", "hold", "+0.15")
     off = cr.copy()
-    off[a:b] += int(round(0.2 * identify.APPROACH / setup.cp.res_r))  # stood 20 % of the approach away
+    off[a:b] += int(round(0.2 * identify.APPROACH / setup.cp.replica.res))  # stood 20 % of the approach away
     with pytest.raises(identify.IdentificationError, match="replica hold .* did not reach"):
         identify.analyse(setup.cp, setup.period, prog, cm, off, im, ir)
     sat = im.copy()
     a, b = _segment(prog, "master", "sweep", "-0.01")
-    sat[b - 2] = -setup.cp.ilim_m  # one period at the limit in the steady part
+    sat[b - 2] = -setup.cp.master.i_limit  # one period at the limit in the steady part
     with pytest.raises(identify.IdentificationError, match="master sweep .* reached its limit"):
         identify.analyse(setup.cp, setup.period, prog, cm, cr, sat, ir)
 
 
 def test_analysis_refuses_values_the_overlay_would_refuse(recorded):
     sc, setup, prog, (cm, cr, im, ir) = recorded
-    cp = setup.cp._replace(ilim_m=1e300)
+    cp = setup.cp._replace(master=setup.cp.master._replace(i_limit=1e300))
     with pytest.raises(identify.IdentificationError, match="master.model_viscous_friction: .*must be <= 1e"):
         identify.analyse(cp, setup.period, prog, cm, cr, 1e8 * im, ir)
     nan = ir.copy()

@@ -14,6 +14,7 @@ import pytest
 from scipy.optimize import brentq
 
 from conftest import make_scenario
+from hapamp_sim.blocks import axis
 from hapamp_sim.blocks import controllers as ctl
 from hapamp_sim.blocks import plant as plt
 from hapamp_sim.blocks.contact import closest_point, sphere_contact
@@ -152,10 +153,10 @@ def test_controller_step_matches_the_documented_controller(kind):
     c_m0 = round(3.0 * d["replica"]["arm_radius"] * 0.3 / d["master"]["encoder_resolution"])  # x_m = s_x x_r
     counts_m = (c_m0 + np.cumsum(rng.integers(-3, 4, n))).astype(float)
     counts_r = (c_r0 + np.cumsum(rng.integers(-1, 2, n))).astype(float)
-    cs, co = ctl.initial_state(), np.zeros(ctl.CO_SIZE)
+    cs, co = ctl.initial_state(p), np.zeros(ctl.CO_SIZE)
     got = np.empty((n, ctl.CO_SIZE))
     for k in range(n):
-        ctl.controller_step(p, cs, counts_m[k], counts_r[k], co)
+        ctl.controller_step(p, cs, k, counts_m[k], counts_r[k], co)
         got[k] = co
     want = _reference_controller(d, counts_m, counts_r)
     scale = np.max(np.abs(want), axis=0)
@@ -168,19 +169,23 @@ def test_controller_step_matches_the_documented_controller(kind):
 
 
 def test_current_limit_clips_both_signs():
-    assert ctl._clip(7.0, 5.0) == 5.0 and ctl._clip(-7.0, 5.0) == -5.0 and ctl._clip(-4.0, 5.0) == -4.0
+    assert axis.clip(7.0, 5.0) == 5.0 and axis.clip(-7.0, 5.0) == -5.0 and axis.clip(-4.0, 5.0) == -4.0
 
 
 def test_controller_state_slots_are_distinct_and_fill_the_state():
-    """Each filter owns two slots, positions/velocities/currents one each, none shared."""
-    slots = [ctl.CS_X_M, ctl.CS_X_R, ctl.CS_V_M, ctl.CS_V_R, ctl.CS_I_M, ctl.CS_I_R]
-    for base in (ctl.CS_DOB_M, ctl.CS_RFOB_M, ctl.CS_DOB_R, ctl.CS_RFOB_R):
+    """Each axis filter owns two slots, position/velocity/current one each, none shared; the controller's
+    state is one array per block."""
+    slots = [axis.AX_X, axis.AX_V, axis.AX_I]
+    for base in (axis.AX_DOB, axis.AX_RFOB):
         slots += [base, base + 1]
-    assert sorted(slots) == list(range(ctl.CS_SIZE))
+    assert sorted(slots) == list(range(axis.AX_SIZE))
+    cs = ctl.initial_state(ctl.make_params(_mismatched_scenario("sbc")))
+    assert len(cs) == ctl.CS_SIZE and len({id(a) for a in cs}) == ctl.CS_SIZE
+    assert cs[ctl.CS_AXIS_M].shape == cs[ctl.CS_AXIS_R].shape == (axis.AX_SIZE,)
 
 
 def test_sbc_params_hold_the_exact_inverse_rows():
-    p = ctl.make_params(_mismatched_scenario("sbc"))
+    p = ctl.make_params(_mismatched_scenario("sbc")).law
     mu = p.alpha + p.beta * p.gamma
     np.testing.assert_allclose([p.sm_c, p.sm_d, p.sr_c, p.sr_d],
                                [p.alpha / mu, p.beta / mu, p.gamma / mu, -1.0 / mu], rtol=1e-14)

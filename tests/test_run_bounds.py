@@ -3,7 +3,6 @@ integers on both engines, and drawn in-range values either run a few control ste
 SimulationError, never an unexpected exception."""
 from __future__ import annotations
 
-import dataclasses
 import math
 
 import pytest
@@ -30,7 +29,7 @@ def one_error(capsys, argv, *needles):
 def steps(sc, n=10):
     """prepare plus the first n control periods on the reference engine."""
     setup = simulate.prepare(sc)
-    setup = dataclasses.replace(setup, lp=setup.lp._replace(n_steps=min(setup.lp.n_steps, n)))
+    setup = setup.with_loop(n_steps=min(setup.lp.n_steps, n))
     return simulate.run_reference(setup)
 
 
@@ -168,7 +167,7 @@ def validates_then_runs(case):
     n = min(setup.lp.n_steps, 10 if setup.lp.n_sub * 10 <= MAX_SUB else 1)
     if setup.lp.n_sub > MAX_SUB:
         return  # prepared; too many physics steps per control period to step through here
-    setup = dataclasses.replace(setup, lp=setup.lp._replace(n_steps=n))
+    setup = setup.with_loop(n_steps=n)
     try:
         simulate.run_reference(setup)
         _event("ran")

@@ -26,10 +26,9 @@ T = 35e-6
 def _loop(setup):
     """closed_loop on a fresh MjData, as run_reference does: (data, log, t_log, status, rows written)."""
     data = mujoco.MjData(setup.model)
-    cs, co, pf, log, t_log, status = sim.new_buffers(setup)
-    n = sim.closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
-                        data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r,
-                        cs, co, pf, log, t_log, status)
+    state, out = sim.new_buffers(setup)
+    n = sim.closed_loop(setup.model, data, sim.mj_views(data), setup.params, state, setup.noise, out)
+    log, t_log, status = out
     return data, log, t_log, status, n
 
 
@@ -45,7 +44,7 @@ N = round(0.06 / T)  # periods run: a valid scenario's loop cut to its first 60 
 def _setup(sc, **lp):
     """prepare(sc) with the loop cut to N periods (and any LoopParams replaced)."""
     s = sim.prepare(sc)
-    return sim.LoopSetup(**{**s.__dict__, "lp": s.lp._replace(**dict(dict(n_steps=N), **lp))})
+    return s.with_loop(**dict(dict(n_steps=N), **lp))
 
 
 def _short(**kw):
@@ -73,7 +72,7 @@ def test_log_rows_are_their_physical_quantities():
     np.testing.assert_allclose(log[IDX["x_r_enc"]], r * res_r * np.floor((th + setup.noise_r[:n]) / res_r),
                                rtol=0, atol=4 * np.finfo(float).eps * 0.1)
     # The controller, re-run on the counts, gives the logged outputs bit for bit.
-    cs, co = ctl.initial_state(), np.zeros(ctl.CO_SIZE)
+    cs, co = ctl.initial_state(setup.cp), np.zeros(ctl.CO_SIZE)
     names = {"x_m_enc": ctl.CO_X_M, "x_r_enc": ctl.CO_X_R, "v_m": ctl.CO_V_M, "v_r": ctl.CO_V_R,
              "f_m": ctl.CO_F_M, "f_r": ctl.CO_F_R, "f_dis_m": ctl.CO_FDIS_M, "f_dis_r": ctl.CO_FDIS_R,
              "i_m_ref": ctl.CO_I_M, "i_r_ref": ctl.CO_I_R, "xdd_m_ref": ctl.CO_A_M, "xdd_r_ref": ctl.CO_A_R}
@@ -81,7 +80,7 @@ def test_log_rows_are_their_physical_quantities():
     for k in range(n):
         cm = math.floor((x_m[k] + setup.noise_m[k]) / res_m)
         cr = math.floor((x_r[k] / r + setup.noise_r[k]) / res_r)
-        ctl.controller_step(setup.cp, cs, cm, cr, co)
+        ctl.controller_step(setup.cp, cs, k, cm, cr, co)
         for name, j in names.items():
             want[name][k] = co[j]
     for name in names:
@@ -158,16 +157,16 @@ def test_contact_start_needs_the_rfob_force_held_above_threshold():
     lp = setup.lp._replace(f_thr=thr, hold_steps=hold)
     k_start = _expected_contact_start(f_r, thr, hold, 0)
     assert k_start is not None and k_start > edges[0] + hold  # an earlier, shorter excursion came first
-    res2, _, _ = _run(sim.LoopSetup(**{**setup.__dict__, "lp": lp}))
+    res2, _, _ = _run(setup.replace(loop=lp))
     assert res2.t_platform_start == k_start * T
     # start_time binding: a later period boundary with the force held.
     k_min = k_start + 7
     lp3 = lp._replace(t_min_start=k_min * T)
-    res3, _, _ = _run(sim.LoopSetup(**{**setup.__dict__, "lp": lp3}))
+    res3, _, _ = _run(setup.replace(loop=lp3))
     assert res3.t_platform_start == _expected_contact_start(f_r, thr, hold, k_min) * T
     # Every reading above the threshold: the hold is reached at period hold - 1 (the count
     # starts at zero and the first period counts).
-    res4, _, _ = _run(sim.LoopSetup(**{**setup.__dict__, "lp": lp._replace(f_thr=-1e9)}))
+    res4, _, _ = _run(setup.replace(loop=lp._replace(f_thr=-1e9)))
     assert res4.t_platform_start == (hold - 1) * T
 
 
@@ -202,7 +201,7 @@ def test_replica_delay_and_lag_act_as_modelled():
     np.testing.assert_array_equal(i[1:], ref[:-1])
     tau = 2e-4
     setup = _setup(_short(replica__amplifier_time_constant=tau))
-    assert setup.lp.actadr_m < 0 and setup.lp.actadr_r == 0
+    assert setup.params.mj.actadr_m < 0 and setup.params.mj.actadr_r == 0
     res, _, _ = _run(setup)
     a = 1.0 - math.exp(-T / tau)
     u, i = res.log[IDX["i_r_ref"]], res.log[IDX["i_r"]]
@@ -217,13 +216,12 @@ def test_divergence_stops_the_loop_at_the_first_period_out_of_range():
     sc = _short(controller__kind="force", controller__cf=2000.0, platform__start_time=0.5)
     setup = _setup(sc, n_steps=round(1.7 / T))
     data = mujoco.MjData(setup.model)
-    cs, co, pf, log, t_log, status = sim.new_buffers(setup)
-    row = sim.closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
-                          data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r,
-                          cs, co, pf, log, t_log, status)
+    state, out = sim.new_buffers(setup)
+    row = sim.closed_loop(setup.model, data, sim.mj_views(data), setup.params, state, setup.noise, out)
+    log, t_log, status = out
     assert 0 < row < setup.n_steps
     # The state it stopped on is still in MjData: x_m is checked first, then theta.
-    x_m, th = data.qpos[setup.lp.qadr_m], data.qpos[setup.lp.qadr_r]
+    x_m, th = data.qpos[setup.params.mj.qadr_m], data.qpos[setup.params.mj.qadr_r]
     code, value = (sim.CODE_X_M, x_m) if not abs(x_m) <= setup.lp.xlim_m else (sim.CODE_THETA, th)
     assert status[sim.ST_CODE] == code and status[sim.ST_VALUE] == value
     assert status[sim.ST_TIME] == row * T
@@ -243,7 +241,7 @@ def test_mujoco_route_logs_the_contact_sensor():
     """contact.model = mujoco: the logged contact force is MuJoCo's tip sensor (the only sensor,
     at address 0), positive in contact, and f_r_true = cos(theta) F_z is at most it."""
     setup = _setup(_short(contact__model="mujoco"))
-    assert setup.lp.sens_adr == 0 and setup.pp.analytic == 0
+    assert setup.params.mj.sens_adr == 0 and setup.pp.analytic == 0
     res, _, _ = _run(setup)
     f_c, f_rt = res.log[IDX["f_contact"]], res.log[IDX["f_r_true"]]
     assert np.max(f_c) > 0.1
@@ -263,7 +261,7 @@ def test_a_master_runaway_is_named_x_m_and_stops_there():
     setup = _setup(sc, xlim_m=1e-3)
     data, log, t_log, status, row = _stop(setup)
     assert 0 < row < setup.n_steps
-    x_m = data.qpos[setup.lp.qadr_m]
+    x_m = data.qpos[setup.params.mj.qadr_m]
     assert abs(x_m) > 1e-3 and np.all(np.abs(log[IDX["x_m"], :row]) <= 1e-3)
     assert status[sim.ST_CODE] == sim.CODE_X_M != sim.CODE_OK and status[sim.ST_VALUE] == x_m
     with pytest.raises(SimulationDiverged) as err:
@@ -275,7 +273,7 @@ def test_mujoco_warnings_fail_the_run():
     """A run MuJoCo warned about (here a bad-acceleration warning set by hand) is an error."""
     setup = _setup(_short())
     data = mujoco.MjData(setup.model)
-    cs, co, pf, log, t_log, status = sim.new_buffers(setup)
+    _, (log, t_log, status) = sim.new_buffers(setup)
     data.warning[mujoco.mjtWarning.mjWARN_BADQACC].number = 2
     with pytest.raises(sim.SimulationError, match="non-finite or huge accelerations 2 time"):
         sim.finish(setup, data, log, t_log, status)

@@ -6,10 +6,17 @@ saturation at the current limit (ctrlrange) and an optional first-order lag
 actuator gear is the true force or torque constant, so ctrl is a current in A.
 
 Here: the optional one-sample computation delay (the reference computed at
-step k is applied at step k+1) and the current actually flowing, for logging.
+step k is applied at step k+1) and the current actually flowing, for logging (SIGNALS).
+Linear form: `linear_form(...)` (z^-1 with the delay, the lag's pole) goes beside `amplifier_input`.
 """
 from __future__ import annotations
 from ..loop.jit import jitable
+
+#: Logged by the actuators.
+SIGNALS = (
+    ("i_m", "A", "master current applied"),
+    ("i_r", "A", "replica current applied"),
+)
 
 
 @jitable

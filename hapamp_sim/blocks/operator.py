@@ -8,13 +8,20 @@ physics step. f_h acts on the master along +x (the push direction), so the
 master's reaction force is f_m^ext = -f_h. The hand is part of the plant: it
 uses the true master position and velocity.
 
-State: xbar_m (m), held by the caller.
+State: xbar_m (m), held by the caller. Signals it logs: SIGNALS.
+Linear form: `linear_form(p)` (K_h, B_h, the mean's pole) goes beside `hand_force`.
 """
 from __future__ import annotations
 
 import math
 from typing import NamedTuple
 from ..loop.jit import jitable
+
+#: Logged by the operator.
+SIGNALS = (
+    ("f_h", "N", "operator force on the master, +x push"),
+    ("f_m_true", "N", "true master reaction force, -f_h"),
+)
 
 
 class OperatorParams(NamedTuple):

@@ -13,6 +13,9 @@ Geometry: hinge at (0, pivot_y, pivot_z), arm along +y, axis -x; tip centre
 (0, pivot_y + r cos th, pivot_z - r sin th), d(tip)/d(th) = (0, -r sin th, -r cos th).
 The tip is at profile coordinate u = -x_p. Replica force quantities are
 tip-equivalent: f_r_true = -tau_contact / r = cos(th) F_z.
+
+Signals it logs: TRUTH_SIGNALS, CONTACT_SIGNALS, PLATFORM_SIGNALS (their places in the log: loop/layout.py).
+Linear form: `linear_form(pp)` (the contact stiffness about an operating point) goes beside `plant_forces`.
 """
 from __future__ import annotations
 
@@ -28,6 +31,20 @@ from .surface import height
 # tip's profile coordinate (m), kept from step to step to warm-start the Newton search.
 PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE, PF_U_OFFSET = range(6)
 PF_SIZE = 6
+
+#: Logged from the plant's truth (never fed back): the joints, then (after the axes) the contact.
+TRUTH_SIGNALS = (
+    ("x_m", "m", "true master position"),
+    ("x_r", "m", "true replica tip-equivalent position r*theta"),
+)
+CONTACT_SIGNALS = (
+    ("f_r_true", "N", "true contact reaction on the replica, hinge torque / r"),
+    ("f_contact", "N", "true contact normal force"),
+)
+PLATFORM_SIGNALS = (
+    ("x_platform", "m", "platform position"),
+    ("surface_height", "m", "surface height under the tip, up positive"),
+)
 
 
 class PlantParams(NamedTuple):

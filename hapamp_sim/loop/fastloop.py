@@ -69,10 +69,8 @@ if jit.enable():
     SOURCES_DIGEST = _sources_digest()
 
     @njit(cache=True, nogil=True)
-    def _kernel(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp, noise_m, noise_r, cs,
-                co, pf, log, t_log, status):
-        return simulate.closed_loop(m_addr, d_addr, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
-                                    noise_m, noise_r, cs, co, pf, log, t_log, status)
+    def _kernel(m_addr, d_addr, mj, params, state, noise, out):
+        return simulate.closed_loop(m_addr, d_addr, mj, params, state, noise, out)
 
     key_cache_on_sources(_kernel)
 
@@ -83,13 +81,11 @@ def run_compiled(setup: simulate.LoopSetup) -> simulate.LoopResult:
         raise RuntimeError("the compiled loop needs numba with JIT enabled and libmujoco "
                            "(see hapamp_sim.loop.jit); use engine='reference'")
     data = mujoco.MjData(setup.model)
-    cs, co, pf, log, t_log, status = simulate.new_buffers(setup)
+    state, out = simulate.new_buffers(setup)
     try:
-        _kernel(setup.model._address, data._address, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
-                data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf,
-                log, t_log, status)
+        _kernel(setup.model._address, data._address, simulate.mj_views(data), setup.params, state, setup.noise, out)
     except BaseException:  # as in simulate.run_reference: stop collecting MuJoCo's warnings on this thread
         from . import mjlog
         mjlog.end()
         raise
-    return simulate.finish(setup, data, log, t_log, status)
+    return simulate.finish(setup, data, *out)

@@ -1,33 +1,38 @@
 """What the loop logs and how far the surface extends: shared by simulate.py, model.py and
-scenario.py's checks (no imports, so the scenario checks stay light)."""
+scenario.py's checks (light imports only: the blocks' declarations, so the scenario checks stay light)."""
 from __future__ import annotations
 
-# Logged signals: (name, unit, description), in the order of the log's rows; the write at the
-# end of closed_loop follows this order (tests check each row against its physical meaning).
-SIGNALS = (
-    ("x_m", "m", "true master position"),
-    ("x_r", "m", "true replica tip-equivalent position r*theta"),
-    ("x_m_enc", "m", "master encoder position (what the controller sees)"),
-    ("x_r_enc", "m", "replica encoder position r*theta_enc"),
-    ("v_m", "m/s", "master pseudo-derivative velocity"),
-    ("v_r", "m/s", "replica pseudo-derivative velocity"),
-    ("f_m", "N", "master RFOB reaction force estimate"),
-    ("f_r", "N", "replica RFOB reaction force estimate"),
-    ("f_dis_m", "N", "master DOB disturbance estimate"),
-    ("f_dis_r", "N", "replica DOB disturbance estimate"),
-    ("f_r_true", "N", "true contact reaction on the replica, hinge torque / r"),
-    ("f_contact", "N", "true contact normal force"),
-    ("f_h", "N", "operator force on the master, +x push"),
-    ("f_m_true", "N", "true master reaction force, -f_h"),
-    ("i_m_ref", "A", "master current reference"),
-    ("i_r_ref", "A", "replica current reference"),
-    ("i_m", "A", "master current applied"),
-    ("i_r", "A", "replica current applied"),
-    ("x_platform", "m", "platform position"),
-    ("surface_height", "m", "surface height under the tip, up positive"),
-    ("xdd_m_ref", "m/s^2", "master acceleration reference"),
-    ("xdd_r_ref", "m/s^2", "replica acceleration reference"),
+from ..blocks import actuators, axis, laws, operator, plant
+from .jit import jitable
+
+#: The log's rows by family, in row order: each block declares its signals (name, unit, description), the
+#: layout only orders the families. The kernel writes each row through `ROW_*`-style constants taken from
+#: SIGNAL_INDEX at import (simulate.py), so this module is compiled in (see `record`) and keys the cache.
+FAMILIES = (
+    ("plant truth", plant.TRUTH_SIGNALS),
+    ("axes", axis.SIGNALS),
+    ("contact", plant.CONTACT_SIGNALS),
+    ("operator", operator.SIGNALS),
+    ("current references", axis.CURRENT_SIGNALS),
+    ("actuators", actuators.SIGNALS),
+    ("platform and surface", plant.PLATFORM_SIGNALS),
+    ("laws", laws.SIGNALS),
 )
+
+#: Logged signals: (name, unit, description), in the order of the log's rows (scenario.py sizes the
+#: log from them; tests check each row against its physical meaning).
+SIGNALS = tuple(sig for _, declared in FAMILIES for sig in declared)
+#: signal name -> row of the log
+SIGNAL_INDEX = {name: i for i, (name, _, _) in enumerate(SIGNALS)}
+if len(SIGNAL_INDEX) != len(SIGNALS):
+    raise ImportError("two blocks declare a logged signal of the same name")
+
+
+@jitable
+def record(log, signal, row, value):
+    """Write one logged value: log[signal, row] = value (signal: a row from SIGNAL_INDEX)."""
+    log[signal, row] = value
+
 
 #: m of surface beyond the platform's travel on each side (the hfield and the drawn profile).
 SURFACE_MARGIN = 5e-3

@@ -2,7 +2,9 @@
 
 Per control period T (= n_sub physics steps h):
  1. sensors: true joint positions -> encoder counts (seeded noise, quantisation);
- 2. controller_step: counts -> velocities -> DOB/RFOB -> control law -> I_ref;
+ 2. controller_step (blocks/controllers.py): each axis counts -> x, v -> DOB/RFOB (axis.py);
+    the channel delivers each side the other's (x, v, f) (channel.py); each side's law (laws.py)
+    -> xdd_ref; each axis -> I_ref;
  3. actuators: optional one-sample delay -> amplifier input (MuJoCo ctrl);
  4. experiment sequencer: platform start once the RFOB replica force has held
     above the threshold (or at a fixed time), drive reference x = v (t - t_start);
@@ -17,10 +19,13 @@ Everything per step, the loop included (`closed_loop`), is a plain function over
 explicit numeric state (named tuples of parameters, float arrays), marked
 `jitable`: `run_reference` calls it from Python with MuJoCo's Python bindings,
 `fastloop.run_compiled` runs the very same source compiled by numba, calling
-libmujoco's mj_step directly. Both fill the same preallocated log.
+libmujoco's mj_step directly. Both fill the same preallocated log; `run_loop(setup, engine)`
+picks one. Parameters: one nested KernelParams (each value once, owned by its block); state: a
+tuple of per-block arrays; the log's rows: the blocks' declared signals in layout.py's order.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 from typing import NamedTuple
@@ -36,24 +41,48 @@ from ..blocks import plant as plt
 from ..blocks.actuators import amplifier_input, applied_current
 from ..errors import SimulationDiverged, SimulationError
 from .jit import JITABLE_MODULES, jitable, physics_step
-from .layout import SIGNALS  # the logged rows; scenario.py sizes the log from them
+from .layout import SIGNAL_INDEX, SIGNALS, record  # the logged rows; scenario.py sizes the log from them
 from ..blocks.sensors import encoder_count
 
-SIGNAL_INDEX = {name: i for i, (name, _, _) in enumerate(SIGNALS)}
-
+# The log's rows, by name (layout.py orders what the blocks declare; no row numbers by hand here).
+(R_X_M, R_X_R, R_X_M_ENC, R_X_R_ENC, R_V_M, R_V_R, R_F_M, R_F_R, R_FDIS_M, R_FDIS_R, R_F_R_TRUE, R_F_CONTACT,
+ R_F_H, R_F_M_TRUE, R_I_M_REF, R_I_R_REF, R_I_M, R_I_R, R_X_PLATFORM, R_SURFACE, R_A_M, R_A_R) = (
+    SIGNAL_INDEX[n] for n in (
+        "x_m", "x_r", "x_m_enc", "x_r_enc", "v_m", "v_r", "f_m", "f_r", "f_dis_m", "f_dis_r", "f_r_true",
+        "f_contact", "f_h", "f_m_true", "i_m_ref", "i_r_ref", "i_m", "i_r", "x_platform", "surface_height",
+        "xdd_m_ref", "xdd_r_ref"))
+if len(SIGNALS) != 22:
+    raise ImportError("a block declares a logged signal closed_loop does not write")
 
 
 class LoopParams(NamedTuple):
-    """Integers and scalars of the loop itself (SI units).
+    """The loop's own integers and scalars (SI units).
 
-    MuJoCo addresses: qadr_*/dadr_* (qpos/qvel of master, replica, platform), act_* (actuators),
-    actadr_m/r (actuator state of the amplifier lag, -1 if none), sens_adr (sensordata of the
-    MuJoCo tip contact sensor, -1 for the analytic route). Steps: n_steps control periods of
-    `period`, n_sub physics steps of h, log every `decimation`. Sensors: res_m (m/count),
-    res_r (rad/count); amplifier limits lim_m, lim_r (A); delayed (0/1). Divergence limits
+    Steps: n_steps control periods of `period`, n_sub physics steps of h, log every `decimation`.
+    delayed (0/1): the one-period computation delay of the current references. Divergence limits
     xlim_m (m), thlim (rad). Experiment: start_on_contact (0/1), t_min_start (s), f_thr (N),
-    hold_steps, v_plat (m/s). radius r (m).
+    hold_steps, v_plat (m/s).
     """
+
+    n_steps: int
+    n_sub: int
+    decimation: int
+    period: float
+    h: float
+    delayed: int
+    xlim_m: float
+    thlim: float
+    start_on_contact: int
+    t_min_start: float
+    f_thr: float
+    hold_steps: int
+    v_plat: float
+
+
+class MjAddresses(NamedTuple):
+    """MuJoCo addresses of the composed model: qadr_*/dadr_* (qpos/qvel of master, replica, platform),
+    act_* (actuators), actadr_m/r (actuator state of the amplifier lag, -1 if none), sens_adr
+    (sensordata of the MuJoCo tip contact sensor, -1 for the analytic route)."""
 
     qadr_m: int
     qadr_r: int
@@ -67,42 +96,56 @@ class LoopParams(NamedTuple):
     actadr_m: int
     actadr_r: int
     sens_adr: int
-    n_steps: int
-    n_sub: int
-    decimation: int
-    period: float
-    h: float
-    res_m: float
-    res_r: float
-    lim_m: float
-    lim_r: float
-    delayed: int
-    xlim_m: float
-    thlim: float
-    start_on_contact: int
-    t_min_start: float
-    f_thr: float
-    hold_steps: int
-    v_plat: float
-    radius: float
+
+
+class KernelParams(NamedTuple):
+    """Every parameter of the closed loop, each value once, owned by its block: the loop's own, the MuJoCo
+    addresses, the controller (both axes, the law, the channel), the plant and the operator."""
+
+    loop: LoopParams
+    mj: MjAddresses
+    controller: ctl.ControllerParams
+    plant: plt.PlantParams
+    operator: opr.OperatorParams
 
 
 @dataclass(frozen=True)
 class LoopSetup:
     """Everything a loop needs, derived once from a scenario.
 
-    noise_m, noise_r: per-period sensor noise (m, rad) from the scenario's seed.
+    params: the KernelParams; noise: (noise_m, noise_r), per-period sensor noise (m, rad) from the
+    scenario's seed.
     """
 
     d: dict
     model: mujoco.MjModel
     info: model_mod.ModelInfo
-    cp: ctl.ControllerParams
-    pp: plt.PlantParams
-    op: opr.OperatorParams
-    lp: LoopParams
-    noise_m: np.ndarray
-    noise_r: np.ndarray
+    params: KernelParams
+    noise: tuple
+
+    @property
+    def lp(self) -> LoopParams:
+        return self.params.loop
+
+    @property
+    def cp(self) -> ctl.ControllerParams:
+        return self.params.controller
+
+    @property
+    def pp(self) -> plt.PlantParams:
+        return self.params.plant
+
+    @property
+    def op(self) -> opr.OperatorParams:
+        return self.params.operator
+
+    @property
+    def noise_m(self) -> np.ndarray:
+        return self.noise[0]
+
+    @property
+    def noise_r(self) -> np.ndarray:
+        return self.noise[1]
 
     @property
     def period(self) -> float:
@@ -123,6 +166,14 @@ class LoopSetup:
     @property
     def n_log(self) -> int:
         return (self.lp.n_steps + self.lp.decimation - 1) // self.lp.decimation
+
+    def replace(self, **blocks) -> "LoopSetup":
+        """This setup with some of params' blocks replaced (loop=..., controller=..., ...)."""
+        return dataclasses.replace(self, params=self.params._replace(**blocks))
+
+    def with_loop(self, **fields) -> "LoopSetup":
+        """This setup with some LoopParams fields replaced (n_steps=..., decimation=...)."""
+        return self.replace(loop=self.lp._replace(**fields))
 
 
 def _hold_steps(hold_time: float, period: float, n_steps: int) -> int:
@@ -151,23 +202,23 @@ def prepare(scenario) -> LoopSetup:
         else np.zeros(n_steps)
     plat = d["platform"]
     lp = LoopParams(
-        qadr_m=info.qadr_m, qadr_r=info.qadr_r, qadr_p=info.qadr_p,
-        dadr_m=info.dadr_m, dadr_r=info.dadr_r, dadr_p=info.dadr_p,
-        act_m=info.act_m, act_r=info.act_r, act_p=info.act_p,
-        actadr_m=int(model.actuator_actadr[info.act_m]), actadr_r=int(model.actuator_actadr[info.act_r]),
-        sens_adr=info.sens_adr, n_steps=n_steps, n_sub=n_sub, decimation=int(d["log"]["decimation"]),
-        period=period, h=d["timestep"],
-        res_m=d["master"]["encoder_resolution"], res_r=d["replica"]["encoder_resolution"],
-        lim_m=d["master"]["current_limit"], lim_r=d["replica"]["current_limit"],
+        n_steps=n_steps, n_sub=n_sub, decimation=int(d["log"]["decimation"]), period=period, h=d["timestep"],
         delayed=1 if d["controller"]["computation_delay"] else 0,
         xlim_m=d["master"]["travel_limit"], thlim=d["replica"]["travel_limit"],
         start_on_contact=1 if plat["start"] == "contact" else 0, t_min_start=plat["start_time"],
         f_thr=plat["contact_force_threshold"],
         hold_steps=_hold_steps(plat["contact_hold_time"], period, n_steps), v_plat=plat["velocity"],
-        radius=info.arm_radius,
     )
-    return LoopSetup(d=d, model=model, info=info, cp=ctl.make_params(d), pp=plt.make_params(d, info),
-                     op=opr.make_params(d), lp=lp, noise_m=noise_m, noise_r=noise_r)
+    mj = MjAddresses(
+        qadr_m=info.qadr_m, qadr_r=info.qadr_r, qadr_p=info.qadr_p,
+        dadr_m=info.dadr_m, dadr_r=info.dadr_r, dadr_p=info.dadr_p,
+        act_m=info.act_m, act_r=info.act_r, act_p=info.act_p,
+        actadr_m=int(model.actuator_actadr[info.act_m]), actadr_r=int(model.actuator_actadr[info.act_r]),
+        sens_adr=info.sens_adr,
+    )
+    params = KernelParams(loop=lp, mj=mj, controller=ctl.make_params(d), plant=plt.make_params(d, info),
+                          operator=opr.make_params(d))
+    return LoopSetup(d=d, model=model, info=info, params=params, noise=(noise_m, noise_r))
 
 
 @dataclass
@@ -186,18 +237,23 @@ CODE_OK, CODE_X_M, CODE_THETA = 0, 1, 2
 
 
 @jitable
-def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp, noise_m, noise_r, cs, co, pf,
-                log, t_log, status):
+def closed_loop(mh, dh, mj, p, state, noise, out):
     """Run the whole experiment; the same source for the reference and the compiled path.
 
     mh, dh: MjModel/MjData (Python) or their addresses (compiled), passed to physics_step;
-    qpos..sensordata: views of the MjData arrays; cp/pp/op/lp: parameter tuples;
-    noise_m/r: per-period sensor noise; cs, co, pf: controller state/output and plant-force
-    scratch arrays; log (len(SIGNALS) x n_log), t_log: filled in place; status (ST_SIZE):
-    code (CODE_*), time and value of a divergence, platform start time.
+    mj: views of the MjData arrays (qpos, qvel, ctrl, qfrc_applied, act, sensordata), `mj_views`;
+    p: KernelParams; state: (controller state tuple, controller outputs (CO_SIZE), plant forces (PF_SIZE));
+    noise: (noise_m, noise_r) per period; out: (log (len(SIGNALS) x n_log), t_log, status (ST_SIZE)),
+    filled in place; status: code (CODE_*), time and value of a divergence, platform start time.
+    Returns the rows logged.
     """
-    r = lp.radius
-    xbar = qpos[lp.qadr_m]
+    qpos, qvel, ctrl, qfrc, act, sensordata = mj
+    cs, co, pf = state
+    noise_m, noise_r = noise
+    log, t_log, status = out
+    lp, a, cp, pp, op = p.loop, p.mj, p.controller, p.plant, p.operator
+    r = pp.radius
+    xbar = qpos[a.qadr_m]
     i_prev_m = 0.0
     i_prev_r = 0.0
     started = False
@@ -207,18 +263,18 @@ def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
     s_xm = s_th = s_xp = s_fh = s_fn = s_frt = s_surf = s_im = s_ir = 0.0
     for k in range(lp.n_steps):
         t = k * lp.period
-        x_m = qpos[lp.qadr_m]
-        th = qpos[lp.qadr_r]
+        x_m = qpos[a.qadr_m]
+        th = qpos[a.qadr_r]
         if not (abs(x_m) <= lp.xlim_m):
             status[ST_CODE], status[ST_TIME], status[ST_VALUE] = CODE_X_M, t, x_m
             break
         if not (abs(th) <= lp.thlim):
             status[ST_CODE], status[ST_TIME], status[ST_VALUE] = CODE_THETA, t, th
             break
-        # 1-2. sensors and controller
-        c_m = encoder_count(x_m, lp.res_m, noise_m[k])
-        c_r = encoder_count(th, lp.res_r, noise_r[k])
-        ctl.controller_step(cp, cs, c_m, c_r, co)
+        # 1-2. sensors and controller (axes, channel, laws per side)
+        c_m = encoder_count(x_m, cp.master.res, noise_m[k])
+        c_r = encoder_count(th, cp.replica.res, noise_r[k])
+        ctl.controller_step(cp, cs, k, c_m, c_r, co)
         # 3. actuators
         i_m = co[ctl.CO_I_M]
         i_r = co[ctl.CO_I_R]
@@ -226,8 +282,8 @@ def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
         u_r = amplifier_input(i_r, i_prev_r, lp.delayed)
         i_prev_m = i_m
         i_prev_r = i_r
-        ctrl[lp.act_m] = u_m
-        ctrl[lp.act_r] = u_r
+        ctrl[a.act_m] = u_m
+        ctrl[a.act_r] = u_r
         # 4. experiment sequencer (on what the rig knows: the RFOB estimate)
         if not started:
             if lp.start_on_contact:
@@ -243,37 +299,52 @@ def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
         # 5. physics
         for j in range(lp.n_sub):
             ts = t + j * lp.h
-            x_m = qpos[lp.qadr_m]
-            x_p = qpos[lp.qadr_p]
-            th = qpos[lp.qadr_r]
-            plt.plant_forces(pp, op, ts, x_m, qvel[lp.dadr_m], th, qvel[lp.dadr_r], x_p,
-                             qvel[lp.dadr_p], xbar, v_ref, pf)
+            x_m = qpos[a.qadr_m]
+            x_p = qpos[a.qadr_p]
+            th = qpos[a.qadr_r]
+            plt.plant_forces(pp, op, ts, x_m, qvel[a.dadr_m], th, qvel[a.dadr_r], x_p,
+                             qvel[a.dadr_p], xbar, v_ref, pf)
             if j == 0 and logging:
                 s_xm, s_th, s_xp = x_m, th, x_p
                 s_fh, s_fn, s_frt = pf[plt.PF_F_H], pf[plt.PF_F_CONTACT], pf[plt.PF_F_R_TRUE]
                 s_surf = plt.surface_under_tip(pp, x_p)
-                s_im = applied_current(u_m, act[lp.actadr_m] if lp.actadr_m >= 0 else 0.0, lp.actadr_m >= 0,
-                                       lp.lim_m)
-                s_ir = applied_current(u_r, act[lp.actadr_r] if lp.actadr_r >= 0 else 0.0, lp.actadr_r >= 0,
-                                       lp.lim_r)
-            qfrc[lp.dadr_m] = pf[plt.PF_F_H]
-            qfrc[lp.dadr_r] = pf[plt.PF_TAU_R]
-            qfrc[lp.dadr_p] = pf[plt.PF_Q_P]
-            ctrl[lp.act_p] = (ts - t_start) * lp.v_plat if started else 0.0
+                s_im = applied_current(u_m, act[a.actadr_m] if a.actadr_m >= 0 else 0.0, a.actadr_m >= 0,
+                                       cp.master.i_limit)
+                s_ir = applied_current(u_r, act[a.actadr_r] if a.actadr_r >= 0 else 0.0, a.actadr_r >= 0,
+                                       cp.replica.i_limit)
+            qfrc[a.dadr_m] = pf[plt.PF_F_H]
+            qfrc[a.dadr_r] = pf[plt.PF_TAU_R]
+            qfrc[a.dadr_p] = pf[plt.PF_Q_P]
+            ctrl[a.act_p] = (ts - t_start) * lp.v_plat if started else 0.0
             xbar = opr.mean_update(op, xbar, x_m)
             physics_step(mh, dh)
-            if j == 0 and logging and lp.sens_adr >= 0:
+            if j == 0 and logging and a.sens_adr >= 0:
                 # MuJoCo route: the contact sensor holds the step's contact force on the tip.
-                s_fn, s_frt = plt.sensor_contact(sensordata, lp.sens_adr, s_th)
-        # 6. log
+                s_fn, s_frt = plt.sensor_contact(sensordata, a.sens_adr, s_th)
+        # 6. log: one row per declared signal (layout.py), written by name
         if logging:
-            log[0, row], log[1, row], log[2, row] = s_xm, r * s_th, co[ctl.CO_X_M]
-            log[3, row], log[4, row], log[5, row] = co[ctl.CO_X_R], co[ctl.CO_V_M], co[ctl.CO_V_R]
-            log[6, row], log[7, row], log[8, row] = co[ctl.CO_F_M], co[ctl.CO_F_R], co[ctl.CO_FDIS_M]
-            log[9, row], log[10, row], log[11, row] = co[ctl.CO_FDIS_R], s_frt, s_fn
-            log[12, row], log[13, row], log[14, row], log[15, row] = s_fh, -s_fh, i_m, i_r
-            log[16, row], log[17, row], log[18, row], log[19, row] = s_im, s_ir, s_xp, s_surf
-            log[20, row], log[21, row] = co[ctl.CO_A_M], co[ctl.CO_A_R]
+            record(log, R_X_M, row, s_xm)
+            record(log, R_X_R, row, r * s_th)
+            record(log, R_X_M_ENC, row, co[ctl.CO_X_M])
+            record(log, R_X_R_ENC, row, co[ctl.CO_X_R])
+            record(log, R_V_M, row, co[ctl.CO_V_M])
+            record(log, R_V_R, row, co[ctl.CO_V_R])
+            record(log, R_F_M, row, co[ctl.CO_F_M])
+            record(log, R_F_R, row, co[ctl.CO_F_R])
+            record(log, R_FDIS_M, row, co[ctl.CO_FDIS_M])
+            record(log, R_FDIS_R, row, co[ctl.CO_FDIS_R])
+            record(log, R_F_R_TRUE, row, s_frt)
+            record(log, R_F_CONTACT, row, s_fn)
+            record(log, R_F_H, row, s_fh)
+            record(log, R_F_M_TRUE, row, -s_fh)
+            record(log, R_I_M_REF, row, i_m)
+            record(log, R_I_R_REF, row, i_r)
+            record(log, R_I_M, row, s_im)
+            record(log, R_I_R, row, s_ir)
+            record(log, R_X_PLATFORM, row, s_xp)
+            record(log, R_SURFACE, row, s_surf)
+            record(log, R_A_M, row, co[ctl.CO_A_M])
+            record(log, R_A_R, row, co[ctl.CO_A_R])
             t_log[row] = t
             row += 1
     status[ST_T_START] = t_start
@@ -283,12 +354,18 @@ def closed_loop(mh, dh, qpos, qvel, ctrl, qfrc, act, sensordata, cp, pp, op, lp,
 _DIVERGED = {CODE_X_M: "x_m (master position, m)", CODE_THETA: "theta (replica angle, rad)"}
 
 
+def mj_views(data):
+    """The MjData arrays the loop reads and writes: (qpos, qvel, ctrl, qfrc_applied, act, sensordata)."""
+    return data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act, data.sensordata
+
+
 def new_buffers(setup: LoopSetup):
-    """Preallocated state, scratch and log arrays of one run (both paths call it just before the loop:
-    MuJoCo's warnings are collected from here to finish())."""
+    """Preallocated (state, out) of one run for closed_loop: state = (controller state, controller outputs,
+    plant forces), out = (log, t_log, status). Both paths call it just before the loop: MuJoCo's warnings
+    are collected from here to finish()."""
     mjlog.begin()
-    return (ctl.initial_state(), np.zeros(ctl.CO_SIZE), np.zeros(plt.PF_SIZE),
-            np.empty((len(SIGNALS), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
+    state = (ctl.initial_state(setup.cp), np.zeros(ctl.CO_SIZE), np.zeros(plt.PF_SIZE))
+    return state, (np.empty((len(SIGNALS), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
 
 
 mjlog.install()  # no MUJOCO_LOG.TXT, no console lines: warnings go into the run's error message
@@ -322,15 +399,28 @@ def finish(setup: LoopSetup, data, log, t_log, status) -> LoopResult:
 def run_reference(setup: LoopSetup) -> LoopResult:
     """The plain-Python closed loop (reference path)."""
     data = mujoco.MjData(setup.model)
-    cs, co, pf, log, t_log, status = new_buffers(setup)
+    state, out = new_buffers(setup)
     try:
-        closed_loop(setup.model, data, data.qpos, data.qvel, data.ctrl, data.qfrc_applied, data.act,
-                    data.sensordata, setup.cp, setup.pp, setup.op, setup.lp, setup.noise_m, setup.noise_r, cs, co, pf,
-                    log, t_log, status)
+        closed_loop(setup.model, data, mj_views(data), setup.params, state, setup.noise, out)
     except BaseException:  # Ctrl-C inside the loop: stop collecting, or later warnings would vanish into it
         mjlog.end()
         raise
-    return finish(setup, data, log, t_log, status)
+    return finish(setup, data, *out)
+
+
+#: The engines run_loop runs (api.resolve_engine turns 'auto' into one of them).
+LOOP_ENGINES = ("compiled", "reference")
+
+
+def run_loop(setup: LoopSetup, engine: str) -> LoopResult:
+    """Run a prepared setup on `engine`: 'compiled' (fastloop, numba) or 'reference' (plain Python); the
+    one entry point of api, render, view and batch. Both give the same log to the last bit."""
+    if engine == "compiled":
+        from . import fastloop
+        return fastloop.run_compiled(setup)
+    if engine == "reference":
+        return run_reference(setup)
+    raise ValueError(f"engine must be one of {LOOP_ENGINES}, got {engine!r}")
 
 
 #: The modules compiled into the closed loop: every module with a `jitable` function that this module's imports

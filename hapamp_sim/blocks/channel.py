@@ -1,0 +1,54 @@
+"""The master <-> replica channel: what a networked bilateral rig sends each control period.
+
+Payload each way (`PAYLOAD`): the sending side's encoder position x (m, tip-equivalent on the replica),
+pseudo-derivative velocity v (m/s) and RFOB force estimate f (N). Each direction is a ring buffer of
+delay + 1 payloads, sized at prepare: at period k the sender's payload goes into slot k mod n and the
+receiver reads slot (k + 1) mod n = (k - delay) mod n, the payload sent `delay` periods earlier
+(zeros before anything arrived). delay = 0 (today, no scenario key) is the ideal channel: this period's
+payload, unchanged. Delay or packet loss are later parameters of this block, not a new loop.
+
+State: one float64 array per direction, (delay + 1) * PAYLOAD_SIZE. Logs no signals.
+Linear form: `linear_form(cp)` (a pure delay z^-d per direction) goes beside `transmit`.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+from ..loop.jit import jitable
+
+PAYLOAD = ("x", "v", "f")
+PAYLOAD_SIZE = len(PAYLOAD)
+SIGNALS = ()
+
+
+class ChannelParams(NamedTuple):
+    """delay_mr, delay_rm: control periods from master to replica and back (0 = ideal)."""
+
+    delay_mr: int
+    delay_rm: int
+
+
+def make_params(d, delay_mr: int = 0, delay_rm: int = 0) -> ChannelParams:
+    """ChannelParams of a resolved scenario: ideal (no scenario keys yet; delays as arguments for tests)."""
+    if delay_mr < 0 or delay_rm < 0:
+        raise ValueError("channel delays are whole control periods >= 0")
+    return ChannelParams(delay_mr=int(delay_mr), delay_rm=int(delay_rm))
+
+
+def initial_state(cp):
+    """(master -> replica, replica -> master) ring buffers, zero."""
+    import numpy as np
+    return np.zeros((cp.delay_mr + 1) * PAYLOAD_SIZE), np.zeros((cp.delay_rm + 1) * PAYLOAD_SIZE)
+
+
+@jitable
+def transmit(buf, delay, k, payload):
+    """Send this period's payload (x, v, f) at period k and return the one delivered now (sent delay periods ago)."""
+    n = delay + 1
+    w = (k % n) * PAYLOAD_SIZE
+    x, v, f = payload
+    buf[w] = x
+    buf[w + 1] = v
+    buf[w + 2] = f
+    r = ((k + 1) % n) * PAYLOAD_SIZE
+    return buf[r], buf[r + 1], buf[r + 2]
