@@ -16,6 +16,8 @@ import math
 from dataclasses import dataclass
 from typing import Any, Optional, Tuple
 
+from ..blocks.laws import KINDS as LAW_KINDS
+
 
 @dataclass(frozen=True)
 class Key:
@@ -61,7 +63,7 @@ KEYS: Tuple[Key, ...] = (
     _k("seed", "int", None, "", "seed of every random stream (sensor noise)", required=True, ge=0),
     # --- controller --------------------------------------------------------
     _k("controller.kind", "choice", None, "", "position (5), force (3)(4) or sbc (8)-(17)", required=True,
-       choices=("position", "force", "sbc")),
+       choices=tuple(LAW_KINDS)),  # the laws the kernel has (blocks/laws.py)
     _k("controller.position_scale", "float", None, "", "s_x, the intended x_m / x_r "
        "(alpha = s_x for position, alpha = s_x*gamma for sbc)", required=True, gt=0.0),
     _k("controller.force_scale", "float", None, "", "beta, the intended -f_m / f_r", required=True, gt=0.0),
