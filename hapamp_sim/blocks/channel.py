@@ -44,6 +44,8 @@ def initial_state(cp):
 @jitable
 def transmit(buf, delay, k, payload):
     """Send this period's payload (x, v, f) at period k and return the one delivered now (sent delay periods ago)."""
+    if delay == 0:  # the ideal channel: this period's payload (the buffer's one slot would hold just that)
+        return payload
     n = delay + 1
     w = (k % n) * PAYLOAD_SIZE
     x, v, f = payload

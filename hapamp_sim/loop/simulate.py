@@ -45,14 +45,15 @@ from .layout import SIGNAL_INDEX, SIGNALS, record  # the logged rows; scenario.p
 from ..blocks.sensors import encoder_count
 
 # The log's rows, by name (layout.py orders what the blocks declare; no row numbers by hand here).
+_WRITTEN = ("x_m", "x_r", "x_m_enc", "x_r_enc", "v_m", "v_r", "f_m", "f_r", "f_dis_m", "f_dis_r", "f_r_true",
+            "f_contact", "f_h", "f_m_true", "i_m_ref", "i_r_ref", "i_m", "i_r", "x_platform", "surface_height",
+            "xdd_m_ref", "xdd_r_ref")
 (R_X_M, R_X_R, R_X_M_ENC, R_X_R_ENC, R_V_M, R_V_R, R_F_M, R_F_R, R_FDIS_M, R_FDIS_R, R_F_R_TRUE, R_F_CONTACT,
  R_F_H, R_F_M_TRUE, R_I_M_REF, R_I_R_REF, R_I_M, R_I_R, R_X_PLATFORM, R_SURFACE, R_A_M, R_A_R) = (
-    SIGNAL_INDEX[n] for n in (
-        "x_m", "x_r", "x_m_enc", "x_r_enc", "v_m", "v_r", "f_m", "f_r", "f_dis_m", "f_dis_r", "f_r_true",
-        "f_contact", "f_h", "f_m_true", "i_m_ref", "i_r_ref", "i_m", "i_r", "x_platform", "surface_height",
-        "xdd_m_ref", "xdd_r_ref"))
-if len(SIGNALS) != 22:
-    raise ImportError("a block declares a logged signal closed_loop does not write")
+    SIGNAL_INDEX[n] for n in _WRITTEN)
+if sorted(_WRITTEN) != sorted(SIGNAL_INDEX):
+    raise ImportError("the declared signals and those closed_loop writes differ: "
+                      f"{sorted(set(SIGNAL_INDEX) ^ set(_WRITTEN))}")
 
 
 class LoopParams(NamedTuple):
