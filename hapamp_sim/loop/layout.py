@@ -6,7 +6,7 @@ from ..blocks import actuators, axis, laws, operator, plant
 from .jit import jitable
 
 #: The log's rows by family, in row order: each block declares its signals (name, unit, description), the
-#: layout only orders the families. The kernel writes each row through `ROW_*`-style constants taken from
+#: layout only orders the families. The kernel writes each row through `R_*` constants taken from
 #: SIGNAL_INDEX at import (simulate.py), so this module is compiled in (see `record`) and keys the cache.
 FAMILIES = (
     ("plant truth", plant.TRUTH_SIGNALS),
