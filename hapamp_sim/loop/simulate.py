@@ -34,7 +34,7 @@ import mujoco
 import numpy as np
 
 from ..blocks import controllers as ctl
-from . import mjlog
+from . import ENGINES, mjlog
 from ..blocks import model as model_mod
 from ..blocks import operator as opr
 from ..blocks import plant as plt
@@ -410,7 +410,7 @@ def run_reference(setup: LoopSetup) -> LoopResult:
 
 
 #: The engines run_loop runs (api.resolve_engine turns 'auto' into one of them).
-LOOP_ENGINES = ("compiled", "reference")
+LOOP_ENGINES = tuple(e for e in ENGINES if e != "auto")
 
 
 def run_loop(setup: LoopSetup, engine: str) -> LoopResult:
