@@ -6,6 +6,7 @@ import pytest
 
 from conftest import make_scenario
 from hapamp_sim import api
+from hapamp_sim.blocks.surface import sine
 from hapamp_sim.blocks.contact import NEWTON_TOL, closest_point, sphere_contact
 
 A, LAM = 0.3e-3, 5e-3
@@ -15,7 +16,7 @@ K = 2 * math.pi / LAM
 @pytest.mark.parametrize("cu", [0.0, 0.4e-3, 1.25e-3, 2.9e-3, -3.3e-3])
 def test_closest_point_matches_brute_force(cu):
     cz = 0.5e-3 + A * math.sin(K * cu)
-    u, h, hp = closest_point(cu, cz, A, K, 0.0, cu, 0.5e-3)
+    u, h, hp = closest_point(cu, cz, sine(A, K, 0.0), cu, 0.5e-3)
     assert h == pytest.approx(A * math.sin(K * u), abs=NEWTON_TOL * A * K)  # last iterate is within tol
     grid = np.linspace(cu - 2e-3, cu + 2e-3, 400001)  # 10 nm spacing
     dist = np.hypot(grid - cu, A * np.sin(K * grid) - cz)
@@ -23,7 +24,7 @@ def test_closest_point_matches_brute_force(cu):
     assert d_newton <= dist.min() + 1e-15
     assert abs(u - grid[np.argmin(dist)]) < 2e-8
     # A warm start (the plant's previous solution) converges to the same point.
-    u_warm, _, _ = closest_point(cu, cz, A, K, 0.0, u + 3e-5, 0.5e-3)
+    u_warm, _, _ = closest_point(cu, cz, sine(A, K, 0.0), u + 3e-5, 0.5e-3)
     assert abs(u_warm - u) < 10 * NEWTON_TOL
 
 
@@ -42,36 +43,36 @@ def test_no_phantom_contact_from_a_cold_start_above_short_wavelengths():
     for cu in np.linspace(2.0e-3, 2.5e-3, 51):  # around the trough at 3 lambda / 4
         for gap in np.linspace(0.2e-3, 0.35e-3, 31):  # centre height above R + h(cu)
             cz = A * math.sin(k * cu) + R + gap
-            _, _, _, pen, _ = sphere_contact(cu, cz, 0.0, 0.0, R, A, k, 0.0, 3e6, 0.0, cu)
+            _, _, _, pen, _ = sphere_contact(cu, cz, 0.0, 0.0, R, sine(A, k, 0.0), 3e6, 0.0, cu)
             if pen > 0:
                 assert pen == pytest.approx(true_pen(cu, cz), abs=2e-9), (cu, gap)
     # Real contacts are still found, from a cold start, all along the profile.
     for cu in np.linspace(0.0, lam, 31):
         cz = A * math.sin(k * cu) + R - 1e-6
-        _, _, _, pen, _ = sphere_contact(cu, cz, 0.0, 0.0, R, A, k, 0.0, 3e6, 0.0, cu)
+        _, _, _, pen, _ = sphere_contact(cu, cz, 0.0, 0.0, R, sine(A, k, 0.0), 3e6, 0.0, cu)
         assert pen == pytest.approx(true_pen(cu, cz), abs=2e-9) and pen > 0
 
 
 def test_force_law_on_flat_surface():
     """Flat surface: penetration R - z, F = k delta + c d(delta)/dt along +z."""
     R = 0.5e-3
-    fn, nu, nz, pen, _ = sphere_contact(0.0, R - 1e-6, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)
+    fn, nu, nz, pen, _ = sphere_contact(0.0, R - 1e-6, 0.0, 0.0, R, sine(0.0, K, 0.0), 3e6, 150.0, 0.0)
     assert pen == pytest.approx(1e-6, rel=1e-9)
     assert fn == pytest.approx(3.0, rel=1e-9)
     assert (nu, nz) == (0.0, 1.0)
-    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, -1e-3, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)  # moving in
+    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, -1e-3, R, sine(0.0, K, 0.0), 3e6, 150.0, 0.0)  # moving in
     assert fn == pytest.approx(3.0 + 150.0 * 1e-3, rel=1e-9)
-    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, 1.0, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)  # leaving fast
+    fn, *_ = sphere_contact(0.0, R - 1e-6, 0.0, 1.0, R, sine(0.0, K, 0.0), 3e6, 150.0, 0.0)  # leaving fast
     assert fn == 0.0  # never adhesive
-    fn, _, _, pen, _ = sphere_contact(0.0, R + 1e-6, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)
+    fn, _, _, pen, _ = sphere_contact(0.0, R + 1e-6, 0.0, 0.0, R, sine(0.0, K, 0.0), 3e6, 150.0, 0.0)
     assert fn == 0.0 and pen < 0
 
 
 def test_normal_is_the_curve_normal_at_the_closest_point():
     """On the rising flank (h' > 0) the surface pushes the tip up and back (-u), along the
     profile's normal at the closest point (the contact point of a sphere)."""
-    fn, nu, nz, pen, _ = sphere_contact(0.0, 0.5e-3 - 1e-6, 0.0, 0.0, 0.5e-3, A, K, 0.0, 3e6, 0.0, 0.0)
-    u, _, _ = closest_point(0.0, 0.5e-3 - 1e-6, A, K, 0.0, 0.0, 0.5e-3)
+    fn, nu, nz, pen, _ = sphere_contact(0.0, 0.5e-3 - 1e-6, 0.0, 0.0, 0.5e-3, sine(A, K, 0.0), 3e6, 0.0, 0.0)
+    u, _, _ = closest_point(0.0, 0.5e-3 - 1e-6, sine(A, K, 0.0), 0.0, 0.5e-3)
     hp = A * K * math.cos(K * u)
     assert nu == pytest.approx(-hp / math.hypot(1, hp), rel=1e-9)
     assert nz == pytest.approx(1 / math.hypot(1, hp), rel=1e-9)

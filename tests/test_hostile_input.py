@@ -281,7 +281,8 @@ def test_constants_shared_with_the_physics_modules():
     from hapamp_sim.loop import layout, simulate
     from hapamp_sim.blocks import model
     assert scenario.LOG_ROWS == len(simulate.SIGNALS) + 1 and simulate.SIGNALS is layout.SIGNALS
-    assert scenario.surface_margin is model.surface_margin is layout.surface_margin
+    # the surface's extent has one owner, asked by the scenario checks and the model build
+    assert scenario.surface is model.surf and model.surf.margin is scenario.surface.margin
 
 
 def test_the_analytic_route_builds_a_bounded_render_hfield():

@@ -16,6 +16,7 @@ from scipy.optimize import brentq
 from conftest import make_scenario
 from hapamp_sim.blocks import controllers as ctl
 from hapamp_sim.blocks import plant as plt
+from hapamp_sim.blocks.surface import sine
 from hapamp_sim.blocks.contact import closest_point, sphere_contact
 from hapamp_sim.blocks.observers import f_error_model
 from hapamp_sim.blocks.operator import OperatorParams
@@ -197,7 +198,7 @@ OP = OperatorParams(impedance=1, force=2.4, ramp_time=0.5, stiffness=300.0, damp
 
 def _pp(analytic=1, surface_z=0.004):
     return plt.PlantParams(analytic=analytic, radius=RADIUS, pivot_z=PIVOT_Z, surface_z=surface_z, tip_radius=R_TIP,
-                           amp=AMP, wavenumber=K, phase=PHASE, k_c=K_C, c_c=C_C, servo_damping=1300.0)
+                           surface=sine(AMP, K, PHASE), k_c=K_C, c_c=C_C, servo_damping=1300.0)
 
 
 def _tip(th, x_p, sz):
@@ -277,10 +278,11 @@ def test_plant_params_from_the_scenario():
     sc = make_scenario(surface__wavelength=4e-3, surface__phase=0.25)
     info = type("Info", (), dict(arm_radius=0.05, pivot_z=0.02, surface_z=0.0, tip_radius=0.5e-3))
     pp = plt.make_params(sc.data, info)
-    assert pp.wavenumber == pytest.approx(2 * math.pi / 4e-3, rel=1e-15) and pp.phase == 0.25
-    assert pp.amp == 0.3e-3 and pp.analytic == 1
+    assert list(pp.surface.wavenumbers) == [pytest.approx(2 * math.pi / 4e-3, rel=1e-15)]
+    assert list(pp.surface.phases) == [0.25]
+    assert list(pp.surface.amplitudes) == [0.3e-3] and pp.analytic == 1
     flat = plt.make_params(make_scenario(surface__kind="flat").data, info)
-    assert flat.amp == 0.0
+    assert list(flat.surface.amplitudes) == [0.0]
     mj = plt.make_params(make_scenario(contact__model="mujoco").data, info)
     assert mj.analytic == 0
 
@@ -293,7 +295,7 @@ def test_sphere_sunk_below_the_surface_is_pushed_out_not_in():
     """Flat profile, centre 0.2 R below it: the sphere is in by R + 0.2 R and the normal is +z
     (the centre-to-curve direction flipped); exact arithmetic on one flop each."""
     R = 0.5e-3
-    fn, nu, nz, pen, u = sphere_contact(1e-3, -0.2 * R, 0.0, 0.0, R, 0.0, K, 0.0, 3e6, 0.0, 1e-3)
+    fn, nu, nz, pen, u = sphere_contact(1e-3, -0.2 * R, 0.0, 0.0, R, sine(0.0, K, 0.0), 3e6, 0.0, 1e-3)
     assert pen == pytest.approx(1.2 * R, rel=1e-15) and (nu, nz) == (0.0, 1.0) and u == 1e-3
     assert fn == pytest.approx(3e6 * 1.2 * R, rel=1e-15)
 
@@ -304,7 +306,7 @@ def test_centre_exactly_on_the_curve_uses_the_curve_normal():
     R, cu = 0.5e-3, 0.7e-3
     cz = AMP * math.sin(K * cu + PHASE)
     hp = AMP * K * math.cos(K * cu + PHASE)
-    fn, nu, nz, pen, u = sphere_contact(cu, cz, 0.0, 0.0, R, AMP, K, PHASE, 3e6, 0.0, cu)
+    fn, nu, nz, pen, u = sphere_contact(cu, cz, 0.0, 0.0, R, sine(AMP, K, PHASE), 3e6, 0.0, cu)
     assert u == cu and pen == R
     assert nu == pytest.approx(-hp / math.sqrt(1 + hp * hp), rel=1e-15)
     assert nz == pytest.approx(1 / math.sqrt(1 + hp * hp), rel=1e-15)
@@ -317,7 +319,7 @@ def test_contact_is_never_adhesive(rate):
     -0.15 N, -450 N; a negative one (a fast separation) gives no force, never a pull.
     delta = R - (R - 1e-7) carries 1e-12 relative rounding."""
     R = 0.5e-3
-    fn, _, _, pen, _ = sphere_contact(0.0, R - 1e-7, 0.0, -rate, R, 0.0, K, 0.0, 3e6, 150.0, 0.0)
+    fn, _, _, pen, _ = sphere_contact(0.0, R - 1e-7, 0.0, -rate, R, sine(0.0, K, 0.0), 3e6, 150.0, 0.0)
     want = 3e6 * 1e-7 + 150.0 * rate
     assert pen == pytest.approx(1e-7, rel=1e-9)
     if want > 0:
@@ -331,7 +333,7 @@ def test_sphere_above_every_crest_returns_the_documented_no_contact_values():
     R, cu = 0.5e-3, 1.3e-3
     for gap in (1e-9, 1e-6, 0.5, 2.0):
         cz = R + AMP + gap
-        out = sphere_contact(cu, cz, 0.0, 0.0, R, AMP, K, PHASE, 3e6, 150.0, cu + 1e-4)
+        out = sphere_contact(cu, cz, 0.0, 0.0, R, sine(AMP, K, PHASE), 3e6, 150.0, cu + 1e-4)
         assert out[:3] == (0.0, 0.0, 1.0) and out[4] == cu
         assert out[3] == pytest.approx(-gap, rel=1e-6, abs=1e-18)
 
@@ -352,7 +354,7 @@ def test_closest_point_recovers_from_a_warm_start_on_a_distance_maximum():
             return (u - cu) + (AMP * math.sin(k * u) - cz) * AMP * k * math.cos(k * u)
         u_ref = brentq(g, cu - R, cu + R, xtol=1e-18, rtol=4 * EPS)
         for start in (cu, cu + lam / 2, cu - lam / 2):
-            u, h, _ = closest_point(cu, cz, AMP, k, 0.0, start, R)
+            u, h, _ = closest_point(cu, cz, sine(AMP, k, 0.0), start, R)
             assert u == pytest.approx(u_ref, abs=1e-12), (cu, start)
             assert h == pytest.approx(AMP * math.sin(k * u_ref), abs=1e-12)
 
@@ -370,7 +372,7 @@ def test_sphere_sunk_below_a_slope_is_pushed_out_along_the_outward_normal(cu):
     u_ref = brentq(g, cu - R, cu + R, xtol=1e-18, rtol=4 * EPS)
     h, hp = AMP * math.sin(K * u_ref + PHASE), AMP * K * math.cos(K * u_ref + PHASE)
     d = math.hypot(cu - u_ref, cz - h)
-    fn, nu, nz, pen, u = sphere_contact(cu, cz, 0.0, 0.0, R, AMP, K, PHASE, 3e6, 0.0, cu)
+    fn, nu, nz, pen, u = sphere_contact(cu, cz, 0.0, 0.0, R, sine(AMP, K, PHASE), 3e6, 0.0, cu)
     assert u == pytest.approx(u_ref, abs=1e-12)
     assert pen == pytest.approx(R + d, abs=1e-12)
     assert abs(hp) > 0.05
@@ -386,7 +388,7 @@ def test_sphere_apart_feels_no_force_even_approaching_fast(gap):
     R, cu = 0.5e-3, (1.5 * math.pi - PHASE) / K  # a trough: h(cu) = -A
     cz = -AMP + R + gap
     assert cz - R - AMP < 0  # not ruled out by the crest clearance
-    fn, _, _, pen, _ = sphere_contact(cu, cz, 0.0, -1.0, R, AMP, K, PHASE, 3e6, 150.0, cu)
+    fn, _, _, pen, _ = sphere_contact(cu, cz, 0.0, -1.0, R, sine(AMP, K, PHASE), 3e6, 150.0, cu)
     assert fn == 0.0
     assert pen == pytest.approx(-gap, abs=1e-12)
 

@@ -5,10 +5,14 @@ the x-z plane. The closest point of the curve z = z_s + h(u) to the sphere
 centre c is found by Newton iteration on
     g(u) = (u - c_u) + (h(u) - c_z') h'(u) = 0,   c_z' = c_z - z_s,
 started at u = c_u (or the previous step's solution). Near a touching sphere it is well
-posed while R A k^2 < 1 (the tip follows the troughs, checked at validation): there
+posed while R / rho_min < 1 (rho_min: the profile's smallest radius of curvature, 1 / (A k^2) for a
+sinusoid; the tip follows the troughs, checked at validation by surface.py): there
 g'(u) = 1 + h'^2 + (h - c_z') h'' > 0. Far above a trough (centre more than R above it)
 the squared distance need not be convex; a scan of the +-R neighbourhood then restarts
 the iteration (see closest_point).
+
+The profile is whatever surface.py's tuple `sp` describes: heights and derivatives come from
+it, and its crest (>= max h) bounds the clearance test.
 
 Penetration is delta = R - d (d: distance from the centre to the curve). The
 compliant law F = k delta + c d(delta)/dt acts along the outward normal and is
@@ -28,12 +32,12 @@ SCAN_POINTS = 65  # fallback scan of the +-R neighbourhood (R / 32 spacing), rar
 
 
 @jitable
-def _newton(cu, cz, amplitude, wavenumber, phase, u):
+def _newton(cu, cz, sp, u):
     """Newton iteration on g(u) = 0 from u. Returns (u, h, h', ok): ok when it converged to a
     minimum of the distance (g' > 0), not a maximum."""
     h = hp = 0.0
     for _ in range(NEWTON_MAX_ITER):
-        h, hp, hpp = height_derivatives(u, amplitude, wavenumber, phase)
+        h, hp, hpp = height_derivatives(sp, u)
         g = (u - cu) + (h - cz) * hp
         gp = 1.0 + hp * hp + (h - cz) * hpp
         if gp <= 0.0:
@@ -46,8 +50,8 @@ def _newton(cu, cz, amplitude, wavenumber, phase, u):
 
 
 @jitable
-def closest_point(cu, cz, amplitude, wavenumber, phase, u_start, radius):
-    """Closest point of the profile curve to the point (cu, cz), cz relative to the mean level.
+def closest_point(cu, cz, sp, u_start, radius):
+    """Closest point of the profile curve (surface tuple sp) to the point (cu, cz), cz relative to the mean level.
 
     Newton iteration from u_start (cu, or the previous step's solution: the plant warm-starts
     it, which saves two iterations a step). The squared distance is convex near a touching
@@ -57,39 +61,39 @@ def closest_point(cu, cz, amplitude, wavenumber, phase, u_start, radius):
     Returns (u*, h, h'): the point (m) and the profile height (m) and slope there, those of
     the last iterate (within NEWTON_TOL of u*).
     """
-    u, h, hp, ok = _newton(cu, cz, amplitude, wavenumber, phase, u_start)
+    u, h, hp, ok = _newton(cu, cz, sp, u_start)
     if ok:
         return u, h, hp
     best = cu
     d2_best = math.inf
     for i in range(SCAN_POINTS):
         us = cu - radius + 2.0 * radius * i / (SCAN_POINTS - 1)
-        dz = height(us, amplitude, wavenumber, phase) - cz
+        dz = height(sp, us) - cz
         d2 = (us - cu) * (us - cu) + dz * dz
         if d2 < d2_best:
             best = us
             d2_best = d2
-    u, h, hp, ok = _newton(cu, cz, amplitude, wavenumber, phase, best)
+    u, h, hp, ok = _newton(cu, cz, sp, best)
     if not ok:  # keep the sample: its distance is within the scan's resolution of the minimum
         u = best
-        h, hp, _ = height_derivatives(u, amplitude, wavenumber, phase)
+        h, hp, _ = height_derivatives(sp, u)
     return u, h, hp
 
 
 @jitable
-def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffness, damping, u_start):
+def sphere_contact(cu, cz, vu, vz, radius, sp, stiffness, damping, u_start):
     """Contact of a sphere (centre cu, cz; velocity vu, vz relative to the surface) with the profile.
 
-    Inputs in m, m/s; cz relative to the surface mean level; stiffness N/m, damping N s/m;
+    Inputs in m, m/s; sp: the surface tuple (surface.SurfaceParams); cz relative to the surface mean level; stiffness N/m, damping N s/m;
     u_start: where the closest-point search starts (m; cu when nothing better is known).
     Returns (fn, nu, nz, pen, u*): normal force magnitude (N, >= 0), outward unit normal
     components (nu along travel, nz up), penetration (m; <= 0 when apart, and then only a
     lower bound of minus the gap) and the closest point (m; cu when above every crest).
     """
-    clearance = cz - radius - abs(amplitude)
+    clearance = cz - radius - sp.crest
     if clearance > 0.0:  # above the highest crest: no contact, no Newton iteration needed
         return 0.0, 0.0, 1.0, -clearance, cu
-    u, h, hp = closest_point(cu, cz, amplitude, wavenumber, phase, u_start, radius)
+    u, h, hp = closest_point(cu, cz, sp, u_start, radius)
     du = cu - u
     dz = cz - h
     d = math.sqrt(du * du + dz * dz)
@@ -103,7 +107,7 @@ def sphere_contact(cu, cz, vu, vz, radius, amplitude, wavenumber, phase, stiffne
     # A centre below the curve means the sphere has sunk more than its radius in;
     # the normal then points from the centre to the curve and must be flipped.
     # (Only possible when the closest point lies above the centre.)
-    if dz < 0.0 and cz < height(cu, amplitude, wavenumber, phase):
+    if dz < 0.0 and cz < height(sp, cu):
         pen = radius + d
         nu = -nu
         nz = -nz

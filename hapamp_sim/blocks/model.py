@@ -24,8 +24,7 @@ import mujoco
 import numpy as np
 
 from ..loop import mjlog
-from ..loop.layout import surface_margin
-from .surface import height, height_array
+from . import surface as surf
 
 mjlog.install()  # every model compiled (hapamp model, render, view, run): no MUJOCO_LOG.TXT, no console lines
 
@@ -78,10 +77,8 @@ def _data(scenario):
 
 def surface_level(d) -> float:
     """World z of the surface mean level (m) for resolved scenario dict d."""
-    s, rep = d["surface"], d["replica"]
-    amp = s["amplitude"] if s["kind"] == "sinusoid" else 0.0
-    k = 2 * math.pi / s["wavelength"]
-    return PIVOT_Z - rep["tip_radius"] - rep["initial_gap"] - height(0.0, amp, k, s["phase"])
+    rep = d["replica"]
+    return PIVOT_Z - rep["tip_radius"] - rep["initial_gap"] - surf.height(surf.params(d), 0.0)
 
 
 def _configure_actuator(act, gear, limit, lag):
@@ -168,10 +165,9 @@ def _set_joint_friction(joint, viscous, coulomb, timestep):
 
 def _configure_surface(platform: mujoco.MjSpec, d) -> None:
     s, c = d["surface"], d["contact"]
-    amp = s["amplitude"] if s["kind"] == "sinusoid" else 0.0
-    k = 2 * math.pi / s["wavelength"]
+    sp = surf.params(d)
     travel = d["platform"]["velocity"] * d["duration"]
-    margin = surface_margin(s["kind"], s["wavelength"])
+    margin = surf.margin(sp)
     half_len = 0.5 * (travel + 2 * margin)
     centre = -0.5 * travel  # the tip sees u from 0 down to -travel
     dx = c["hfield_resolution"]
@@ -182,8 +178,7 @@ def _configure_surface(platform: mujoco.MjSpec, d) -> None:
     ncol = int(math.ceil(2 * half_len / dx)) + 1
     nrow = 3
     u = centre + np.linspace(-half_len, half_len, ncol)
-    relief = max(2 * amp, 1e-6)  # MuJoCo needs a positive elevation range even when flat
-    elev = (height_array(u, amp, k, s["phase"]) + 0.5 * relief) / relief
+    elev, low, relief = surf.hfield_samples(sp, u)  # elevation 0 at z_s + low, 1 at z_s + low + relief
     hf = platform.hfield("surface")
     hf.nrow = nrow
     hf.ncol = ncol
@@ -191,8 +186,8 @@ def _configure_surface(platform: mujoco.MjSpec, d) -> None:
     hf.userdata = np.tile(elev, nrow).astype(np.float32).tolist()
     z_s = surface_level(d)
     geom = platform.geom("surface")
-    geom.pos = [centre, 0.0, z_s - 0.5 * relief]
-    platform.geom("table").pos = [centre, 0.0, z_s - 0.5 * relief - 0.002 - 0.01]
+    geom.pos = [centre, 0.0, z_s + low]
+    platform.geom("table").pos = [centre, 0.0, z_s + low - 0.002 - 0.01]
     platform.geom("table").size = [half_len, 0.5 * s["width"] + 0.005, 0.01]
     if c["model"] == "mujoco":
         geom.contype = 0

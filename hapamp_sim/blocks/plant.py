@@ -22,6 +22,7 @@ from typing import NamedTuple
 from .contact import sphere_contact
 from ..loop.jit import jitable
 from .operator import hand_force
+from . import surface as surf
 from .surface import height
 
 # Outputs of plant_forces; PF_U_OFFSET is also its state: the closest point's offset from the
@@ -32,7 +33,7 @@ PF_SIZE = 6
 
 class PlantParams(NamedTuple):
     """analytic: 1 if the analytic contact is applied; radius r (m); pivot_z, surface_z (m);
-    tip_radius (m); amp (m), wavenumber (rad/m), phase (rad); k_c (N/m), c_c (N s/m);
+    tip_radius (m); surface: the profile (surface.SurfaceParams, float64 arrays); k_c (N/m), c_c (N s/m);
     servo_damping (N s/m) of the platform drive."""
 
     analytic: int
@@ -40,21 +41,18 @@ class PlantParams(NamedTuple):
     pivot_z: float
     surface_z: float
     tip_radius: float
-    amp: float
-    wavenumber: float
-    phase: float
+    surface: surf.SurfaceParams
     k_c: float
     c_c: float
     servo_damping: float
 
 
 def make_params(d, info) -> PlantParams:
-    s, c = d["surface"], d["contact"]
+    c = d["contact"]
     return PlantParams(
         analytic=1 if c["model"] == "analytic" else 0, radius=info.arm_radius, pivot_z=info.pivot_z,
         surface_z=info.surface_z, tip_radius=info.tip_radius,
-        amp=s["amplitude"] if s["kind"] == "sinusoid" else 0.0,
-        wavenumber=2.0 * math.pi / s["wavelength"], phase=s["phase"],
+        surface=surf.make_params(d),
         k_c=c["stiffness"], c_c=c["damping"], servo_damping=d["platform"]["servo_damping"],
     )
 
@@ -75,8 +73,8 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
         cth = math.cos(th)
         cz = pp.pivot_z - r * math.sin(th) - pp.surface_z
         vz = -r * cth * thd
-        fn, nu, nz, _, u_star = sphere_contact(u, cz, -xd_p, vz, pp.tip_radius, pp.amp, pp.wavenumber,
-                                               pp.phase, pp.k_c, pp.c_c, u + out[PF_U_OFFSET])
+        fn, nu, nz, _, u_star = sphere_contact(u, cz, -xd_p, vz, pp.tip_radius, pp.surface, pp.k_c, pp.c_c,
+                                               u + out[PF_U_OFFSET])
         out[PF_U_OFFSET] = u_star - u
         fz = fn * nz
         out[PF_TAU_R] = -r * cth * fz
@@ -92,7 +90,7 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
 @jitable
 def surface_under_tip(pp, x_p):
     """Surface height (m, up positive) under the tip at platform position x_p (m)."""
-    return height(-x_p, pp.amp, pp.wavenumber, pp.phase)
+    return height(pp.surface, -x_p)
 
 
 @jitable

@@ -34,7 +34,8 @@ from typing import Any, Callable, Dict, Iterable, Mapping, Optional, Tuple, Unio
 import yaml
 
 from ..errors import ScenarioError
-from ..loop.layout import SIGNALS, SURFACE_MARGIN, surface_margin
+from ..blocks import surface
+from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS, Key
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
@@ -600,10 +601,7 @@ def _rate_text() -> str:
 
 
 def _hfield_columns(f: Mapping[str, Any]) -> float:
-    if f["contact.model"] != "mujoco":
-        return 0.0
-    span = f["platform.velocity"] * f["duration"] + 2.0 * surface_margin(f["surface.kind"], f["surface.wavelength"])
-    return span / f["contact.hfield_resolution"]
+    return surface.hfield_columns(f)
 
 
 #: `hapamp run` notes on stderr a run estimated to take longer than this (s).
@@ -680,21 +678,7 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
                       f"{(lim + 10.0 * rms) / COUNT_MAX:.3g})")
     if not 0.5 * f["surface.width"] > 0.0:  # MuJoCo refuses an hfield or box half-size that rounds to 0
         raise err("surface.width", f"{f['surface.width']!r} m: half of it rounds to 0, a size MuJoCo refuses")
-    if f["contact.model"] == "mujoco":
-        margin = surface_margin(f["surface.kind"], f["surface.wavelength"])
-        span = travel + 2.0 * margin
-        cols = span / f["contact.hfield_resolution"]
-        if cols > MAX_HFIELD_COLUMNS * (1.0 + 1e-9):  # span / resolution exactly at the limit rounds either way
-            if margin > SURFACE_MARGIN and 2.0 * margin > travel:
-                # the wavelength of profile shown beyond each end alone needs too many samples
-                raise err("surface.wavelength",
-                          f"{f['surface.wavelength']!r} m: the hfield shows a wavelength beyond each end of "
-                          f"the travel, {span:.6g} m in all, {cols:.6g} samples at contact.hfield_resolution = "
-                          f"{f['contact.hfield_resolution']!r} m; the limit is {MAX_HFIELD_COLUMNS:.0e}")
-            raise err("contact.hfield_resolution",
-                      f"{f['contact.hfield_resolution']!r} m gives {cols:.6g} hfield samples over the "
-                      f"{span:.6g} m surface; the limit is {MAX_HFIELD_COLUMNS:.0e} (at least "
-                      f"{span / MAX_HFIELD_COLUMNS:.6g} m)")
+    surface.check_extent(f, err, MAX_HFIELD_COLUMNS)  # the hfield over the travel and its margins
     # MuJoCo refuses a moving body whose mass or principal inertia is below mjMINVAL, and a
     # diagonal inertia that breaks A + B >= C. model.py builds the arm as mass m with
     # J = m r^2 about the hinge, I_com = J - m l_c^2 about x and z and 0.01 J about y (the arm's
@@ -732,34 +716,7 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
                                     f"timestep = {h!r} s, ratio {ratio:.12g}")
     _size_checks(f, err)
 
-    sinusoid = f["surface.kind"] == "sinusoid"
-    lam = f["surface.wavelength"]
-    amp = f["surface.amplitude"]
-    v = f["platform.velocity"]
-    if sinusoid:
-        # The sphere stays in the troughs only if its radius is below the trough
-        # radius of curvature 1/(A k^2); otherwise it bridges them and the profile is lost.
-        radius = f["replica.tip_radius"]
-        k = 2.0 * math.pi / lam
-        if not radius * amp * k * k < 1.0:  # NaN (0 * inf of an underflowed product) is refused too
-            lam_min = 2.0 * math.pi * math.sqrt(radius * amp)
-            raise err("surface.wavelength",
-                      f"the tip (radius {radius:g} m) cannot follow the troughs: tip_radius * amplitude * "
-                      f"(2 pi / wavelength)^2 = {radius * amp * k * k:.4g} >= 1; the minimum wavelength for "
-                      f"this tip and amplitude is {lam_min:.4g} m (got {lam!r})")
-
-    start = f["platform.start_time"]
-    settle = f["analysis.settle_time"]
-    if sinusoid:
-        need = start + settle + 2.0 * lam / v
-        if f["duration"] < need:
-            raise err("duration",
-                      f"{f['duration']!r} s is shorter than the settle window plus two surface periods: "
-                      f"platform.start_time + analysis.settle_time + 2 * wavelength / velocity = "
-                      f"{start:g} + {settle:g} + 2 * {lam / v:.4g} s; the minimum duration is {need:.4g} s")
-    elif f["duration"] <= start + settle:
-        raise err("duration", f"{f['duration']!r} s leaves no steady window: it must exceed "
-                              f"platform.start_time + analysis.settle_time = {start + settle:.4g} s")
+    surface.check_profile(f, err)  # the tip follows the profile; enough surface periods
 
     nyquist = math.pi / dt
     for key in ("observer.dob_cutoff", "observer.rfob_cutoff", "observer.velocity_cutoff"):
@@ -767,24 +724,7 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
             raise err(key, f"{f[key]!r} rad/s must be below the Nyquist rate pi / control_period = "
                            f"{nyquist:.6g} rad/s")
 
-    if f["contact.model"] == "mujoco" and sinusoid:
-        if f["contact.hfield_resolution"] > lam / 8.0:
-            raise err("contact.hfield_resolution",
-                      f"{f['contact.hfield_resolution']!r} m is too coarse for the profile: it must be "
-                      f"<= wavelength / 8 = {lam / 8.0:.4g} m")
-
-    if sinusoid and not amp <= f["replica.arm_radius"]:
-        # The tip swings on a circle of radius arm_radius: it cannot reach a relief taller than that
-        # (and 2 amplitude, MuJoCo's hfield elevation range, must be finite).
-        raise err("surface.amplitude", f"{amp!r} m is more than the arm can reach (replica.arm_radius = "
-                                       f"{f['replica.arm_radius']!r} m)")
-    # The kernel evaluates sin(2 pi / wavelength * u + phase) for |u| up to MuJoCo's mjMAXVAL = 1e10
-    # (it resets a larger position): sin of an infinite argument is an error (reference) or NaN (compiled).
-    arg = 2.0 * math.pi / lam * MJ_MAXVAL + abs(f["surface.phase"])
-    if not math.isfinite(arg):
-        raise err("surface.wavelength" if not math.isfinite(2.0 * math.pi / lam * MJ_MAXVAL) else "surface.phase",
-                  f"the profile's argument 2 pi / wavelength * u + phase overflows for |u| up to 1e10 m "
-                  f"(wavelength = {lam!r} m, phase = {f['surface.phase']!r} rad)")
+    surface.check_sampling(f, err)  # hfield sampling, the arm's reach, finite sine arguments
     # The platform's position servo is applied explicitly each physics step, like the analytic contact
     # below: resolve its oscillator (sqrt(k / m) h < 1) and damping (c h / m < 1).
     mp, h = f["platform.mass"], f["timestep"]
@@ -862,6 +802,10 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Tuple[Di
     if missing:
         more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
         raise ScenarioError(file, missing[0], f"required key missing{more}")
+    missing = surface.missing_keys(given["surface.kind"], given)  # the keys this kind needs
+    if missing:
+        more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
+        raise ScenarioError(file, missing[0], f"required key missing for surface.kind {given['surface.kind']}{more}")
 
     values: Dict[str, Any] = {}
     for k in KEYS:

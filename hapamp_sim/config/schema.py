@@ -14,7 +14,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any, Optional, Tuple
+from typing import Any, Optional, Sequence, Tuple
+
+from ..blocks import surface as _surface
 
 
 @dataclass(frozen=True)
@@ -39,7 +41,7 @@ class Key:
     unit: str
     doc: str
     required: bool = False
-    choices: Tuple[str, ...] = ()
+    choices: Sequence[str] = ()  # a tuple, or a live view (surface.kind: the registered kinds)
     gt: Optional[float] = None
     ge: Optional[float] = None
     le: Optional[float] = None
@@ -137,9 +139,13 @@ KEYS: Tuple[Key, ...] = (
     _k("operator.damping", "float", 5.0, "N s/m", "hand damping B_h", ge=0.0),
     _k("operator.mean_time_constant", "float", 5.0, "s", "tau_h of the slow mean xbar_m", gt=0.0),
     # --- surface -----------------------------------------------------------
-    _k("surface.kind", "choice", None, "", "sinusoid or flat", required=True, choices=("sinusoid", "flat")),
-    _k("surface.amplitude", "float", None, "m", "A, half of peak-to-peak", required=True, ge=0.0),
-    _k("surface.wavelength", "float", None, "m", "spatial period lambda", required=True, gt=0.0),
+    # kinds, and which keys they require, from the surface's registry (blocks/surface.py)
+    _k("surface.kind", "choice", None, "", " or ".join(_surface.KIND_NAMES), required=True,
+       choices=_surface.KIND_NAMES),
+    _k("surface.amplitude", "float", None, "m", "A, half of peak-to-peak",
+       required=_surface.required_by_every_kind("surface.amplitude"), ge=0.0),
+    _k("surface.wavelength", "float", None, "m", "spatial period lambda",
+       required=_surface.required_by_every_kind("surface.wavelength"), gt=0.0),
     _k("surface.phase", "float", 0.0, "rad", "phase of the profile under the tip at t = 0"),
     _k("surface.width", "float", 0.02, "m", "extent across the travel direction (rendering, hfield)", gt=0.0),
     # --- platform ----------------------------------------------------------

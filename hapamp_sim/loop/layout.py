@@ -1,5 +1,5 @@
-"""What the loop logs and how far the surface extends: shared by simulate.py, model.py and
-scenario.py's checks (no imports, so the scenario checks stay light)."""
+"""What the loop logs: shared by simulate.py and scenario.py's checks (no imports, so the scenario
+checks stay light). How far the surface extends is the surface's own (blocks/surface.py: margin)."""
 from __future__ import annotations
 
 # Logged signals: (name, unit, description), in the order of the log's rows; the write at the
@@ -28,14 +28,3 @@ SIGNALS = (
     ("xdd_m_ref", "m/s^2", "master acceleration reference"),
     ("xdd_r_ref", "m/s^2", "replica acceleration reference"),
 )
-
-#: m of surface beyond the platform's travel on each side (the hfield and the drawn profile).
-SURFACE_MARGIN = 5e-3
-
-
-def surface_margin(kind: str, wavelength: float) -> float:
-    """Surface beyond the travel on each side (m): SURFACE_MARGIN, or a whole wavelength if longer.
-
-    A flat surface is padded by its (unused) wavelength too: its contact depends on the hfield's
-    extent, and runnable flat scenarios must keep their results bit for bit."""
-    return max(SURFACE_MARGIN, wavelength)
