@@ -50,6 +50,7 @@ import mujoco  # noqa: E402  (after the backend choice above)
 import numpy as np  # noqa: E402
 
 from .blocks import model as model_mod  # noqa: E402
+from .blocks import surface  # noqa: E402
 from .loop import simulate  # noqa: E402
 from .errors import HapampError, ScenarioError  # noqa: E402
 from .results.runfolder import write_atomic  # noqa: E402
@@ -155,7 +156,8 @@ def build_render_model(scenario, exaggerate: float = 1.0, width: int = 640, heig
         radius=d["replica"]["arm_radius"],
         qadr_m=int(m.joint("master/x").qposadr[0]), qadr_r=int(m.joint("replica/theta").qposadr[0]),
         qadr_p=int(m.joint("platform/x").qposadr[0]), surface_x=(centre - half, centre + half),
-        closeup_distance=float(np.clip(CLOSEUP_WAVELENGTHS * d["surface"]["wavelength"], 0.006, 0.04))
+        closeup_distance=float(np.clip(CLOSEUP_WAVELENGTHS * surface.display_length(surface.params(d)),
+                                       0.006, 0.04))
         / (2 * math.tan(math.radians(0.5 * CLOSEUP_FOVY))),
     )
 

@@ -287,23 +287,43 @@ def characteristic_frequency(d: Mapping, velocity: Optional[float] = None) -> fl
     return temporal_frequency(params(d), v)
 
 
+def display_length(sp: SurfaceParams) -> float:
+    """A length that shows the texture in a drawing (m): the characteristic period, else the
+    longest component's wavelength (flat: its unused one), else SURFACE_MARGIN."""
+    if is_textured(sp):
+        return sp.period
+    return max(sp.wavelengths) if len(sp.wavelengths) else SURFACE_MARGIN
+
+
 def margin(sp: SurfaceParams) -> float:
     """Surface built beyond the travel on each side (m)."""
     return sp.margin
 
 
 def hfield_range(sp: SurfaceParams) -> Tuple[float, float]:
-    """(low, relief): the hfield's zero elevation relative to the mean level and its elevation
-    range (m); relief is crest - trough, at least MIN_RELIEF, centred on the profile."""
+    """(low, relief) from the bounds: the hfield's zero elevation relative to the mean level and
+    its elevation range (m), relief = crest - trough (at least MIN_RELIEF), centred on the profile."""
     relief = max(sp.crest - sp.trough, MIN_RELIEF)
     low = 0.5 * (sp.crest + sp.trough) - 0.5 * relief
     return low, relief
 
 
 def hfield_samples(sp: SurfaceParams, u):
-    """Normalised hfield elevations (0..1) at the sample points u (m), with (low, relief) of hfield_range."""
-    low, relief = hfield_range(sp)
-    return (heights(sp, u) - low) / relief, low, relief
+    """(elevations 0..1 at the sample points u (m), low, relief): the hfield's data, its zero
+    elevation relative to the mean level and its range (m).
+
+    MuJoCo rescales an hfield's data to span [0, 1] when it compiles, so the range must be the
+    samples' own: low = min h, relief = max h - min h. One term (sinusoid, flat) keeps the range
+    of its bounds +-A (`hfield_range`), as it always had (results bit for bit): its samples reach
+    the crests within A (pi dx / lambda)^2 / 2 (0.15 um at the paper's 0.1 mm for 10 mm), which is
+    all MuJoCo's rescaling stretches it by."""
+    h = heights(sp, u)
+    if sp.kind == HARMONICS and len(sp.amplitudes) == 1:
+        low, relief = hfield_range(sp)
+    else:
+        low = float(h.min())
+        relief = max(float(h.max()) - low, MIN_RELIEF)
+    return (h - low) / relief, low, relief
 
 
 # --------------------------------------------------------------------------- validation

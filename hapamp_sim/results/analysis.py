@@ -39,6 +39,7 @@ from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
+from ..blocks import surface
 from ..errors import ScenarioError, SimulationError
 
 __all__ = [
@@ -297,6 +298,18 @@ def _get(d: Mapping, dotted: str, default: Any = KeyError):
     return cur
 
 
+def surface_params(scenario_data: Mapping) -> "surface.SurfaceParams":
+    """The scenario's lowered surface (blocks/surface.py), or ScenarioError naming the key it lacks."""
+    kind = str(_get(scenario_data, "surface.kind"))
+    if kind not in surface.KINDS:
+        raise ScenarioError(None, "surface.kind", f"{kind!r} is not a surface kind ({' | '.join(surface.KINDS)})")
+    try:
+        return surface.params(scenario_data)
+    except KeyError as e:
+        raise ScenarioError(None, f"surface.{e.args[0]}", "needed by the analysis but missing from the scenario") \
+            from None
+
+
 def versions() -> Dict[str, Optional[str]]:
     """Versions of the package and its main dependencies (None where not importable)."""
     from .. import __version__
@@ -345,14 +358,14 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
     scenario_data : mapping
         The resolved nested scenario: name, controller.kind,
         controller.position_scale (s_x), controller.force_scale (beta),
-        platform.velocity (m/s), surface.wavelength (m), surface.kind,
+        platform.velocity (m/s), the surface section (surface.kind and the keys its kind needs),
         analysis.min_peak_frequency (Hz, default 0.1).
 
     Returns
     -------
     dict, nested (``summary["master"]["position"]["peak_frequency_hz"]``):
-    scenario, controller, surface_kind, surface_frequency_hz (Hz, v/lambda;
-    NaN on a flat surface), window_start (s), window_duration_s (s),
+    scenario, controller, surface_kind, surface_frequency_hz (Hz, v / the surface's
+    characteristic period, v/lambda for a sinusoid; NaN on a flat surface), window_start (s), window_duration_s (s),
     window_samples, sample_rate_hz, position_scale_target, force_scale_target,
     {master,replica}.{position,force}.{peak_frequency_hz, peak_amplitude}
     (Hz; m or N), position_scale_realized (|X_m|/|X_r| at the surface
@@ -380,11 +393,11 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
     s_x = float(_get(scenario_data, "controller.position_scale"))
     beta = float(_get(scenario_data, "controller.force_scale"))
     v = float(_get(scenario_data, "platform.velocity"))
-    lam = float(_get(scenario_data, "surface.wavelength"))
     surface_kind = str(_get(scenario_data, "surface.kind"))
     fmin = float(_get(scenario_data, "analysis.min_peak_frequency", 0.1))
-    textured = surface_kind != "flat"
-    f_surf = v / lam if textured else math.nan
+    # the surface's characteristic frequency v / period (sinusoid: v / lambda); NaN when it has none (flat)
+    f_surf = surface.temporal_frequency(surface_params(scenario_data), v)
+    textured = math.isfinite(f_surf)
 
     t_start = signals.meta.get("t_steady_start")
     if t_start is None or not isinstance(t_start, (int, float)) or not math.isfinite(t_start):

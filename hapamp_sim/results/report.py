@@ -39,6 +39,7 @@ from matplotlib.figure import Figure
 
 from . import analysis, runfolder
 from .. import interrupts
+from ..blocks import surface
 from ..errors import ScenarioError
 from ..config.scenario import yaml_load
 from .signals import Signals
@@ -215,11 +216,16 @@ def _fft_xmax(f_surf: float, fs: float) -> float:
 
 
 def _surface_frequency(scenario_data: Mapping) -> float:
+    """The surface's characteristic frequency (Hz, blocks/surface.py); NaN when it has none or the
+    scenario read back cannot say (a hand-edited scenario.yaml draws without it)."""
     v = _get(scenario_data, "platform.velocity")
-    lam = _get(scenario_data, "surface.wavelength")
-    if _get(scenario_data, "surface.kind") == "flat" or not (_finite(v) and _finite(lam)) or lam <= 0:
+    try:
+        sp = surface.params(scenario_data)
+    except (KeyError, TypeError, ValueError, ArithmeticError):
         return math.nan
-    return float(v) / float(lam)
+    if not (_finite(v) and _finite(sp.period)) or sp.period <= 0:
+        return math.nan
+    return surface.temporal_frequency(sp, float(v))
 
 
 def _plot_oversample(n: int) -> int:

@@ -1,0 +1,141 @@
+"""The surface has one owner: a new kind added through the registry alone (blocks/surface.py's `kind`
+decorator, nothing edited elsewhere) validates, has the closed-form heights and derivatives, drives the
+analytic contact, the plant and the mujoco route's hfield, and the analysis finds its characteristic
+frequency. The toy kind is removed again after each test (fixture), so no other test sees it."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from conftest import make_scenario
+from hapamp_sim import api
+from hapamp_sim.blocks import model, plant, surface
+from hapamp_sim.blocks.contact import sphere_contact
+from hapamp_sim.config import schema
+from hapamp_sim.errors import ScenarioError
+from hapamp_sim.loop import fastloop
+from hapamp_sim.results import analysis
+
+TOY = "two_tone"
+
+
+@pytest.fixture
+def two_tone():
+    """h = A sin(k u + phi) + (A / 4) sin(2 k u): the sinusoid plus its second harmonic, from the
+    existing keys (amplitude, wavelength, phase). Characteristic period: lambda (the larger term)."""
+    @surface.kind(TOY, requires=("surface.amplitude", "surface.wavelength"), doc="toy: a tone and its octave")
+    def _lower(d):
+        s = d["surface"]
+        return surface.harmonics([s["amplitude"], 0.25 * s["amplitude"]], [s["wavelength"], 0.5 * s["wavelength"]],
+                                 [s["phase"], 0.0])
+    yield
+    surface.unregister(TOY)
+
+
+def closed_form(u, A, lam, phi):
+    """(h, h', h'') of the toy profile."""
+    k = 2 * math.pi / lam
+    h = A * np.sin(k * u + phi) + 0.25 * A * np.sin(2 * k * u)
+    hp = A * k * np.cos(k * u + phi) + 0.5 * A * k * np.cos(2 * k * u)
+    hpp = -A * k * k * np.sin(k * u + phi) - A * k * k * np.sin(2 * k * u)
+    return h, hp, hpp
+
+
+A, LAM, PHI, V = 0.3e-3, 5e-3, 0.4, 5e-3
+# 1 Hz; curvature bound R (A k^2 + A/4 (2k)^2) = 0.47 < 1; window 3.5 s = 3.5 periods
+SHORT = dict(surface__kind=TOY, surface__wavelength=LAM, surface__phase=PHI, duration=5.0, platform__start="time",
+             platform__start_time=0.5, analysis__settle_time=1.0)
+
+
+def test_the_registry_is_the_schemas_kind_list_and_the_toy_validates(two_tone):
+    key = schema.KEY_BY_PATH["surface.kind"]
+    assert TOY in key.choices and list(key.choices) == list(surface.KINDS)
+    sc = make_scenario(**SHORT)
+    assert sc["surface.kind"] == TOY
+    # its own geometry is checked: at lambda = 3 mm the curvature bound 1.3 is refused, naming the key
+    with pytest.raises(ScenarioError, match=r"surface\.wavelength: .*may not follow the troughs"):
+        make_scenario(**dict(SHORT, surface__wavelength=3e-3))
+    # and the run must hold two of its periods (lambda / v = 1 s)
+    with pytest.raises(ScenarioError, match=r"duration: .*two surface periods"):
+        make_scenario(**dict(SHORT, duration=3.0))
+
+
+def test_gone_after_the_test():
+    assert TOY not in surface.KINDS and TOY not in schema.KEY_BY_PATH["surface.kind"].choices
+    with pytest.raises(ScenarioError, match="surface.kind"):
+        make_scenario(surface__kind=TOY)
+
+
+def test_heights_and_derivatives_match_the_closed_form(two_tone):
+    sp = surface.make_params(make_scenario(**SHORT).data)
+    assert len(sp.amplitudes) == 2 and sp.kind == surface.HARMONICS
+    k = 2 * math.pi / LAM
+    u = np.linspace(-2 * LAM, 2 * LAM, 41) + 1e-4
+    h, hp, hpp = closed_form(u, A, LAM, PHI)
+    # a few ulps of each term's scale: A, A k, A k^2
+    got = np.array([surface.height_derivatives(sp, x) for x in u])
+    assert np.allclose(got[:, 0], h, rtol=0, atol=4e-16 * A)
+    assert np.allclose(got[:, 1], hp, rtol=0, atol=4e-16 * A * k)
+    assert np.allclose(got[:, 2], hpp, rtol=0, atol=1e-15 * A * k * k)
+    assert np.allclose([surface.height(sp, x) for x in u], h, rtol=0, atol=4e-16 * A)
+    assert np.allclose(surface.heights(sp, u), h, rtol=0, atol=4e-16 * A)
+    # the crest is the bound A + A/4 of the profile (with these phases the peaks miss each other: max 0.97 of it)
+    dense = closed_form(np.linspace(0, LAM, 100001), A, LAM, PHI)[0]
+    assert surface.crest_height(sp) == pytest.approx(1.25 * A, rel=1e-15)
+    assert 0.95 * sp.crest < dense.max() <= sp.crest and sp.trough <= dense.min()
+    assert surface.min_radius_of_curvature(sp) == pytest.approx(1 / (2 * A * k * k), rel=1e-15)
+    assert surface.temporal_frequency(sp, V) == V / LAM
+
+
+@pytest.mark.parametrize("cu", [-1.3e-3, 0.2e-3, 1.9e-3])
+def test_the_analytic_contact_uses_the_toy_profile(two_tone, cu):
+    """Sphere pressed 2 um into the toy curve below it: the penetration is R minus the distance to the
+    closed-form curve (brute force on a 1e-8 m grid: distance error < 1e-12 m at this curvature)."""
+    sp = surface.make_params(make_scenario(**SHORT).data)
+    R = 0.5e-3
+    uu = np.arange(cu - R, cu + R, 1e-8)
+    hh = closed_form(uu, A, LAM, PHI)[0]
+    h0 = closed_form(np.array([cu]), A, LAM, PHI)[0][0]
+    cz = h0 + R - 2e-6
+    d_true = np.hypot(uu - cu, hh - cz).min()
+    fn, nu, nz, pen, u = sphere_contact(cu, cz, 0.0, 0.0, R, sp, 3e6, 0.0, cu)
+    assert pen == pytest.approx(R - d_true, abs=1e-12) and fn == pytest.approx(3e6 * (R - d_true), abs=1e-5)
+    # above the crest bound (1.25 A) the clearance test answers without a search
+    fn, _, _, pen, u = sphere_contact(cu, 1.25 * A + R + 1e-6, 0.0, 0.0, R, sp, 3e6, 0.0, cu)
+    assert fn == 0.0 and pen == pytest.approx(-1e-6, abs=1e-15) and u == cu
+
+
+def test_the_mujoco_hfield_samples_the_toy_profile(two_tone):
+    sc = make_scenario(**dict(SHORT, contact__model="mujoco"))
+    _, m, info = model.build(sc)
+    ncol, half = int(m.hfield_ncol[0]), float(m.hfield_size[0, 0])
+    g = m.geom("platform/surface").id
+    u = float(m.geom_pos[g, 0]) + np.linspace(-half, half, ncol)
+    got = m.hfield_data[:ncol] * m.hfield_size[0, 2] + (m.geom_pos[g, 2] - info.surface_z)
+    want = closed_form(u, A, LAM, PHI)[0]
+    # MuJoCo rescales the data to [0, 1]: the range is the samples' own (not the crest bound 2.5 A), and
+    # the elevations are float32 of (h - low) / relief: rounding < 2^-24 relief (< 2^-23 with the rescaling)
+    assert m.hfield_size[0, 2] == pytest.approx(want.max() - want.min(), rel=1e-12) and m.hfield_size[0, 2] < 2.5 * A
+    assert np.abs(got - want).max() < m.hfield_size[0, 2] * 2.0 ** -23
+
+
+def test_a_short_run_on_the_toy_surface_and_its_analysis(two_tone):
+    """The plant's profile under the tip is the toy's, the tip stays in contact, and the summary's
+    surface frequency is the toy's characteristic v / lambda, where the spectra peak."""
+    sc = make_scenario(**SHORT)
+    info = type("Info", (), dict(arm_radius=0.05, pivot_z=0.1, surface_z=0.0, tip_radius=0.5e-3))
+    pp = plant.make_params(sc.data, info)
+    for x_p in (-2e-3, 1e-3, 4.2e-3):
+        assert plant.surface_under_tip(pp, x_p) == pytest.approx(closed_form(np.array([-x_p]), A, LAM, PHI)[0][0],
+                                                                 abs=4e-16 * A)
+    sig, _ = api.simulate_scenario(sc, engine="compiled" if fastloop.available() else "reference")
+    w = sig.window(sig.meta["t_steady_start"])
+    assert np.allclose(w["surface_height"], closed_form(-w["x_platform"], A, LAM, PHI)[0], rtol=0, atol=4e-16 * A)
+    assert np.all(w["f_contact"] > 0.0)
+    s = analysis.summarize(sig, sc.data)
+    assert s["surface_kind"] == TOY and s["surface_frequency_hz"] == V / LAM
+    # the peak search refines the frequency; 3.5 periods in the window: within 2 % (as the paper test)
+    for side in ("master", "replica"):
+        assert s[side]["position"]["peak_frequency_hz"] == pytest.approx(V / LAM, abs=0.02)
