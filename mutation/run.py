@@ -2,7 +2,7 @@
 
     python mutation/run.py [MODULE ...] [--jobs N] [--survivors] [--without TEST ...] [--report]
 
-Each MODULE (default: the six kernel modules) is mutated in its own copy of the tree,
+Each MODULE (default: the seven kernel modules) is mutated in its own copy of the tree,
 mutants/<module>/ (so runs of different modules can go in parallel and the working tree is
 never touched; cosmic-ray mutates files in place), with that module's targeted tests from
 [tool.hapamp-mutation.tests] in pyproject.toml, on the reference path (NUMBA_DISABLE_JIT=1).
@@ -37,7 +37,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "mutants"
-MODULES = ("sensors", "observers", "controllers", "plant", "contact", "simulate")
+MODULES = ("sensors", "observers", "controllers", "surface", "plant", "contact", "simulate")
 BIN = str(Path(sys.executable).parent) + os.sep  # cosmic-ray of this interpreter
 CONF = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["hapamp-mutation"]
 
