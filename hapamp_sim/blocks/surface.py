@@ -328,7 +328,8 @@ def hfield_samples(sp: SurfaceParams, u):
 
 # --------------------------------------------------------------------------- validation
 
-def _flat_ok(f: Mapping) -> SurfaceParams:
+def _lowered(f: Mapping) -> SurfaceParams:
+    """The lowered surface of flat {dotted: value} scenario values."""
     return params(_nested(f))
 
 
@@ -336,7 +337,7 @@ def check_extent(f: Mapping, err: Callable[[str, str], Exception], max_columns: 
     """The mujoco route's hfield sample count over the travel plus the margins (flat values f)."""
     if f["contact.model"] != "mujoco":
         return
-    sp = _flat_ok(f)
+    sp = _lowered(f)
     travel = f["platform.velocity"] * f["duration"]
     pad = margin(sp)
     span = travel + 2.0 * pad
@@ -358,13 +359,13 @@ def hfield_columns(f: Mapping) -> float:
     """Samples of the mujoco route's hfield (0 on the analytic route)."""
     if f["contact.model"] != "mujoco":
         return 0.0
-    span = f["platform.velocity"] * f["duration"] + 2.0 * margin(_flat_ok(f))
+    span = f["platform.velocity"] * f["duration"] + 2.0 * margin(_lowered(f))
     return span / f["contact.hfield_resolution"]
 
 
 def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     """The tip can follow the profile (curvature), and the run holds enough surface periods."""
-    sp = _flat_ok(f)
+    sp = _lowered(f)
     radius = f["replica.tip_radius"]
     textured = is_textured(sp)
     if textured:
@@ -403,7 +404,7 @@ def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
 def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     """The hfield resolves the shortest component, the arm reaches the relief, the kernel's
     sine arguments stay finite."""
-    sp = _flat_ok(f)
+    sp = _lowered(f)
     textured = is_textured(sp)
     if f["contact.model"] == "mujoco" and textured:
         lam = min(sp.wavelengths)
