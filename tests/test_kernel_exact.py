@@ -278,11 +278,11 @@ def test_plant_params_from_the_scenario():
     sc = make_scenario(surface__wavelength=4e-3, surface__phase=0.25)
     info = type("Info", (), dict(arm_radius=0.05, pivot_z=0.02, surface_z=0.0, tip_radius=0.5e-3))
     pp = plt.make_params(sc.data, info)
-    assert list(pp.surface.wavenumbers) == [pytest.approx(2 * math.pi / 4e-3, rel=1e-15)]
-    assert list(pp.surface.phases) == [0.25]
-    assert list(pp.surface.amplitudes) == [0.3e-3] and pp.analytic == 1
+    # the kernel's surface data: A, k, phi of its one term
+    assert list(pp.surface.data) == [0.3e-3, pytest.approx(2 * math.pi / 4e-3, rel=1e-15), 0.25]
+    assert pp.analytic == 1 and pp.surface.crest == 0.3e-3
     flat = plt.make_params(make_scenario(surface__kind="flat").data, info)
-    assert list(flat.surface.amplitudes) == [0.0]
+    assert flat.surface.data[0] == 0.0 and len(flat.surface.data) == 3
     mj = plt.make_params(make_scenario(contact__model="mujoco").data, info)
     assert mj.analytic == 0
 

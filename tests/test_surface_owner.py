@@ -69,8 +69,9 @@ def test_gone_after_the_test():
 
 
 def test_heights_and_derivatives_match_the_closed_form(two_tone):
-    sp = surface.make_params(make_scenario(**SHORT).data)
-    assert len(sp.amplitudes) == 2 and sp.kind == surface.HARMONICS
+    d = make_scenario(**SHORT).data
+    sf, sp = surface.params(d), surface.make_params(d)  # the description and the kernel's tuple
+    assert len(sf.amplitudes) == 2 and sf.kind == sp.kind == surface.HARMONICS and len(sp.data) == 6
     k = 2 * math.pi / LAM
     u = np.linspace(-2 * LAM, 2 * LAM, 41) + 1e-4
     h, hp, hpp = closed_form(u, A, LAM, PHI)
@@ -80,13 +81,13 @@ def test_heights_and_derivatives_match_the_closed_form(two_tone):
     assert np.allclose(got[:, 1], hp, rtol=0, atol=4e-16 * A * k)
     assert np.allclose(got[:, 2], hpp, rtol=0, atol=1e-15 * A * k * k)
     assert np.allclose([surface.height(sp, x) for x in u], h, rtol=0, atol=4e-16 * A)
-    assert np.allclose(surface.heights(sp, u), h, rtol=0, atol=4e-16 * A)
+    assert np.allclose(surface.heights(sf, u), h, rtol=0, atol=4e-16 * A)
     # the crest is the bound A + A/4 of the profile (with these phases the peaks miss each other: max 0.97 of it)
     dense = closed_form(np.linspace(0, LAM, 100001), A, LAM, PHI)[0]
-    assert surface.crest_height(sp) == pytest.approx(1.25 * A, rel=1e-15)
-    assert 0.95 * sp.crest < dense.max() <= sp.crest and sp.trough <= dense.min()
-    assert surface.min_radius_of_curvature(sp) == pytest.approx(1 / (2 * A * k * k), rel=1e-15)
-    assert surface.temporal_frequency(sp, V) == V / LAM
+    assert surface.crest_height(sf) == surface.crest_height(sp) == pytest.approx(1.25 * A, rel=1e-15)
+    assert 0.95 * sf.crest < dense.max() <= sf.crest and sf.trough <= dense.min()
+    assert surface.min_radius_of_curvature(sf) == pytest.approx(1 / (2 * A * k * k), rel=1e-15)
+    assert surface.temporal_frequency(sf, V) == V / LAM
 
 
 @pytest.mark.parametrize("cu", [-1.3e-3, 0.2e-3, 1.9e-3])

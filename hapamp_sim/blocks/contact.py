@@ -84,7 +84,8 @@ def closest_point(cu, cz, sp, u_start, radius):
 def sphere_contact(cu, cz, vu, vz, radius, sp, stiffness, damping, u_start):
     """Contact of a sphere (centre cu, cz; velocity vu, vz relative to the surface) with the profile.
 
-    Inputs in m, m/s; sp: the surface tuple (surface.SurfaceParams); cz relative to the surface mean level; stiffness N/m, damping N s/m;
+    Inputs in m, m/s; sp: the surface (surface.SurfaceParams); cz relative to the surface mean level;
+    stiffness N/m, damping N s/m;
     u_start: where the closest-point search starts (m; cu when nothing better is known).
     Returns (fn, nu, nz, pen, u*): normal force magnitude (N, >= 0), outward unit normal
     components (nu along travel, nz up), penetration (m; <= 0 when apart, and then only a

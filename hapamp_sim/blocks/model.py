@@ -78,7 +78,7 @@ def _data(scenario):
 def surface_level(d) -> float:
     """World z of the surface mean level (m) for resolved scenario dict d."""
     rep = d["replica"]
-    return PIVOT_Z - rep["tip_radius"] - rep["initial_gap"] - surf.height(surf.params(d), 0.0)
+    return PIVOT_Z - rep["tip_radius"] - rep["initial_gap"] - surf.height(surf.make_params(d), 0.0)
 
 
 def _configure_actuator(act, gear, limit, lag):

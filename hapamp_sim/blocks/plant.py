@@ -33,7 +33,7 @@ PF_SIZE = 6
 
 class PlantParams(NamedTuple):
     """analytic: 1 if the analytic contact is applied; radius r (m); pivot_z, surface_z (m);
-    tip_radius (m); surface: the profile (surface.SurfaceParams, float64 arrays); k_c (N/m), c_c (N s/m);
+    tip_radius (m); surface: the profile (surface.SurfaceParams); k_c (N/m), c_c (N s/m);
     servo_damping (N s/m) of the platform drive."""
 
     analytic: int

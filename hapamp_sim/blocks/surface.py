@@ -4,16 +4,24 @@ u is the coordinate along +x in the platform frame (m); h(u) is the height above
 level (m, up positive). The tip sits at u = -x_platform, so at platform velocity v a spatial
 frequency 1 / lambda is felt at the temporal frequency v / lambda.
 
-Every kind lowers to one parameter tuple, `SurfaceParams`, of one of two forms (`kind` code):
+Every kind lowers to one description, `Surface` (Python numbers: light), of one of two forms
+(`kind` code):
 - HARMONICS: h(u) = sum_i A_i sin(k_i u + phi_i), k_i = 2 pi / lambda_i (at least one term;
   the sinusoid is one term, flat is one term of amplitude 0);
 - TABULATED: a sampled profile and the locus of the tip centre over it (the profile dilated by
   the tip disc), on a uniform grid; room for the next issue's profile, random and defect kinds
-  (empty arrays here, and the kernel has no tabulated evaluation yet).
+  (empty here, and the kernel has no tabulated evaluation yet).
 Precomputed scalars go with it: the crest (an upper bound of max h, exact for one term, used by
 the contact's clearance test), the trough (lower bound of min h), the characteristic spatial
 period (the dominant component's wavelength; NaN when there is none, e.g. flat) and the margin of
 profile shown beyond the travel at each end (hfield, drawings).
+
+The kernel gets `SurfaceParams` (`kernel_params`, `make_params`): the kind code, ONE float64
+array `data` (HARMONICS: A, k, phi of each term in turn; TABULATED: h, h', envelope, envelope' of
+each sample in turn) and the scalars it needs. One array, because every array a numba named
+tuple carries costs its reference counting on each call it is passed through: the contact's
+Newton search with eight arrays in the tuple took 600 ns a call against 235 ns with three
+scalars; one array 205 ns (a micro-benchmark of sphere_contact, this 2-core VM).
 
 This module is the only code that knows heights and their derivatives (`height`,
 `height_derivatives`: jitable, O(terms) a call), vectorised heights (`heights`), the minimum
@@ -22,11 +30,11 @@ surface's own validation (`check_extent`, `check_profile`, `check_sampling`, cal
 config/scenario.py). Contact, plant, model, analysis, report and render ask it.
 
 Kinds are registered with `@kind(name, requires=...)`: a function from the resolved nested
-scenario to a `SurfaceParams` (usually through `harmonics(...)`). The schema's `surface.kind`
+scenario to a `Surface` (usually through `harmonics(...)`). The schema's `surface.kind`
 choices and its "required" marks come from this registry.
 
-Light: imports without numpy (it is imported inside `as_arrays` and `heights`), so scenario
-validation stays light; the kernel gets the tuple with float64 arrays (`make_params`).
+Light: imports without numpy (it is imported inside `kernel_params` and `heights`), so scenario
+validation stays light.
 """
 from __future__ import annotations
 
@@ -48,30 +56,26 @@ MIN_RELIEF = 1e-6
 MJ_MAXVAL = 1e10
 
 
-class SurfaceParams(NamedTuple):
-    """What every kind lowers to (SI units).
+class Surface(NamedTuple):
+    """What every kind lowers to (SI units; Python numbers, light).
 
-    kind: HARMONICS or TABULATED. Harmonics (one entry per term, at least one):
-    amplitudes A_i (m), wavenumbers k_i (rad/m), phases phi_i (rad), wavelengths lambda_i (m, the
-    exact values the wavenumbers were made from). Tabulated (empty unless kind == TABULATED):
-    tab_u0 (m, first sample), tab_du (m, spacing), tab_h (m, profile heights), tab_dh (profile
-    slopes), tab_env (m, tip-centre locus: profile dilated by the tip disc), tab_denv (its slopes),
-    tab_period (m, 0 when not periodic). Scalars: crest (m, >= max h), trough (m, <= min h),
-    period (m, characteristic spatial period; NaN when there is none), margin (m, profile shown
-    beyond each end of the travel).
+    kind: HARMONICS or TABULATED. Harmonics (one entry per term, at least one): amplitudes A_i (m),
+    wavelengths lambda_i (m), wavenumbers k_i = 2 pi / lambda_i (rad/m), phases phi_i (rad).
+    Tabulated (empty unless kind == TABULATED): table (h, h', envelope, envelope' of each sample in
+    turn: m, -, m, -; the envelope is the tip-centre locus, the profile dilated by the tip disc),
+    tab_u0 (m, first sample), tab_du (m, spacing), tab_period (m, 0 when not periodic).
+    Scalars: crest (m, >= max h), trough (m, <= min h), period (m, characteristic spatial period;
+    NaN when there is none), margin (m, profile shown beyond each end of the travel).
     """
 
     kind: int
-    amplitudes: Any
-    wavenumbers: Any
-    phases: Any
-    wavelengths: Any
+    amplitudes: Tuple[float, ...]
+    wavelengths: Tuple[float, ...]
+    wavenumbers: Tuple[float, ...]
+    phases: Tuple[float, ...]
+    table: Tuple[float, ...]
     tab_u0: float
     tab_du: float
-    tab_h: Any
-    tab_dh: Any
-    tab_env: Any
-    tab_denv: Any
     tab_period: float
     crest: float
     trough: float
@@ -79,75 +83,93 @@ class SurfaceParams(NamedTuple):
     margin: float
 
 
+class SurfaceParams(NamedTuple):
+    """The kernel's surface (SI units): kind code; data, a float64 array (HARMONICS: A (m), k (rad/m),
+    phi (rad) of each term in turn; TABULATED: the table of `Surface`); tab_u0, tab_du, tab_period (m);
+    crest (m, >= max h: the contact's clearance test)."""
+
+    kind: int
+    data: Any
+    tab_u0: float
+    tab_du: float
+    tab_period: float
+    crest: float
+
+
 # --------------------------------------------------------------------------- kernel (jitable)
 
 @jitable
 def height(sp, u):
-    """h(u) in m."""
-    a, k, p = sp.amplitudes, sp.wavenumbers, sp.phases
+    """h(u) in m (sp: Surface)."""
+    t = sp.data
     # The first term alone, as the single sinusoid always computed it (bit for bit), then the rest.
-    h = a[0] * math.sin(k[0] * u + p[0])
-    for i in range(1, len(a)):
-        h += a[i] * math.sin(k[i] * u + p[i])
+    h = t[0] * math.sin(t[1] * u + t[2])
+    for j in range(3, len(t), 3):
+        h += t[j] * math.sin(t[j + 1] * u + t[j + 2])
     return h
 
 
 @jitable
 def height_derivatives(sp, u):
-    """(h, dh/du, d2h/du2) at u (m, -, 1/m)."""
-    a, k, p = sp.amplitudes, sp.wavenumbers, sp.phases
-    s = math.sin(k[0] * u + p[0])
-    c = math.cos(k[0] * u + p[0])
-    h = a[0] * s
-    hp = a[0] * k[0] * c
-    hpp = -a[0] * k[0] * k[0] * s
-    for i in range(1, len(a)):
-        s = math.sin(k[i] * u + p[i])
-        c = math.cos(k[i] * u + p[i])
-        h += a[i] * s
-        hp += a[i] * k[i] * c
-        hpp += -a[i] * k[i] * k[i] * s
+    """(h, dh/du, d2h/du2) at u (m, -, 1/m; sp: SurfaceParams)."""
+    t = sp.data
+    s = math.sin(t[1] * u + t[2])
+    c = math.cos(t[1] * u + t[2])
+    h = t[0] * s
+    hp = t[0] * t[1] * c
+    hpp = -t[0] * t[1] * t[1] * s
+    for j in range(3, len(t), 3):
+        s = math.sin(t[j + 1] * u + t[j + 2])
+        c = math.cos(t[j + 1] * u + t[j + 2])
+        h += t[j] * s
+        hp += t[j] * t[j + 1] * c
+        hpp += -t[j] * t[j + 1] * t[j + 1] * s
     return h, hp, hpp
 
 
-# --------------------------------------------------------------------------- building the tuple
+# --------------------------------------------------------------------------- building the tuples
 
-def harmonics(amplitudes, wavelengths, phases, period: Optional[float] = None) -> SurfaceParams:
-    """A HARMONICS tuple from its terms (Python floats; at least one term).
+def harmonics(amplitudes, wavelengths, phases, period: Optional[float] = None,
+              wavenumbers=None) -> Surface:
+    """A HARMONICS surface from its terms (at least one).
 
-    wavenumbers are 2 pi / lambda_i. period: the characteristic spatial period; by default the
-    wavelength of the largest-amplitude term, NaN when every amplitude is 0. The margin is
-    SURFACE_MARGIN or the longest wavelength if longer (a whole period of profile beyond each end).
+    wavenumbers: 2 pi / lambda_i unless given. period: the characteristic spatial period; by
+    default the wavelength of the largest-amplitude term, NaN when every amplitude is 0. The margin
+    is SURFACE_MARGIN or the longest wavelength if longer (a whole period of profile beyond each end).
     """
     amps = tuple(float(a) for a in amplitudes)
     lams = tuple(float(x) for x in wavelengths)
     phis = tuple(float(p) for p in phases)
     if not amps or not len(amps) == len(lams) == len(phis):
         raise ValueError("harmonics need as many amplitudes, wavelengths and phases, at least one")
-    ks = tuple(2.0 * math.pi / lam for lam in lams)
+    ks = (tuple(2.0 * math.pi / lam for lam in lams) if wavenumbers is None
+          else tuple(float(k) for k in wavenumbers))
     crest = abs(amps[0])
     for a in amps[1:]:
         crest += abs(a)
     if period is None:
         top = max(range(len(amps)), key=lambda i: abs(amps[i]))
         period = lams[top] if amps[top] != 0.0 else math.nan
-    return SurfaceParams(kind=HARMONICS, amplitudes=amps, wavenumbers=ks, phases=phis, wavelengths=lams,
-                         tab_u0=0.0, tab_du=0.0, tab_h=(), tab_dh=(), tab_env=(), tab_denv=(), tab_period=0.0,
-                         crest=crest, trough=-crest, period=period, margin=max(SURFACE_MARGIN, max(lams)))
+    return Surface(kind=HARMONICS, amplitudes=amps, wavelengths=lams, wavenumbers=ks, phases=phis, table=(),
+                   tab_u0=0.0, tab_du=0.0, tab_period=0.0, crest=crest, trough=-crest, period=period,
+                   margin=max(SURFACE_MARGIN, max(lams)))
+
+
+def kernel_params(sf: Surface) -> SurfaceParams:
+    """The kernel's SurfaceParams of a Surface (data as a float64 numpy array)."""
+    import numpy as np
+    if sf.kind == HARMONICS:
+        flat = [x for i in range(len(sf.amplitudes)) for x in (sf.amplitudes[i], sf.wavenumbers[i], sf.phases[i])]
+    else:
+        flat = list(sf.table)
+    return SurfaceParams(kind=int(sf.kind), data=np.ascontiguousarray(flat, dtype=np.float64),
+                         tab_u0=float(sf.tab_u0), tab_du=float(sf.tab_du), tab_period=float(sf.tab_period),
+                         crest=float(sf.crest))
 
 
 def sine(amplitude: float, wavenumber: float, phase: float = 0.0) -> SurfaceParams:
-    """The kernel's tuple (arrays) of A sin(k u + phi) given by its wavenumber (rad/m): for tests and tools."""
-    sp = harmonics([amplitude], [2.0 * math.pi / wavenumber], [phase])
-    return as_arrays(sp._replace(wavenumbers=(float(wavenumber),)))
-
-
-def as_arrays(sp: SurfaceParams) -> SurfaceParams:
-    """The same tuple with float64 numpy arrays (what the compiled kernel takes)."""
-    import numpy as np
-    arr = {f: np.ascontiguousarray(getattr(sp, f), dtype=np.float64)
-           for f in ("amplitudes", "wavenumbers", "phases", "wavelengths", "tab_h", "tab_dh", "tab_env", "tab_denv")}
-    return sp._replace(kind=int(sp.kind), **arr)
+    """The kernel's tuple of A sin(k u + phi) given by its wavenumber (rad/m): for tests and tools."""
+    return kernel_params(harmonics([amplitude], [2.0 * math.pi / wavenumber], [phase], wavenumbers=[wavenumber]))
 
 
 # --------------------------------------------------------------------------- the registry of kinds
@@ -157,7 +179,7 @@ class Kind(NamedTuple):
 
     name: str
     requires: Tuple[str, ...]
-    lower: Callable[[Mapping], SurfaceParams]
+    lower: Callable[[Mapping], Surface]
     doc: str
 
 
@@ -166,7 +188,7 @@ KINDS: Dict[str, Kind] = {}
 
 
 def kind(name: str, requires: Tuple[str, ...] = (), doc: str = ""):
-    """Decorator registering `lower(d) -> SurfaceParams` as surface kind `name`.
+    """Decorator registering `lower(d) -> Surface` as surface kind `name`.
 
     d is the resolved nested scenario (d["surface"] its section). requires: dotted keys the
     scenario must give for this kind (a key every kind requires is marked required in the schema).
@@ -210,14 +232,14 @@ def missing_keys(kind_name: str, given) -> Tuple[str, ...]:
     return tuple(p for p in KINDS[kind_name].requires if p not in given)
 
 
-def params(d: Mapping) -> SurfaceParams:
-    """The lowered surface of a resolved nested scenario d (Python sequences: light)."""
+def params(d: Mapping) -> Surface:
+    """The lowered surface of a resolved nested scenario d (Python numbers: light)."""
     return KINDS[d["surface"]["kind"]].lower(d)
 
 
 def make_params(d: Mapping) -> SurfaceParams:
-    """The kernel's surface tuple (float64 arrays) of a resolved nested scenario d."""
-    return as_arrays(params(d))
+    """The kernel's surface tuple of a resolved nested scenario d."""
+    return kernel_params(params(d))
 
 
 def _nested(f: Mapping) -> Dict[str, Any]:
@@ -234,8 +256,8 @@ def _nested(f: Mapping) -> Dict[str, Any]:
 
 # --------------------------------------------------------------------------- derived quantities
 
-def heights(sp: SurfaceParams, u):
-    """Vectorised h(u) (numpy array in m) for the model's hfield, analysis and drawings."""
+def heights(sp: Surface, u):
+    """Vectorised h(u) (numpy array in m) of a Surface, for the model's hfield, analysis and drawings."""
     import numpy as np
     u = np.asarray(u, dtype=float)
     a, k, p = sp.amplitudes, sp.wavenumbers, sp.phases
@@ -245,12 +267,12 @@ def heights(sp: SurfaceParams, u):
     return h
 
 
-def crest_height(sp: SurfaceParams) -> float:
+def crest_height(sp) -> float:
     """Highest point of the profile above its mean level (m; an upper bound for several terms)."""
     return sp.crest
 
 
-def curvature_bound(sp: SurfaceParams) -> float:
+def curvature_bound(sp: Surface) -> float:
     """Largest curvature of the profile (1/m): A k^2 for one term, sum A_i k_i^2 (a bound) for more."""
     a, k = sp.amplitudes, sp.wavenumbers
     curv = abs(a[0]) * k[0] * k[0]
@@ -259,23 +281,23 @@ def curvature_bound(sp: SurfaceParams) -> float:
     return curv
 
 
-def min_radius_of_curvature(sp: SurfaceParams) -> float:
+def min_radius_of_curvature(sp: Surface) -> float:
     """Smallest radius of curvature of the profile, 1 / (A k^2) for a sinusoid, in m (inf if flat)."""
     curv = curvature_bound(sp)
     return math.inf if curv == 0.0 else 1.0 / curv
 
 
-def spatial_frequency(sp: SurfaceParams) -> float:
+def spatial_frequency(sp: Surface) -> float:
     """Characteristic spatial frequency 1 / period (1/m); NaN when the surface has none (flat)."""
     return 1.0 / sp.period
 
 
-def temporal_frequency(sp: SurfaceParams, velocity: float) -> float:
+def temporal_frequency(sp: Surface, velocity: float) -> float:
     """Characteristic frequency felt at platform velocity v (Hz): v / period; NaN when none (flat)."""
     return velocity / sp.period
 
 
-def is_textured(sp: SurfaceParams) -> bool:
+def is_textured(sp: Surface) -> bool:
     """True when the surface has a characteristic period (the periodic summary keys apply)."""
     return math.isfinite(sp.period)
 
@@ -287,7 +309,7 @@ def characteristic_frequency(d: Mapping, velocity: Optional[float] = None) -> fl
     return temporal_frequency(params(d), v)
 
 
-def display_length(sp: SurfaceParams) -> float:
+def display_length(sp: Surface) -> float:
     """A length that shows the texture in a drawing (m): the characteristic period, else the
     longest component's wavelength (flat: its unused one), else SURFACE_MARGIN."""
     if is_textured(sp):
@@ -295,12 +317,12 @@ def display_length(sp: SurfaceParams) -> float:
     return max(sp.wavelengths) if len(sp.wavelengths) else SURFACE_MARGIN
 
 
-def margin(sp: SurfaceParams) -> float:
+def margin(sp: Surface) -> float:
     """Surface built beyond the travel on each side (m)."""
     return sp.margin
 
 
-def hfield_range(sp: SurfaceParams) -> Tuple[float, float]:
+def hfield_range(sp: Surface) -> Tuple[float, float]:
     """(low, relief) from the bounds: the hfield's zero elevation relative to the mean level and
     its elevation range (m), relief = crest - trough (at least MIN_RELIEF), centred on the profile."""
     relief = max(sp.crest - sp.trough, MIN_RELIEF)
@@ -308,7 +330,7 @@ def hfield_range(sp: SurfaceParams) -> Tuple[float, float]:
     return low, relief
 
 
-def hfield_samples(sp: SurfaceParams, u):
+def hfield_samples(sp: Surface, u):
     """(elevations 0..1 at the sample points u (m), low, relief): the hfield's data, its zero
     elevation relative to the mean level and its range (m).
 
@@ -328,7 +350,7 @@ def hfield_samples(sp: SurfaceParams, u):
 
 # --------------------------------------------------------------------------- validation
 
-def _lowered(f: Mapping) -> SurfaceParams:
+def _lowered(f: Mapping) -> Surface:
     """The lowered surface of flat {dotted: value} scenario values."""
     return params(_nested(f))
 

@@ -298,7 +298,7 @@ def _get(d: Mapping, dotted: str, default: Any = KeyError):
     return cur
 
 
-def surface_params(scenario_data: Mapping) -> "surface.SurfaceParams":
+def surface_params(scenario_data: Mapping) -> "surface.Surface":
     """The scenario's lowered surface (blocks/surface.py), or ScenarioError naming the key it lacks."""
     kind = str(_get(scenario_data, "surface.kind"))
     if kind not in surface.KINDS:
