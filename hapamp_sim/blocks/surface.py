@@ -100,7 +100,7 @@ class SurfaceParams(NamedTuple):
 
 @jitable
 def height(sp, u):
-    """h(u) in m (sp: Surface)."""
+    """h(u) in m (sp: SurfaceParams; HARMONICS, the only form kernel_params builds so far)."""
     t = sp.data
     # The first term alone, as the single sinusoid always computed it (bit for bit), then the rest.
     h = t[0] * math.sin(t[1] * u + t[2])
@@ -158,10 +158,10 @@ def harmonics(amplitudes, wavelengths, phases, period: Optional[float] = None,
 def kernel_params(sf: Surface) -> SurfaceParams:
     """The kernel's SurfaceParams of a Surface (data as a float64 numpy array)."""
     import numpy as np
-    if sf.kind == HARMONICS:
-        flat = [x for i in range(len(sf.amplitudes)) for x in (sf.amplitudes[i], sf.wavenumbers[i], sf.phases[i])]
-    else:
-        flat = list(sf.table)
+    if sf.kind != HARMONICS:  # the kernel would read the table as terms
+        raise NotImplementedError("tabulated surfaces need the kernel's tabulated branch (height, "
+                                  "height_derivatives), which comes with the first tabulated kind")
+    flat = [x for i in range(len(sf.amplitudes)) for x in (sf.amplitudes[i], sf.wavenumbers[i], sf.phases[i])]
     return SurfaceParams(kind=int(sf.kind), data=np.ascontiguousarray(flat, dtype=np.float64),
                          tab_u0=float(sf.tab_u0), tab_du=float(sf.tab_du), tab_period=float(sf.tab_period),
                          crest=float(sf.crest))
@@ -259,6 +259,8 @@ def _nested(f: Mapping) -> Dict[str, Any]:
 def heights(sp: Surface, u):
     """Vectorised h(u) (numpy array in m) of a Surface, for the model's hfield, analysis and drawings."""
     import numpy as np
+    if sp.kind != HARMONICS:
+        raise NotImplementedError("heights of a tabulated surface: with the first tabulated kind")
     u = np.asarray(u, dtype=float)
     a, k, p = sp.amplitudes, sp.wavenumbers, sp.phases
     h = a[0] * np.sin(k[0] * u + p[0])
