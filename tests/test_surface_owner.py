@@ -140,3 +140,20 @@ def test_a_short_run_on_the_toy_surface_and_its_analysis(two_tone):
     # the peak search refines the frequency; 3.5 periods in the window: within 2 % (as the paper test)
     for side in ("master", "replica"):
         assert s[side]["position"]["peak_frequency_hz"] == pytest.approx(V / LAM, abs=0.02)
+
+
+def test_a_key_only_one_kind_requires_is_asked_for_that_kind_alone():
+    """`requires` beyond the keys every kind needs: surface.phase (default 0 in the schema) demanded by a
+    toy kind only, named in the one-line error, and still optional for the sinusoid."""
+    @surface.kind("phased", requires=("surface.amplitude", "surface.wavelength", "surface.phase"))
+    def _lower(d):
+        s = d["surface"]
+        return surface.harmonics([s["amplitude"]], [s["wavelength"]], [s["phase"]])
+    try:
+        assert not schema.KEY_BY_PATH["surface.phase"].required
+        with pytest.raises(ScenarioError, match=r"surface\.phase: required key missing for surface.kind phased"):
+            make_scenario(surface__kind="phased")
+        assert make_scenario(surface__kind="phased", surface__phase=0.5)["surface.phase"] == 0.5
+        assert make_scenario()["surface.phase"] == 0.0
+    finally:
+        surface.unregister("phased")
