@@ -1,5 +1,6 @@
-"""What the loop logs and how far the surface extends: shared by simulate.py, model.py and
-scenario.py's checks (light imports only: the blocks' declarations, so the scenario checks stay light)."""
+"""What the loop logs: the blocks' declared signals in row order, shared by simulate.py and scenario.py's
+checks (light imports only: the blocks' declarations). How far the surface extends is the surface's own
+(blocks/surface.py: margin)."""
 from __future__ import annotations
 
 from ..blocks import actuators, axis, laws, operator, plant
@@ -33,14 +34,3 @@ def record(log, signal, row, value):
     """Write one logged value: log[signal, row] = value (signal: a row from SIGNAL_INDEX)."""
     log[signal, row] = value
 
-
-#: m of surface beyond the platform's travel on each side (the hfield and the drawn profile).
-SURFACE_MARGIN = 5e-3
-
-
-def surface_margin(kind: str, wavelength: float) -> float:
-    """Surface beyond the travel on each side (m): SURFACE_MARGIN, or a whole wavelength if longer.
-
-    A flat surface is padded by its (unused) wavelength too: its contact depends on the hfield's
-    extent, and runnable flat scenarios must keep their results bit for bit."""
-    return max(SURFACE_MARGIN, wavelength)
