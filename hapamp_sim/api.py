@@ -111,6 +111,7 @@ def run(scenario, out=None, overwrite=False, engine: str = "auto") -> RunResult:
     prefetch.join()
     from .results import analysis, report
     summary = analysis.summarize(signals, scenario.data)
+    # run metadata, declared in the metrics registry (results/metrics.py run_metadata), filled here
     summary["wall_time_s"] = wall
     summary["engine"] = signals.meta["engine"]
     out_dir = None

@@ -24,7 +24,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
-from typing import Any, Optional, Sequence
+from typing import Optional, Sequence
 
 from . import exits
 from .loop import ENGINES
@@ -34,10 +34,6 @@ README_END = "<!-- END KEY TABLE -->"
 
 
 _UsageError = exits.UsageError  # bad command-line input that is not a scenario key (a path, a folder): exit 2
-
-
-def _one_line(text: str) -> str:
-    return " ".join(str(text).split())
 
 
 def _load(args):
@@ -85,18 +81,6 @@ def _check_out_dir(out: Path) -> str:
         raise _UsageError(str(e)) from None
 
 
-def _summary_value(summary: Any, dotted: str) -> Any:
-    """summary['a.b.c'] if flat, else summary['a']['b']['c']; None when absent."""
-    if isinstance(summary, dict) and dotted in summary:
-        return summary[dotted]
-    node = summary
-    for part in dotted.split("."):
-        if not isinstance(node, dict) or part not in node:
-            return None
-        node = node[part]
-    return node
-
-
 def _cmd_run(args) -> int:
     from .results.runfolder import RunFolderError, Staging
 
@@ -124,7 +108,7 @@ def _cmd_run(args) -> int:
             raise _UsageError(str(e)) from None
         except OSError as e:  # simulated, then the disk is full, a quota ... (write_run removed its staging)
             where = f" ({e.filename})" if getattr(e, "filename", None) else ""
-            print(f"error: {out}: the run folder could not be written: {_one_line(e.strerror or e)}{where}; "
+            print(f"error: {out}: the run folder could not be written: {exits.one_line(e.strerror or e)}{where}; "
                   "nothing was written", file=sys.stderr)
             return 1
         finally:
@@ -136,10 +120,10 @@ def _cmd_run(args) -> int:
     out_dir = getattr(result, "out_dir", None) or out
     print(f"wrote {out_dir}")
     summary = getattr(result, "summary", None) or {}
-    from .results.metrics import cli_fields  # the registered metrics marked cli, in declaration order
+    from .results.metrics import cli_fields, get  # the registered metrics marked cli, in declaration order
 
     for key in cli_fields():
-        v = _summary_value(summary, key)
+        v = get(summary, key)
         if v is None:
             continue
         text = f"{v:.6g}" if isinstance(v, float) else str(v)

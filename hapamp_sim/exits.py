@@ -18,7 +18,13 @@ class UsageError(Exception):
 
 
 def one_line(text) -> str:
+    """text on one line: every run of whitespace (newlines included) one space."""
     return " ".join(str(text).split())
+
+
+def why(exc: BaseException) -> str:
+    """An exception as one short line: its type and message (at most 300 characters)."""
+    return one_line(f"{type(exc).__name__}: {exc}")[:300]
 
 
 def main(parser: argparse.ArgumentParser, argv: Optional[Sequence[str]] = None) -> int:

@@ -29,11 +29,11 @@ def test_an_interrupted_lazy_batch_writes_the_counts_it_reports(tmp_path, monkey
         """Fail 6 cases without running them, then a Ctrl-C."""
         for task in tasks:
             taken.append(task.case_id)
-            done(task, case._record(task.case_id, "failed", error_kind="error", error="x", host=None, pid=None))
+            done(task, case.record(task.case_id, "failed", error_kind="error", error="x", host=None, pid=None))
             if len(taken) == 6:
                 raise KeyboardInterrupt
 
-    monkeypatch.setattr(run, "_run_local", run_some)
+    monkeypatch.setattr(run, "run_local", run_some)
     err = io.StringIO()
     out = tmp_path / "out"
     with pytest.raises(KeyboardInterrupt):
@@ -69,9 +69,9 @@ def test_the_dask_path_submits_a_bounded_window(monkeypatch):
         ahead.append(len(pulled) - len(ahead) - 1)  # submitted but not yet reported
 
     with distributed.Client(processes=False, n_workers=1, threads_per_worker=1, dashboard_address=None) as client:
-        executors._run_dask(tasks(), client, "inproc", _ok_runner, done, lambda text: None)
+        executors.run_dask(tasks(), client, "inproc", _ok_runner, done, lambda text: None)
     assert len(ahead) == 40 and max(ahead) <= batch.DASK_WINDOW, ahead
 
 
 def _ok_runner(task):
-    return case._record(task.case_id, "ok")
+    return case.record(task.case_id, "ok")

@@ -72,7 +72,7 @@ def fake_runner(task):
     (folder / "summary.json").write_text(json.dumps({"kp": task.scenario["controller.kp"]}) + "\n")
     with open(Path(task.out_dir).parent / "ran.log", "a") as f:
         f.write(task.case_id + "\n")
-    return case._record(task.case_id, "ok", wall_time_s=0.0, summary={"kp": task.scenario["controller.kp"]})
+    return case.record(task.case_id, "ok", wall_time_s=0.0, summary={"kp": task.scenario["controller.kp"]})
 
 
 LAZY = """\

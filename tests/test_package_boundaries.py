@@ -131,7 +131,7 @@ def test_the_batch_package_and_runfolder_are_light():
 
 def test_the_pool_entry_points_pickle_by_reference():
     from hapamp_sim.batch import case
-    for fn in (case.run_case, case._worker_init):
+    for fn in (case.run_case, case.worker_init):
         assert fn.__module__ == "hapamp_sim.batch.case" and pickle.loads(pickle.dumps(fn)) is fn
 
 

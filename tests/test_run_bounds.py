@@ -9,7 +9,7 @@ import pytest
 
 from conftest import PAPER
 from hapamp_sim import cli
-from hapamp_sim.config import scenario
+from hapamp_sim.config import scenario, yamlio
 from hapamp_sim.loop import simulate
 from hapamp_sim.errors import ScenarioError
 from hapamp_sim.config.scenario import COUNT_MAX, load_scenario
@@ -187,7 +187,7 @@ def test_a_sweep_base_that_cannot_be_looked_up_is_one_line(tmp_path, capsys, bas
 def test_a_generated_10000_case_list_loads():
     """10,000 cases of 2 keys (~0.5 MB, ~50,000 YAML values) were refused by a 50,000-node limit."""
     text = "cases:\n" + "".join(f"  - {{seed: {i}, master.mass: {0.5 + i * 1e-5!r}}}\n" for i in range(10_000))
-    assert len(text) < scenario.MAX_FILE_BYTES
+    assert len(text) < yamlio.MAX_FILE_BYTES
     doc = scenario.yaml_load(text)
     assert len(doc["cases"]) == 10_000 and doc["cases"][-1]["seed"] == 9999
 

@@ -10,8 +10,8 @@ from pathlib import Path
 import pytest
 
 from hapamp_sim import batch, cli, interrupts
-from hapamp_sim.batch.progress import _Progress
-from hapamp_sim.batch.results import _Table
+from hapamp_sim.batch.progress import Progress
+from hapamp_sim.batch.results import Table
 from hapamp_sim.results import runfolder
 
 from conftest import MINIMAL_YAML, PAPER  # noqa: E402
@@ -282,7 +282,7 @@ def test_a_signal_held_while_a_section_fails_does_not_resurface_later():
 
 def test_a_second_signal_while_the_batch_writes_its_results_is_reported_once(tmp_path, monkeypatch, capsys):
     calls = []
-    real_update, real_write = _Progress.update, _Table.write
+    real_update, real_write = Progress.update, Table.write
 
     def update(self, case, rec, label):
         calls.append(case.id)
@@ -295,8 +295,8 @@ def test_a_second_signal_while_the_batch_writes_its_results_is_reported_once(tmp
             signal.raise_signal(signal.SIGINT)  # the second, while the results so far are written
         return real_write(self, force=force)
 
-    monkeypatch.setattr(_Progress, "update", update)
-    monkeypatch.setattr(_Table, "write", write)
+    monkeypatch.setattr(Progress, "update", update)
+    monkeypatch.setattr(Table, "write", write)
     out = tmp_path / "out"
     assert cli.main(["batch", str(sweep_file(tmp_path, "alpha")), "--out", str(out), "--progress", "lines"]) == 143
     err = capsys.readouterr().err

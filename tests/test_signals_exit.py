@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from hapamp_sim import batch, cli, interrupts
-from hapamp_sim.batch.progress import _Progress
+from hapamp_sim.batch.progress import Progress
 
 from conftest import PAPER, REPO  # noqa: E402
 
@@ -170,7 +170,7 @@ def sweep_file(folder: Path, name: str, body: str = INVALID) -> Path:
 
 def test_a_signal_during_batch_bookkeeping_waits_for_its_end(tmp_path, monkeypatch):
     calls = []
-    real = _Progress.update
+    real = Progress.update
 
     def update(self, case, rec, label):
         calls.append(case.id)
@@ -178,7 +178,7 @@ def test_a_signal_during_batch_bookkeeping_waits_for_its_end(tmp_path, monkeypat
             signal.raise_signal(signal.SIGTERM)  # lands in the middle of recording the first case
         real(self, case, rec, label)
 
-    monkeypatch.setattr(_Progress, "update", update)
+    monkeypatch.setattr(Progress, "update", update)
     err = __import__("io").StringIO()
     with pytest.raises(interrupts.Interrupted) as info:
         batch.run_batch(sweep_file(tmp_path, "alpha"), tmp_path / "out", progress="lines", stream=err)

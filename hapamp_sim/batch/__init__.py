@@ -63,11 +63,14 @@ Run folders themselves (a case's DIR/cases/<id>/) are hapamp_sim.results.runfold
 """
 from .case import CaseTask, run_case
 from .commandline import add_arguments, cli_main, command, main, parser
-from .executors import CONNECT_TIMEOUT_S, DASK_WINDOW, default_workers
+import sys
+import types
+
+from .executors import default_workers
 from .figure import sweep_figure
 from .folder import CASE_META, CASES, FAILED, LOCK, MARKER, STAGING, BatchUsageError
 from .results import RESULT_COLUMNS, BatchResult
-from .run import CASE_WARN, PRESCAN, run_batch
+from .run import run_batch
 
 __all__ = ["run_batch", "BatchResult", "CaseTask", "run_case", "BatchUsageError", "add_arguments", "cli_main",
            "main", "sweep_figure", "METRICS", "RESULT_COLUMNS", "command", "parser", "default_workers",
@@ -75,8 +78,33 @@ __all__ = ["run_batch", "BatchResult", "CaseTask", "run_case", "BatchUsageError"
            "STAGING", "CASE_META"]
 
 
+#: The tunables live in the module that reads them (batch.run: PRESCAN, CASE_WARN; batch.executors:
+#: CONNECT_TIMEOUT_S, DASK_WINDOW). batch.NAME reads the owner's current value and batch.NAME = v sets it
+#: there, so neither a read nor a patch through this package can go stale.
+_TUNABLES = {"PRESCAN": "run", "CASE_WARN": "run", "CONNECT_TIMEOUT_S": "executors", "DASK_WINDOW": "executors"}
+
+
 def __getattr__(name: str):
     if name == "METRICS":  # (summary key, axis label) of each sweep.png row, from the metrics registry
         from . import figure
         return figure.METRICS
+    if name in _TUNABLES:
+        return getattr(sys.modules[f"{__name__}.{_TUNABLES[name]}"], name)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+class _Package(types.ModuleType):
+    """This package's module type: setting a tunable sets it in the module that owns (and reads) it."""
+
+    def __setattr__(self, name: str, value) -> None:
+        if name in _TUNABLES:
+            setattr(sys.modules[f"{__name__}.{_TUNABLES[name]}"], name, value)
+        else:
+            super().__setattr__(name, value)
+
+    def __delattr__(self, name: str) -> None:
+        if name not in _TUNABLES:  # (monkeypatch.undo of a tunable sets the old value back instead)
+            super().__delattr__(name)
+
+
+sys.modules[__name__].__class__ = _Package

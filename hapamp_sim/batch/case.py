@@ -1,7 +1,7 @@
 """One case: run it in a worker (its run folder written to DIR/.staging, renamed into DIR/cases/<id> when
 complete) and its record (what the parent's results table and DIR/failed/<id>.json are made of).
 
-The functions a process pool runs (run_case, _worker_init) are module-level, so the workers unpickle them.
+The functions a process pool runs (run_case, worker_init) are module-level, so the workers unpickle them.
 This module is light to import; run_case imports the physics in the worker.
 """
 from __future__ import annotations
@@ -21,6 +21,7 @@ from pathlib import Path
 from typing import Any, Dict
 
 from ..errors import ScenarioError, SimulationDiverged, SimulationError
+from ..exits import one_line
 from ..config.scenario import Scenario
 from ..config.sweep import Case, Sweep
 from ..results.runfolder import is_complete, read_summary
@@ -42,10 +43,6 @@ class CaseTask:
 _RUN_LOCK = threading.Lock()
 
 
-def _one_line(text: Any) -> str:
-    return " ".join(str(text).split())
-
-
 def _error_kind(exc: BaseException) -> str:
     if isinstance(exc, SimulationDiverged):
         return "diverged"
@@ -56,14 +53,14 @@ def _error_kind(exc: BaseException) -> str:
     return "error"
 
 
-def _record(task_id: str, status: str, **kw) -> Dict[str, Any]:
+def record(task_id: str, status: str, **kw) -> Dict[str, Any]:
     rec = {"case": task_id, "status": status, "error_kind": None, "error": None, "traceback": None,
            "wall_time_s": None, "host": socket.gethostname(), "pid": os.getpid(), "summary": None}
     rec.update(kw)
     return rec
 
 
-def _package_version() -> str:
+def package_version() -> str:
     from .. import __version__
     return __version__
 
@@ -80,9 +77,9 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
     started = time.time()
     out = Path(task.out_dir)
     final = out / CASES / task.case_id
-    version = _package_version()
+    version = package_version()
     if is_complete(final):
-        return _record(task.case_id, "ok", already=True, hapamp_version=version, summary=read_summary(final))
+        return record(task.case_id, "ok", already=True, hapamp_version=version, summary=read_summary(final))
     staged = out / STAGING / f"{task.case_id}.{socket.gethostname()}.{os.getpid()}.{threading.get_ident()}"
     try:
         from .. import api  # the physics: imported in the worker only
@@ -104,11 +101,11 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
                 raise
             shutil.rmtree(staged, ignore_errors=True)
         from ..results.analysis import to_jsonable
-        return _record(task.case_id, "ok", wall_time_s=wall, hapamp_version=version, warnings=said,
+        return record(task.case_id, "ok", wall_time_s=wall, hapamp_version=version, warnings=said,
                        summary=to_jsonable(res.summary))
     except Exception as e:  # noqa: BLE001 - every failure of a case is recorded, the batch goes on
         shutil.rmtree(staged, ignore_errors=True)
-        return _record(task.case_id, "failed", error_kind=_error_kind(e), error=_one_line(f"{type(e).__name__}: {e}"),
+        return record(task.case_id, "failed", error_kind=_error_kind(e), error=one_line(f"{type(e).__name__}: {e}"),
                        traceback=traceback.format_exc(), wall_time_s=time.perf_counter() - t0,
                        hapamp_version=version)
 
@@ -125,7 +122,7 @@ def _run_noting_mujoco(api, task: CaseTask, staged: Path):
     said = []
     for w in caught:
         if issubclass(w.category, MujocoWarning):
-            said.append(_one_line(w.message))
+            said.append(one_line(w.message))
         else:
             warnings.warn_explicit(w.message, w.category, w.filename, w.lineno)
     return res, said
@@ -135,7 +132,7 @@ def _iso(t: float) -> str:
     return time.strftime("%Y-%m-%dT%H:%M:%S%z", time.localtime(t))
 
 
-def _worker_init(parent_pid: int) -> None:
+def worker_init(parent_pid: int) -> None:
     """Local pool workers: leave Ctrl-C to the parent, die with it, and load the physics up front."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
     if sys.platform.startswith("linux"):
@@ -154,17 +151,17 @@ def _worker_init(parent_pid: int) -> None:
         pass
 
 
-def _resumed_record(folder: Path) -> Dict[str, Any]:
+def resumed_record(folder: Path) -> Dict[str, Any]:
     summary = read_summary(folder)
     meta: Dict[str, Any] = {}
     try:
         meta = json.loads((folder / CASE_META).read_text())
     except (OSError, ValueError):
         pass
-    return _record(folder.name, "ok", wall_time_s=meta.get("wall_time_s"), host=meta.get("host"), summary=summary)
+    return record(folder.name, "ok", wall_time_s=meta.get("wall_time_s"), host=meta.get("host"), summary=summary)
 
 
-def _failed_doc(case: Case, rec: Dict[str, Any], sweep: Sweep) -> Dict[str, Any]:
+def failed_doc(case: Case, rec: Dict[str, Any], sweep: Sweep) -> Dict[str, Any]:
     return {"case": case.id, "sweep": sweep.file, "origin": case.origin, "overrides": case.overrides,
             "error_kind": rec.get("error_kind"), "error": rec.get("error"), "traceback": rec.get("traceback"),
             "host": rec.get("host"), "pid": rec.get("pid"), "time": _iso(time.time())}

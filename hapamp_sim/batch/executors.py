@@ -13,7 +13,8 @@ from collections import deque
 from pathlib import Path
 from typing import Any, Callable, Dict, Iterable, Optional
 
-from .case import CaseTask, _one_line, _record, _worker_init
+from ..exits import one_line
+from .case import CaseTask, record, worker_init
 from .folder import BatchUsageError
 
 #: How long --scheduler waits for the scheduler to answer before giving up (exit 2).
@@ -61,12 +62,12 @@ def _crashed(task: CaseTask, exitcode: Optional[int] = None) -> Dict[str, Any]:
             except ValueError:
                 pass
         how += ")"
-    return _record(task.case_id, "failed", error_kind="crashed",
+    return record(task.case_id, "failed", error_kind="crashed",
                    error=f"the worker process running this case died{how}; a rerun retries it")
 
 
 def _infra_error(task: CaseTask, exc: BaseException) -> Dict[str, Any]:
-    return _record(task.case_id, "failed", error_kind="error", error=_one_line(f"{type(exc).__name__}: {exc}"),
+    return record(task.case_id, "failed", error_kind="error", error=one_line(f"{type(exc).__name__}: {exc}"),
                    traceback="".join(traceback.format_exception(type(exc), exc, exc.__traceback__)))
 
 
@@ -78,7 +79,7 @@ class _LocalPool:
         from concurrent.futures import ProcessPoolExecutor
         self.n = n
         self.ex = ProcessPoolExecutor(max_workers=n, mp_context=multiprocessing.get_context("spawn"),
-                                      initializer=_worker_init, initargs=(os.getpid(),))
+                                      initializer=worker_init, initargs=(os.getpid(),))
         self.known: Dict[int, Any] = {}  # every worker process seen: the pool forgets them once broken
 
     def processes(self):
@@ -114,7 +115,7 @@ class _LocalPool:
                 pass
 
 
-def _run_local(tasks: Iterable[CaseTask], workers: int, runner: Runner, done: DoneCallback) -> None:
+def run_local(tasks: Iterable[CaseTask], workers: int, runner: Runner, done: DoneCallback) -> None:
     """Run tasks on a local process pool, at most `workers` in flight; isolate cases that kill a worker."""
     from concurrent.futures import FIRST_COMPLETED, wait
     from concurrent.futures.process import BrokenProcessPool
@@ -200,7 +201,7 @@ def _run_local(tasks: Iterable[CaseTask], workers: int, runner: Runner, done: Do
             pool.close(hard=hard)
 
 
-def _dask_client(address: str):
+def dask_client(address: str):
     try:
         import distributed
     except ImportError:
@@ -216,10 +217,10 @@ def _dask_client(address: str):
     try:
         return distributed.Client(target, **kw) if target else distributed.Client(**kw)
     except (OSError, TimeoutError, ValueError) as e:
-        raise BatchUsageError(f"--scheduler {address}: cannot connect: {_one_line(e)}") from None
+        raise BatchUsageError(f"--scheduler {address}: cannot connect: {one_line(e)}") from None
 
 
-def _run_dask(tasks: Iterable[CaseTask], client, address: str, runner: Runner, done: DoneCallback,
+def run_dask(tasks: Iterable[CaseTask], client, address: str, runner: Runner, done: DoneCallback,
               note: Callable[[str], None]) -> None:
     """Run tasks on an existing Dask distributed cluster through a connected client (closed by the caller)."""
     import uuid
@@ -260,7 +261,7 @@ def _run_dask(tasks: Iterable[CaseTask], client, address: str, runner: Runner, d
                 rec = fut.result()
             except distributed.KilledWorker as e:
                 rec = _crashed(task)
-                rec["error"] += f" ({_one_line(e)})"
+                rec["error"] += f" ({one_line(e)})"
             except Exception as e:  # noqa: BLE001 - a worker without hapamp_sim, a lost scheduler ...
                 rec = _infra_error(task, e)
             done(task, rec)

@@ -5,7 +5,7 @@ import math
 from pathlib import Path
 from typing import Any, Dict, List, Optional, Sequence
 
-from ..results.runfolder import write_atomic as _write_atomic
+from ..results.runfolder import write_atomic
 
 # The metrics drawn in sweep.png (a row of panels each, their targets dashed) are those registered with a
 # batch rank in hapamp_sim.results.metrics (light: no numpy); METRICS lists them when asked.
@@ -128,7 +128,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
     fig.subplots_adjust(left=0.09 if nc > 1 else 0.2, right=0.98, bottom=0.9 / (2.0 * nr + 1.0),
                         top=1 - 0.45 / (2.0 * nr + 1.0), wspace=0.3, hspace=0.15)
     path = Path(path)
-    _write_atomic(path, lambda tmp: fig.savefig(tmp, format="png"))
+    write_atomic(path, lambda tmp: fig.savefig(tmp, format="png"))
     return path
 
 

@@ -30,7 +30,7 @@ class BatchUsageError(HapampError):
     """Bad arguments to `hapamp batch` (an --out that is not a batch folder, an unreachable scheduler): exit 2."""
 
 
-def _prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = False) -> None:
+def prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = False) -> None:
     """Refuse an --out that exists and is neither empty nor a batch folder of ours (its marker: JSON naming this
     package, or the format-1 marker of earlier versions), or that is the batch folder of a different sweep
     unless `replace` (exit 2, nothing touched). A folder holding only the lock file counts as empty (a batch
@@ -44,7 +44,7 @@ def _prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = Fa
         if MARKER not in names:
             raise BatchUsageError(f"{out}: --out folder is not empty and is not a batch folder (no {MARKER}); "
                                   "choose another --out or empty it")
-        doc = _read_marker(out)
+        doc = read_marker(out)
         if doc is None:
             raise BatchUsageError(f"{out}: --out folder is not empty and its {MARKER} is not a hapamp-sim batch "
                                   "marker; choose another --out or empty it")
@@ -59,12 +59,12 @@ def _prepare_out(out: Path, sweep_name: Optional[str] = None, replace: bool = Fa
                                       "choose another --out, or add --replace to remove that batch's results")
 
 
-def _marker_text(sweep_name: str) -> str:
-    from ..results.runfolder import marker_text
-    return marker_text(sweep=sweep_name)
+def marker_text(sweep_name: str) -> str:
+    from ..results import runfolder
+    return runfolder.marker_text(sweep=sweep_name)
 
 
-def _read_marker(out: Path) -> Optional[Dict[str, Any]]:
+def read_marker(out: Path) -> Optional[Dict[str, Any]]:
     """The batch marker's content when it is one of ours: the run marker's rule (runfolder.read_marker), or the
     {"format": 1} marker earlier versions wrote; None for anything else (an empty file, a link, foreign JSON)."""
     from ..results.runfolder import PACKAGE, read_marker_doc
@@ -79,7 +79,7 @@ def _read_marker(out: Path) -> Optional[Dict[str, Any]]:
 def _marker_sweep(out: Path, doc: Optional[Dict[str, Any]] = None) -> Optional[str]:
     """The sweep a batch folder belongs to: its marker's name, else (a format-1 marker without one) the name in
     its results.json or sweep.yaml; None when none of them tells."""
-    doc = _read_marker(out) if doc is None else doc
+    doc = read_marker(out) if doc is None else doc
     name = doc.get("sweep") if isinstance(doc, dict) else None
     if isinstance(name, str):
         return name
@@ -125,7 +125,7 @@ def _is_case_folder(folder: Path) -> bool:
                                     and {p.name for p in figures.iterdir()} <= FIGURE_FILES)
 
 
-def _remove_batch(out: Path) -> List[str]:
+def remove_batch(out: Path) -> List[str]:
     """--replace: delete what an earlier batch wrote in `out` and only that; returns what was kept."""
     kept: List[str] = []
     shutil.rmtree(out / STAGING, ignore_errors=True)
@@ -146,7 +146,7 @@ def _remove_batch(out: Path) -> List[str]:
     return kept
 
 
-class _Lock:
+class Lock:
     """An exclusive lock on DIR for the duration of a batch (POSIX flock; released if the process dies)."""
 
     def __init__(self, out: Path):
@@ -165,7 +165,7 @@ class _Lock:
         self.f.close()
 
 
-def _clear_staging(out: Path) -> None:
+def clear_staging(out: Path) -> None:
     staging = out / STAGING
     if staging.exists():
         shutil.rmtree(staging, ignore_errors=True)

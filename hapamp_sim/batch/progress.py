@@ -8,7 +8,7 @@ from typing import Any, Dict
 from ..config.sweep import Case
 
 
-class _Progress:
+class Progress:
     """A tqdm bar on a terminal, plain lines otherwise (counts, failures, ETA), or nothing."""
 
     def __init__(self, total: int, mode: str, stream=None):

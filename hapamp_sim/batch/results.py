@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Any, Dict, List, Optional
 
 from ..config.sweep import Case, Sweep
-from ..results.runfolder import write_atomic as _write_atomic
+from ..results.runfolder import write_atomic
 from .folder import CASES
 
 #: The fixed leading columns of results.csv; the swept keys and the flattened summary follow.
@@ -49,7 +49,7 @@ class BatchResult:
         return 1 if self.counts.get("failed", 0) or self.counts.get("pending", 0) else 0
 
 
-class _Table:
+class Table:
     """The rows of results.csv, one per distinct case id, in expansion order."""
 
     def __init__(self, sweep: Sweep, cases: List[Case], out: Path):
@@ -115,9 +115,9 @@ class _Table:
         w.writeheader()
         for r in rows:
             w.writerow({k: _csv_value(v) for k, v in r.items()})
-        _write_atomic(self.out / "results.csv", buf.getvalue())
+        write_atomic(self.out / "results.csv", buf.getvalue())
         doc = {"sweep": {"file": self.sweep.file, "name": self.sweep.name, "description": self.sweep.description,
                          "base": str(self.sweep.base)},
                "swept_keys": self.keys, "counts": self.counts(), "columns": cols, "cases": rows}
-        _write_atomic(self.out / "results.json",
+        write_atomic(self.out / "results.json",
                       json.dumps(to_jsonable(doc), indent=1, allow_nan=False) + "\n")

@@ -14,15 +14,16 @@ from typing import Any, Dict, List, Optional, Union
 from .. import interrupts
 from ..loop import ENGINES
 from ..config.sweep import Case, Sweep, iter_cases, load_sweep
-from .case import CaseTask, _failed_doc, _one_line, _package_version, _record, _resumed_record, run_case
-from .executors import Runner, _dask_client, _run_dask, _run_local, default_workers
+from ..exits import one_line
+from .case import CaseTask, failed_doc, package_version, record, resumed_record, run_case
+from .executors import Runner, dask_client, run_dask, run_local, default_workers
 from .figure import sweep_figure
-from .folder import (CASES, FAILED, MARKER, STAGING, BatchUsageError, _Lock, _clear_staging, _marker_text,
-                     _prepare_out, _read_marker, _remove_batch)
-from .progress import _Progress
-from .results import BatchResult, _Table
+from .folder import (CASES, FAILED, MARKER, STAGING, BatchUsageError, Lock, clear_staging, marker_text,
+                     prepare_out, read_marker, remove_batch)
+from .progress import Progress
+from .results import BatchResult, Table
 from ..results.runfolder import is_complete
-from ..results.runfolder import write_atomic as _write_atomic
+from ..results.runfolder import write_atomic
 
 #: A sweep with more cases warns (one line on stderr) that it is large; its cases are expanded lazily.
 CASE_WARN = 10_000
@@ -71,7 +72,7 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
         return _dry_run(sw, cases, out_path, notes, stream)
     if out_path is None:
         raise BatchUsageError("--out DIR is required")
-    _prepare_out(out_path, sw.name, replace)
+    prepare_out(out_path, sw.name, replace)
     # Everything the parent imports while cases finish, imported now, before anything is written, with signals
     # held (the CLI's handlers are already installed): a signal must never land inside an import (a
     # half-imported numpy cannot be imported again in this process); one that arrives meanwhile stops the
@@ -89,26 +90,26 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
     client = None
     if scheduler and (not cases.done or any(c.valid and not is_complete(out_path / CASES / c.id)
                                             for c in ucases)):
-        client = _dask_client(scheduler)  # before anything is written: an unreachable scheduler writes nothing
+        client = dask_client(scheduler)  # before anything is written: an unreachable scheduler writes nothing
     try:
         out_path.mkdir(parents=True, exist_ok=True)
-        lock = _Lock(out_path)
+        lock = Lock(out_path)
     except BaseException:
         if client is not None:
             client.close()
         raise
     try:
         with interrupts.handled():  # SIGTERM (a batch job's time limit) stops like Ctrl-C, results so far written
-            if replace and _read_marker(out_path) is not None:
-                kept = _remove_batch(out_path)
+            if replace and read_marker(out_path) is not None:
+                kept = remove_batch(out_path)
                 if kept:
                     notes.append(f"--replace kept what the batch runner did not write: {', '.join(kept[:5])}"
                                  + (" ..." if len(kept) > 5 else ""))
-            _write_atomic(out_path / MARKER, _marker_text(sw.name))
-            _write_atomic(out_path / "sweep.yaml", sw.text)
+            write_atomic(out_path / MARKER, marker_text(sw.name))
+            write_atomic(out_path / "sweep.yaml", sw.text)
             for sub in (CASES, FAILED):
                 (out_path / sub).mkdir(exist_ok=True)
-            _clear_staging(out_path)
+            clear_staging(out_path)
             return _execute(sw, ucases, cases, out_path, workers, scheduler, client, engine, progress, runner,
                             notes, stream)
     finally:
@@ -183,7 +184,7 @@ def _dry_run(sw: Sweep, cases: "_Distinct", out: Optional[Path], notes, stream) 
 def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, workers, scheduler, client, engine,
              progress_mode, runner, notes, stream) -> BatchResult:
     """Run the cases: ucases (resolved already), then the rest of the sweep as the workers take them."""
-    table = _Table(sw, ucases, out)
+    table = Table(sw, ucases, out)
     by_id = {c.id: c for c in ucases}  # cases not finished yet
     keys = sw.swept_keys
     failed_dir = out / FAILED
@@ -192,7 +193,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
     for c in ucases:
         folder = out / CASES / c.id
         if c.valid and is_complete(folder):
-            table.set(c.id, _resumed_record(folder), resumed=True)
+            table.set(c.id, resumed_record(folder), resumed=True)
             stale = failed_dir / f"{c.id}.json"
             if stale.exists():
                 stale.unlink()
@@ -201,7 +202,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
 
     lazy = not rest.done
     n_resumed = table.counts()["resumed"]
-    prog = _Progress(sw.n_cases - n_resumed - rest.dupes if lazy else len(todo) + sum(not c.valid for c in ucases),
+    prog = Progress(sw.n_cases - n_resumed - rest.dupes if lazy else len(todo) + sum(not c.valid for c in ucases),
                      progress_mode, stream)
     for n in notes:
         prog.note(f"note: {n}")
@@ -214,7 +215,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
             f"{min(workers or default_workers(), max(1, len(todo)))} local worker(s)"
         prog.note(f"batch {sw.name}: {len(ucases)} case(s), {n_resumed} already complete, {len(todo)} to run on "
                   f"{where}")
-    version = _package_version()
+    version = package_version()
     warned = []
 
     def done(task_or_case, rec: Dict[str, Any]) -> None:
@@ -225,7 +226,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
         cid = rec["case"]
         case = by_id.pop(cid) if lazy else by_id[cid]
         if rec["status"] == "ok" and not is_complete(out / CASES / cid):
-            rec = _record(cid, "failed", error_kind="error", host=rec.get("host"), pid=rec.get("pid"),
+            rec = record(cid, "failed", error_kind="error", host=rec.get("host"), pid=rec.get("pid"),
                           error=f"the worker on {rec.get('host')} reported success but {out / CASES / cid} is not "
                                 "there; with --scheduler, --out must be on a file system shared with the workers")
         wv = rec.get("hapamp_version")
@@ -239,7 +240,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
             if stale.exists():
                 stale.unlink()
         else:
-            _write_atomic(failed_dir / f"{cid}.json", json.dumps(_failed_doc(case, rec, sw), indent=2, default=str)
+            write_atomic(failed_dir / f"{cid}.json", json.dumps(failed_doc(case, rec, sw), indent=2, default=str)
                           + "\n")
         table.set(cid, rec)
         prog.update(case, rec, case.label())
@@ -255,7 +256,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
             by_id[c.id] = c
             folder = out / CASES / c.id
             if c.valid and is_complete(folder):
-                table.set(c.id, _resumed_record(folder), resumed=True)
+                table.set(c.id, resumed_record(folder), resumed=True)
                 by_id.pop(c.id)
                 resumed += 1
                 stale = failed_dir / f"{c.id}.json"
@@ -265,19 +266,19 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
             if c.valid and c.id in by_id:
                 yield CaseTask(c.id, c.scenario, str(out), engine)
             elif not c.valid:
-                done(c, _record(c.id, "failed", error_kind="invalid", error=c.error, host=None, pid=None))
+                done(c, record(c.id, "failed", error_kind="invalid", error=c.error, host=None, pid=None))
 
     interrupted: Optional[BaseException] = None
     try:
         for c in ucases:  # invalid after expansion: recorded first, no worker needed
             if not c.valid:
-                done(c, _record(c.id, "failed", error_kind="invalid", error=c.error, host=None, pid=None))
+                done(c, record(c.id, "failed", error_kind="invalid", error=c.error, host=None, pid=None))
         if todo or lazy:
             if scheduler:
-                _run_dask(tasks(), client if client is not None else _dask_client(scheduler), scheduler, runner,
+                run_dask(tasks(), client if client is not None else dask_client(scheduler), scheduler, runner,
                           done, prog.note)
             else:
-                _run_local(tasks(), workers or default_workers(), runner, done)
+                run_local(tasks(), workers or default_workers(), runner, done)
         if lazy and rest.dupes:
             notes.append(rest.dupes_note())
             prog.note(f"note: {rest.dupes_note()}")
@@ -297,7 +298,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
                                             + (f", {'at most ' * bool(table.unexpanded)}{counts['pending']} not run"
                                                if counts["pending"] else ""))
             except Exception as e:  # noqa: BLE001 - a figure problem must not hide the results
-                print(f"warning: sweep.png not written: {type(e).__name__}: {_one_line(e)}", file=stream)
+                print(f"warning: sweep.png not written: {type(e).__name__}: {one_line(e)}", file=stream)
             if interrupted is not None:
                 how = f" ({interrupted.name})" if isinstance(interrupted, interrupts.Interrupted) else ""
                 left = f"at most {counts['pending']} not run (duplicates not yet known)" if table.unexpanded else \

@@ -33,12 +33,10 @@ from ..errors import ScenarioError
 from ..blocks import surface
 from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
-from .yamlio import (MAX_DEPTH, MAX_FILE_BYTES, MAX_INT_DIGITS, MAX_NODES, Overrides, ScalarError,  # noqa: F401
-                     YamlDumper, YamlLoader, parse_overrides, read_mapping_node, yaml_load)
-# The shared checks under this module's own names, so its resolution and cross-key checks read as before.
-from .yamlio import check_bounds as _check_bounds, coerce as _coerce, describe_value as _describe  # noqa: F401
-from .yamlio import did_you_mean as _hint, read_file as _read_file  # noqa: F401
-from .yamlio import Flat as _Flat, flatten_obj as _flatten_obj  # noqa: F401
+# The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
+# parse_overrides are also this module's public API (__all__).
+from .yamlio import (Flat, Overrides, YamlDumper, YamlLoader, check_bounds, coerce, describe_value, did_you_mean,
+                     flatten_obj, parse_overrides, read_file, yaml_load)
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
 
@@ -311,9 +309,9 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Tuple[Di
                                       f" (delete the line to use the default {key.default!r})")
             raise ScenarioError(file, path, msg + (f" ({where})" if where else ""))
         try:
-            v = _coerce(key, value)
+            v = coerce(key, value)
             if key.type in ("float", "int"):
-                _check_bounds(key, v)
+                check_bounds(key, v)
         except ValueError as e:
             raise ScenarioError(file, path, str(e) + (f" ({where})" if where else "")) from None
         given[path] = v
@@ -385,9 +383,9 @@ class Scenario:
         """Validate a mapping (nested sections and/or dotted keys) into a Scenario."""
         src = str(source) if source is not None else None
         if not isinstance(d, Mapping):
-            raise ScenarioError(src, None, f"expected a mapping of scenario keys, got {_describe(d)}")
-        flat = _Flat(src)
-        _flatten_obj(flat, d)
+            raise ScenarioError(src, None, f"expected a mapping of scenario keys, got {describe_value(d)}")
+        flat = Flat(src)
+        flatten_obj(flat, d)
         return cls._build(flat.items, src)
 
     # --- reading ---------------------------------------------------------------
@@ -417,7 +415,7 @@ class Scenario:
             return self._values[key]
         if key in SECTIONS:
             return _nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})[key]
-        raise KeyError(f"{key!r} is not a scenario key{_hint(key)}")
+        raise KeyError(f"{key!r} is not a scenario key{did_you_mean(key)}")
 
     def get(self, key: str, default: Any = None) -> Any:
         try:
@@ -517,7 +515,7 @@ OVERLAY_KEYS = tuple(k.path for k in KEYS if k.path.rsplit(".", 1)[-1].startswit
 def read_overlay(path: Union[str, Path]) -> Dict[str, Tuple[Any, str]]:
     """Read an overlay file: a scenario fragment holding `OVERLAY_KEYS` only (ScenarioError naming it)."""
     path = Path(path)
-    items = _read_file(path)
+    items = read_file(path)
     for key, (_, where) in items.items():
         if key not in OVERLAY_KEYS:
             raise ScenarioError(str(path), key, "an overlay holds model keys only ("
@@ -528,7 +526,7 @@ def read_overlay(path: Union[str, Path]) -> Dict[str, Tuple[Any, str]]:
         try:  # each value checked here, so the message names the overlay file
             if value is None:
                 raise ValueError("no value given")
-            _check_bounds(KEY_BY_PATH[key], _coerce(KEY_BY_PATH[key], value))
+            check_bounds(KEY_BY_PATH[key], coerce(KEY_BY_PATH[key], value))
         except ValueError as e:
             raise ScenarioError(str(path), key, str(e) + (f" ({where})" if where else "")) from None
     return {k: (v, f"{where} of overlay {path}" if where else f"overlay {path}") for k, (v, where) in items.items()}
@@ -543,7 +541,7 @@ def load_scenario(path: Union[str, Path], overrides: Overrides = None, overlays:
     Raises ScenarioError(file, dotted_key, message) for any bad input.
     """
     path = Path(path)
-    items = _read_file(path)
+    items = read_file(path)
     for overlay in overlays or ():
         items.update(read_overlay(overlay))
     items.update(parse_overrides(overrides, str(path)))

@@ -325,7 +325,13 @@ def versions() -> Dict[str, Optional[str]]:
 
 
 def _require(signals, *names):
-    missing = [n for n in names if n not in signals]
+    """SimulationError naming every one of `names` the log lacks, in the log's row order
+    (loop.layout.SIGNALS; a name not declared there last, as given), whatever order `names` come in."""
+    from ..loop.layout import SIGNAL_INDEX
+
+    order = {n: i for i, n in enumerate(names)}
+    missing = sorted((n for n in names if n not in signals),
+                     key=lambda n: (n not in SIGNAL_INDEX, SIGNAL_INDEX.get(n, order[n])))
     if missing:
         raise SimulationError(f"signals lack {', '.join(missing)}, needed by the analysis")
 
@@ -375,9 +381,8 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
     Parameters
     ----------
     signals : Signals
-        The logged run; needs the signals the registered metrics read
-        (metrics.needed_signals(): x_m_enc, x_r_enc, f_m, f_r, f_contact,
-        f_m_true, f_r_true, x_m, x_r) and ``meta['t_steady_start']`` (s).
+        The logged run; needs the signals the registered metrics read (``metrics.needed_signals()``)
+        and ``meta['t_steady_start']`` (s).
     scenario_data : mapping
         The resolved nested scenario: name, controller.kind,
         controller.position_scale (s_x), controller.force_scale (beta),
@@ -387,21 +392,9 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
     Returns
     -------
     dict, nested (``summary["master"]["position"]["peak_frequency_hz"]``): one entry per metric
-    registered in :mod:`hapamp_sim.results.metrics`, computed from a :class:`Run`, in declaration order:
-    scenario, controller, surface_kind, surface_frequency_hz (Hz, v / the surface's
-    characteristic period, v/lambda for a sinusoid; NaN on a flat surface), window_start (s), window_duration_s (s),
-    window_samples, sample_rate_hz, position_scale_target, force_scale_target,
-    {master,replica}.{position,force}.{peak_frequency_hz, peak_amplitude}
-    (Hz; m or N), position_scale_realized (|X_m|/|X_r| at the surface
-    frequency), position_phase_deg (X_m relative to X_r, in (-180, 180]),
-    force_scale_realized (|F_m|/|F_r|), force_phase_deg (F_m relative to F_r,
-    in [0, 360)), position_tracking_rms (m, rms of x_m - s_x x_r),
-    force_tracking_rms (N, rms of f_m + beta f_r), contact_lost_fraction
-    (share of window samples with f_contact <= 0), force_bias.{master,replica}
-    (N, mean RFOB estimate minus mean true force f_*_true over the window),
-    force_gain.{master,replica} (|F_rfob| / |F_true| at the surface frequency;
-    NaN on a flat surface), truth (the same scale,
-    phase and rms numbers from the true signals), versions.
+    registered in :mod:`hapamp_sim.results.metrics` (except its run metadata, which api.run fills), computed
+    from a :class:`Run`, in declaration order. The keys, units and meanings are the registry's; the summary
+    key table of docs/contract.md is generated from it.
 
     Raises
     ------
@@ -455,7 +448,8 @@ def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
               duration=duration, n=n, fs=fs)
     out: Dict[str, Any] = {}
     for m in metrics.registered():
-        metrics.put(out, m.key, m.compute(run))
+        if not m.run_meta:  # run metadata (wall_time_s, engine) is api.run's to fill
+            metrics.put(out, m.key, m.compute(run))
     return out
 
 

@@ -17,7 +17,6 @@ from typing import Callable, Dict, Optional, Sequence, Tuple
 
 __all__ = ["signals_table", "summary_table", "TABLES", "markers", "render", "main"]
 
-CONTRACT = Path(__file__).resolve().parents[2] / "docs" / "contract.md"
 COMMAND = "python -m hapamp_sim.results.doctables --update docs/contract.md"
 
 

@@ -3,11 +3,12 @@
 Every key of ``summary.json`` is one :class:`Metric`, registered by decorating the function that computes
 its value::
 
-    @metric("position_scale_realized", label="position scale realised abs(X_m / X_r)", unit="",
-            doc="|X_m| / |X_r| at the surface frequency", signals=("x_m_enc", "x_r_enc"),
-            target="position_scale_target", report=True, cli=True, batch=1)
-    def _position_scale(run):
-        return run.relative("x_m_enc", "x_r_enc")[0] if run.textured else math.nan
+    @metric("force_tracking_peak", label="force tracking peak |f_m + beta f_r|", unit="N",
+            doc="largest |f_m + beta f_r| over the window", claim="0", report=True, cli=True,
+            batch=8, batch_label="f tracking peak", signals=("f_m", "f_r"))
+    def _force_tracking_peak(run):
+        import numpy as np
+        return float(np.max(np.abs(run.w["f_m"] + run.beta * run.w["f_r"])))
 
 The function receives the analysis context (:class:`hapamp_sim.results.analysis.Run`: the steady window
 ``run.w``, its sample rate ``run.fs``, the surface frequency ``run.f_surf``, the scales ``run.s_x`` and
@@ -20,11 +21,16 @@ it becomes ``null`` in summary.json). Who reads the registry:
   declaration order is the order of summary.json, of its flattened columns in the batch's results.csv
   (every metric is a column there) and of the rows of report.md's table;
 - ``report.write_report_md``: one table row per ``report`` row name (metrics naming the same row share it,
-  their values joined by ``report_sep``), with the metric's ``claim`` in the "paper / target" column;
+  their values joined by ``report_sep``), with the first non-empty ``claim`` of the row's metrics in the
+  "paper / target" column;
 - ``batch.sweep_figure``: a row of panels per metric with a ``batch`` rank (smallest first), its ``target``
   drawn dashed;
 - the CLI's ``hapamp run``: the ``cli`` metrics, one line each;
 - ``python -m hapamp_sim.results.doctables --update docs/contract.md``: the summary key table.
+
+A few keys are run metadata (``run_metadata``: ``wall_time_s``, ``engine``): declared here, so the docs
+table lists them with their unit and meaning, but ``summarize`` does not compute them: ``api.run`` fills
+their values after the analysis (they come from the simulation, not from the log).
 
 This module is light to import (no numpy): the batch's parent and the docs generator read it. The
 computations import what they need when they run.
@@ -34,7 +40,7 @@ from __future__ import annotations
 import math
 from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple, Union
 
-__all__ = ["Metric", "metric", "unregister", "registered", "get", "put", "fmt", "report_rows",
+__all__ = ["Metric", "metric", "run_metadata", "unregister", "registered", "get", "put", "fmt", "report_rows",
            "needed_signals", "cli_fields", "batch_panels", "markdown_table"]
 
 #: claim: a fixed text, or a function (controller kind, resolved scenario mapping) -> text.
@@ -61,6 +67,7 @@ class Metric(NamedTuple):
     batch: Optional[float] = None  #: rank of its row of panels in the batch's sweep.png (None: not drawn)
     batch_label: str = ""        #: the sweep.png axis label before the unit (default label)
     batch_nonzero: bool = False  #: drawn only when some case has a non-zero value (0 in a healthy sweep)
+    run_meta: bool = False       #: run metadata: api.run fills the value after summarize (which skips it)
 
     @property
     def axis_label(self) -> str:
@@ -94,6 +101,13 @@ def metric(key: str, *, label: str, unit: str, doc: str, **fields: Any) -> Calla
         _REGISTRY[key] = Metric(key=key, label=label, unit=unit, doc=doc, compute=fn, **fields)
         return fn
     return register
+
+
+def run_metadata(key: str, *, label: str, unit: str, doc: str) -> None:
+    """Declare a run-metadata key: listed in the docs table, filled in by api.run, not computed by summarize."""
+    def not_computed(run: Any) -> Any:
+        raise TypeError(f"summary key {key!r} is run metadata: api.run fills it, summarize does not compute it")
+    metric(key, label=label, unit=unit, doc=doc, run_meta=True)(not_computed)
 
 
 def unregister(key: str) -> None:
@@ -147,10 +161,11 @@ def report_rows(summary: Mapping, scenario_data: Mapping) -> List[Tuple[str, str
             continue
         unit = m.unit if m.report_unit is None else m.report_unit
         text = fmt(get(summary, m.key), unit, m.report_scale)
+        claim = m.claim(kind, scenario_data) if callable(m.claim) else m.claim
         if row in rows:
             rows[row][1] += m.report_sep + text
+            rows[row][2] = rows[row][2] or claim  # the first non-empty claim of the row's metrics
         else:
-            claim = m.claim(kind, scenario_data) if callable(m.claim) else m.claim
             rows[row] = [row, text, claim]
     return [tuple(r) for r in rows.values()]
 
@@ -222,14 +237,19 @@ def _peak_claim(kind, scenario_data):
             "force": "0.5 Hz not prominent (Fig. 9c)"}.get(kind, "")
 
 
-def _peaks(side: str, quantity: str, sig: str, unit: str, claim: Claim = "", figure: str = "", **freq) -> None:
-    """The two peak metrics of one signal (find_peak over the window), sharing one report row."""
+def _peaks(side: str, quantity: str, sig: str, unit: str, claim: Claim = "", figure: str = "",
+           amplitude_claim: str = "", **freq) -> None:
+    """The two peak metrics of one signal (find_peak over the window), sharing one report row.
+
+    claim/figure: what the paper says of the peak's frequency; amplitude_claim: of its amplitude (the row
+    shows the first non-empty one)."""
     row = f"{side} {quantity} peak"
     metric(f"{side}.{quantity}.peak_frequency_hz", label=f"{row} frequency", unit="Hz",
            doc=f"frequency of the largest spectral peak of {sig} (at or above analysis.min_peak_frequency)",
            claim=claim, figure=figure, report=row, signals=(sig,), **freq)(lambda run: run.peak(sig)[0])
     metric(f"{side}.{quantity}.peak_amplitude", label=f"{row} amplitude", unit=unit,
-           doc=f"amplitude of that peak of {sig}", report=row, report_sep=", ", signals=(sig,),
+           doc=f"amplitude of that peak of {sig}", claim=amplitude_claim, report=row, report_sep=", ",
+           signals=(sig,),
            report_unit="mm" if unit == "m" else None, report_scale=1e3 if unit == "m" else 1.0,
            )(lambda run: run.peak(sig)[1])
 
@@ -238,7 +258,7 @@ def _peaks(side: str, quantity: str, sig: str, unit: str, claim: Claim = "", fig
 # side all the same: a dotted key joins the dict its first part made).
 _peaks("master", "position", "x_m_enc", "m", claim=_peak_claim, figure="Figs. 9-11 c, 12", cli=True, batch=4,
        batch_label="master x peak", target="surface_frequency_hz")
-_peaks("replica", "position", "x_r_enc", "m", claim="the surface: 0.3 mm amplitude")
+_peaks("replica", "position", "x_r_enc", "m", amplitude_claim="the surface: 0.3 mm amplitude")
 _peaks("master", "force", "f_m", "N", figure="Figs. 9-11 c")
 _peaks("replica", "force", "f_r", "N")
 
@@ -334,3 +354,9 @@ _comparisons("truth.", "x_m", "x_r", "f_m_true", "f_r_true", truth=True)
 def _versions(run):
     from .analysis import versions
     return versions()
+
+
+# Run metadata: declared here for the docs table; api.run fills the values after summarize (this order is
+# summary.json's: they follow every computed key).
+run_metadata("wall_time_s", label="wall time", unit="s", doc="wall-clock time of the simulation (`hapamp run`)")
+run_metadata("engine", label="engine", unit="", doc="the engine that ran it: `compiled` or `reference`")

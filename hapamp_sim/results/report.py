@@ -28,7 +28,7 @@ from __future__ import annotations
 import json
 import math
 from pathlib import Path
-from typing import Any, Mapping, Optional, Sequence
+from typing import Mapping, Optional, Sequence
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -37,6 +37,7 @@ from matplotlib.figure import Figure
 from . import analysis, metrics, runfolder
 from ..blocks import surface
 from ..errors import ScenarioError
+from ..exits import why
 from .signals import Signals
 
 __all__ = [
@@ -56,15 +57,6 @@ _MARGINS = dict(left=0.1, right=0.97, bottom=0.12, top=0.92)
 
 # --------------------------------------------------------------------------- small helpers
 load_yaml_text = runfolder.load_yaml_text  # the run's scenario.yaml read back (numbers as a user means them)
-
-
-def _get(d: Mapping, dotted: str, default: Any = None) -> Any:
-    cur: Any = d
-    for part in dotted.split("."):
-        if not isinstance(cur, Mapping) or part not in cur:
-            return default
-        cur = cur[part]
-    return cur
 
 
 def _finite(x) -> bool:
@@ -122,8 +114,8 @@ def _steady(signals: Signals) -> Optional[Signals]:
 
 
 def _title(signals: Signals, scenario_data: Mapping, what: str) -> str:
-    kind = _get(scenario_data, "controller.kind", signals.meta.get("controller", "?"))
-    name = _get(scenario_data, "name", signals.meta.get("scenario", "?"))
+    kind = metrics.get(scenario_data, "controller.kind", signals.meta.get("controller", "?"))
+    name = metrics.get(scenario_data, "name", signals.meta.get("scenario", "?"))
     return f"{what}: {kind} controller, scenario {name}"
 
 
@@ -138,8 +130,8 @@ def _mark_times(ax, signals: Signals):
 
 
 def _position_label(scenario_data: Mapping, signals: Signals) -> str:
-    kind = _get(scenario_data, "controller.kind", signals.meta.get("controller"))
-    s_x = _get(scenario_data, "controller.position_scale", signals.meta.get("position_scale"))
+    kind = metrics.get(scenario_data, "controller.kind", signals.meta.get("controller"))
+    s_x = metrics.get(scenario_data, "controller.position_scale", signals.meta.get("position_scale"))
     sx = f"{float(s_x):g}" if _finite(s_x) else "s_x"
     if kind == "position":
         return rf"$\alpha\,x_r$ ($\alpha$ = {sx})"
@@ -184,7 +176,7 @@ def figure_position(signals: Signals, scenario_data: Mapping, path) -> Path:
     ``scenario_data`` gives controller.kind, controller.position_scale (s_x)
     and name. Writes a PNG at ``path`` and returns it.
     """
-    s_x = float(_get(scenario_data, "controller.position_scale", signals.meta.get("position_scale", 1.0)))
+    s_x = float(metrics.get(scenario_data, "controller.position_scale", signals.meta.get("position_scale", 1.0)))
     sig = _plot_range(signals)
     x_m = _pick(sig, "x_m_enc", "x_m")
     x_r = _pick(sig, "x_r_enc", "x_r")
@@ -194,7 +186,7 @@ def figure_position(signals: Signals, scenario_data: Mapping, path) -> Path:
 
 def figure_force(signals: Signals, scenario_data: Mapping, path) -> Path:
     """Force response (paper Figs. 9-11 b): f_m and -beta f_r (RFOB estimates, N) vs time (s)."""
-    beta = float(_get(scenario_data, "controller.force_scale", signals.meta.get("beta", 1.0)))
+    beta = float(metrics.get(scenario_data, "controller.force_scale", signals.meta.get("beta", 1.0)))
     sig = _plot_range(signals)
     curves = ((sig["f_m"], r"$f_m$ (RFOB)"), (-beta * sig["f_r"], rf"$-\beta\,f_r$ ($\beta$ = {beta:g}, RFOB)"))
     return _time_figure(signals, scenario_data, sig, curves, "force [N]", "(b) force response", path)
@@ -208,7 +200,7 @@ def _fft_xmax(f_surf: float, fs: float) -> float:
 def _surface_frequency(scenario_data: Mapping) -> float:
     """The surface's characteristic frequency (Hz, blocks/surface.py); NaN when it has none or the
     scenario read back cannot say (a hand-edited scenario.yaml draws without it)."""
-    v = _get(scenario_data, "platform.velocity")
+    v = metrics.get(scenario_data, "platform.velocity")
     try:
         sp = surface.params(scenario_data)
     except (KeyError, TypeError, ValueError, ArithmeticError):
@@ -236,7 +228,7 @@ def figure_fft(signals: Signals, scenario_data: Mapping, path) -> Path:
     if w is None:
         w, note = signals, " (no steady window: whole record)"
     fs = analysis.sample_rate(w.t)
-    fmin = float(_get(scenario_data, "analysis.min_peak_frequency", 0.1))
+    fmin = float(metrics.get(scenario_data, "analysis.min_peak_frequency", 0.1))
     f_surf = _surface_frequency(scenario_data)
     fig = Figure(figsize=(8, 5.6))
     fig.subplots_adjust(hspace=0.25, **_MARGINS)
@@ -267,15 +259,6 @@ def figure_fft(signals: Signals, scenario_data: Mapping, path) -> Path:
 
 
 # --------------------------------------------------------------------------- compare (Fig. 12)
-def _why(exc: BaseException) -> str:
-    return " ".join(f"{type(exc).__name__}: {exc}".split())[:300]
-
-
-def _read_run(run_dir) -> tuple:
-    """(signals, scenario dict, summary dict) of a run folder (runfolder.read_run)."""
-    return runfolder.read_run(run_dir)
-
-
 def _figure_format(path: Path) -> str:
     """The matplotlib format named by path's suffix; ScenarioError for one it cannot write."""
     from matplotlib.backend_bases import FigureCanvasBase
@@ -311,7 +294,7 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
     fmt = _figure_format(out_path)  # before any reading
     if out_path.is_dir():
         raise ScenarioError(out_path, None, "--out is a folder; give a file name such as fig12.png")
-    runs = [(Path(d), *_read_run(d)) for d in run_dirs]
+    runs = [(Path(d), *runfolder.read_run(d)) for d in run_dirs]
     fig = Figure(figsize=(8, 4.5))
     fig.subplots_adjust(**_MARGINS)
     ax = fig.add_subplot(1, 1, 1)
@@ -320,7 +303,7 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
         try:
             xmax = max(xmax, _compare_one(ax, i, d, sig, scen, summ))
         except (KeyError, ValueError, TypeError, IndexError, AttributeError) as exc:  # a malformed record
-            raise ScenarioError(d, None, f"cannot be compared: {_why(exc)}") from None
+            raise ScenarioError(d, None, f"cannot be compared: {why(exc)}") from None
     ax.set_xlim(0, xmax)
     ax.set_ylim(bottom=0)
     ax.set_xlabel("frequency [Hz]")
@@ -331,7 +314,7 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
     try:
         return _save_atomic(fig, out_path, fmt)
     except OSError as exc:
-        raise ScenarioError(out_path, None, f"cannot write the figure: {exc.strerror or _why(exc)}") from None
+        raise ScenarioError(out_path, None, f"cannot write the figure: {exc.strerror or why(exc)}") from None
 
 
 def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping) -> float:
@@ -345,13 +328,13 @@ def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping
     fs = analysis.sample_rate(w.t)
     x = 1e3 * _pick(w, "x_m_enc", "x_m")
     freqs, amps = analysis.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
-    fp = _get(summ, "master.position.peak_frequency_hz")
-    ap = _get(summ, "master.position.peak_amplitude")
+    fp = metrics.get(summ, "master.position.peak_frequency_hz")
+    ap = metrics.get(summ, "master.position.peak_amplitude")
     if not _finite(fp):
-        fp, ap_mm = analysis.find_peak(x, fs, float(_get(scen, "analysis.min_peak_frequency", 0.1)))
+        fp, ap_mm = analysis.find_peak(x, fs, float(metrics.get(scen, "analysis.min_peak_frequency", 0.1)))
     else:
         ap_mm = 1e3 * float(ap) if _finite(ap) else math.nan
-    name = summ.get("scenario") or _get(scen, "name", d.name)
+    name = summ.get("scenario") or metrics.get(scen, "name", d.name)
     color = f"C{i % 10}"
     x_hi = _fft_xmax(_surface_frequency(scen), fs)
     keep = freqs <= x_hi * 1.05
@@ -369,7 +352,6 @@ _PAPER_CLAIMS = {
 }
 
 
-_fmt = metrics.fmt
 
 
 def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
@@ -381,14 +363,14 @@ def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
     claim or the target next to the measured value.
     """
     out_dir = Path(out_dir)
-    g = lambda k: _get(summary, k)  # noqa: E731
+    g = lambda k: metrics.get(summary, k)  # noqa: E731
     kind = g("controller")
     rows = metrics.report_rows(summary, scenario_data)
     lines = [
         f"# Run report: {g('scenario')} ({kind} controller)",
         "",
-        f"Surface: {g('surface_kind')}, analysis window {_fmt(g('window_start'), 's')} + "
-        f"{_fmt(g('window_duration_s'), 's')} ({g('window_samples')} samples). "
+        f"Surface: {g('surface_kind')}, analysis window {metrics.fmt(g('window_start'), 's')} + "
+        f"{metrics.fmt(g('window_duration_s'), 's')} ({g('window_samples')} samples). "
         "Positions are encoder readings, forces RFOB estimates, as in the paper.",
         "",
         f"Paper, Section V: {_PAPER_CLAIMS.get(kind, '-')}.",

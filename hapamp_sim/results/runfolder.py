@@ -32,6 +32,8 @@ import shutil
 from pathlib import Path
 from typing import Callable, List, Optional, Union
 
+from ..exits import why
+
 MARKER = ".hapamp-run"
 PACKAGE = "hapamp-sim"
 FORMAT = 1
@@ -340,10 +342,6 @@ def load_yaml_text(text: str) -> dict:
     return data
 
 
-def _why(exc: BaseException) -> str:
-    return " ".join(f"{type(exc).__name__}: {exc}".split())[:300]
-
-
 def read_run(run_dir) -> tuple:
     """(signals, scenario dict, summary dict) of a run folder; ScenarioError naming the folder and the file
     for anything malformed (truncated or foreign signals.npz, a summary that is not a mapping ...).
@@ -366,15 +364,15 @@ def read_run(run_dir) -> tuple:
         if len(signals.t) < 2:
             raise ValueError(f"{len(signals.t)} sample(s)")
     except Exception as exc:  # noqa: BLE001 - truncated zip, bad JSON header, wrong types: all the file's fault
-        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {_why(exc)}") from None
+        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {why(exc)}") from None
     try:
         scenario = load_yaml_text((run_dir / "scenario.yaml").read_text(encoding="utf-8"))
     except Exception as exc:  # noqa: BLE001 - YAML, encoding, not a mapping
-        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {_why(exc)}") from None
+        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {why(exc)}") from None
     try:
         summary = json.loads((run_dir / SUMMARY).read_text(encoding="utf-8"))
     except Exception as exc:  # noqa: BLE001
-        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {_why(exc)}") from None
+        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {why(exc)}") from None
     if not isinstance(summary, dict):
         raise ScenarioError(run_dir, None, f"summary.json is a {type(summary).__name__}, not a mapping")
     return signals, scenario, summary
