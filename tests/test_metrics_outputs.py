@@ -5,6 +5,11 @@ The expectations are that commit's code, kept here verbatim as the reference (``
 body, its report table, its ``SUMMARY_FIELDS`` printing and its batch ``METRICS`` / ``_TARGETS``. They
 run on the same signals as today's code, so the comparison is exact (bytes of summary.json and report.md,
 printed lines) on any machine, and one short paper run goes through ``hapamp run`` end to end.
+
+Only the old keys are frozen: a metric added through the registry (docs/architecture/metrics.md: "nothing else
+changes") may put new keys, report rows, CLI lines and sweep panels anywhere, but the old ones keep their
+values, their formatting and their order among themselves (a subsequence of today's), and old report rows,
+CLI lines and panels stay exactly as they were.
 """
 from __future__ import annotations
 
@@ -207,6 +212,43 @@ def _table(rows):
     return [f"| {a} | {b} | {c} |" for a, b, c in rows]
 
 
+def _is_subsequence(old, new) -> bool:
+    """Every item of old appears in new, in the same order (new may hold others in between)."""
+    it = iter(new)
+    return all(any(x == y for y in it) for x in old)
+
+
+def _old_only(summary, prefix=""):
+    """summary with only the keys of 27f378d (_MAIN_KEYS, flattened), in summary's own order."""
+    out = {}
+    for k, v in summary.items():
+        key = prefix + k
+        if isinstance(v, dict):
+            sub = _old_only(v, key + ".")
+            if sub:
+                out[k] = sub
+        elif key in _MAIN_KEYS:
+            out[k] = v
+    return out
+
+
+def _assert_old_summary(summary, expected):
+    """summary holds every old key, in the old order among themselves, with the old values to the bit and
+    the old JSON formatting (summary.json's bytes once the new keys are left out)."""
+    flat = tuple(analysis.flatten(summary))
+    assert tuple(k for k in flat if k in _MAIN_KEYS) == _MAIN_KEYS
+    assert _json(_old_only(summary)) == _json(expected)
+
+
+def _assert_old_table(md, old_rows):
+    """report.md's table: the header, then rows among which the old rows are, exactly and in order."""
+    head = "| quantity | this run | paper / target |\n| --- | --- | --- |\n"
+    assert head in md
+    rows = md.split(head, 1)[1].split("\n\n", 1)[0].split("\n")
+    assert all(r.startswith("| ") and r.endswith(" |") for r in rows), rows
+    assert _is_subsequence(_table(old_rows), rows), (rows, _table(old_rows))
+
+
 # --------------------------------------------------------------------------- synthetic runs (fast)
 CASES = [dict(kind="sbc"), dict(kind="position"), dict(kind="force"), dict(kind="sbc", wavelength=5e-3)]
 
@@ -232,21 +274,20 @@ def test_summary_report_cli_and_batch_as_before(tmp_path, case, flat):
         assert 0.3 < analysis.summarize(sig, scen)["contact_lost_fraction"] < 0.7
     summary = analysis.summarize(sig, scen)
     expected = _main_summarize(sig, scen)
-    assert _json(summary) == _json(expected)  # the same keys, nesting, order and values, to the bit
-    assert tuple(analysis.flatten(summary)) == _MAIN_KEYS
-    assert metrics.report_rows(summary, scen) == _main_report_rows(expected, scen)
+    _assert_old_summary(summary, expected)  # the old keys: nesting, order, values to the bit, formatting
+    assert _is_subsequence(_main_report_rows(expected, scen), metrics.report_rows(summary, scen))
     md = report.write_report_md(tmp_path, summary, scen).read_text()
-    table = _table(_main_report_rows(expected, scen))
-    assert "\n".join(["| quantity | this run | paper / target |", "| --- | --- | --- |", *table]) in md
+    _assert_old_table(md, _main_report_rows(expected, scen))
     lines = [f"  {k:<36s} {metrics.get(summary, k):.6g}" if isinstance(metrics.get(summary, k), float)
              else f"  {k:<36s} {metrics.get(summary, k)}" for k in metrics.cli_fields()]
-    assert lines == _main_cli_lines(expected)
+    assert _is_subsequence(_main_cli_lines(expected), lines), lines
 
 
-def test_registry_views_equal_the_old_hand_lists():
-    assert metrics.cli_fields() == _MAIN_SUMMARY_FIELDS
-    assert batch.METRICS == _MAIN_METRICS
-    assert {m.key: m.target for m in metrics.batch_panels() if m.target} == _MAIN_TARGETS
+def test_registry_views_hold_the_old_hand_lists():
+    assert _is_subsequence(_MAIN_SUMMARY_FIELDS, metrics.cli_fields())
+    assert _is_subsequence(_MAIN_METRICS, batch.METRICS)
+    targets = {m.key: m.target for m in metrics.batch_panels() if m.target}
+    assert {k: targets.get(k) for k in _MAIN_TARGETS} == _MAIN_TARGETS
 
 
 def test_write_report_md_unchanged_around_the_table(tmp_path):
@@ -260,8 +301,9 @@ def test_write_report_md_unchanged_around_the_table(tmp_path):
             "in the paper.\n\nPaper, Section V: Fig. 11: both reproduced: x_m = 3 x_r, f_m = -3 f_r (phase 180 "
             "deg), peak at the surface frequency.\n\n| quantity | this run | paper / target |\n| --- | --- | --- |\n")
     assert md.startswith(head)
-    table = "\n".join(_table(_main_report_rows(_main_summarize(sig, scen), scen)))
-    assert md.startswith(head + table + "\n\n## (a) Position response\n")
+    rows = md[len(head):].split("\n\n", 1)
+    assert rows[1].startswith("## (a) Position response\n")
+    _assert_old_table(md, _main_report_rows(_main_summarize(sig, scen), scen))
 
 
 # --------------------------------------------------------------------------- one short paper run, end to end
@@ -277,8 +319,11 @@ def test_hapamp_run_outputs_as_before(tmp_path, capsys):
     sig = Signals.from_npz(out / "signals.npz")
     scen = report.load_yaml_text((out / "scenario.yaml").read_text())
     expected = _main_summarize(sig, scen)
-    expected.update(wall_time_s=summary["wall_time_s"], engine=summary["engine"])  # added by api.run
-    assert text == _json(expected)
-    assert printed == [f"wrote {out}", *_main_cli_lines(expected)]
+    assert text == _json(summary)  # written as ever (to_jsonable, indent 2)
+    _assert_old_summary(summary, expected)
+    flat = list(analysis.flatten(summary))
+    assert flat[-2:] == ["wall_time_s", "engine"]  # added by api.run, last
+    assert isinstance(summary["wall_time_s"], float) and summary["engine"] in ("compiled", "reference")
+    assert printed[0] == f"wrote {out}" and _is_subsequence(_main_cli_lines(expected), printed[1:]), printed
     md = (out / "report.md").read_text()
-    assert "\n".join(_table(_main_report_rows(json.loads(_json(expected)), scen))) in md
+    _assert_old_table(md, _main_report_rows(json.loads(_json(expected)), scen))
