@@ -102,7 +102,8 @@ def test_the_engines_are_listed_once():
     written = []
     for name, path, tree in _modules():
         for node in ast.walk(tree):
-            if isinstance(node, ast.Tuple) and len(node.elts) >= 2 and all(
+            # a tuple, list or set literal of two or more engine names is a second engine list
+            if isinstance(node, (ast.Tuple, ast.List, ast.Set)) and len(node.elts) >= 2 and all(
                     isinstance(e, ast.Constant) and e.value in ENGINES for e in node.elts):
                 written.append(f"{name}:{node.lineno}")
     assert len(written) == 1 and written[0].startswith("hapamp_sim.loop:"), written
@@ -143,9 +144,15 @@ def test_the_run_folder_is_written_by_runfolder_only():
     found = []
     for name, path, tree in _modules():
         for node in ast.walk(tree):
-            if isinstance(node, ast.Attribute) and node.attr in moves and name in (
-                    "hapamp_sim.results.report", "hapamp_sim.cli", "hapamp_sim.api"):
+            if name not in ("hapamp_sim.results.report", "hapamp_sim.cli", "hapamp_sim.api"):
+                pass
+            elif isinstance(node, ast.Attribute) and node.attr in moves:  # os.rename(...), path.unlink()
                 found.append(f"{name}:{node.lineno} {node.attr}")
+            elif isinstance(node, ast.Name) and node.id in moves:  # rename(...) after `from os import rename`
+                found.append(f"{name}:{node.lineno} {node.id}")
+            elif isinstance(node, ast.ImportFrom) and any(a.name in moves for a in node.names):  # ... as mv
+                found.append(f"{name}:{node.lineno} from {node.module} import "
+                             + ", ".join(a.name for a in node.names if a.name in moves))
             if isinstance(node, ast.Constant) and node.value == "summary.json" \
                     and name != "hapamp_sim.results.runfolder":
                 found.append(f"{name}:{node.lineno} summary.json")
