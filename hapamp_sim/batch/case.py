@@ -78,8 +78,12 @@ def run_case(task: CaseTask) -> Dict[str, Any]:
     out = Path(task.out_dir)
     final = out / CASES / task.case_id
     version = package_version()
-    if is_complete(final):
-        return record(task.case_id, "ok", already=True, hapamp_version=version, summary=read_summary(final))
+    if is_complete(final):  # (a concurrent duplicate finished it)
+        try:
+            summary = read_summary(final)
+        except ScenarioError as e:
+            return unreadable_record(final, e)
+        return record(task.case_id, "ok", already=True, hapamp_version=version, summary=summary)
     staged = out / STAGING / f"{task.case_id}.{socket.gethostname()}.{os.getpid()}.{threading.get_ident()}"
     try:
         from .. import api  # the physics: imported in the worker only
@@ -151,8 +155,22 @@ def worker_init(parent_pid: int) -> None:
         pass
 
 
+def unreadable_record(folder: Path, exc: ScenarioError) -> Dict[str, Any]:
+    """The failed record of a case whose folder is in cases/ but whose summary.json cannot be read."""
+    return record(folder.name, "failed", error_kind="error", host=None, pid=None,
+                  error=one_line(f"{exc}; remove {folder} to run the case again"))
+
+
 def resumed_record(folder: Path) -> Dict[str, Any]:
-    summary = read_summary(folder)
+    """The record of a case found complete in cases/ (its summary.json, batch_case.json's host and wall time).
+
+    A summary.json that cannot be read (truncated, edited, not JSON) gives a failed record instead, with the
+    one-line reason: the case is not complete. It is not rerun over the folder, which the batch will not
+    delete: the user looks at it and removes it to run the case again."""
+    try:
+        summary = read_summary(folder)
+    except ScenarioError as e:
+        return unreadable_record(folder, e)
     meta: Dict[str, Any] = {}
     try:
         meta = json.loads((folder / CASE_META).read_text())

@@ -190,10 +190,14 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
     failed_dir = out / FAILED
 
     todo: List[CaseTask] = []
+    unreadable: List[tuple] = []  # (case, failed record): in cases/ but its summary.json cannot be read
     for c in ucases:
         folder = out / CASES / c.id
-        if c.valid and is_complete(folder):
-            table.set(c.id, resumed_record(folder), resumed=True)
+        rec = resumed_record(folder) if c.valid and is_complete(folder) else None
+        if rec is not None and rec["status"] != "ok":
+            unreadable.append((c, rec))
+        elif rec is not None:
+            table.set(c.id, rec, resumed=True)
             stale = failed_dir / f"{c.id}.json"
             if stale.exists():
                 stale.unlink()
@@ -202,8 +206,8 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
 
     lazy = not rest.done
     n_resumed = table.counts()["resumed"]
-    prog = Progress(sw.n_cases - n_resumed - rest.dupes if lazy else len(todo) + sum(not c.valid for c in ucases),
-                     progress_mode, stream)
+    prog = Progress(sw.n_cases - n_resumed - rest.dupes if lazy
+                    else len(todo) + sum(not c.valid for c in ucases) + len(unreadable), progress_mode, stream)
     for n in notes:
         prog.note(f"note: {n}")
     if lazy:
@@ -255,8 +259,12 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
             table.add(c)
             by_id[c.id] = c
             folder = out / CASES / c.id
-            if c.valid and is_complete(folder):
-                table.set(c.id, resumed_record(folder), resumed=True)
+            rec = resumed_record(folder) if c.valid and is_complete(folder) else None
+            if rec is not None and rec["status"] != "ok":  # its summary.json cannot be read: a failed case
+                prog.set_total(sw.n_cases - resumed - rest.dupes)
+                done(c, rec)
+            elif rec is not None:
+                table.set(c.id, rec, resumed=True)
                 by_id.pop(c.id)
                 resumed += 1
                 stale = failed_dir / f"{c.id}.json"
@@ -273,6 +281,8 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
         for c in ucases:  # invalid after expansion: recorded first, no worker needed
             if not c.valid:
                 done(c, record(c.id, "failed", error_kind="invalid", error=c.error, host=None, pid=None))
+        for c, rec in unreadable:  # in cases/ with an unreadable summary.json: failed, one line, not rerun
+            done(c, rec)
         if todo or lazy:
             if scheduler:
                 run_dask(tasks(), client if client is not None else dask_client(scheduler), scheduler, runner,

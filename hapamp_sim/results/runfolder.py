@@ -328,8 +328,18 @@ def is_complete(folder: Path) -> bool:
 
 
 def read_summary(folder: Path) -> dict:
-    """The summary.json of a complete run folder (JSON; OSError or ValueError when unreadable)."""
-    return json.loads((Path(folder) / SUMMARY).read_text())
+    """The summary.json of a complete run folder, as a dict; a one-line ScenarioError naming the file and what
+    is wrong when it cannot be read, is not JSON or is not a mapping."""
+    from ..errors import ScenarioError
+
+    path = Path(folder) / SUMMARY
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:  # (UnicodeDecodeError and JSONDecodeError are ValueErrors)
+        raise ScenarioError(path, None, f"unreadable: {why(exc)}") from None
+    if not isinstance(doc, dict):
+        raise ScenarioError(path, None, f"is a {type(doc).__name__}, not a mapping")
+    return doc
 
 
 def load_yaml_text(text: str) -> dict:
