@@ -38,7 +38,9 @@ DIR layout::
 A case is complete when DIR/cases/<id>/summary.json exists, and the folder only
 appears there by a rename of a complete folder, so a killed batch never leaves a
 case that looks complete; a rerun skips complete cases, retries failed ones and
-clears .staging. A batch folder belongs to one sweep (its name, in the marker):
+clears .staging. A case whose summary.json cannot be read (corrupt, edited) is
+recorded as failed with one line naming the file; it is not rerun over its
+folder, which the batch does not delete (remove it to run the case again). A batch folder belongs to one sweep (its name, in the marker):
 another sweep into it is refused (exit 2) unless --replace, which deletes what
 the earlier batch wrote there and nothing else. Exit status: 0 all cases ok, 1
 any case failed (or is invalid after expansion), 2 a bad sweep file or bad
@@ -103,8 +105,11 @@ class _Package(types.ModuleType):
             super().__setattr__(name, value)
 
     def __delattr__(self, name: str) -> None:
-        if name not in _TUNABLES:  # (monkeypatch.undo of a tunable sets the old value back instead)
+        if name in _TUNABLES:  # del batch.NAME (monkeypatch's undo of batch.NAME = v): back to the default
+            setattr(sys.modules[f"{__name__}.{_TUNABLES[name]}"], name, _DEFAULTS[name])
+        else:
             super().__delattr__(name)
 
 
+_DEFAULTS = {name: __getattr__(name) for name in _TUNABLES}  # the owners' values at import
 sys.modules[__name__].__class__ = _Package
