@@ -32,6 +32,8 @@ import shutil
 from pathlib import Path
 from typing import Callable, List, Optional, Union
 
+from ..exits import why
+
 MARKER = ".hapamp-run"
 PACKAGE = "hapamp-sim"
 FORMAT = 1
@@ -326,8 +328,18 @@ def is_complete(folder: Path) -> bool:
 
 
 def read_summary(folder: Path) -> dict:
-    """The summary.json of a complete run folder (JSON; OSError or ValueError when unreadable)."""
-    return json.loads((Path(folder) / SUMMARY).read_text())
+    """The summary.json of a complete run folder, as a dict; a one-line ScenarioError naming the file and what
+    is wrong when it cannot be read, is not JSON or is not a mapping."""
+    from ..errors import ScenarioError
+
+    path = Path(folder) / SUMMARY
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:  # (UnicodeDecodeError and JSONDecodeError are ValueErrors)
+        raise ScenarioError(path, None, f"unreadable: {why(exc)}") from None
+    if not isinstance(doc, dict):
+        raise ScenarioError(path, None, f"is a {type(doc).__name__}, not a mapping")
+    return doc
 
 
 def load_yaml_text(text: str) -> dict:
@@ -338,10 +350,6 @@ def load_yaml_text(text: str) -> dict:
     if not isinstance(data, dict):
         raise ValueError("scenario YAML must be a mapping at the top level")
     return data
-
-
-def _why(exc: BaseException) -> str:
-    return " ".join(f"{type(exc).__name__}: {exc}".split())[:300]
 
 
 def read_run(run_dir) -> tuple:
@@ -366,15 +374,15 @@ def read_run(run_dir) -> tuple:
         if len(signals.t) < 2:
             raise ValueError(f"{len(signals.t)} sample(s)")
     except Exception as exc:  # noqa: BLE001 - truncated zip, bad JSON header, wrong types: all the file's fault
-        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {_why(exc)}") from None
+        raise ScenarioError(run_dir, None, f"signals.npz is unreadable: {why(exc)}") from None
     try:
         scenario = load_yaml_text((run_dir / "scenario.yaml").read_text(encoding="utf-8"))
     except Exception as exc:  # noqa: BLE001 - YAML, encoding, not a mapping
-        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {_why(exc)}") from None
+        raise ScenarioError(run_dir, None, f"scenario.yaml is unreadable: {why(exc)}") from None
     try:
         summary = json.loads((run_dir / SUMMARY).read_text(encoding="utf-8"))
     except Exception as exc:  # noqa: BLE001
-        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {_why(exc)}") from None
+        raise ScenarioError(run_dir, None, f"summary.json is unreadable: {why(exc)}") from None
     if not isinstance(summary, dict):
         raise ScenarioError(run_dir, None, f"summary.json is a {type(summary).__name__}, not a mapping")
     return signals, scenario, summary
