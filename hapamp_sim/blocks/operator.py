@@ -1,4 +1,4 @@
-"""Operator: the hand on the master (spec section 3).
+"""Operator: the hand on the master (docs/contract.md, "One experiment").
 
 impedance (default):  f_h = F_op(t) - K_h (x_m - xbar_m) - B_h xd_m
 constant_force:       f_h = F_op(t)

@@ -1,4 +1,4 @@
-"""Spectral analysis of a run and its summary (spec section 5).
+"""Spectral analysis of a run and its summary (docs/contract.md, "summary.json").
 
 Spectra
 -------
@@ -376,7 +376,7 @@ class Run:
 
 
 def summarize(signals, scenario_data: Mapping) -> Dict[str, Any]:
-    """Summary numbers of one run (the ``summary.json`` content, spec section 5).
+    """Summary numbers of one run (the ``summary.json`` content, docs/contract.md).
 
     Parameters
     ----------

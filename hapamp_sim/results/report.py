@@ -1,4 +1,4 @@
-"""Figures, report.md and the files of a run folder (spec section 5; the folder itself: runfolder).
+"""Figures, report.md and the files of a run folder (docs/contract.md, "What a run folder holds"; the folder itself: runfolder).
 
 A run folder, its files written here by :func:`write_run` and published by runfolder.publish::
 

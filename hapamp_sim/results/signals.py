@@ -8,7 +8,7 @@ plus a small ``meta`` dict of scalars (scenario name, controller kind,
 ``alpha``, ``beta``, ``gamma``, ``position_scale`` ...). Every array is a
 private read-only copy, and the object cannot be modified after construction.
 
-Names the simulator logs (all float64, SI; sign conventions of spec section 2):
+Names the simulator logs (all float64, SI; sign conventions of docs/contract.md, "Signs"):
 
 ==============  =======  =====================================================
 name            unit     meaning

@@ -27,12 +27,12 @@ replica:
   mass: 0.106
   nominal_mass: 0.106      # M_nr, Table I
   nominal_force_constant: 8.87   # K_fn,r, Table I
-  arm_radius: 0.05         # assumed (spec section 1)
+  arm_radius: 0.05         # assumed: the paper does not give it
 surface:
   kind: sinusoid
   amplitude: 0.3e-3
   wavelength: 5.0e-3
 platform:
-  velocity: 5.0e-3         # assumed (spec section 1)
+  velocity: 5.0e-3         # assumed: the paper does not give it
 contact:
   model: analytic
