@@ -33,8 +33,20 @@ def test_the_layout_is_the_declared_signals_in_family_order():
     # The kernel's row constants are the layout's rows, by name.
     consts = {name: getattr(simulate, name) for name in dir(simulate) if name.startswith("R_")}
     assert sorted(consts.values()) == list(range(len(ROWS)))
-    assert consts["R_X_M"] == ROWS.index("x_m") and consts["R_A_R"] == ROWS.index("xdd_r_ref")
-    assert consts["R_SURFACE"] == ROWS.index("surface_height") and consts["R_I_R_REF"] == ROWS.index("i_r_ref")
+    assert consts["R_X_M"] == ROWS.index("x_m") and consts["R_XDD_R_REF"] == ROWS.index("xdd_r_ref")
+
+
+def test_every_row_constant_is_the_row_of_the_signal_its_name_says():
+    """R_<NAME> is SIGNAL_INDEX["<name>"] for every constant (a swap of two names cannot pass), and closed_loop
+    writes each row exactly once."""
+    import inspect
+    import re
+    consts = {name: getattr(simulate, name) for name in dir(simulate) if name.startswith("R_")}
+    assert set(consts) == {"R_" + n.upper() for n in ROWS}
+    for name, row in consts.items():
+        assert ROWS[row].upper() == name[2:], name
+    written = re.findall(r"record\(log, (R_\w+), row,", inspect.getsource(simulate.closed_loop))
+    assert sorted(written) == sorted(consts)
 
 
 def test_the_module_holding_the_row_order_keys_the_kernel_cache():
@@ -59,8 +71,10 @@ def test_each_block_state_has_its_declared_size():
     assert set(laws.KIND_CODES) == {"position", "force", "sbc"} and len(set(laws.KIND_CODES.values())) == 3
     # The scenario's channel is ideal (no scenario key yet).
     assert ctl.make_params(d).channel == channel.ChannelParams(0, 0)
-    with pytest.raises(ValueError):
-        channel.make_params(d, delay_mr=-1)
+    for bad in (-1, 1.5, float("nan"), True, "2"):
+        with pytest.raises(ValueError, match="delay_rm"):
+            channel.make_params(d, delay_rm=bad)
+    assert channel.make_params(d, delay_mr=np.int64(2), delay_rm=3.0) == channel.ChannelParams(2, 3)
 
 
 def test_a_law_state_size_from_the_registry_sizes_its_state(monkeypatch):
@@ -98,8 +112,11 @@ def _run_controller(p, counts_m, counts_r):
 def test_each_side_reads_the_other_through_the_channel(kind):
     """A controller with delays d_mr = 4, d_rm = 2 on random encoder motion: at every period each side's law is
     its own outputs of now and the other side's (x, v, f) of d periods ago (zeros before), bit for bit; with
-    both delays 0 it is the ideal controller."""
-    d = make_scenario(controller__kind=kind, controller__kp=1210.0, controller__kd=900.0).data
+    both delays 0 it is the ideal controller. The RFOB and DOB differ here (other cutoffs, a friction and a
+    gravity model), so sending the disturbance estimate F_dis instead of the force estimate f fails."""
+    d = make_scenario(controller__kind=kind, controller__kp=1210.0, controller__kd=900.0,
+                      observer__rfob_cutoff=150.0, master__model_viscous_friction=2.0,
+                      replica__model_gravity_force=0.3).data
     rng = np.random.default_rng(3)
     n = 300
     counts_m = (np.cumsum(rng.integers(-3, 4, n)) + 40).astype(float)

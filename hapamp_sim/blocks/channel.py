@@ -4,14 +4,15 @@ Payload each way (`PAYLOAD`): the sending side's encoder position x (m, tip-equi
 pseudo-derivative velocity v (m/s) and RFOB force estimate f (N). Each direction is a ring buffer of
 delay + 1 payloads, sized at prepare: at period k the sender's payload goes into slot k mod n and the
 receiver reads slot (k + 1) mod n = (k - delay) mod n, the payload sent `delay` periods earlier
-(zeros before anything arrived). delay = 0 (today, no scenario key) is the ideal channel: this period's
-payload, unchanged. Delay or packet loss are later parameters of this block, not a new loop.
+(zeros before anything arrived: the rest payload, as the joints start at qpos = 0). delay = 0 (today, no
+scenario key) is the ideal channel: this period's payload, unchanged. Delay or packet loss are later parameters of this block, not a new loop.
 
 State: one float64 array per direction, (delay + 1) * PAYLOAD_SIZE. Logs no signals.
 Linear form: `linear_form(cp)` (a pure delay z^-d per direction) goes beside `transmit`.
 """
 from __future__ import annotations
 
+import numbers
 from typing import NamedTuple
 
 from ..loop.jit import jitable
@@ -28,11 +29,23 @@ class ChannelParams(NamedTuple):
     delay_rm: int
 
 
+def _whole_periods(name, delay) -> int:
+    """delay as an int, or ValueError naming it unless it is a whole number of periods >= 0 (1.5 is refused,
+    never truncated; a bool is not a delay)."""
+    ok = (not isinstance(delay, bool) and isinstance(delay, numbers.Real) and delay == delay
+          and delay >= 0 and float(delay).is_integer())
+    if not ok:
+        raise ValueError(f"channel {name} must be a whole number of control periods >= 0, got {delay!r}")
+    return int(delay)
+
+
 def make_params(d, delay_mr: int = 0, delay_rm: int = 0) -> ChannelParams:
-    """ChannelParams of a resolved scenario: ideal (no scenario keys yet; delays as arguments for tests)."""
-    if delay_mr < 0 or delay_rm < 0:
-        raise ValueError("channel delays are whole control periods >= 0")
-    return ChannelParams(delay_mr=int(delay_mr), delay_rm=int(delay_rm))
+    """ChannelParams of a resolved scenario: ideal (no scenario keys yet; delays as arguments for tests).
+
+    The ring buffers start at zero, so before the first payload arrives a side receives x = v = f = 0: the
+    rest payload, since every joint starts at qpos = 0 and at rest (an encoder at 0, no force estimate yet)."""
+    return ChannelParams(delay_mr=_whole_periods("delay_mr", delay_mr),
+                         delay_rm=_whole_periods("delay_rm", delay_rm))
 
 
 def initial_state(cp):

@@ -13,7 +13,8 @@ One control period k (`controller_step`), in this order:
  4. each axis: I_ref = clip((M_n xdd_ref + F_dis) / K_fn) (axis_current).
 
 Kept as one module (rather than folded into the loop) so that the controller is one thing to test and
-replay: the loop, the identification rig and the tests run `controller_step` on encoder counts alone.
+replay: the loop and the tests (the honesty replay) run `controller_step` on encoder counts alone; the
+identification rig (identify.py) uses the axis blocks alone (`axis_sense`, `axis_current`) with its own law.
 
 State: `initial_state(p)`, a tuple of per-block arrays (CS_* positions): master axis, replica axis,
 master law, replica law, master->replica channel, replica->master channel. Outputs (`CO_*` indices

@@ -4,7 +4,7 @@ Each side computes its own acceleration reference (m/s^2) from its local signals
 and the remote signals the channel delivered (the other side's payload x, v, f): `master_law` and
 `replica_law`. With the ideal channel both see the same instant, so this equals the central law.
 
-Laws under the sign conventions of the spec (section 2):
+Laws under the sign conventions of docs/contract.md ("Signs"):
 - force:    xdd_r = C_f (F_r^ref - f_r),  xdd_m = C_f (-beta f_r - f_m)
             ((4) printed as beta f_r - f_m assumes the opposite master force axis);
 - position: xdd_r as force,  xdd_m = C_p(s) (alpha x_r - x_m), alpha = s_x;

@@ -44,16 +44,35 @@ from .jit import JITABLE_MODULES, jitable, physics_step
 from .layout import SIGNAL_INDEX, SIGNALS, record  # the logged rows; scenario.py sizes the log from them
 from ..blocks.sensors import encoder_count
 
-# The log's rows, by name (layout.py orders what the blocks declare; no row numbers by hand here).
-_WRITTEN = ("x_m", "x_r", "x_m_enc", "x_r_enc", "v_m", "v_r", "f_m", "f_r", "f_dis_m", "f_dis_r", "f_r_true",
-            "f_contact", "f_h", "f_m_true", "i_m_ref", "i_r_ref", "i_m", "i_r", "x_platform", "surface_height",
-            "xdd_m_ref", "xdd_r_ref")
-(R_X_M, R_X_R, R_X_M_ENC, R_X_R_ENC, R_V_M, R_V_R, R_F_M, R_F_R, R_FDIS_M, R_FDIS_R, R_F_R_TRUE, R_F_CONTACT,
- R_F_H, R_F_M_TRUE, R_I_M_REF, R_I_R_REF, R_I_M, R_I_R, R_X_PLATFORM, R_SURFACE, R_A_M, R_A_R) = (
-    SIGNAL_INDEX[n] for n in _WRITTEN)
-if sorted(_WRITTEN) != sorted(SIGNAL_INDEX):
-    raise ImportError("the declared signals and those closed_loop writes differ: "
-                      f"{sorted(set(SIGNAL_INDEX) ^ set(_WRITTEN))}")
+# The log's rows, by name (layout.py orders what the blocks declare; no row numbers by hand here): each
+# constant is one line from the signal its name says (tests/test_blocks.py checks name -> signal).
+R_X_M = SIGNAL_INDEX["x_m"]
+R_X_R = SIGNAL_INDEX["x_r"]
+R_X_M_ENC = SIGNAL_INDEX["x_m_enc"]
+R_X_R_ENC = SIGNAL_INDEX["x_r_enc"]
+R_V_M = SIGNAL_INDEX["v_m"]
+R_V_R = SIGNAL_INDEX["v_r"]
+R_F_M = SIGNAL_INDEX["f_m"]
+R_F_R = SIGNAL_INDEX["f_r"]
+R_F_DIS_M = SIGNAL_INDEX["f_dis_m"]
+R_F_DIS_R = SIGNAL_INDEX["f_dis_r"]
+R_F_R_TRUE = SIGNAL_INDEX["f_r_true"]
+R_F_CONTACT = SIGNAL_INDEX["f_contact"]
+R_F_H = SIGNAL_INDEX["f_h"]
+R_F_M_TRUE = SIGNAL_INDEX["f_m_true"]
+R_I_M_REF = SIGNAL_INDEX["i_m_ref"]
+R_I_R_REF = SIGNAL_INDEX["i_r_ref"]
+R_I_M = SIGNAL_INDEX["i_m"]
+R_I_R = SIGNAL_INDEX["i_r"]
+R_X_PLATFORM = SIGNAL_INDEX["x_platform"]
+R_SURFACE_HEIGHT = SIGNAL_INDEX["surface_height"]
+R_XDD_M_REF = SIGNAL_INDEX["xdd_m_ref"]
+R_XDD_R_REF = SIGNAL_INDEX["xdd_r_ref"]
+#: signal name -> its row constant's name: "R_" + the name in capitals (the rule the check below enforces).
+ROW_CONSTANT = {name: "R_" + name.upper() for name in SIGNAL_INDEX}
+_missing = sorted(c for c in ROW_CONSTANT.values() if c not in globals())
+if _missing:
+    raise ImportError(f"declared signals closed_loop has no row constant for: {_missing}")
 
 
 class LoopParams(NamedTuple):
@@ -332,8 +351,8 @@ def closed_loop(mh, dh, mj, p, state, noise, out):
             record(log, R_V_R, row, co[ctl.CO_V_R])
             record(log, R_F_M, row, co[ctl.CO_F_M])
             record(log, R_F_R, row, co[ctl.CO_F_R])
-            record(log, R_FDIS_M, row, co[ctl.CO_FDIS_M])
-            record(log, R_FDIS_R, row, co[ctl.CO_FDIS_R])
+            record(log, R_F_DIS_M, row, co[ctl.CO_FDIS_M])
+            record(log, R_F_DIS_R, row, co[ctl.CO_FDIS_R])
             record(log, R_F_R_TRUE, row, s_frt)
             record(log, R_F_CONTACT, row, s_fn)
             record(log, R_F_H, row, s_fh)
@@ -343,9 +362,9 @@ def closed_loop(mh, dh, mj, p, state, noise, out):
             record(log, R_I_M, row, s_im)
             record(log, R_I_R, row, s_ir)
             record(log, R_X_PLATFORM, row, s_xp)
-            record(log, R_SURFACE, row, s_surf)
-            record(log, R_A_M, row, co[ctl.CO_A_M])
-            record(log, R_A_R, row, co[ctl.CO_A_R])
+            record(log, R_SURFACE_HEIGHT, row, s_surf)
+            record(log, R_XDD_M_REF, row, co[ctl.CO_A_M])
+            record(log, R_XDD_R_REF, row, co[ctl.CO_A_R])
             t_log[row] = t
             row += 1
     status[ST_T_START] = t_start
