@@ -41,6 +41,7 @@ import numpy as np
 from .blocks import axis as axb  # (`axis` names a side in the analysis below)
 from .blocks import plant as plt
 from .loop import simulate
+from .blocks import actuators as act_mod
 from .blocks.actuators import amplifier_input
 from .loop.jit import jitable, physics_step
 from .errors import SimulationError
@@ -126,17 +127,16 @@ def identification_loop(mh, dh, mj, p, refs, kp, kd, noise, state, rec, status):
     """The lab's experiment: robust PD position control of both axes along the references refs = (x_m, v_m,
     x_r, v_r) (m, m/s per period), recording rec = (counts_m, counts_r, iref_m, iref_r). Same axis blocks as
     controllers.controller_step (axis_sense, axis_current; no RFOB, no channel, no law): mj, p (KernelParams),
-    noise as simulate.closed_loop's; state = (master axis, replica axis, plant forces); the operator and the
+    noise as simulate.closed_loop's; state = (master axis, replica axis, plant forces, plant, master actuator,
+    replica actuator), each block's state array; the operator and the
     platform are idle (p.operator: zero force). status as simulate.closed_loop's."""
     qpos, qvel, ctrl, qfrc, act, sensordata = mj
     ref_m, vref_m, ref_r, vref_r = refs
     noise_m, noise_r = noise
-    ax_m, ax_r, pf = state
+    ax_m, ax_r, pf, ps, s_am, s_ar = state
     counts_m, counts_r, iref_m, iref_r = rec
     lp, a, cm, cr = p.loop, p.mj, p.controller.master, p.controller.replica
     xbar = qpos[a.qadr_m]
-    i_prev_m = 0.0
-    i_prev_r = 0.0
     n = ref_m.shape[0]
     for k in range(n):
         t = k * lp.period
@@ -160,14 +160,12 @@ def identification_loop(mh, dh, mj, p, refs, kp, kd, noise, state, rec, status):
         counts_r[k] = c_r
         iref_m[k] = i_m
         iref_r[k] = i_r
-        ctrl[a.act_m] = amplifier_input(i_m, i_prev_m, lp.delayed)
-        ctrl[a.act_r] = amplifier_input(i_r, i_prev_r, lp.delayed)
-        i_prev_m = i_m
-        i_prev_r = i_r
+        ctrl[a.act_m] = amplifier_input(p.actuator_m, s_am, i_m)
+        ctrl[a.act_r] = amplifier_input(p.actuator_r, s_ar, i_r)
         for j in range(lp.n_sub):
             ts = t + j * lp.h
             plt.plant_forces(p.plant, p.operator, ts, qpos[a.qadr_m], qvel[a.dadr_m], qpos[a.qadr_r],
-                             qvel[a.dadr_r], qpos[a.qadr_p], qvel[a.dadr_p], xbar, 0.0, pf)
+                             qvel[a.dadr_r], qpos[a.qadr_p], qvel[a.dadr_p], xbar, 0.0, ps, pf)
             qfrc[a.dadr_m] = pf[plt.PF_F_H]
             qfrc[a.dadr_r] = pf[plt.PF_TAU_R]
             qfrc[a.dadr_p] = pf[plt.PF_Q_P]
@@ -219,7 +217,8 @@ def record(sc, engine: str = "auto", periods=None):
     n = prog.x_m.size
     setup = simulate.prepare(rig.with_overrides({"duration": n * setup0.period}))
     data = mujoco.MjData(setup.model)
-    state = (axb.initial_state(), axb.initial_state(), np.zeros(plt.PF_SIZE))
+    state = (axb.initial_state(), axb.initial_state(), np.zeros(plt.PF_SIZE), plt.initial_state(),
+             act_mod.initial_state(), act_mod.initial_state())
     out = [np.zeros(n) for _ in range(4)]
     status = np.zeros(simulate.ST_SIZE)
     args = (simulate.mj_views(data), setup.params, (prog.x_m, prog.v_m, prog.x_r, prog.v_r), KP, KD, setup.noise,

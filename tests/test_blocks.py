@@ -45,7 +45,7 @@ def test_every_row_constant_is_the_row_of_the_signal_its_name_says():
     assert set(consts) == {"R_" + n.upper() for n in ROWS}
     for name, row in consts.items():
         assert ROWS[row].upper() == name[2:], name
-    written = re.findall(r"record\(log, (R_\w+), row,", inspect.getsource(simulate.closed_loop))
+    written = re.findall(r"log\[(R_\w+), row\] = ", inspect.getsource(simulate.closed_loop))
     assert sorted(written) == sorted(consts)
 
 

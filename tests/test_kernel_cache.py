@@ -42,3 +42,11 @@ def test_every_jitable_module_the_loop_imports_is_keyed():
 @pytest.mark.parametrize("first", [["hapamp_sim.identify"], ["hapamp_sim.cli", "hapamp_sim.batch"]])
 def test_the_key_does_not_depend_on_what_was_imported_first(first):
     assert _probe(*first)["digest"] == _probe()["digest"]
+
+
+def test_a_constants_only_module_is_keyed_by_saying_so():
+    """layout.py has no jitable function; the kernel reads its row order, so it says `compiled_in(__name__)`
+    and is keyed like a module with one (editing the row order cannot load a stale kernel)."""
+    from hapamp_sim.loop import jit, layout, simulate
+    assert not any(fn.__module__ == layout.__name__ for fn in jit._MARKED)
+    assert layout.__name__ in simulate.KERNEL_MODULES and layout.__name__ in _probe()["kernel"]

@@ -237,8 +237,8 @@ def test_plant_contact_forces_match_an_independent_route(x_p):
     # The sphere 5 um into the profile right below it at hinge angle 0.3 rad.
     th, thd, xd_p = 0.3, 0.05, -7e-3
     sz = PIVOT_Z - RADIUS * math.sin(th) - (AMP * math.sin(-K * x_p + PHASE) + R_TIP - 5e-6)
-    out = np.zeros(plt.PF_SIZE)
-    plt.plant_forces(_pp(surface_z=sz), OP, 1.0, 0.0, 0.0, th, thd, x_p, xd_p, 0.0, 5e-3, out)
+    out, ps = np.zeros(plt.PF_SIZE), plt.initial_state()
+    plt.plant_forces(_pp(surface_z=sz), OP, 1.0, 0.0, 0.0, th, thd, x_p, xd_p, 0.0, 5e-3, ps, out)
     cu, cz = _tip(th, x_p, sz)
     u, h = _closest(cu, cz)
     d = math.hypot(cu - u, cz - h)
@@ -258,15 +258,14 @@ def test_plant_contact_forces_match_an_independent_route(x_p):
     # surface (u = -x_p, so a force +F_u on the tip pushes the platform by -F_u along x).
     assert out[plt.PF_Q_P] == pytest.approx(1300.0 * 5e-3 - fn * nu, rel=1e-8)
     # The warm-start state: the closest point's offset from the tip's profile coordinate.
-    assert out[plt.PF_U_OFFSET] == pytest.approx(u - cu, abs=1e-12)
+    assert ps[plt.PS_U_OFFSET] == pytest.approx(u - cu, abs=1e-12)
 
 
 def test_plant_without_analytic_contact_applies_no_contact_force():
     """The MuJoCo route: hand force and drive feed-forward only, contact outputs zero."""
-    out = np.full(plt.PF_SIZE, 7.0)
-    out[plt.PF_U_OFFSET] = 0.0
+    out, ps = np.full(plt.PF_SIZE, 7.0), plt.initial_state()
     plt.plant_forces(_pp(analytic=0, surface_z=PIVOT_Z - 0.1), OP, 1.0, 1e-3, 2e-3, 0.3, 0.1, 2e-3, 5e-3, 0.0,
-                     5e-3, out)
+                     5e-3, ps, out)
     assert out[plt.PF_TAU_R] == 0.0 and out[plt.PF_F_CONTACT] == 0.0 and out[plt.PF_F_R_TRUE] == 0.0
     assert out[plt.PF_Q_P] == 1300.0 * 5e-3
     assert out[plt.PF_F_H] == pytest.approx(2.4 - 300.0 * 1e-3 - 5.0 * 2e-3, rel=1e-14)

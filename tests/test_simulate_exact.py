@@ -179,13 +179,13 @@ def test_prepare_derives_the_loop_constants():
     s = sim.prepare(sc)
     assert s.n_sub == 2 and s.n_steps == 200000
     assert s.lp.hold_steps == math.ceil(0.01 / 35e-6) == 286
-    assert s.lp.delayed == 1 and s.lp.start_on_contact == 0
+    assert s.params.actuator_m.delayed == s.params.actuator_r.delayed == 1 and s.lp.start_on_contact == 0
     rng = np.random.default_rng(3)
     np.testing.assert_array_equal(s.noise_m, rng.normal(0.0, 1e-7, 200000))
     np.testing.assert_array_equal(s.noise_r, rng.normal(0.0, 2e-6, 200000))
     # An exact multiple: 0.007 s = 200 periods (the 1e-9 guard keeps round-off from adding one).
     s2 = sim.prepare(make_scenario(duration=7.0, platform__contact_hold_time=200 * 35e-6).data)  # a plain dict
-    assert s2.lp.hold_steps == 200 and s2.lp.delayed == 0 and s2.lp.start_on_contact == 1
+    assert s2.lp.hold_steps == 200 and s2.params.actuator_m.delayed == 0 and s2.lp.start_on_contact == 1
     assert not s2.noise_m.any() and not s2.noise_r.any()
     for dec, n_log in ((1, 200000), (10, 20000), (7, 28572), (200000, 1)):  # more than the run has: refused
         assert sim.prepare(make_scenario(duration=7.0, log__decimation=dec, analysis__min_peak_frequency=0.0)).n_log == n_log
@@ -201,7 +201,7 @@ def test_replica_delay_and_lag_act_as_modelled():
     np.testing.assert_array_equal(i[1:], ref[:-1])
     tau = 2e-4
     setup = _setup(_short(replica__amplifier_time_constant=tau))
-    assert setup.params.mj.actadr_m < 0 and setup.params.mj.actadr_r == 0
+    assert setup.params.actuator_m.actadr < 0 and setup.params.actuator_r.actadr == 0
     res, _, _ = _run(setup)
     a = 1.0 - math.exp(-T / tau)
     u, i = res.log[IDX["i_r_ref"]], res.log[IDX["i_r"]]

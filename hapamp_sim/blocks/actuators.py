@@ -7,9 +7,16 @@ actuator gear is the true force or torque constant, so ctrl is a current in A.
 
 Here: the optional one-sample computation delay (the reference computed at
 step k is applied at step k+1) and the current actually flowing, for logging (SIGNALS).
+
+Parameters: `ActuatorParams` per side, from the master / replica section (current_limit), the
+controller's computation_delay and the model (the lag's act address). State: one float64 array
+of ACT_SIZE per side (`initial_state`): ACT_I_PREV, the previous period's current reference (A).
 Linear form: `linear_form(...)` (z^-1 with the delay, the lag's pole) goes beside `amplifier_input`.
 """
 from __future__ import annotations
+
+from typing import NamedTuple
+
 from ..loop.jit import jitable
 
 #: Logged by the actuators.
@@ -18,16 +25,43 @@ SIGNALS = (
     ("i_r", "A", "replica current applied"),
 )
 
+ACT_I_PREV = 0
+ACT_SIZE = 1
+
+
+class ActuatorParams(NamedTuple):
+    """delayed (0/1): the one-period computation delay; i_limit (A): the amplifier's saturation;
+    actadr: MuJoCo act address of the amplifier lag's state, -1 without a lag."""
+
+    delayed: int
+    i_limit: float
+    actadr: int
+
+
+def make_params(d, side: str, actadr: int) -> ActuatorParams:
+    """ActuatorParams of side 'master' or 'replica' of a resolved scenario; actadr from the built model."""
+    return ActuatorParams(delayed=1 if d["controller"]["computation_delay"] else 0,
+                          i_limit=d[side]["current_limit"], actadr=int(actadr))
+
+
+def initial_state():
+    """One side's actuator state at rest (no previous current reference: 0 A)."""
+    import numpy as np
+    return np.zeros(ACT_SIZE)
+
 
 @jitable
-def amplifier_input(i_ref, i_ref_prev, delayed):
-    """Current sent to the amplifier (A) this period."""
-    return i_ref_prev if delayed else i_ref
+def amplifier_input(ap, s, i_ref):
+    """Current sent to the amplifier (A) this period; s (ACT_SIZE) keeps i_ref for the next period."""
+    u = s[ACT_I_PREV] if ap.delayed else i_ref
+    s[ACT_I_PREV] = i_ref
+    return u
 
 
 @jitable
-def applied_current(ctrl, act, has_lag, limit):
-    """Current flowing (A): the amplifier state with lag, else the saturated input."""
-    if has_lag:
-        return act
+def applied_current(ap, ctrl, act):
+    """Current flowing (A): the amplifier state act[ap.actadr] with lag, else the saturated input ctrl."""
+    if ap.actadr >= 0:
+        return act[ap.actadr]
+    limit = ap.i_limit
     return limit if ctrl > limit else (-limit if ctrl < -limit else ctrl)

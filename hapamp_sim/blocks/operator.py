@@ -8,7 +8,8 @@ physics step. f_h acts on the master along +x (the push direction), so the
 master's reaction force is f_m^ext = -f_h. The hand is part of the plant: it
 uses the true master position and velocity.
 
-State: xbar_m (m), held by the caller. Signals it logs: SIGNALS.
+State: one float64 array of OP_SIZE (`initial_state`): OP_XBAR, xbar_m (m), set to the master's start
+position by the loop. Signals it logs: SIGNALS.
 Linear form: `linear_form(p)` (K_h, B_h, the mean's pole) goes beside `hand_force`.
 """
 from __future__ import annotations
@@ -22,6 +23,10 @@ SIGNALS = (
     ("f_h", "N", "operator force on the master, +x push"),
     ("f_m_true", "N", "true master reaction force, -f_h"),
 )
+
+
+OP_XBAR = 0
+OP_SIZE = 1
 
 
 class OperatorParams(NamedTuple):
@@ -45,6 +50,12 @@ def make_params(d) -> OperatorParams:
     )
 
 
+def initial_state():
+    """The operator's state (OP_SIZE): the loop sets xbar to the master's start position."""
+    import numpy as np
+    return np.zeros(OP_SIZE)
+
+
 @jitable
 def pressing_force(t, force, ramp_time):
     """F_op(t) in N."""
@@ -63,6 +74,7 @@ def hand_force(p, t, x_m, xd_m, xbar):
 
 
 @jitable
-def mean_update(p, xbar, x_m):
-    """xbar_m after one physics step (exact for x_m held over the step)."""
-    return xbar + p.mean_gain * (x_m - xbar)
+def mean_update(p, s, x_m):
+    """Advance xbar_m = s[OP_XBAR] over one physics step (exact for x_m held over the step)."""
+    xbar = s[OP_XBAR]
+    s[OP_XBAR] = xbar + p.mean_gain * (x_m - xbar)

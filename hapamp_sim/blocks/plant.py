@@ -28,10 +28,19 @@ from .operator import hand_force
 from . import surface as surf
 from .surface import height
 
-# Outputs of plant_forces; PF_U_OFFSET is also its state: the closest point's offset from the
-# tip's profile coordinate (m), kept from step to step to warm-start the Newton search.
-PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE, PF_U_OFFSET = range(6)
-PF_SIZE = 6
+# Outputs of plant_forces.
+PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE = range(5)
+PF_SIZE = 5
+# The plant's state (one float64 array, `initial_state`): the contact search's warm start, the closest
+# point's offset from the tip's profile coordinate (m), kept from step to step (0 at the start).
+PS_U_OFFSET = 0
+PS_SIZE = 1
+
+
+def initial_state():
+    """The plant's state at the start (PS_SIZE zeros)."""
+    import numpy as np
+    return np.zeros(PS_SIZE)
 
 #: Logged from the plant's truth (never fed back): the joints, then (after the axes) the contact.
 TRUTH_SIGNALS = (
@@ -75,9 +84,9 @@ def make_params(d, info) -> PlantParams:
 
 
 @jitable
-def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
-    """Generalised forces of one physics step, written into out (PF_* indices; out[PF_U_OFFSET]
-    carries the contact search's warm start from the previous call, 0 at the start).
+def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, s, out):
+    """Generalised forces of one physics step, written into out (PF_* indices); s: the plant's state
+    (s[PS_U_OFFSET], the contact search's warm start from the previous call, updated in place).
 
     pp: PlantParams; op: OperatorParams; t (s); true joint positions/velocities
     (m, m/s, rad, rad/s); xbar (m) operator mean; v_ref (m/s) platform velocity reference.
@@ -91,8 +100,8 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, out):
         cz = pp.pivot_z - r * math.sin(th) - pp.surface_z
         vz = -r * cth * thd
         fn, nu, nz, _, u_star = sphere_contact(u, cz, -xd_p, vz, pp.tip_radius, pp.surface, pp.k_c, pp.c_c,
-                                               u + out[PF_U_OFFSET])
-        out[PF_U_OFFSET] = u_star - u
+                                               u + s[PS_U_OFFSET])
+        s[PS_U_OFFSET] = u_star - u
         fz = fn * nz
         out[PF_TAU_R] = -r * cth * fz
         out[PF_Q_P] -= fn * nu

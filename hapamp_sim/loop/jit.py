@@ -27,8 +27,10 @@ import os
 #: numba is installed (not imported: `enable` does that).
 HAVE_NUMBA = importlib.util.find_spec("numba") is not None
 
-#: Modules (dotted names) that define a `jitable` function, in the order they were first seen. The compiled
-#: kernel's disk cache is keyed on their sources (fastloop), so a new block module cannot be left off by hand.
+#: Modules (dotted names) compiled into kernels, in the order they were first seen: every module that defines
+#: a `jitable` function, and every module whose constants a kernel reads that said so with `compiled_in`.
+#: The compiled kernel's disk cache is keyed on their sources (fastloop), so a new block module cannot be
+#: left off by hand.
 JITABLE_MODULES: list = []
 
 _MARKED: list = []  # every marked function, registered with numba by enable()
@@ -43,6 +45,14 @@ def jitable(fn):
     if _ENABLED:
         _register(fn)
     return fn
+
+
+def compiled_in(module_name: str) -> None:
+    """Key the compiled kernel's cache on module `module_name` (call as `compiled_in(__name__)` at import):
+    for a module with no `jitable` function whose module-level constants the kernel reads (numba freezes
+    globals into the compiled code, so editing such a constant must recompile)."""
+    if module_name not in JITABLE_MODULES:
+        JITABLE_MODULES.append(module_name)
 
 
 def _register(fn):

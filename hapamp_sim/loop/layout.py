@@ -4,11 +4,11 @@ checks (light imports only: the blocks' declarations). How far the surface exten
 from __future__ import annotations
 
 from ..blocks import actuators, axis, laws, operator, plant
-from .jit import jitable
+from .jit import compiled_in
 
 #: The log's rows by family, in row order: each block declares its signals (name, unit, description), the
 #: layout only orders the families. The kernel writes each row through `R_*` constants taken from
-#: SIGNAL_INDEX at import (simulate.py), so this module is compiled in (see `record`) and keys the cache.
+#: SIGNAL_INDEX at import (simulate.py), so the row order is compiled in: `compiled_in` keys the cache on it.
 FAMILIES = (
     ("plant truth", plant.TRUTH_SIGNALS),
     ("axes", axis.SIGNALS),
@@ -29,8 +29,4 @@ if len(SIGNAL_INDEX) != len(SIGNALS):
     raise ImportError("two blocks declare a logged signal of the same name")
 
 
-@jitable
-def record(log, signal, row, value):
-    """Write one logged value: log[signal, row] = value (signal: a row from SIGNAL_INDEX)."""
-    log[signal, row] = value
-
+compiled_in(__name__)  # the kernel reads the rows computed here (no jitable function of its own)

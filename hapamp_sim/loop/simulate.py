@@ -38,11 +38,14 @@ from . import ENGINES, mjlog
 from ..blocks import model as model_mod
 from ..blocks import operator as opr
 from ..blocks import plant as plt
+from ..blocks import actuators as act_mod
 from ..blocks.actuators import amplifier_input, applied_current
 from ..errors import SimulationDiverged, SimulationError
 from .jit import JITABLE_MODULES, jitable, physics_step
-from .layout import SIGNAL_INDEX, SIGNALS, record  # the logged rows; scenario.py sizes the log from them
+from .layout import SIGNAL_INDEX, SIGNALS  # the logged rows; scenario.py sizes the log from them
 from ..blocks.sensors import encoder_count
+from . import sequencer as seq
+from .sequencer import platform_reference, sequencer_step
 
 # The log's rows, by name (layout.py orders what the blocks declare; no row numbers by hand here): each
 # constant is one line from the signal its name says (tests/test_blocks.py checks name -> signal).
@@ -79,9 +82,8 @@ class LoopParams(NamedTuple):
     """The loop's own integers and scalars (SI units).
 
     Steps: n_steps control periods of `period`, n_sub physics steps of h, log every `decimation`.
-    delayed (0/1): the one-period computation delay of the current references. Divergence limits
-    xlim_m (m), thlim (rad). Experiment: start_on_contact (0/1), t_min_start (s), f_thr (N),
-    hold_steps, v_plat (m/s).
+    Divergence limits xlim_m (m), thlim (rad). Experiment (sequencer.py): start_on_contact (0/1),
+    t_min_start (s), f_thr (N), hold_steps, v_plat (m/s).
     """
 
     n_steps: int
@@ -89,7 +91,6 @@ class LoopParams(NamedTuple):
     decimation: int
     period: float
     h: float
-    delayed: int
     xlim_m: float
     thlim: float
     start_on_contact: int
@@ -101,8 +102,8 @@ class LoopParams(NamedTuple):
 
 class MjAddresses(NamedTuple):
     """MuJoCo addresses of the composed model: qadr_*/dadr_* (qpos/qvel of master, replica, platform),
-    act_* (actuators), actadr_m/r (actuator state of the amplifier lag, -1 if none), sens_adr
-    (sensordata of the MuJoCo tip contact sensor, -1 for the analytic route)."""
+    act_* (actuators), sens_adr (sensordata of the MuJoCo tip contact sensor, -1 for the analytic route);
+    the amplifier lags' act addresses are the actuators' (ActuatorParams.actadr)."""
 
     qadr_m: int
     qadr_r: int
@@ -113,20 +114,36 @@ class MjAddresses(NamedTuple):
     act_m: int
     act_r: int
     act_p: int
-    actadr_m: int
-    actadr_r: int
     sens_adr: int
 
 
 class KernelParams(NamedTuple):
-    """Every parameter of the closed loop, each value once, owned by its block: the loop's own, the MuJoCo
-    addresses, the controller (both axes, the law, the channel), the plant and the operator."""
+    """Every parameter of the closed loop, owned by its block: the loop's own, the MuJoCo addresses, the
+    controller (both axes, the law, the channel), the plant, the operator and the two actuators."""
 
     loop: LoopParams
     mj: MjAddresses
     controller: ctl.ControllerParams
     plant: plt.PlantParams
     operator: opr.OperatorParams
+    actuator_m: act_mod.ActuatorParams
+    actuator_r: act_mod.ActuatorParams
+
+
+class LoopState(NamedTuple):
+    """Every block's state (float64 arrays, updated in place; `new_buffers`), each of its declared size:
+    controller (controllers.initial_state's tuple), controller outputs (CO_SIZE, the period's values),
+    plant forces (PF_SIZE, the step's values), plant (PS_SIZE: contact warm start), actuator_m / actuator_r
+    (ACT_SIZE), operator (OP_SIZE), sequencer (SQ_SIZE)."""
+
+    controller: tuple
+    outputs: object
+    forces: object
+    plant: object
+    actuator_m: object
+    actuator_r: object
+    operator: object
+    sequencer: object
 
 
 @dataclass(frozen=True)
@@ -223,7 +240,6 @@ def prepare(scenario) -> LoopSetup:
     plat = d["platform"]
     lp = LoopParams(
         n_steps=n_steps, n_sub=n_sub, decimation=int(d["log"]["decimation"]), period=period, h=d["timestep"],
-        delayed=1 if d["controller"]["computation_delay"] else 0,
         xlim_m=d["master"]["travel_limit"], thlim=d["replica"]["travel_limit"],
         start_on_contact=1 if plat["start"] == "contact" else 0, t_min_start=plat["start_time"],
         f_thr=plat["contact_force_threshold"],
@@ -232,12 +248,12 @@ def prepare(scenario) -> LoopSetup:
     mj = MjAddresses(
         qadr_m=info.qadr_m, qadr_r=info.qadr_r, qadr_p=info.qadr_p,
         dadr_m=info.dadr_m, dadr_r=info.dadr_r, dadr_p=info.dadr_p,
-        act_m=info.act_m, act_r=info.act_r, act_p=info.act_p,
-        actadr_m=int(model.actuator_actadr[info.act_m]), actadr_r=int(model.actuator_actadr[info.act_r]),
-        sens_adr=info.sens_adr,
+        act_m=info.act_m, act_r=info.act_r, act_p=info.act_p, sens_adr=info.sens_adr,
     )
     params = KernelParams(loop=lp, mj=mj, controller=ctl.make_params(d), plant=plt.make_params(d, info),
-                          operator=opr.make_params(d))
+                          operator=opr.make_params(d),
+                          actuator_m=act_mod.make_params(d, "master", model.actuator_actadr[info.act_m]),
+                          actuator_r=act_mod.make_params(d, "replica", model.actuator_actadr[info.act_r]))
     return LoopSetup(d=d, model=model, info=info, params=params, noise=(noise_m, noise_r))
 
 
@@ -262,23 +278,18 @@ def closed_loop(mh, dh, mj, p, state, noise, out):
 
     mh, dh: MjModel/MjData (Python) or their addresses (compiled), passed to physics_step;
     mj: views of the MjData arrays (qpos, qvel, ctrl, qfrc_applied, act, sensordata), `mj_views`;
-    p: KernelParams; state: (controller state tuple, controller outputs (CO_SIZE), plant forces (PF_SIZE));
+    p: KernelParams; state: LoopState (every block's state, updated in place);
     noise: (noise_m, noise_r) per period; out: (log (len(SIGNALS) x n_log), t_log, status (ST_SIZE)),
     filled in place; status: code (CODE_*), time and value of a divergence, platform start time.
     Returns the rows logged.
     """
     qpos, qvel, ctrl, qfrc, act, sensordata = mj
-    cs, co, pf = state
+    cs, co, pf, ps, s_am, s_ar, s_op, s_sq = state
     noise_m, noise_r = noise
     log, t_log, status = out
-    lp, a, cp, pp, op = p.loop, p.mj, p.controller, p.plant, p.operator
+    lp, a, cp, pp, op, ap_m, ap_r = p.loop, p.mj, p.controller, p.plant, p.operator, p.actuator_m, p.actuator_r
     r = pp.radius
-    xbar = qpos[a.qadr_m]
-    i_prev_m = 0.0
-    i_prev_r = 0.0
-    started = False
-    t_start = math.nan
-    hold = 0
+    s_op[opr.OP_XBAR] = qpos[a.qadr_m]  # the hand's mean starts where the master does
     row = 0
     s_xm = s_th = s_xp = s_fh = s_fn = s_frt = s_surf = s_im = s_ir = 0.0
     for k in range(lp.n_steps):
@@ -298,23 +309,12 @@ def closed_loop(mh, dh, mj, p, state, noise, out):
         # 3. actuators
         i_m = co[ctl.CO_I_M]
         i_r = co[ctl.CO_I_R]
-        u_m = amplifier_input(i_m, i_prev_m, lp.delayed)
-        u_r = amplifier_input(i_r, i_prev_r, lp.delayed)
-        i_prev_m = i_m
-        i_prev_r = i_r
+        u_m = amplifier_input(ap_m, s_am, i_m)
+        u_r = amplifier_input(ap_r, s_ar, i_r)
         ctrl[a.act_m] = u_m
         ctrl[a.act_r] = u_r
         # 4. experiment sequencer (on what the rig knows: the RFOB estimate)
-        if not started:
-            if lp.start_on_contact:
-                hold = hold + 1 if co[ctl.CO_F_R] > lp.f_thr else 0
-                if t >= lp.t_min_start and hold >= lp.hold_steps:
-                    started = True
-                    t_start = t
-            elif t >= lp.t_min_start:
-                started = True
-                t_start = t
-        v_ref = lp.v_plat if started else 0.0
+        v_ref = sequencer_step(lp, s_sq, t, co[ctl.CO_F_R])
         logging = k % lp.decimation == 0
         # 5. physics
         for j in range(lp.n_sub):
@@ -323,51 +323,49 @@ def closed_loop(mh, dh, mj, p, state, noise, out):
             x_p = qpos[a.qadr_p]
             th = qpos[a.qadr_r]
             plt.plant_forces(pp, op, ts, x_m, qvel[a.dadr_m], th, qvel[a.dadr_r], x_p,
-                             qvel[a.dadr_p], xbar, v_ref, pf)
+                             qvel[a.dadr_p], s_op[opr.OP_XBAR], v_ref, ps, pf)
             if j == 0 and logging:
                 s_xm, s_th, s_xp = x_m, th, x_p
                 s_fh, s_fn, s_frt = pf[plt.PF_F_H], pf[plt.PF_F_CONTACT], pf[plt.PF_F_R_TRUE]
                 s_surf = plt.surface_under_tip(pp, x_p)
-                s_im = applied_current(u_m, act[a.actadr_m] if a.actadr_m >= 0 else 0.0, a.actadr_m >= 0,
-                                       cp.master.i_limit)
-                s_ir = applied_current(u_r, act[a.actadr_r] if a.actadr_r >= 0 else 0.0, a.actadr_r >= 0,
-                                       cp.replica.i_limit)
+                s_im = applied_current(ap_m, u_m, act)
+                s_ir = applied_current(ap_r, u_r, act)
             qfrc[a.dadr_m] = pf[plt.PF_F_H]
             qfrc[a.dadr_r] = pf[plt.PF_TAU_R]
             qfrc[a.dadr_p] = pf[plt.PF_Q_P]
-            ctrl[a.act_p] = (ts - t_start) * lp.v_plat if started else 0.0
-            xbar = opr.mean_update(op, xbar, x_m)
+            ctrl[a.act_p] = platform_reference(lp, s_sq, ts)
+            opr.mean_update(op, s_op, x_m)
             physics_step(mh, dh)
             if j == 0 and logging and a.sens_adr >= 0:
                 # MuJoCo route: the contact sensor holds the step's contact force on the tip.
                 s_fn, s_frt = plt.sensor_contact(sensordata, a.sens_adr, s_th)
-        # 6. log: one row per declared signal (layout.py), written by name
+        # 6. log: one row per declared signal (layout.py), written by name (log[R_NAME, row])
         if logging:
-            record(log, R_X_M, row, s_xm)
-            record(log, R_X_R, row, r * s_th)
-            record(log, R_X_M_ENC, row, co[ctl.CO_X_M])
-            record(log, R_X_R_ENC, row, co[ctl.CO_X_R])
-            record(log, R_V_M, row, co[ctl.CO_V_M])
-            record(log, R_V_R, row, co[ctl.CO_V_R])
-            record(log, R_F_M, row, co[ctl.CO_F_M])
-            record(log, R_F_R, row, co[ctl.CO_F_R])
-            record(log, R_F_DIS_M, row, co[ctl.CO_FDIS_M])
-            record(log, R_F_DIS_R, row, co[ctl.CO_FDIS_R])
-            record(log, R_F_R_TRUE, row, s_frt)
-            record(log, R_F_CONTACT, row, s_fn)
-            record(log, R_F_H, row, s_fh)
-            record(log, R_F_M_TRUE, row, -s_fh)
-            record(log, R_I_M_REF, row, i_m)
-            record(log, R_I_R_REF, row, i_r)
-            record(log, R_I_M, row, s_im)
-            record(log, R_I_R, row, s_ir)
-            record(log, R_X_PLATFORM, row, s_xp)
-            record(log, R_SURFACE_HEIGHT, row, s_surf)
-            record(log, R_XDD_M_REF, row, co[ctl.CO_A_M])
-            record(log, R_XDD_R_REF, row, co[ctl.CO_A_R])
+            log[R_X_M, row] = s_xm
+            log[R_X_R, row] = r * s_th
+            log[R_X_M_ENC, row] = co[ctl.CO_X_M]
+            log[R_X_R_ENC, row] = co[ctl.CO_X_R]
+            log[R_V_M, row] = co[ctl.CO_V_M]
+            log[R_V_R, row] = co[ctl.CO_V_R]
+            log[R_F_M, row] = co[ctl.CO_F_M]
+            log[R_F_R, row] = co[ctl.CO_F_R]
+            log[R_F_DIS_M, row] = co[ctl.CO_FDIS_M]
+            log[R_F_DIS_R, row] = co[ctl.CO_FDIS_R]
+            log[R_F_R_TRUE, row] = s_frt
+            log[R_F_CONTACT, row] = s_fn
+            log[R_F_H, row] = s_fh
+            log[R_F_M_TRUE, row] = -s_fh
+            log[R_I_M_REF, row] = i_m
+            log[R_I_R_REF, row] = i_r
+            log[R_I_M, row] = s_im
+            log[R_I_R, row] = s_ir
+            log[R_X_PLATFORM, row] = s_xp
+            log[R_SURFACE_HEIGHT, row] = s_surf
+            log[R_XDD_M_REF, row] = co[ctl.CO_A_M]
+            log[R_XDD_R_REF, row] = co[ctl.CO_A_R]
             t_log[row] = t
             row += 1
-    status[ST_T_START] = t_start
+    status[ST_T_START] = s_sq[seq.SQ_T_START]
     return row
 
 
@@ -380,11 +378,14 @@ def mj_views(data):
 
 
 def new_buffers(setup: LoopSetup):
-    """Preallocated (state, out) of one run for closed_loop: state = (controller state, controller outputs,
-    plant forces), out = (log, t_log, status). Both paths call it just before the loop: MuJoCo's warnings
+    """Preallocated (state, out) of one run for closed_loop: state = LoopState (every block's initial
+    state), out = (log, t_log, status). Both paths call it just before the loop: MuJoCo's warnings
     are collected from here to finish()."""
     mjlog.begin()
-    state = (ctl.initial_state(setup.cp), np.zeros(ctl.CO_SIZE), np.zeros(plt.PF_SIZE))
+    state = LoopState(controller=ctl.initial_state(setup.cp), outputs=np.zeros(ctl.CO_SIZE),
+                      forces=np.zeros(plt.PF_SIZE), plant=plt.initial_state(), actuator_m=act_mod.initial_state(),
+                      actuator_r=act_mod.initial_state(), operator=opr.initial_state(),
+                      sequencer=seq.initial_state())
     return state, (np.empty((len(SIGNALS), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
 
 
