@@ -68,7 +68,7 @@ def test_each_block_state_has_its_declared_size():
     assert cs[ctl.CS_CHAN_MR].shape == (4 * channel.PAYLOAD_SIZE,) and cs[ctl.CS_CHAN_RM].shape == (2 * channel.PAYLOAD_SIZE,)
     assert channel.PAYLOAD == ("x", "v", "f")
     assert all(not a.any() for a in cs)
-    assert set(laws.KIND_CODES) == {"position", "force", "sbc"} and len(set(laws.KIND_CODES.values())) == 3
+    assert set(laws.KINDS) == {"position", "force", "sbc"} and len({k.code for k in laws.KINDS.values()}) == 3
     # The scenario's channel is ideal (no scenario key yet).
     assert ctl.make_params(d).channel == channel.ChannelParams(0, 0)
     for bad in (-1, 1.5, float("nan"), True, "2"):
@@ -81,7 +81,7 @@ def test_a_law_state_size_from_the_registry_sizes_its_state(monkeypatch):
     """Room for a law with state: the kind's declared size flows to LawParams and the controller's state."""
     monkeypatch.setitem(laws.KINDS, "sbc", laws.LawKind(laws.KIND_SBC, 3))
     p = ctl.make_params(make_scenario(controller__kind="sbc").data)
-    assert p.law.state_size == 3
+    assert laws.state_size(p.law) == 3
     cs = ctl.initial_state(p)
     assert cs[ctl.CS_LAW_M].shape == cs[ctl.CS_LAW_R].shape == (3,)
     out = np.zeros(ctl.CO_SIZE)

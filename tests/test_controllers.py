@@ -6,6 +6,7 @@ import pytest
 
 from conftest import make_scenario
 from hapamp_sim.blocks import controllers as ctl
+from hapamp_sim.blocks import laws
 
 GAMMA = 0.106 / 0.643
 ALPHA = 3.0 * GAMMA
@@ -13,8 +14,8 @@ BETA = 3.0
 
 
 def test_exact_inverse_inverts_s2_and_decouples_modes():
-    s2 = ctl.s2_matrix(ALPHA, BETA, GAMMA)
-    inv = ctl.sbc_matrices(ALPHA, BETA, GAMMA, "exact")
+    s2 = laws.s2_matrix(ALPHA, BETA, GAMMA)
+    inv = laws.sbc_matrices(ALPHA, BETA, GAMMA, "exact")
     np.testing.assert_allclose(s2 @ inv, np.eye(2), atol=1e-15)
     mu = ALPHA + BETA * GAMMA
     # The closed form of the paper's derivation: replica force term gamma / mu.
@@ -23,8 +24,8 @@ def test_exact_inverse_inverts_s2_and_decouples_modes():
 
 def test_as_printed_leaks_common_mode_into_differential_mode_unless_gamma_is_one():
     mu = ALPHA + BETA * GAMMA
-    printed = ctl.sbc_matrices(ALPHA, BETA, GAMMA, "as_printed")
-    modes = ctl.s2_matrix(ALPHA, BETA, GAMMA) @ printed  # [xdd_C, xdd_D] realised per unit reference
+    printed = laws.sbc_matrices(ALPHA, BETA, GAMMA, "as_printed")
+    modes = laws.s2_matrix(ALPHA, BETA, GAMMA) @ printed  # [xdd_C, xdd_D] realised per unit reference
     # Differential mode receives -alpha (1 - gamma) / mu of the common-mode reference...
     assert modes[1, 0] == pytest.approx(-ALPHA * (1 - GAMMA) / mu, rel=1e-12)
     assert modes[1, 1] == pytest.approx(1.0, rel=1e-12)
@@ -32,8 +33,16 @@ def test_as_printed_leaks_common_mode_into_differential_mode_unless_gamma_is_one
     assert modes[0, 0] == pytest.approx((ALPHA + BETA) / mu, rel=1e-12)
     # At gamma = 1 the printed equations are the exact inverse.
     a1 = 3.0
-    np.testing.assert_allclose(ctl.sbc_matrices(a1, BETA, 1.0, "as_printed"),
-                               ctl.sbc_matrices(a1, BETA, 1.0, "exact"), rtol=1e-14)
+    np.testing.assert_allclose(laws.sbc_matrices(a1, BETA, 1.0, "as_printed"),
+                               laws.sbc_matrices(a1, BETA, 1.0, "exact"), rtol=1e-14)
+
+
+def _laws(p, x_m, x_r, v_m, v_r, f_m, f_r):
+    """(xdd_m_ref, xdd_r_ref) of both sides' laws (laws.master_law / replica_law) at one instant, as over the
+    ideal channel (stateless kinds: an empty state array)."""
+    none = np.zeros(0)
+    return (laws.master_law(p.law, none, (x_m, v_m, f_m), (x_r, v_r, f_r)),
+            laws.replica_law(p.law, none, (x_r, v_r, f_r), (x_m, v_m, f_m)))
 
 
 def _params(kind, **kw):
@@ -44,7 +53,7 @@ def test_sbc_is_at_rest_when_both_laws_hold():
     """x_m = s_x x_r and f_m = -beta f_r give zero acceleration references (eqs. 7, 12)."""
     p = _params("sbc")
     assert p.law.alpha == pytest.approx(3.0 * GAMMA)
-    a_m, a_r = ctl.control_law(p, 3.0e-3, 1.0e-3, 6e-3, 2e-3, -2.4, 0.8)
+    a_m, a_r = _laws(p, 3.0e-3, 1.0e-3, 6e-3, 2e-3, -2.4, 0.8)
     assert a_m == pytest.approx(0.0, abs=1e-12) and a_r == pytest.approx(0.0, abs=1e-12)
 
 
@@ -52,30 +61,30 @@ def test_sbc_signs_follow_the_spec_conventions():
     """The operator pushing (f_m < 0) with no replica force drives both axes forward,
     the replica toward the surface, in the ratio x_m : x_r = alpha : gamma = s_x."""
     p = _params("sbc")
-    a_m, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0)
+    a_m, a_r = _laws(p, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0)
     assert a_m > 0 and a_r > 0
     assert a_m / a_r == pytest.approx(p.law.alpha / p.law.gamma, rel=1e-12)
     # Surface reaction (f_r > 0) with no hand force pushes both back.
-    a_m, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
+    a_m, a_r = _laws(p, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
     assert a_m < 0 and a_r < 0
 
 
 def test_force_controller_mirrors_replica_force_with_action_reaction_sign():
     """(4) as the spec fixes it: xdd_m = C_f (-beta f_r - f_m); at rest when f_m = -beta f_r."""
     p = _params("force", controller__cf=2.0)
-    a_m, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, -2.4, 0.8)
+    a_m, a_r = _laws(p, 0.0, 0.0, 0.0, 0.0, -2.4, 0.8)
     assert a_m == pytest.approx(0.0, abs=1e-12)
     assert a_r == pytest.approx(0.0, abs=1e-12)  # F_r^ref = 0.8 reached
-    a_m, _ = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, -2.0, 0.8)  # hand pushes less than beta f_r
+    a_m, _ = _laws(p, 0.0, 0.0, 0.0, 0.0, -2.0, 0.8)  # hand pushes less than beta f_r
     assert a_m == pytest.approx(2.0 * (-2.4 + 2.0))  # master yields toward the hand
-    _, a_r = ctl.control_law(p, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
+    _, a_r = _laws(p, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
     assert a_r == pytest.approx(2.0 * 0.8)  # no contact yet: accelerate toward the surface
 
 
 def test_position_controller_tracks_scaled_replica_position():
     p = _params("position", controller__kp=1210.0, controller__kd=900.0)
     assert p.law.alpha == 3.0
-    a_m, _ = ctl.control_law(p, 2.0e-3, 1.0e-3, 0.0, 1e-3, 0.0, 0.8)
+    a_m, _ = _laws(p, 2.0e-3, 1.0e-3, 0.0, 1e-3, 0.0, 0.8)
     assert a_m == pytest.approx(1210.0 * (3e-3 - 2e-3) + 900.0 * 3e-3)
 
 

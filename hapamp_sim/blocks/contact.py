@@ -26,6 +26,10 @@ import math
 from .surface import height, height_derivatives
 from ..loop.jit import jitable
 
+#: The contact routes (scenario `contact.model`): analytic, this module's sphere on the exact profile applied
+#: as generalised forces (plant.py); mujoco, MuJoCo's own collision with the surface's hfield (model.py).
+ROUTES = ("analytic", "mujoco")
+
 NEWTON_MAX_ITER = 8
 NEWTON_TOL = 1e-13  # m; six orders below the 1e-7 m encoder resolution
 SCAN_POINTS = 65  # fallback scan of the +-R neighbourhood (R / 32 spacing), rarely needed

@@ -29,7 +29,6 @@ from . import channel as chn
 from . import laws
 from .axis import AxisParams
 from .channel import ChannelParams
-from .laws import KIND_CODES, KIND_FORCE, KIND_POSITION, KIND_SBC, LawParams, s2_matrix, sbc_matrices  # noqa: F401
 from ..loop.jit import jitable
 
 # Positions of the blocks' state arrays in the controller state tuple.
@@ -49,7 +48,7 @@ class ControllerParams(NamedTuple):
 
     master: AxisParams
     replica: AxisParams
-    law: LawParams
+    law: laws.LawParams
     channel: ChannelParams
 
 
@@ -64,15 +63,6 @@ def initial_state(p: ControllerParams):
     """Controller state at rest (zero readings, currents, filters, empty channel): the CS_* tuple of arrays."""
     mr, rm = chn.initial_state(p.channel)
     return (ax.initial_state(), ax.initial_state(), laws.initial_state(p.law), laws.initial_state(p.law), mr, rm)
-
-
-def control_law(p: ControllerParams, x_m, x_r, v_m, v_r, f_m, f_r):
-    """(xdd_m_ref, xdd_r_ref) in m/s^2 of both sides' laws over the ideal channel, stateless kinds only
-    (the central view of the law, for tests and the docs)."""
-    import numpy as np
-    none = np.zeros(0)
-    return (laws.master_law(p.law, none, (x_m, v_m, f_m), (x_r, v_r, f_r)),
-            laws.replica_law(p.law, none, (x_r, v_r, f_r), (x_m, v_m, f_m)))
 
 
 @jitable

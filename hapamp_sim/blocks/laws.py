@@ -39,7 +39,8 @@ class LawKind(NamedTuple):
 KIND_POSITION, KIND_FORCE, KIND_SBC = 0, 1, 2
 #: scenario `controller.kind` -> its law
 KINDS = {"position": LawKind(KIND_POSITION, 0), "force": LawKind(KIND_FORCE, 0), "sbc": LawKind(KIND_SBC, 0)}
-KIND_CODES = {name: k.code for name, k in KINDS.items()}
+#: scenario `controller.sbc_inverse`: how `sbc_matrices` gets the inverse of S2
+SBC_INVERSES = ("exact", "as_printed")
 
 #: Logged by the laws, master then replica.
 SIGNALS = (
@@ -49,12 +50,11 @@ SIGNALS = (
 
 
 class LawParams(NamedTuple):
-    """kind: KIND_* code; state_size: slots of its state per side.
+    """kind: KIND_* code (its state size: KINDS, `state_size`).
     kp (1/s^2), kd (1/s), cf (m/(s^2 N)), f_ref (N), alpha, beta, gamma, and the SBC inverse rows
     (sm_c, sm_d): xdd_m = sm_c xdd_C + sm_d xdd_D, (sr_c, sr_d): xdd_r = sr_c xdd_C + sr_d xdd_D."""
 
     kind: int
-    state_size: int
     kp: float
     kd: float
     cf: float
@@ -98,16 +98,21 @@ def make_params(d) -> LawParams:
     alpha = sx * gamma if kind.code == KIND_SBC else sx
     inv = sbc_matrices(alpha, beta, gamma, c["sbc_inverse"])
     return LawParams(
-        kind=kind.code, state_size=kind.state_size, kp=c["kp"], kd=c["kd"], cf=c["cf"],
+        kind=kind.code, kp=c["kp"], kd=c["kd"], cf=c["cf"],
         f_ref=c["replica_force_reference"], alpha=alpha, beta=beta, gamma=gamma,
         sm_c=float(inv[0, 0]), sm_d=float(inv[0, 1]), sr_c=float(inv[1, 0]), sr_d=float(inv[1, 1]),
     )
 
 
+def state_size(lp) -> int:
+    """Float64 slots of one side's state of lp's kind, as its KINDS entry declares."""
+    return next(k.state_size for k in KINDS.values() if k.code == lp.kind)
+
+
 def initial_state(lp):
-    """One side's law state (lp.state_size zeros)."""
+    """One side's law state (state_size(lp) zeros)."""
     import numpy as np
-    return np.zeros(lp.state_size)
+    return np.zeros(state_size(lp))
 
 
 @jitable

@@ -18,6 +18,9 @@ import math
 from typing import NamedTuple
 from ..loop.jit import jitable
 
+#: The operator models (scenario `operator.model`), in the order the docs list them; make_params decodes them.
+MODELS = ("impedance", "constant_force")
+
 #: Logged by the operator.
 SIGNALS = (
     ("f_h", "N", "operator force on the master, +x push"),
@@ -43,6 +46,8 @@ class OperatorParams(NamedTuple):
 
 def make_params(d) -> OperatorParams:
     o = d["operator"]
+    if o["model"] not in MODELS:
+        raise ValueError(f"unknown operator model {o['model']!r}")
     return OperatorParams(
         impedance=1 if o["model"] == "impedance" else 0, force=o["force"], ramp_time=o["ramp_time"],
         stiffness=o["stiffness"], damping=o["damping"],

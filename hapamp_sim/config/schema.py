@@ -16,9 +16,11 @@ import math
 from dataclasses import dataclass
 from typing import Any, Optional, Sequence, Tuple
 
+from ..blocks import contact as _contact
+from ..blocks import operator as _operator
 from ..blocks import surface as _surface
 
-from ..blocks.laws import KINDS as LAW_KINDS
+from ..blocks.laws import KINDS as LAW_KINDS, SBC_INVERSES
 
 
 @dataclass(frozen=True)
@@ -76,7 +78,7 @@ KEYS: Tuple[Key, ...] = (
        "F_r^ref of (3), used by the force and position controllers", required=True, ge=0.0),
     _k("controller.sbc_inverse", "choice", "exact", "",
        "exact: inverse of S_2 computed in code; as_printed: eqs. (15)(16) as printed (1/mu replica force term)",
-       choices=("exact", "as_printed")),
+       choices=SBC_INVERSES),  # blocks/laws.py
     _k("controller.computation_delay", "bool", False, "",
        "apply each current reference one control period late (one-sample computation delay)"),
     # --- observers ---------------------------------------------------------
@@ -134,7 +136,7 @@ KEYS: Tuple[Key, ...] = (
     _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
     # --- operator ----------------------------------------------------------
     _k("operator.model", "choice", "impedance", "", "impedance: F_op - K_h (x_m - xbar_m) - B_h xd_m; "
-       "constant_force: F_op only", choices=("impedance", "constant_force")),
+       "constant_force: F_op only", choices=_operator.MODELS),
     _k("operator.force", "float", 2.4, "N", "pressing force F_op after the ramp", ge=0.0),
     _k("operator.ramp_time", "float", 0.5, "s", "linear ramp of F_op from 0", ge=0.0),
     _k("operator.stiffness", "float", 300.0, "N/m", "hand stiffness K_h", ge=0.0),
@@ -163,7 +165,7 @@ KEYS: Tuple[Key, ...] = (
     _k("platform.contact_hold_time", "float", 0.2, "s", "how long contact must hold before the start", ge=0.0),
     # --- contact -----------------------------------------------------------
     _k("contact.model", "choice", None, "", "analytic (compliant sphere on exact profile) or mujoco (hfield)",
-       required=True, choices=("analytic", "mujoco")),
+       required=True, choices=_contact.ROUTES),  # blocks/contact.py
     _k("contact.stiffness", "float", 3e6, "N/m", "analytic contact stiffness", gt=0.0),
     _k("contact.damping", "float", 150.0, "N s/m", "analytic contact damping", ge=0.0),
     _k("contact.hfield_resolution", "float", 0.1e-3, "m", "hfield sample spacing along travel (mujoco)",

@@ -173,10 +173,6 @@ class LoopSetup:
         return self.params.plant
 
     @property
-    def op(self) -> opr.OperatorParams:
-        return self.params.operator
-
-    @property
     def noise_m(self) -> np.ndarray:
         return self.noise[0]
 
