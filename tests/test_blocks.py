@@ -54,7 +54,7 @@ def test_the_module_holding_the_row_order_keys_the_kernel_cache():
     from hapamp_sim.loop import fastloop
     for mod in ("hapamp_sim.loop.layout", "hapamp_sim.blocks.axis", "hapamp_sim.blocks.laws",
                 "hapamp_sim.blocks.channel", "hapamp_sim.blocks.controllers", "hapamp_sim.blocks.plant",
-                "hapamp_sim.blocks.operator", "hapamp_sim.blocks.actuators"):
+                "hapamp_sim.blocks.operator", "hapamp_sim.blocks.actuators", "hapamp_sim.loop.sequencer"):
         assert mod in fastloop.KERNEL_MODULES, mod
 
 

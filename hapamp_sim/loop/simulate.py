@@ -6,7 +6,7 @@ Per control period T (= n_sub physics steps h):
     the channel delivers each side the other's (x, v, f) (channel.py); each side's law (laws.py)
     -> xdd_ref; each axis -> I_ref;
  3. actuators: optional one-sample delay -> amplifier input (MuJoCo ctrl);
- 4. experiment sequencer: platform start once the RFOB replica force has held
+ 4. experiment sequencer (sequencer.py): platform start once the RFOB replica force has held
     above the threshold (or at a fixed time), drive reference x = v (t - t_start);
  5. n_sub times: plant forces (operator, analytic contact, drive feed-forward)
     -> qfrc_applied -> mj_step;
@@ -20,8 +20,8 @@ explicit numeric state (named tuples of parameters, float arrays), marked
 `jitable`: `run_reference` calls it from Python with MuJoCo's Python bindings,
 `fastloop.run_compiled` runs the very same source compiled by numba, calling
 libmujoco's mj_step directly. Both fill the same preallocated log; `run_loop(setup, engine)`
-picks one. Parameters: one nested KernelParams (each value once, owned by its block); state: a
-tuple of per-block arrays; the log's rows: the blocks' declared signals in layout.py's order.
+picks one. Parameters: one nested KernelParams (owned by the blocks); state: one LoopState of
+per-block arrays (no block keeps state in a loop local); the log's rows: the blocks' declared signals in layout.py's order.
 """
 from __future__ import annotations
 
