@@ -6,7 +6,7 @@ body, its report table, its ``SUMMARY_FIELDS`` printing and its batch ``METRICS`
 run on the same signals as today's code, so the comparison is exact (bytes of summary.json and report.md,
 printed lines) on any machine, and one short paper run goes through ``hapamp run`` end to end.
 
-Only the old keys are frozen: a metric added through the registry (docs/architecture/metrics.md: "nothing else
+Only the old keys are frozen: a metric added through the registry (docs/architecture.md, "a new summary metric": "nothing else
 changes") may put new keys, report rows, CLI lines and sweep panels anywhere, but the old ones keep their
 values, their formatting and their order among themselves (a subsequence of today's), and old report rows,
 CLI lines and panels stay exactly as they were.
