@@ -50,3 +50,23 @@ def test_a_constants_only_module_is_keyed_by_saying_so():
     from hapamp_sim.loop import jit, layout, simulate
     assert not any(fn.__module__ == layout.__name__ for fn in jit._MARKED)
     assert layout.__name__ in simulate.KERNEL_MODULES and layout.__name__ in _probe()["kernel"]
+
+
+def test_an_index_naming_a_type_that_no_longer_exists_reads_as_stale(tmp_path, monkeypatch):
+    """An update that removes a parameter type (a NamedTuple) leaves an on-disk index numba cannot unpickle
+    (it unpickles the keys before comparing the stamp): the kernel must recompile, not raise AttributeError."""
+    import pickle
+
+    import numba
+    from hapamp_sim.loop import fastloop
+
+    if not fastloop.available():
+        pytest.skip("the compiled path is not available")
+    cache_file = fastloop._kernel._cache._cache_file
+    bad = tmp_path / "kernel.nbi"
+    # numba's index: its version, then the pickled (stamp, overloads), here a global that does not exist
+    bad.write_bytes(pickle.dumps(numba.__version__) + b"chapamp_sim.loop.simulate\nNoSuchParams\n.")
+    with pytest.raises(AttributeError):
+        pickle.loads(bad.read_bytes()[len(pickle.dumps(numba.__version__)):])
+    monkeypatch.setattr(cache_file, "_index_path", str(bad))
+    assert cache_file._load_index() == {}

@@ -17,7 +17,7 @@ World geometry (fixed by this module, documented for users):
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from typing import NamedTuple
 from importlib import resources
 
 import mujoco
@@ -35,9 +35,9 @@ CONTACT_SENSOR_DATA = 0b11  # mjCONDATA_FOUND | mjCONDATA_FORCE
 CONTACT_SENSOR_NETFORCE = 3  # mjtConReduce netforce: one result, world frame
 
 
-@dataclass(frozen=True)
-class ModelInfo:
-    """Addresses and geometry of a composed model (all SI units).
+class ModelInfo(NamedTuple):
+    """Addresses and geometry of a composed model (all SI units); the kernel reads its addresses
+    (KernelParams.mj), so they are written once, here.
 
     qadr_* / dadr_*: qpos / qvel addresses of the master slide, replica hinge and
     platform slide; act_*: actuator ids; arm_radius r; pivot_y, pivot_z: hinge

@@ -62,6 +62,21 @@ def key_cache_on_sources(kernel, *extra: str) -> None:
     cache_file = getattr(getattr(kernel, "_cache", None), "_cache_file", None)
     if cache_file is not None and hasattr(cache_file, "_source_stamp"):
         cache_file._source_stamp = (cache_file._source_stamp, SOURCES_DIGEST, *extra)
+    if cache_file is not None and hasattr(cache_file, "_load_index"):
+        cache_file._load_index = _tolerant(cache_file._load_index)
+
+
+def _tolerant(load_index):
+    """numba unpickles an index's overload keys before it compares the stamp, so an index written by other
+    sources whose parameter types have since been renamed or removed (a NamedTuple class gone after an
+    update) raises AttributeError instead of reading as stale: read it as empty (numba then recompiles and
+    rewrites it)."""
+    def load():
+        try:
+            return load_index()
+        except Exception:  # noqa: BLE001  (any unreadable index is just not ours)
+            return {}
+    return load
 
 if jit.enable():
     from numba import njit

@@ -100,29 +100,12 @@ class LoopParams(NamedTuple):
     v_plat: float
 
 
-class MjAddresses(NamedTuple):
-    """MuJoCo addresses of the composed model: qadr_*/dadr_* (qpos/qvel of master, replica, platform),
-    act_* (actuators), sens_adr (sensordata of the MuJoCo tip contact sensor, -1 for the analytic route);
-    the amplifier lags' act addresses are the actuators' (ActuatorParams.actadr)."""
-
-    qadr_m: int
-    qadr_r: int
-    qadr_p: int
-    dadr_m: int
-    dadr_r: int
-    dadr_p: int
-    act_m: int
-    act_r: int
-    act_p: int
-    sens_adr: int
-
-
 class KernelParams(NamedTuple):
     """Every parameter of the closed loop, owned by its block: the loop's own, the MuJoCo addresses, the
     controller (both axes, the law, the channel), the plant, the operator and the two actuators."""
 
     loop: LoopParams
-    mj: MjAddresses
+    mj: model_mod.ModelInfo
     controller: ctl.ControllerParams
     plant: plt.PlantParams
     operator: opr.OperatorParams
@@ -241,12 +224,7 @@ def prepare(scenario) -> LoopSetup:
         f_thr=plat["contact_force_threshold"],
         hold_steps=_hold_steps(plat["contact_hold_time"], period, n_steps), v_plat=plat["velocity"],
     )
-    mj = MjAddresses(
-        qadr_m=info.qadr_m, qadr_r=info.qadr_r, qadr_p=info.qadr_p,
-        dadr_m=info.dadr_m, dadr_r=info.dadr_r, dadr_p=info.dadr_p,
-        act_m=info.act_m, act_r=info.act_r, act_p=info.act_p, sens_adr=info.sens_adr,
-    )
-    params = KernelParams(loop=lp, mj=mj, controller=ctl.make_params(d), plant=plt.make_params(d, info),
+    params = KernelParams(loop=lp, mj=info, controller=ctl.make_params(d), plant=plt.make_params(d, info),
                           operator=opr.make_params(d),
                           actuator_m=act_mod.make_params(d, "master", model.actuator_actadr[info.act_m]),
                           actuator_r=act_mod.make_params(d, "replica", model.actuator_actadr[info.act_r]))
