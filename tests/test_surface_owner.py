@@ -157,3 +157,175 @@ def test_a_key_only_one_kind_requires_is_asked_for_that_kind_alone():
         assert make_scenario()["surface.phase"] == 0.0
     finally:
         surface.unregister("phased")
+
+
+# --------------------------------------------------------------------------- pinned by mutation testing
+# (docs/mutation.md: the surface's survivors; each test names the behaviour, from a closed form)
+
+def _err(key, msg):
+    """check_* report through err(key, message): a plain exception naming the key."""
+    return ValueError(f"{key}: {msg}")
+
+
+def _flat(**kw):
+    """Flat scenario values (the checks' input) of MINIMAL with dotted-key overrides ('__' for dots)."""
+    f = make_scenario().flat
+    f.update({k.replace("__", "."): v for k, v in kw.items()})
+    return f
+
+
+THREE = dict(amplitudes=[0.2e-3, -0.1e-3, 0.05e-3], wavelengths=[10e-3, 10e-3 / 3, 10e-3 / 7],
+             phases=[0.3, 1.1, -2.0])
+
+
+def test_three_phased_terms_match_numpys_closed_form():
+    """h = sum A_i sin(k_i u + phi_i) with three terms, every phase nonzero (so each term's phase sign
+    and the stride over the terms show), against numpy; a few ulps of each derivative's scale."""
+    sf = surface.harmonics(**THREE)
+    sp = surface.kernel_params(sf)
+    a = np.array(THREE["amplitudes"])
+    k = 2 * np.pi / np.array(THREE["wavelengths"])
+    p = np.array(THREE["phases"])
+    assert list(sp.data) == [x for i in range(3) for x in (a[i], k[i], p[i])]
+    u = np.linspace(-0.02, 0.02, 97)[:, None]
+    arg = k * u + p
+    h = (a * np.sin(arg)).sum(axis=1)
+    hp = (a * k * np.cos(arg)).sum(axis=1)
+    hpp = (-a * k * k * np.sin(arg)).sum(axis=1)
+    scale = [np.abs(a * k ** n).sum() for n in range(3)]
+    got = np.array([surface.height_derivatives(sp, x) for x in u[:, 0]])
+    for n, want in enumerate((h, hp, hpp)):
+        assert np.allclose(got[:, n], want, rtol=0, atol=1e-15 * scale[n])
+    assert np.allclose([surface.height(sp, x) for x in u[:, 0]], h, rtol=0, atol=1e-15 * scale[0])
+    assert np.allclose(surface.heights(sf, u[:, 0]), h, rtol=0, atol=1e-15 * scale[0])
+
+
+def test_harmonics_refuse_no_terms_or_unequal_lists():
+    with pytest.raises(ValueError, match="as many amplitudes, wavelengths and phases, at least one"):
+        surface.harmonics([], [], [])
+    with pytest.raises(ValueError, match="as many amplitudes, wavelengths and phases, at least one"):
+        surface.harmonics([1e-4, 2e-4], [1e-3], [0.0, 0.0])
+
+
+def test_period_is_the_largest_terms_wavelength_and_nan_without_relief():
+    assert surface.harmonics([0.1e-3, -0.3e-3, 0.05e-3], [8e-3, 2e-3, 1e-3], [0, 0, 0]).period == 2e-3
+    assert math.isnan(surface.harmonics([0.0], [7e-3], [0.0]).period)
+    assert math.isnan(surface.harmonics([0.0, 0.0], [7e-3, 3e-3], [0.0, 1.0]).period)
+
+
+def test_margin_is_surface_margin_or_the_longest_wavelength():
+    assert surface.SURFACE_MARGIN == 5e-3
+    assert surface.margin(surface.harmonics([1e-4], [2e-3], [0.0])) == 5e-3
+    assert surface.margin(surface.harmonics([1e-4], [12e-3], [0.0])) == 12e-3
+    assert surface.margin(surface.harmonics([1e-4, 1e-4], [2e-3, 9e-3], [0.0, 0.0])) == 9e-3
+
+
+def test_frequencies_and_display_length():
+    d = make_scenario().data  # sinusoid, lambda 10 mm, v 5 mm/s
+    sf = surface.params(d)
+    assert surface.spatial_frequency(sf) == 1.0 / 0.01
+    assert surface.characteristic_frequency(d) == 0.005 / 0.01
+    assert surface.characteristic_frequency(d, velocity=2e-3) == 2e-3 / 0.01
+    assert math.isnan(surface.spatial_frequency(surface.params(make_scenario(surface__kind="flat").data)))
+    # textured: the characteristic period, even where a longer, smaller term exists
+    assert surface.display_length(surface.harmonics([0.1e-3, 0.3e-3], [8e-3, 2e-3], [0.0, 0.0])) == 2e-3
+    # flat: its unused wavelength
+    assert surface.display_length(surface.params(make_scenario(surface__kind="flat",
+                                                               surface__wavelength=7e-3).data)) == 7e-3
+
+
+def test_sinusoid_and_sine_default_to_phase_zero():
+    # a partial section (as the analysis may be handed): phase 0
+    sf = surface.params({"surface": {"kind": "sinusoid", "amplitude": 2e-4, "wavelength": 4e-3}})
+    assert sf.phases == (0.0,) and sf.period == 4e-3
+    sp = surface.sine(2e-4, 1500.0)
+    assert list(sp.data) == [2e-4, 1500.0, 0.0]
+    assert surface.height(sp, 1e-3) == 2e-4 * math.sin(1.5)
+
+
+def test_keys_every_kind_requires():
+    assert surface.required_by_every_kind("surface.amplitude")
+    assert not surface.required_by_every_kind("surface.phase")
+    assert not surface.required_by_every_kind("surface.no_such_key")
+
+
+def test_hfield_samples_range():
+    """One term keeps the range of its bounds (-A, 2A) even where no sample reaches a crest; more
+    terms take the samples' own range; the elevations are (h - low) / relief, spanning [0, 1]."""
+    A, lam = 3e-4, 1e-2
+    sf = surface.harmonics([A], [lam], [0.0])
+    u = np.linspace(0.0, lam, 7)  # sin at multiples of pi/3: the samples peak at 0.87 A
+    elev, low, relief = surface.hfield_samples(sf, u)
+    assert (low, relief) == (-A, 2 * A)
+    assert np.array_equal(elev, (surface.heights(sf, u) + A) / (2 * A))
+    sf3 = surface.harmonics(**THREE)
+    u = np.linspace(-0.02, 0.02, 4001)
+    h = surface.heights(sf3, u)
+    elev, low, relief = surface.hfield_samples(sf3, u)
+    assert low == h.min() and relief == h.max() - h.min()
+    assert np.array_equal(elev, (h - low) / relief) and elev.min() == 0.0 and elev.max() == 1.0
+
+
+def test_hfield_columns_count_the_travel_and_both_margins():
+    assert surface.hfield_columns(_flat()) == 0.0  # the analytic route has no hfield
+    # 5 mm/s for 10 s plus two margins (one wavelength, 10 mm; else SURFACE_MARGIN, 5 mm) at 0.1 mm
+    assert surface.hfield_columns(_flat(contact__model="mujoco")) == pytest.approx(700.0, rel=1e-12)
+    assert surface.hfield_columns(_flat(contact__model="mujoco", surface__wavelength=2e-3)) == pytest.approx(
+        600.0, rel=1e-12)
+
+
+def test_too_many_hfield_columns_name_the_key_to_change():
+    """Travel 5 mm: a 2 mm wavelength pads SURFACE_MARGIN (the resolution is at fault); a 20 mm one
+    pads a wavelength each side, more than the travel (the wavelength is)."""
+    f = _flat(contact__model="mujoco", duration=1.0, surface__wavelength=2e-3)
+    with pytest.raises(ValueError, match=r"^contact\.hfield_resolution: .* 150 hfield samples over the 0\.015 m"):
+        surface.check_extent(f, _err, 10)
+    surface.check_extent(f, _err, 150)  # exactly at the limit: accepted
+    with pytest.raises(ValueError, match=r"^surface\.wavelength: .*0\.045 m in all, 450 samples"):
+        surface.check_extent(dict(f, **{"surface.wavelength": 20e-3}), _err, 10)
+
+
+def _radius_for_exactly_one(product, r0):
+    """A tip radius near r0 with product(radius) == 1.0 exactly (within 64 ulps; None if none)."""
+    r_lo = r_hi = r0
+    for _ in range(64):
+        for r in (r_lo, r_hi):
+            if product(r) == 1.0:
+                return r
+        r_lo, r_hi = math.nextafter(r_lo, 0.0), math.nextafter(r_hi, math.inf)
+    return None
+
+
+def test_a_tip_exactly_as_round_as_the_trough_is_refused():
+    """R A k^2 = 1 (the tip's radius equals the trough's radius of curvature) is refused, as the
+    message's '>= 1' says; the message's minimum wavelength is where R A (2 pi / lambda)^2 = 1."""
+    A, lam = 3e-4, 2e-3
+    k = 2.0 * math.pi / lam
+    r = _radius_for_exactly_one(lambda r: r * A * k * k, 1.0 / (A * k * k))
+    assert r is not None
+    with pytest.raises(ValueError, match=r"^surface\.wavelength: .*cannot follow the troughs"):
+        surface.check_profile(_flat(surface__wavelength=lam, replica__tip_radius=r), _err)
+    R = 0.5e-3
+    with pytest.raises(ValueError) as e:
+        surface.check_profile(_flat(surface__wavelength=lam, replica__tip_radius=R), _err)
+    import re
+    got = re.search(r"= (\S+) >= 1; the minimum wavelength for this tip and amplitude is (\S+) m", str(e.value))
+    assert float(got.group(1)) == pytest.approx(R * A * k * k, rel=1e-3)  # 4 digits
+    lam_min = float(got.group(2))
+    assert R * A * (2 * math.pi / lam_min) ** 2 == pytest.approx(1.0, rel=1e-3)
+
+
+def test_several_terms_exactly_at_the_curvature_bound_are_refused(two_tone):
+    sf = surface.params(make_scenario(**SHORT).data)
+    curv = surface.curvature_bound(sf)
+    r = _radius_for_exactly_one(lambda r: r * curv, 1.0 / curv)
+    assert r is not None
+    with pytest.raises(ValueError, match=r"^surface\.wavelength: .*may not follow the troughs.* = 1 >= 1"):
+        surface.check_profile(_flat(**SHORT, replica__tip_radius=r), _err)
+
+
+def test_check_messages_give_the_numbers_to_meet():
+    with pytest.raises(ValueError, match=r"^duration: .*analysis\.settle_time = 2\.5 s$"):
+        surface.check_profile(_flat(surface__kind="flat", duration=2.5, platform__start_time=0.5), _err)
+    with pytest.raises(ValueError, match=r"^contact\.hfield_resolution: .*<= wavelength / 8 = 0\.00125 m$"):
+        surface.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=2e-3), _err)
