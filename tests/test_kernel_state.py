@@ -122,3 +122,16 @@ def test_a_law_state_is_handed_to_the_law_and_persists_across_periods(monkeypatc
     for side, arr in (("m", cs[ctl.CS_LAW_M]), ("r", cs[ctl.CS_LAW_R])):
         assert [x[0] for x in seen[side]] == [id(arr)] * 5 and {x[1] for x in seen[side]} == {(2,)}
         assert [x[2] for x in seen[side]] == [0.0, 1.0, 2.0, 3.0, 4.0] and arr[0] == 5.0
+
+
+def test_a_force_exactly_at_the_threshold_does_not_count_as_contact():
+    """'Exceed' is strict (f_r > f_thr): a period at exactly f_thr resets the hold, one just above counts."""
+    lp = _setup(platform__start="contact").lp._replace(hold_steps=2, t_min_start=0.0, f_thr=0.2, v_plat=1e-3)
+    s = seq.initial_state()
+    above = math.nextafter(0.2, 1.0)
+    f = [above, 0.2, above, above, 0.2]
+    v = [seq.sequencer_step(lp, s, float(k), f[k]) for k in range(len(f))]
+    assert v == [0.0, 0.0, 0.0, 1e-3, 1e-3] and s[seq.SQ_T_START] == 3.0
+    s = seq.initial_state()
+    seq.sequencer_step(lp, s, 0.0, 0.2)
+    assert s[seq.SQ_HOLD] == 0.0
