@@ -329,3 +329,33 @@ def test_check_messages_give_the_numbers_to_meet():
         surface.check_profile(_flat(surface__kind="flat", duration=2.5, platform__start_time=0.5), _err)
     with pytest.raises(ValueError, match=r"^contact\.hfield_resolution: .*<= wavelength / 8 = 0\.00125 m$"):
         surface.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=2e-3), _err)
+
+
+def test_flat_has_an_infinite_radius_of_curvature():
+    assert surface.min_radius_of_curvature(surface.params(make_scenario(surface__kind="flat").data)) == math.inf
+    assert surface.min_radius_of_curvature(surface.harmonics([1e-4], [2e-3], [0.0])) == pytest.approx(
+        1.0 / (1e-4 * (2 * math.pi / 2e-3) ** 2), rel=1e-15)
+
+
+@pytest.mark.parametrize("duration, key", [(6.0, "surface.wavelength"), (10.0, "contact.hfield_resolution")])
+def test_the_wavelength_is_named_when_its_two_pads_outgrow_the_travel(duration, key):
+    """20 mm wavelength: two pads of 40 mm against a travel of 30 mm (the wavelength is at fault) or of
+    50 mm (the resolution is)."""
+    f = _flat(contact__model="mujoco", duration=duration, surface__wavelength=20e-3)
+    with pytest.raises(ValueError, match="^" + key.replace(".", r"\.") + ": "):
+        surface.check_extent(f, _err, 10)
+
+
+def test_the_hfield_sampling_rule_is_wavelength_over_8_on_the_mujoco_route_only():
+    lam = 10e-3
+    between = lam / 7.5  # coarser than lambda / 8, finer than lambda / 7
+    with pytest.raises(ValueError, match=r"^contact\.hfield_resolution: .*too coarse"):
+        surface.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=between), _err)
+    surface.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=lam / 8), _err)
+    surface.check_sampling(_flat(contact__hfield_resolution=2e-3), _err)  # analytic: no hfield to sample
+
+
+def test_the_duration_message_gives_the_period_and_the_minimum():
+    # lambda / v = 10 mm / 5 mm/s = 2 s; need 0.5 + 2 + 2 * 2 = 6.5 s
+    with pytest.raises(ValueError, match=r"^duration: .*0\.5 \+ 2 \+ 2 \* 2 s; the minimum duration is 6\.5 s$"):
+        surface.check_profile(_flat(duration=5.0), _err)
