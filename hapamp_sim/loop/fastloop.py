@@ -83,7 +83,11 @@ if jit.enable():
 
     SOURCES_DIGEST = _sources_digest()
 
-    @njit(cache=True, nogil=True)
+    # error_model="numpy": a float division by zero gives IEEE inf/nan instead of raising. Every divisor the
+    # kernel meets is validated > 0 (or guarded), so results are bit for bit the same; without the raise
+    # branches numba prunes the per-call reference counting of the state arrays passed into the blocks
+    # (controller_step: 26 NRT incref/decref calls a period before, none after), which cost ~6 % of the loop.
+    @njit(cache=True, nogil=True, error_model="numpy")
     def _kernel(m_addr, d_addr, mj, params, state, noise, out):
         return simulate.closed_loop(m_addr, d_addr, mj, params, state, noise, out)
 
