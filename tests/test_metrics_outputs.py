@@ -21,7 +21,7 @@ import pytest
 
 from conftest import PAPER
 from hapamp_sim import batch, cli
-from hapamp_sim.results import analysis, metrics, report
+from hapamp_sim.results import analysis, metrics, report, runfolder
 from hapamp_sim.results.analysis import find_peak, relative_response, rms, sample_rate, versions, wrap180
 from hapamp_sim.results.signals import Signals
 
@@ -317,7 +317,7 @@ def test_hapamp_run_outputs_as_before(tmp_path, capsys):
     text = (out / "summary.json").read_text()
     summary = json.loads(text)
     sig = Signals.from_npz(out / "signals.npz")
-    scen = report.load_yaml_text((out / "scenario.yaml").read_text())
+    scen = runfolder.load_yaml_text((out / "scenario.yaml").read_text())
     expected = _main_summarize(sig, scen)
     assert text == _json(summary)  # written as ever (to_jsonable, indent 2)
     _assert_old_summary(summary, expected)

@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from hapamp_sim.results import analysis, report
+from hapamp_sim.results import analysis, report, runfolder
 from hapamp_sim.errors import ScenarioError
 from hapamp_sim.results.signals import Signals
 
@@ -69,7 +69,7 @@ def test_write_run_contents(tmp_path):
     assert not (out / "signals.mat").exists()
     for f in ("position", "force", "fft"):
         assert (out / "figures" / f"{f}.png").read_bytes()[:8] == PNG
-    assert report.load_yaml_text((out / "scenario.yaml").read_text()) == scen
+    assert runfolder.load_yaml_text((out / "scenario.yaml").read_text()) == scen
     text = (out / "summary.json").read_text()
     back = json.loads(text)
     assert back["position_scale_realized"] == pytest.approx(3.0, rel=1e-3)
@@ -186,6 +186,6 @@ def test_decimate_keeps_envelope():
 
 
 def test_yaml_numbers_as_a_user_means_them():
-    d = report.load_yaml_text("a: 5e-3\nb: 1E4\nc: 1.0e-7\nd: 7\ne: name\nf: -2.5E+2\n")
+    d = runfolder.load_yaml_text("a: 5e-3\nb: 1E4\nc: 1.0e-7\nd: 7\ne: name\nf: -2.5E+2\n")
     assert d == {"a": 5e-3, "b": 1e4, "c": 1e-7, "d": 7, "e": "name", "f": -250.0}
     assert isinstance(d["b"], float) and isinstance(d["d"], int)

@@ -42,7 +42,6 @@ from .signals import Signals
 
 __all__ = [
     "figure_position", "figure_force", "figure_fft", "compare_figure", "write_report_md", "write_run",
-    "load_yaml_text",
 ]
 
 MAX_PLOT_POINTS = 20000
@@ -56,7 +55,6 @@ _MARGINS = dict(left=0.1, right=0.97, bottom=0.12, top=0.92)
 
 
 # --------------------------------------------------------------------------- small helpers
-load_yaml_text = runfolder.load_yaml_text  # the run's scenario.yaml read back (numbers as a user means them)
 
 
 def _finite(x) -> bool:
@@ -418,12 +416,12 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     otherwise FileExistsError, and nothing is touched (checked before drawing and again
     just before the rename).
 
-    Figures are drawn from ``load_yaml_text(scenario_yaml_text)``, i.e. from
+    Figures are drawn from ``runfolder.load_yaml_text(scenario_yaml_text)``, i.e. from
     the same resolved scenario that is stored.
     """
     out = Path(out_dir).absolute()
     runfolder.check_target(out, overwrite)
-    scenario_data = load_yaml_text(scenario_yaml_text)
+    scenario_data = runfolder.load_yaml_text(scenario_yaml_text)
 
     def fill(tmp: Path) -> None:
         (tmp / "scenario.yaml").write_text(scenario_yaml_text)
