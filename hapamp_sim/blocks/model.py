@@ -33,6 +33,9 @@ MASTER_OFFSET = (0.0, 0.15, PIVOT_Z)  # m, where the master stands (no interacti
 RENDER_HFIELD_COLUMNS = 20_000  # most hfield samples along the travel on the analytic route (drawn only)
 CONTACT_SENSOR_DATA = 0b11  # mjCONDATA_FOUND | mjCONDATA_FORCE
 CONTACT_SENSOR_NETFORCE = 3  # mjtConReduce netforce: one result, world frame
+#: solimp of the mujoco route's contact (d0, d_width, width, midpoint, power): MuJoCo's own default, set on
+#: both geoms so that no mixing can change it (see `_contact_parameters`).
+CONTACT_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
 
 
 class ModelInfo(NamedTuple):
@@ -78,7 +81,12 @@ def _data(scenario):
 def surface_level(d) -> float:
     """World z of the surface mean level (m) for resolved scenario dict d."""
     rep = d["replica"]
-    return PIVOT_Z - rep["tip_radius"] - rep["initial_gap"] - surf.height(surf.make_params(d), 0.0)
+    sp = surf.params(d)
+    if sp.kind == surf.HARMONICS:
+        h0 = surf.height(surf.kernel_params(sp), 0.0)  # the kernel's own evaluation, as it always was (bit for bit)
+    else:
+        h0 = float(surf.heights(sp, np.zeros(1))[0])  # any other form: only the surface's vectorised heights
+    return PIVOT_Z - rep["tip_radius"] - rep["initial_gap"] - h0
 
 
 def _configure_actuator(act, gear, limit, lag):
@@ -198,6 +206,22 @@ def _configure_surface(platform: mujoco.MjSpec, d) -> None:
         geom.conaffinity = 0
 
 
+def _contact_parameters(tip, surface, c) -> None:
+    """Give the tip-surface contact the scenario's solref and CONTACT_SOLIMP.
+
+    A contact generated from two geoms takes its solref and solimp from the geom of higher priority,
+    else the solmix-weighted average of the two (MuJoCo's mixing rule,
+    https://mujoco.readthedocs.io/en/stable/modeling.html#contact-parameters). The tip alone used to
+    carry solref = (2 dt, 1), so the average with the surface's default (0.02 s, 1) ran the contact at
+    (0.01 s, 1). Both geoms now carry the same values, which every mixing rule leaves as they are
+    (0.5 a + 0.5 a = a exactly).
+    """
+    solref = [c["solref_timeconst"], c["solref_dampratio"]]
+    for geom in (tip, surface):
+        geom.solref = solref
+        geom.solimp = list(CONTACT_SOLIMP)
+
+
 def build(scenario):
     """Compile a scenario's model. Returns (spec, model, info)."""
     d = _data(scenario)
@@ -207,7 +231,7 @@ def build(scenario):
         tip.contype = 1
         tip.conaffinity = 0
         tip.condim = 1
-        tip.solref = [d["contact"]["solref_timeconst"], d["contact"]["solref_dampratio"]]
+        _contact_parameters(tip, spec.geom("platform/surface"), d["contact"])
         # Net contact force on the tip in the world frame (found + force: 4 values), read by the loop.
         spec.add_sensor(name="tip_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
                         objtype=mujoco.mjtObj.mjOBJ_GEOM, objname="replica/tip",
