@@ -187,6 +187,11 @@ def _configure_surface(platform: mujoco.MjSpec, d) -> None:
     nrow = 3
     u = centre + np.linspace(-half_len, half_len, ncol)
     elev, low, relief = surf.hfield_samples(sp, u)  # elevation 0 at z_s + low, 1 at z_s + low + relief
+    if elev.max() == elev.min():
+        # MuJoCo rescales an hfield's data to [0, 1] and stores constant data (flat) as 0: put the
+        # samples' own level at elevation 0, or a flat surface sits relief / 2 = 0.5 um low.
+        low += float(elev[0]) * relief
+        elev = np.zeros_like(elev)
     hf = platform.hfield("surface")
     hf.nrow = nrow
     hf.ncol = ncol
@@ -220,6 +225,26 @@ def _contact_parameters(tip, surface, c) -> None:
     for geom in (tip, surface):
         geom.solref = solref
         geom.solimp = list(CONTACT_SOLIMP)
+
+
+def contact_stiffness(model, info) -> float:
+    """Static stiffness of ONE mujoco-route contact (N/m), the softest its solimp allows.
+
+    MuJoCo's soft constraint (https://mujoco.readthedocs.io/en/stable/modeling.html#solver-parameters):
+    a_ref = -b v - K d(r) r with K = 1 / (d_width^2 timeconst^2 dampratio^2) (solref's standard format)
+    and d(r) the impedance (solimp; d0 as r -> 0); regulariser R = (1 - d) / d * diagApprox, where
+    diagApprox is the sum of the two bodies' translational invweight0 (1/kg). At rest the solver's
+    balance (A + R) f = a_ref - a0 with A f = -a0 leaves R f = a_ref, so f = K d^2 / ((1 - d) diagApprox) |r|.
+    Returned at d = d0 (|r| << width: the softest). The hfield route makes several such contacts at once
+    (prisms and rows near the tip), which only stiffens it further.
+    """
+    tip, surf_geom = info.tip_geom, info.surface_geom
+    tc, dr = model.geom_solref[tip]
+    d0, dwidth = model.geom_solimp[tip][:2]
+    k_ref = 1.0 / (dwidth * dwidth * tc * tc * dr * dr)
+    diag = (model.body_invweight0[model.geom_bodyid[tip], 0]
+            + model.body_invweight0[model.geom_bodyid[surf_geom], 0])
+    return float(k_ref * d0 * d0 / ((1.0 - d0) * diag))
 
 
 def build(scenario):
