@@ -11,6 +11,7 @@ from hapamp_sim.blocks.contact import NEWTON_TOL, closest_point, sphere_contact
 
 A, LAM = 0.3e-3, 5e-3
 K = 2 * math.pi / LAM
+K1 = 2 * math.pi / 10e-3  # conftest's scenario: surface 1
 
 
 @pytest.mark.parametrize("cu", [0.0, 0.4e-3, 1.25e-3, 2.9e-3, -3.3e-3])
@@ -81,11 +82,12 @@ def test_normal_is_the_curve_normal_at_the_closest_point():
 
 @pytest.mark.slow
 def test_contact_routes_agree_on_tip_trajectory():
-    """Same SBC run, analytic vs MuJoCo hfield contact: tip trajectories agree within 2 % of A.
-
-    Expected difference: hfield faceting (A k^2 dx^2 / 8 = 0.15 um at dx = 0.1 mm) plus the
-    difference of the two compliances at the pressing force (about 0.3 um analytic vs ~1-2 um
-    for MuJoCo's soft contact at solref 2 dt), well inside 6 um.
+    """Same SBC run, analytic vs MuJoCo hfield contact: tip trajectories agree within the derived bound
+    (tests/test_mujoco_route.py derives it): the faceting and its stretch, 2 A k^2 dx^2 / 8 = 0.30 um at
+    dx = 0.1 mm; the larger of the two compliances at the largest contact force, F / k = 0.3 um analytic
+    (MuJoCo's at solref = 2 dt: F / 1.4e9 N/m, sub-nm), times sec(phi) and 1.02 for the damper's share;
+    the slope times the platform's position difference. About 0.6 um, not the 2 % of A (6 um) this
+    test allowed when the contact ran at the averaged solref of 0.01 s (a 1.6 um offset).
     """
     runs = {}
     for route in ("analytic", "mujoco"):
@@ -98,6 +100,12 @@ def test_contact_routes_agree_on_tip_trajectory():
     steady = a.t > 1.0  # after impact and settling
     diff = np.abs(a["x_r"][steady] - m["x_r"][steady])
     assert diff.max() < 0.02 * A
+    dx = make_scenario()["contact.hfield_resolution"]
+    f_max = max(a["f_contact"][steady].max(), m["f_contact"][steady].max())
+    dxp = np.abs(a["x_platform"][steady] - m["x_platform"][steady]).max()
+    bound = (2 * A * K1**2 * dx**2 / 8 + 1.02 * f_max / make_scenario()["contact.stiffness"] * math.hypot(1.0, A * K1) + A * K1 * dxp
+             + 2 * A * 2.0**-23)
+    assert diff.max() <= bound
     # Both actually followed the surface (this is not two runs that never touched).
     assert np.ptp(a["x_r"][a.t > 1.5]) > 1.8 * A
     assert np.all(m["f_contact"][steady] > 0) and np.all(a["f_contact"][steady] > 0)
