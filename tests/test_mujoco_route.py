@@ -220,3 +220,58 @@ def test_routes_agree_on_the_tip_trajectory(case):
         + slope * dxp + 0.02 * offset + relief * 2.0 ** -23
     if surf.is_textured(sp):  # the texture was followed, not skipped
         assert np.ptp(a["x_r"][w]) > 1.5 * sp.amplitudes[0]
+
+
+# --------------------------------------------------------------------------- the hfield of any profile
+
+def _bumpy(u):
+    """A stand-in profile (m): a 20 um raised-cosine bump 2 mm wide at u = -6 mm (a crest) on a 50 um, 8 mm sine."""
+    u = np.asarray(u, dtype=float)
+    bump = np.where(np.abs(u + 6e-3) < 1e-3, 10e-6 * (1 + np.cos(np.pi * (u + 6e-3) / 1e-3)), 0.0)
+    return 50e-6 * np.sin(2 * np.pi * u / 8e-3) + bump
+
+
+def test_hfield_of_a_tabulated_surface(monkeypatch):
+    """model.py builds the hfield of a TABULATED surface from surface.heights / hfield_samples / margin
+    alone (the tab branch supplies the real table and heights; a stand-in here). Ray casts onto the hfield
+    against the true profile: within the chord error dx^2 max|h''| / 8, max|h''| <= 50 um (2 pi / 8 mm)^2
+    + 10 um (pi / 1 mm)^2 (the two terms' peak curvatures; no stretch: the samples span their own range),
+    plus float32 storage; the tip starts initial_gap above the profile under it."""
+    name = "tabulated_standin"
+
+    @surf.kind(name)
+    def _lower(d):
+        return surf.Surface(kind=surf.TABULATED, amplitudes=(), wavelengths=(), wavenumbers=(), phases=(),
+                            table=(), tab_u0=-0.03, tab_du=1e-5, tab_period=0.0, crest=70e-6, trough=-50e-6,
+                            period=math.nan, margin=surf.SURFACE_MARGIN)
+
+    real_heights = surf.heights
+    monkeypatch.setattr(surf, "heights", lambda sp, u: _bumpy(u) if sp.kind == surf.TABULATED
+                        else real_heights(sp, u))
+    try:
+        sc = make_scenario(contact__model="mujoco")
+        d = {k: (dict(v) if isinstance(v, dict) else v) for k, v in sc.data.items()}
+        d["surface"] = {**d["surface"], "kind": name}
+        _, m, info = model_mod.build(d)
+    finally:
+        surf.unregister(name)
+    assert info.pivot_z - info.tip_radius - (info.surface_z + _bumpy(0.0)) == pytest.approx(
+        sc["replica.initial_gap"], abs=1e-15)
+    data = mujoco.MjData(m)
+    mujoco.mj_forward(m, data)
+    dx = info.hfield_dx
+    curv = 50e-6 * (2 * np.pi / 8e-3) ** 2 + 10e-6 * (np.pi / 1e-3) ** 2
+    bound = dx * dx * curv / 8 + 120e-6 * 2.0 ** -23 + 1e-12
+    geomid = np.zeros(1, dtype=np.int32)
+    arm = m.body("replica/arm").id
+    us = np.arange(-0.025, 0.004, 0.37e-4)  # off the sample grid too
+    z = np.empty_like(us)
+    for i, u in enumerate(us):
+        dist = mujoco.mj_ray(m, data, np.array([u, 1.3e-3, 0.2]), np.array([0.0, 0.0, -1.0]), None, 1, arm,
+                             geomid)
+        assert geomid[0] == info.surface_geom
+        z[i] = 0.2 - dist - info.surface_z
+    err = np.abs(z - _bumpy(us))
+    assert err.max() <= bound
+    assert err.max() > 0.05 * bound  # faceted between the samples: the rays did not only hit sample points
+    assert z.max() > 60e-6  # the bump's crest is there (sine 50 um + bump 20 um at u = -6 mm)
