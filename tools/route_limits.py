@@ -55,11 +55,15 @@ def pair(file="sbc_surface1.yaml", short=True, **over):
     from hapamp_sim.results import analysis
     over = {k.replace("__", "."): v for k, v in over.items()}
     base = {**(SHORT if short else {}), **over}
-    runs, wall = {}, {}
+    runs, wall, summ = {}, {}, {}
     for route in ("analytic", "mujoco"):
         sc = hs.load_scenario(PAPER / file, overrides={**base, "contact.model": route})
         t0 = time.perf_counter()
-        runs[route], _ = api.simulate_scenario(sc)
+        if short:
+            runs[route], _ = api.simulate_scenario(sc)
+        else:  # whole runs: their summary too
+            res = hs.run(sc)
+            runs[route], summ[route] = res.signals, analysis.flatten(res.summary)
         wall[route] = time.perf_counter() - t0
     a, m = runs["analytic"], runs["mujoco"]
     if short:
@@ -81,7 +85,9 @@ def pair(file="sbc_surface1.yaml", short=True, **over):
             "amp": amp, "ncon": _contacts_at_crest(sc), "wall": wall["mujoco"], "wall_an": wall["analytic"],
             "f_an": a["f_contact"][w].mean(), "f_mj": m["f_contact"][w].mean(),
             "df_rms": float(np.sqrt(np.mean((a["f_contact"][w] - m["f_contact"][w]) ** 2))),
-            "cols": (sc["platform.velocity"] * sc["duration"] + 2 * surf.margin(sp)) / dx}
+            "cols": (sc["platform.velocity"] * sc["duration"] + 2 * surf.margin(sp)) / dx,
+            "scales": {k: (summ["analytic"][k], summ["mujoco"][k]) for k in summ.get("analytic", {})
+                       if k.endswith("scale_realized")}}
 
 
 def _row(label, r):
@@ -96,11 +102,13 @@ HEAD = ("| case | offset | F/k | ripple | facet | amp | ncon | samples | wall s 
 
 
 def paper():
-    print("| scenario | offset | F/k | max diff | ripple | f_contact an / mj (N) | rms df (N) |\n|---|---|---|---|---|---|---|")
+    print("| scenario | offset | F/k | max diff | ripple | f_contact an / mj (N) | rms df (N) | scales an / mj |\n"
+          "|---|---|---|---|---|---|---|---|")
     for f in ("sbc_surface1.yaml", "sbc_surface2.yaml", "position_surface1.yaml", "force_surface1.yaml"):
         r = pair(f, short=False)
         print(f"| {f[:-5]} | {r['offset'] * 1e6:.3f} | {r['F/k'] * 1e6:.3f} | {r['max'] * 1e6:.3f} | "
-              f"{r['ripple'] * 1e6:.3f} | {r['f_an']:.4f} / {r['f_mj']:.4f} | {r['df_rms']:.4f} |", flush=True)
+              f"{r['ripple'] * 1e6:.3f} | {r['f_an']:.4f} / {r['f_mj']:.4f} | {r['df_rms']:.4f} | "
+              + "; ".join(f"{k}: {x:.4f} / {y:.4f}" for k, (x, y) in r["scales"].items()) + " |", flush=True)
 
 
 def resolution():
