@@ -119,7 +119,9 @@ def test_mujoco_contact_at_rest_has_the_derived_stiffness():
     pos = d.efc_pos[:n]
     f = d.efc_force[:n]
     imp = kd[:, 2]
-    diag = d.efc_diagApprox[:n] if hasattr(d, "efc_diagApprox") else d.efc_R[:n] * imp / (1 - imp)
+    diag = (d.efc_diagA if hasattr(d, "efc_diagA") else d.efc_diagApprox)[:n]  # renamed in MuJoCo 3.3
+    bodies = m.geom_bodyid[[info.tip_geom, info.surface_geom]]
+    np.testing.assert_allclose(diag, m.body_invweight0[bodies, 0].sum(), rtol=1e-12)  # contact_stiffness's diag
     np.testing.assert_allclose(d.efc_R[:n], (1 - imp) / imp * diag, rtol=1e-9)
     active = f > 0
     np.testing.assert_allclose(f[active], kd[active, 0] * imp[active] ** 2 / ((1 - imp[active]) * diag[active])
