@@ -1,6 +1,6 @@
 """Where the mujoco contact route stops being faithful: its tip trajectory against the analytic route's.
 
-    python tools/route_limits.py [paper|resolution|wavelength|height|size|all]
+    python tools/route_limits.py [paper|resolution|wavelength|height|size|force|all]
 
 Every case is the paper's SBC scenario (surface 1 unless changed), the platform started at 0.5 s, the
 window from 1.5 s, run on both routes. Printed per case (markdown rows; um unless said):
@@ -11,7 +11,8 @@ window from 1.5 s, run on both routes. Printed per case (markdown rows; um unles
 - amp: |X_mj| / |X_an| - 1 at the surface frequency v / lambda (the felt texture's amplitude error);
 - ncon: tip contacts MuJoCo makes with the tip on a crest (1 um into the hfield, beyond its faceting);
 - wall: seconds of the mujoco run (this machine; the analytic run's in brackets).
-`paper` runs the four paper scenarios for 20 s as the paper does (docs/contact-routes.md).
+`paper` runs the four paper scenarios for 20 s as the paper does; `force` the contact force's vertex spikes
+against dx and solref (docs/contact-routes.md).
 """
 from __future__ import annotations
 
@@ -85,6 +86,8 @@ def pair(file="sbc_surface1.yaml", short=True, **over):
             "amp": amp, "ncon": _contacts_at_crest(sc), "wall": wall["mujoco"], "wall_an": wall["analytic"],
             "f_an": a["f_contact"][w].mean(), "f_mj": m["f_contact"][w].mean(),
             "df_rms": float(np.sqrt(np.mean((a["f_contact"][w] - m["f_contact"][w]) ** 2))),
+            "df_max": float(np.abs(a["f_contact"][w] - m["f_contact"][w]).max()),
+            "f_mj_min": float(m["f_contact"][w].min()), "f_mj_max": float(m["f_contact"][w].max()),
             "cols": (sc["platform.velocity"] * sc["duration"] + 2 * surf.margin(sp)) / dx,
             "scales": {k: (summ["analytic"][k], summ["mujoco"][k]) for k in summ.get("analytic", {})
                        if k.endswith("scale_realized")}}
@@ -150,8 +153,22 @@ def size():
                                               contact__hfield_resolution=dx)), flush=True)
 
 
+def force():
+    """The contact force at the hfield's vertices: each is a slope step of up to dx max|h''|, which the
+    stiff contact (solref = 2 dt) turns into a force spike; a softer solref low-passes it (and sinks more)."""
+    print("| case | offset | ripple | max df (N) | rms df (N) | f_mj min / max (N) |\n|---|---|---|---|---|---|")
+    for dx in (100e-6, 50e-6, 25e-6):
+        for tc in (None, 1e-3):
+            over = {"duration": 3.6, "surface.wavelength": 5e-3, "contact.hfield_resolution": dx}
+            if tc:
+                over["contact.solref_timeconst"] = tc
+            r = pair(**{k.replace(".", "__"): v for k, v in over.items()})
+            print(f"| dx {dx * 1e6:g} um, solref {tc or '2 dt'} | {r['offset'] * 1e6:.3f} | {r['ripple'] * 1e6:.3f} | "
+                  f"{r['df_max']:.3f} | {r['df_rms']:.4f} | {r['f_mj_min']:.3f} / {r['f_mj_max']:.3f} |", flush=True)
+
+
 if __name__ == "__main__":
     which = sys.argv[1] if len(sys.argv) > 1 else "all"
-    for name in (("paper", "resolution", "wavelength", "height", "size") if which == "all" else (which,)):
+    for name in (("paper", "resolution", "wavelength", "height", "size", "force") if which == "all" else (which,)):
         print(f"\n## {name}\n", flush=True)
         globals()[name]()
