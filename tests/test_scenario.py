@@ -87,7 +87,14 @@ def test_defaults_filled(minimal):
     sc = load_scenario(minimal)
     assert set(sc.flat) == set(schema.KEY_BY_PATH)
     assert list(sc.flat) == [k.path for k in schema.KEYS]
-    assert all(v is not None for v in sc.flat.values())
+    # Every key is filled, except the optional ones (no default, no auto: spec section 8's kind-specific
+    # keys this sinusoid does not use), which resolve to None; and the file's SHA-256, None without a file.
+    optional = {k.path for k in schema.KEYS if k.default is None and not k.required and not k.auto}
+    optional.add("surface.file_sha256")
+    unused = {"surface.rms_height", "surface.hurst", "surface.short_cutoff", "surface.long_cutoff",
+              "surface.file", "surface.file_sha256"}
+    assert optional == unused | {"surface.amplitude", "surface.wavelength"}  # these two: given here
+    assert all((v is None) == (p in unused) for p, v in sc.flat.items())
     assert sc["control_period"] == 35e-6
     assert sc["observer.dob_cutoff"] == 300.0
     assert sc["controller.sbc_inverse"] == "exact"

@@ -243,7 +243,11 @@ def test_sinusoid_and_sine_default_to_phase_zero():
     assert surface.height(sp, 1e-3) == 2e-4 * math.sin(1.5)
 
 
-def test_keys_every_kind_requires():
+def test_keys_every_kind_requires(monkeypatch):
+    # sinusoid and flat require the amplitude; multisine (issue 11) does not, so no longer every kind
+    assert not surface.required_by_every_kind("surface.amplitude")
+    assert "surface.amplitude" not in surface.KINDS["multisine"].requires
+    monkeypatch.setattr(surface, "KINDS", {k: surface.KINDS[k] for k in ("sinusoid", "flat")})
     assert surface.required_by_every_kind("surface.amplitude")
     assert not surface.required_by_every_kind("surface.phase")
     assert not surface.required_by_every_kind("surface.no_such_key")

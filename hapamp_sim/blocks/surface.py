@@ -134,7 +134,8 @@ def harmonics(amplitudes, wavelengths, phases, period: Optional[float] = None,
     """A HARMONICS surface from its terms (at least one).
 
     wavenumbers: 2 pi / lambda_i unless given. period: the characteristic spatial period; by
-    default the wavelength of the largest-amplitude term, NaN when every amplitude is 0. The margin
+    default the wavelength of the largest-amplitude term (on a tie the longest of their wavelengths),
+    NaN when every amplitude is 0. The margin
     is SURFACE_MARGIN or the longest wavelength if longer (a whole period of profile beyond each end).
     """
     amps = tuple(float(a) for a in amplitudes)
@@ -147,8 +148,8 @@ def harmonics(amplitudes, wavelengths, phases, period: Optional[float] = None,
     crest = abs(amps[0])
     for a in amps[1:]:
         crest += abs(a)
-    if period is None:
-        top = max(range(len(amps)), key=lambda i: abs(amps[i]))
+    if period is None:  # the dominant term: the largest amplitude, on a tie the longest wavelength
+        top = max(range(len(amps)), key=lambda i: (abs(amps[i]), lams[i]))
         period = lams[top] if amps[top] != 0.0 else math.nan
     return Surface(kind=HARMONICS, amplitudes=amps, wavelengths=lams, wavenumbers=ks, phases=phis, table=(),
                    tab_u0=0.0, tab_du=0.0, tab_period=0.0, crest=crest, trough=-crest, period=period,
@@ -243,14 +244,15 @@ def make_params(d: Mapping) -> SurfaceParams:
 
 
 def _nested(f: Mapping) -> Dict[str, Any]:
-    """A flat {dotted: value} mapping as the nested dict the lowerings read."""
+    """A flat {dotted: value} mapping as the nested dict the lowerings read (nested at every dot:
+    surface.roughness.seed is d["surface"]["roughness"]["seed"], as Scenario.data)."""
     out: Dict[str, Any] = {}
     for path, v in f.items():
-        if "." in path:
-            section, leaf = path.split(".", 1)
-            out.setdefault(section, {})[leaf] = v
-        else:
-            out[path] = v
+        *parents, leaf = path.split(".")
+        node = out
+        for part in parents:
+            node = node.setdefault(part, {})
+        node[leaf] = v
     return out
 
 
@@ -357,6 +359,14 @@ def _lowered(f: Mapping) -> Surface:
     return params(_nested(f))
 
 
+def _term_key(f: Mapping, leaf: str, i: Optional[int] = None) -> str:
+    """The dotted key of term i's `leaf` (amplitude, wavelength, phase) for an error message: surface.<leaf>,
+    or for a multisine surface.components[i].<leaf> (surface.components when no one term is to blame)."""
+    if f.get("surface.kind") == "multisine":
+        return "surface.components" if i is None else f"surface.components[{i}].{leaf}"
+    return f"surface.{leaf}"
+
+
 def check_extent(f: Mapping, err: Callable[[str, str], Exception], max_columns: float) -> None:
     """The mujoco route's hfield sample count over the travel plus the margins (flat values f)."""
     if f["contact.model"] != "mujoco":
@@ -369,8 +379,9 @@ def check_extent(f: Mapping, err: Callable[[str, str], Exception], max_columns: 
     if cols > max_columns * (1.0 + 1e-9):  # span / resolution exactly at the limit rounds either way
         if pad > SURFACE_MARGIN and 2.0 * pad > travel:
             # the wavelength of profile shown beyond each end alone needs too many samples
-            raise err("surface.wavelength",
-                      f"{f['surface.wavelength']!r} m: the hfield shows a wavelength beyond each end of "
+            i = max(range(len(sp.wavelengths)), key=lambda j: sp.wavelengths[j])
+            raise err(_term_key(f, "wavelength", i),
+                      f"{sp.wavelengths[i]!r} m: the hfield shows a wavelength beyond each end of "
                       f"the travel, {span:.6g} m in all, {cols:.6g} samples at contact.hfield_resolution = "
                       f"{f['contact.hfield_resolution']!r} m; the limit is {max_columns:.0e}")
         raise err("contact.hfield_resolution",
@@ -399,14 +410,14 @@ def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
             amp, k, lam = sp.amplitudes[0], sp.wavenumbers[0], sp.wavelengths[0]
             if not radius * amp * k * k < 1.0:  # NaN (0 * inf of an underflowed product) is refused too
                 lam_min = 2.0 * math.pi * math.sqrt(radius * amp)
-                raise err("surface.wavelength",
+                raise err(_term_key(f, "wavelength", 0),
                           f"the tip (radius {radius:g} m) cannot follow the troughs: tip_radius * amplitude * "
                           f"(2 pi / wavelength)^2 = {radius * amp * k * k:.4g} >= 1; the minimum wavelength for "
                           f"this tip and amplitude is {lam_min:.4g} m (got {lam!r})")
         else:
             curv = curvature_bound(sp)
             if not radius * curv < 1.0:
-                raise err("surface.wavelength",
+                raise err(_term_key(f, "wavelength"),
                           f"the tip (radius {radius:g} m) may not follow the troughs: tip_radius * sum of "
                           f"amplitude * wavenumber^2 over the components = {radius * curv:.4g} >= 1")
     start = f["platform.start_time"]
@@ -439,14 +450,16 @@ def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     if textured and not sp.crest <= f["replica.arm_radius"]:
         # The tip swings on a circle of radius arm_radius: it cannot reach a relief taller than that
         # (and 2 amplitude, MuJoCo's hfield elevation range, must be finite).
-        raise err("surface.amplitude", f"{f['surface.amplitude']!r} m is more than the arm can reach "
-                                       f"(replica.arm_radius = {f['replica.arm_radius']!r} m)")
+        what = (f"{f['surface.amplitude']!r} m" if f.get("surface.kind") != "multisine" else
+                f"the sum of the components' amplitudes, {sp.crest!r} m,")
+        raise err(_term_key(f, "amplitude"), f"{what} is more than the arm can reach "
+                                             f"(replica.arm_radius = {f['replica.arm_radius']!r} m)")
     # The kernel evaluates sin(2 pi / wavelength * u + phase) for |u| up to MuJoCo's mjMAXVAL = 1e10
     # (it resets a larger position): sin of an infinite argument is an error (reference) or NaN (compiled).
     for i in range(len(sp.amplitudes)):
         arg = sp.wavenumbers[i] * MJ_MAXVAL + abs(sp.phases[i])
         if not math.isfinite(arg):
-            raise err("surface.wavelength" if not math.isfinite(sp.wavenumbers[i] * MJ_MAXVAL) else "surface.phase",
+            raise err(_term_key(f, "wavelength" if not math.isfinite(sp.wavenumbers[i] * MJ_MAXVAL) else "phase", i),
                       f"the profile's argument 2 pi / wavelength * u + phase overflows for |u| up to 1e10 m "
                       f"(wavelength = {sp.wavelengths[i]!r} m, phase = {sp.phases[i]!r} rad)")
 
@@ -467,3 +480,20 @@ def _flat(d):
     s = d["surface"]
     sp = harmonics([0.0], [s["wavelength"]], [s.get("phase", 0.0)])
     return sp._replace(period=math.nan)
+
+
+@kind("multisine", requires=("surface.components",),
+      doc="sum over surface.components of A_i sin(2 pi u / lambda_i + phase_i)")
+def _multisine(d):
+    # harmonics(): its period is the dominant component's wavelength (largest amplitude, on a tie the
+    # longest wavelength), NaN when every amplitude is 0; one component is the sinusoid's kernel data.
+    comps = d["surface"]["components"]
+    return harmonics([c["amplitude"] for c in comps], [c["wavelength"] for c in comps],
+                     [c.get("phase", 0.0) for c in comps])
+
+
+def check_multisine(f: Mapping, err: Callable[[str, str], Exception]) -> None:
+    """A multisine has at least one component (flat scenario values f; before anything lowers it)."""
+    if f["surface.kind"] == "multisine" and not f.get("surface.components"):
+        raise err("surface.components", "a multisine needs at least one component "
+                                        "[{amplitude: m, wavelength: m, phase: rad}, ...]")

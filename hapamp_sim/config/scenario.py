@@ -21,11 +21,16 @@ Public API::
 """
 from __future__ import annotations
 
+import hashlib
+import json
 import math
+import os
+import re
+import stat
 from dataclasses import dataclass, field
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Callable, Dict, Iterable, Mapping, Optional, Tuple, Union
+from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Tuple, Union
 
 import yaml
 
@@ -35,8 +40,8 @@ from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
 # parse_overrides are also this module's public API (__all__).
-from .yamlio import (Flat, Overrides, YamlDumper, YamlLoader, check_bounds, coerce, describe_value, did_you_mean,
-                     flatten_obj, parse_overrides, read_file, yaml_load)
+from .yamlio import (Flat, FrozenMap, Overrides, YamlDumper, YamlLoader, check_bounds, coerce, describe_value,
+                     did_you_mean, flatten_obj, keyed, parse_overrides, read_file, yaml_load)
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
 
@@ -59,9 +64,78 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
                                               * f["replica.com_distance"] / f["replica.arm_radius"]),
     # MuJoCo contact must be stiff at the step's time scale (default 0.02 s sinks the tip ~0.1 mm).
     "contact.solref_timeconst": lambda f: 2.0 * f["timestep"],
+    # A random surface and the roughness overlay draw from the scenario's seed unless given their own.
+    "surface.seed": lambda f: f["seed"],
+    "surface.roughness.seed": lambda f: f["seed"],
+    # From the file's bytes, in _resolve (its errors name surface.file); None without a file.
+    "surface.file_sha256": lambda f: None,
 }
 
-AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required)
+AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required and k.auto)
+
+#: Bytes of a surface.file read for its SHA-256 (and by the profile kind): a profilometer trace of
+#: 10^6 points is ~40 MB of CSV.
+MAX_SURFACE_FILE_BYTES = 64 << 20
+
+
+def _abs_file(path: str, source: Optional[str]) -> str:
+    """surface.file as an absolute path: relative to the scenario file's directory (the current
+    directory for a scenario with no file)."""
+    p = os.path.expanduser(path)
+    if not os.path.isabs(p):
+        p = os.path.join(os.path.dirname(os.path.abspath(source)) if source else os.getcwd(), p)
+    return os.path.normpath(os.path.abspath(p))
+
+
+def _file_sha256(path: str, err: Callable[[str, str], ScenarioError]) -> str:
+    """SHA-256 (hex) of a surface file, read once up to MAX_SURFACE_FILE_BYTES; err naming surface.file."""
+    try:
+        st = os.stat(path)
+        if stat.S_ISDIR(st.st_mode):
+            raise err("surface.file", f"{path}: is a directory, not a profile file")
+        if not stat.S_ISREG(st.st_mode):
+            raise err("surface.file", f"{path}: not a regular file (a device, pipe or socket)")
+        if st.st_size > MAX_SURFACE_FILE_BYTES:
+            raise err("surface.file", f"{path}: {st.st_size} bytes is too large for a profile file (at most "
+                                      f"{MAX_SURFACE_FILE_BYTES >> 20} MiB)")
+        return _sha256_cached(path, st.st_size, st.st_mtime_ns, st.st_ino)
+    except FileNotFoundError:
+        raise err("surface.file", f"{path}: no such file") from None
+    except ScenarioError:
+        raise
+    except _TooLarge:
+        raise err("surface.file", f"{path}: too large for a profile file (at most "
+                                  f"{MAX_SURFACE_FILE_BYTES >> 20} MiB)") from None
+    except (OSError, ValueError) as e:
+        raise err("surface.file", f"{path}: cannot read: {getattr(e, 'strerror', None) or e}") from None
+
+
+class _TooLarge(Exception):
+    pass
+
+
+_SHA_CACHE: Dict[Tuple, str] = {}
+
+
+def _sha256_cached(path: str, size: int, mtime_ns: int, ino: int) -> str:
+    """The file's SHA-256, once per (path, size, mtime, inode): sweeps and with_overrides resolve it often."""
+    key = (path, size, mtime_ns, ino)
+    if key not in _SHA_CACHE:
+        h = hashlib.sha256()
+        n = 0
+        with open(path, "rb") as fh:
+            while True:
+                block = fh.read(1 << 20)
+                if not block:
+                    break
+                n += len(block)
+                if n > MAX_SURFACE_FILE_BYTES:  # the file grew since stat
+                    raise _TooLarge()
+                h.update(block)
+        if len(_SHA_CACHE) > 256:
+            _SHA_CACHE.clear()
+        _SHA_CACHE[key] = h.hexdigest()
+    return _SHA_CACHE[key]
 
 
 # ---------------------------------------------------------------------------
@@ -223,6 +297,7 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
 
 def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
     """Raise err(key, message) for the first combination of values that cannot run."""
+    surface.check_multisine(f, err)  # before anything lowers the surface: at least one component
     dt = f["control_period"]
     h = f["timestep"]
     ratio = dt / h
@@ -313,8 +388,10 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Tuple[Di
             if key.type in ("float", "int"):
                 check_bounds(key, v)
         except ValueError as e:
-            raise ScenarioError(file, path, str(e) + (f" ({where})" if where else "")) from None
+            raise ScenarioError(file, keyed(path, e), str(e) + (f" ({where})" if where else "")) from None
         given[path] = v
+    if "surface.file" in given:  # relative to the scenario file; recorded absolute (idempotent)
+        given["surface.file"] = _abs_file(given["surface.file"], file)
 
     missing = [k.path for k in KEYS if k.required and k.path not in given]
     if missing:
@@ -331,27 +408,48 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Tuple[Di
             values[k.path] = given[k.path]
         elif k.default is not None:
             values[k.path] = k.default
+        elif not k.auto:
+            values[k.path] = None  # an optional key, absent
     for path in AUTO_KEYS:
         if path not in values:
             if path not in _AUTO:
                 raise AssertionError(f"schema key {path} has an auto default that scenario.py cannot derive")
-            values[path] = float(_AUTO[path](values))
+            v = _AUTO[path](values)
+            values[path] = float(v) if KEY_BY_PATH[path].type == "float" else v
     values = {k.path: values[k.path] for k in KEYS}  # schema order
 
-    _cross_checks(values, lambda key, msg: ScenarioError(file, key, msg))
+    def err(key, msg):
+        return ScenarioError(file, key, msg)
+
+    sha = "surface.file_sha256"
+    if values["surface.file"] is not None:
+        digest = _file_sha256(values["surface.file"], err)
+        if sha in given and given[sha].lower() != digest:
+            raise err(sha, f"the scenario records {given[sha][:80]!r}, but surface.file ({values['surface.file']}) "
+                           f"has SHA-256 {digest}: the file is not the one recorded (set it to null to accept "
+                           "the file as it is)")
+        values[sha] = digest
+    elif sha in given:
+        raise err(sha, "given without surface.file (it records the profile file's SHA-256)")
+
+    _cross_checks(values, err)
     return values, given
 
 
 def _nest(flat: Mapping[str, Any]) -> Dict[str, Any]:
-    """{dotted: v} -> nested dict, top-level keys first, then sections in schema order."""
+    """{dotted: v} -> nested dict at every dot (surface.roughness.seed is d["surface"]["roughness"]["seed"]),
+    top-level keys first, then sections in schema order."""
     out: Dict[str, Any] = {}
     for path, v in flat.items():
         if "." not in path:
             out[path] = v
     for path, v in flat.items():
         if "." in path:
-            section, leaf = path.split(".", 1)
-            out.setdefault(section, {})[leaf] = v
+            *parents, leaf = path.split(".")
+            node = out
+            for part in parents:
+                node = node.setdefault(part, {})
+            node[leaf] = v
     return out
 
 
@@ -414,7 +512,10 @@ class Scenario:
         if key in self._values:
             return self._values[key]
         if key in SECTIONS:
-            return _nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})[key]
+            node = _nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})
+            for part in key.split("."):
+                node = node[part]
+            return node
         raise KeyError(f"{key!r} is not a scenario key{did_you_mean(key)}")
 
     def get(self, key: str, default: Any = None) -> Any:
@@ -462,31 +563,51 @@ class Scenario:
         """
         lines = ["# hapamp-sim scenario, fully resolved: every default and derived (auto) value is written out.",
                  "# Units are SI (see scenarios/README.md)."]
-        top = [p for p in self._values if "." not in p]
-        sections: Dict[str, list] = {}
-        for p in self._values:
-            if "." in p:
-                sections.setdefault(p.split(".", 1)[0], []).append(p)
         width = max(len(p.rsplit(".", 1)[-1]) for p in self._values) + 2
 
-        def line(indent: str, path: str) -> str:
+        def line(indent: str, path: str) -> List[str]:
             key = KEY_BY_PATH[path]
             leaf = path.rsplit(".", 1)[-1]
-            text = f"{indent}{(leaf + ':').ljust(width)} {_scalar(self._values[path])}"
+            value = self._values[path]
             notes = [key.unit] if key.unit else []
             if path in self._derived:
                 notes.append(f"auto: {key.auto}")
-            return f"{text}  # {'; '.join(notes)}" if notes else text
+            comment = f"  # {'; '.join(notes)}" if notes else ""
+            if key.type == "list":  # one flow mapping per item, every field written
+                if not value:
+                    return [f"{indent}{(leaf + ':').ljust(width)} []{comment}"]
+                return [f"{indent}{leaf}:{comment}"] + [f"{indent}  - {_flow_item(item)}" for item in value]
+            return [f"{indent}{(leaf + ':').ljust(width)} {_scalar(value)}{comment}"]
 
-        lines += [line("", p) for p in top]
-        for section, paths in sections.items():
-            lines.append(f"{section}:")
-            lines += [line("  ", p) for p in paths]
+        def emit(node: Mapping[str, Any], indent: str) -> None:
+            for name, sub in node.items():
+                if isinstance(sub, dict):  # a section or a sub-section (surface.roughness)
+                    lines.append(f"{indent}{name}:")
+                    emit(sub, indent + "  ")
+                else:
+                    lines.extend(line(indent, sub))
+
+        emit(_nest({p: p for p in self._values}), "")
         return "\n".join(lines) + "\n"
 
 
 def _unpickle(values, given, source, derived) -> Scenario:
     return Scenario(MappingProxyType(values), MappingProxyType(given), source, frozenset(derived))
+
+
+_PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_.-]*")
+
+
+def _flow_item(item: Mapping[str, Any]) -> str:
+    """One item of a list key as a YAML flow mapping on one line ({amplitude: 1e-05, wavelength: 0.005})."""
+    parts = []
+    for k, v in item.items():
+        if isinstance(v, str) and not _PLAIN.fullmatch(v):  # quoted: flow context reserves , [ ] { } :
+            text = json.dumps(v)  # a JSON string is a YAML double-quoted scalar
+        else:
+            text = _scalar(v)
+        parts.append(f"{k}: {text}")
+    return "{" + ", ".join(parts) + "}"
 
 
 def _scalar(value: Any) -> str:

@@ -9,6 +9,19 @@ it; every other key has a default that is written out in the resolved
 `scenario.yaml`. A default of `None` with `auto` text means "derived at
 resolution time" (for example, the RFOB's gravity model, which defaults to
 the nominal arm's), and the derived number is what the resolved scenario stores.
+A default of `None` without `auto` text marks an optional key: absent, it resolves
+to None (null in the resolved scenario.yaml); a surface kind that needs it lists it
+in its `requires` (blocks/surface.py).
+
+Two types hold more than a scalar:
+- ``list``: a list of mappings whose fields are the Keys in `items` (each validated
+  like a key; errors name ``surface.components[1].wavelength``), at most `max_items`
+  long; it resolves to a tuple of read-only mappings (`yamlio.FrozenMap`), every
+  field filled, so a Scenario stays hashable;
+- ``file``: a path, written relative to the scenario file; it resolves to an
+  absolute path (config/scenario.py).
+A dotted key of three levels (``surface.roughness.rms_height``) is a key of the
+sub-section ``surface.roughness`` (listed in SECTIONS).
 """
 from __future__ import annotations
 
@@ -28,15 +41,18 @@ class Key:
     """One scenario key.
 
     path: dotted key, e.g. ``controller.kp``.
-    type: one of ``str``, ``float``, ``int``, ``bool``, ``choice``.
+    type: one of ``str``, ``float``, ``int``, ``bool``, ``choice``, ``list``, ``file``.
     default: default value (ignored when required); None with ``auto`` set
         means derived at resolution time.
     unit: SI unit text ("" when dimensionless).
     doc: one-line description.
     required: the file must give it.
     choices: allowed values for ``choice``.
-    gt, ge, le: numeric bounds (exclusive lower, inclusive lower, inclusive upper).
-    auto: how a ``None`` default is derived (text for the docs).
+    gt, ge, lt, le: numeric bounds (exclusive lower, inclusive lower, exclusive upper, inclusive upper).
+    auto: how a ``None`` default is derived (text for the docs); a ``None`` default
+        without it: optional, None when absent.
+    items: the fields of each item of a ``list`` key (Keys whose path is the field name).
+    max_items: the most items a ``list`` key takes.
     """
 
     path: str
@@ -50,6 +66,13 @@ class Key:
     ge: Optional[float] = None
     le: Optional[float] = None
     auto: str = ""
+    lt: Optional[float] = None
+    items: Tuple["Key", ...] = ()
+    max_items: int = 0
+
+
+#: The most items a list-valued key takes (surface.components, surface.defects).
+MAX_ITEMS = 1000
 
 
 def _k(path, type_, default, unit, doc, **kw):
@@ -146,12 +169,53 @@ KEYS: Tuple[Key, ...] = (
     # kinds, and which keys they require, from the surface's registry (blocks/surface.py)
     _k("surface.kind", "choice", None, "", " or ".join(_surface.KIND_NAMES), required=True,
        choices=_surface.KIND_NAMES),
-    _k("surface.amplitude", "float", None, "m", "A, half of peak-to-peak",
+    _k("surface.amplitude", "float", None, "m", "A, half of peak-to-peak (sinusoid, flat, grating)",
        required=_surface.required_by_every_kind("surface.amplitude"), ge=0.0),
-    _k("surface.wavelength", "float", None, "m", "spatial period lambda",
+    _k("surface.wavelength", "float", None, "m", "spatial period lambda (sinusoid, flat, grating)",
        required=_surface.required_by_every_kind("surface.wavelength"), gt=0.0),
-    _k("surface.phase", "float", 0.0, "rad", "phase of the profile under the tip at t = 0"),
+    _k("surface.phase", "float", 0.0, "rad", "phase of the profile under the tip at t = 0 (sinusoid, flat, grating)"),
     _k("surface.width", "float", 0.02, "m", "extent across the travel direction (rendering, hfield)", gt=0.0),
+    _k("surface.components", "list", (), "", "multisine: its terms A sin(2 pi u / lambda + phase), "
+       "[{amplitude, wavelength, phase}, ...]", max_items=MAX_ITEMS, items=(
+           _k("amplitude", "float", None, "m", "A of the term", required=True, ge=0.0),
+           _k("wavelength", "float", None, "m", "lambda of the term", required=True, gt=0.0),
+           _k("phase", "float", 0.0, "rad", "phase of the term under the tip at t = 0"))),
+    _k("surface.shape", "choice", "square", "", "grating: the profile of one period (sawtooth: rising slowly, "
+       "falling at once, in the travel direction)", choices=("square", "triangle", "sawtooth")),
+    _k("surface.duty", "float", 0.5, "", "grating (square): fraction of a period that is raised", gt=0.0, lt=1.0),
+    _k("surface.edge_radius", "float", 0.0, "m", "grating: rounding radius of its corners (0: sharp)", ge=0.0),
+    _k("surface.rms_height", "float", None, "m", "random: rms of the generated profile over its whole band",
+       ge=0.0),
+    _k("surface.hurst", "float", None, "", "random: Hurst exponent H, 1-D PSD ~ q^-(1+2H) between the cutoffs",
+       gt=0.0, le=1.0),
+    _k("surface.short_cutoff", "float", None, "m", "random: shortest wavelength of the band", gt=0.0),
+    _k("surface.long_cutoff", "float", None, "m", "random: longest wavelength of the band", gt=0.0),
+    _k("surface.length", "float", 0.2, "m", "random: length generated; the profile repeats beyond it", gt=0.0),
+    _k("surface.seed", "int", None, "", "random: seed of the generated profile", ge=0, auto="seed"),
+    _k("surface.file", "file", None, "", "profile: CSV with header x_m,z_m, or .npy of shape (N, 2), in metres; "
+       "relative to the scenario file (resolved: the absolute path)"),
+    _k("surface.file_sha256", "str", None, "", "SHA-256 of surface.file (given: checked against the file)",
+       auto="SHA-256 of surface.file's bytes (null without a file)"),
+    _k("surface.periodic", "bool", False, "", "profile: repeat the file's profile (otherwise the run must fit "
+       "in it)"),
+    _k("surface.roughness.rms_height", "float", 0.0, "m", "roughness overlaid on any kind: rms height "
+       "(0: none)", ge=0.0),
+    _k("surface.roughness.hurst", "float", 0.8, "", "roughness: Hurst exponent H", gt=0.0, le=1.0),
+    _k("surface.roughness.short_cutoff", "float", 1e-4, "m", "roughness: shortest wavelength of the band",
+       gt=0.0),
+    _k("surface.roughness.long_cutoff", "float", 1e-2, "m", "roughness: longest wavelength of the band", gt=0.0),
+    _k("surface.roughness.length", "float", 0.2, "m", "roughness: length generated; it repeats beyond it",
+       gt=0.0),
+    _k("surface.roughness.seed", "int", None, "", "roughness: seed of its profile", ge=0, auto="seed"),
+    _k("surface.defects", "list", (), "", "defects overlaid on any kind, [{kind, position, width, height}, ...] "
+       "(bump / pit: raised cosine; scratch: V-groove; step: half-cosine rise)", max_items=MAX_ITEMS, items=(
+           _k("kind", "choice", None, "", "the defect's shape", required=True,
+              choices=("bump", "pit", "step", "scratch")),
+           _k("position", "float", None, "m", "its centre (step: its start) along the travel from the point "
+              "under the tip at t = 0", required=True),
+           _k("width", "float", None, "m", "its full width (step: the length of its rise)", required=True,
+              gt=0.0),
+           _k("height", "float", None, "m", "its height (pit, scratch: depth)", required=True, gt=0.0))),
     # --- platform ----------------------------------------------------------
     _k("platform.velocity", "float", None, "m/s", "constant drag velocity v", required=True, gt=0.0),
     _k("platform.mass", "float", 2.0, "kg", "moving platform mass", gt=0.0),
@@ -187,7 +251,34 @@ KEYS: Tuple[Key, ...] = (
 
 KEY_BY_PATH = {k.path: k for k in KEYS}
 SECTIONS = ("controller", "observer", "master", "replica", "operator", "surface", "platform", "contact",
-            "physics", "analysis", "log")
+            "physics", "analysis", "log", "surface.roughness")  # sub-sections after the sections
+
+
+def _row(k: Key, path: str) -> str:
+    """One row of the key table."""
+    if k.required:
+        default = "**required**"
+    elif k.default is None and k.auto:
+        default = f"auto: {k.auto}"
+    elif k.default is None:
+        default = "none (optional)"
+    elif k.type == "list":
+        default = f"`[]` (at most {k.max_items} items)"
+    else:
+        default = f"`{k.default!r}`" if not isinstance(k.default, str) else (f"`{k.default}`" if k.default
+                                                                              else '""')
+    rng = []
+    if k.choices:
+        rng.append(" \\| ".join(k.choices))
+    if k.gt is not None:
+        rng.append(f"> {k.gt:g}")
+    if k.ge is not None:
+        rng.append(f">= {k.ge:g}")
+    if k.lt is not None:
+        rng.append(f"< {k.lt:g}")
+    if k.le is not None:
+        rng.append(f"<= {k.le:g}")
+    return f"| `{path}` | {k.type} | {k.unit or '-'} | {default} | {', '.join(rng) or '-'} | {k.doc} |"
 
 
 def markdown_table() -> str:
@@ -200,23 +291,9 @@ def markdown_table() -> str:
             current = section
             lines += ["", f"### {section}", "", "| key | type | unit | default | range | meaning |",
                       "| --- | --- | --- | --- | --- | --- |"]
-        if k.required:
-            default = "**required**"
-        elif k.default is None and k.auto:
-            default = f"auto: {k.auto}"
-        else:
-            default = f"`{k.default!r}`" if not isinstance(k.default, str) else (f"`{k.default}`" if k.default
-                                                                                  else '""')
-        rng = []
-        if k.choices:
-            rng.append(" \\| ".join(k.choices))
-        if k.gt is not None:
-            rng.append(f"> {k.gt:g}")
-        if k.ge is not None:
-            rng.append(f">= {k.ge:g}")
-        if k.le is not None:
-            rng.append(f"<= {k.le:g}")
-        lines.append(f"| `{k.path}` | {k.type} | {k.unit or '-'} | {default} | {', '.join(rng) or '-'} | {k.doc} |")
+        lines.append(_row(k, k.path))
+        for item in k.items:  # a list key's fields: surface.components[].amplitude
+            lines.append(_row(item, f"{k.path}[].{item.path}"))
     return "\n".join(lines) + "\n"
 
 

@@ -50,7 +50,7 @@ import yaml
 
 from ..errors import ScenarioError
 from .scenario import Scenario
-from .yamlio import (check_bounds, coerce, describe_value, did_you_mean, read_file, read_mapping_node,
+from .yamlio import (check_bounds, coerce, describe_value, did_you_mean, keyed, read_file, read_mapping_node,
                      yaml_problem)
 from .schema import KEY_BY_PATH, SECTIONS
 
@@ -193,7 +193,7 @@ def _check_value(file: str, label: str, path: str, value: Any) -> None:
         if key.type in ("float", "int"):
             check_bounds(key, v)
     except ValueError as e:
-        raise ScenarioError(file, label, str(e)) from None
+        raise ScenarioError(file, keyed(label, e), str(e)) from None
 
 
 def _flatten(file: str, label: str, obj: Any, out: Optional[Overrides] = None, prefix: str = "") -> Overrides:

@@ -8,7 +8,9 @@
 - read_mapping_node / read_file: a file whose top level is a mapping, flattened to
   {dotted key: (value, "line N")}, unknown and repeated keys refused (Flat, flatten_obj; did_you_mean hints);
 - parse_overrides: ``--set KEY=VALUE`` strings or a mapping, the same way;
-- coerce / check_bounds: a value converted to its schema key's type, and its gt/ge/le bounds;
+- coerce / check_bounds: a value converted to its schema key's type, and its gt/ge/lt/le bounds; a list
+  key's items each checked field by field (FieldError names the item and field: ``[1].wavelength``)
+  into a tuple of FrozenMap (read-only, hashable, picklable mappings);
 - describe_value: how a wrong value reads in an error message.
 
 Every problem is a ScenarioError(file, dotted key, message) (or ValueError(message) from coerce and
@@ -16,6 +18,7 @@ check_bounds, which the caller names). Light: PyYAML and the schema only.
 """
 from __future__ import annotations
 
+import collections.abc
 import difflib
 import math
 import numbers
@@ -440,9 +443,106 @@ def parse_overrides(overrides: Overrides, file: Optional[str] = None) -> Dict[st
 # Per-key checks
 # ---------------------------------------------------------------------------
 
+class FrozenMap(collections.abc.Mapping):
+    """A read-only, hashable, picklable mapping: one resolved item of a list-valued key."""
+
+    __slots__ = ("_d",)
+
+    def __init__(self, items: Any = ()):
+        self._d = dict(items)
+
+    def __getitem__(self, k):
+        return self._d[k]
+
+    def __iter__(self):
+        return iter(self._d)
+
+    def __len__(self):
+        return len(self._d)
+
+    def __hash__(self):
+        return hash(tuple(self._d.items()))
+
+    def __repr__(self):
+        return repr(self._d)
+
+    def __reduce__(self):
+        return (FrozenMap, (dict(self._d),))
+
+
+class FieldError(ValueError):
+    """A bad item of a list key: suffix names it after the key (``[1].wavelength``); str is the problem."""
+
+    def __init__(self, suffix: str, message: str):
+        super().__init__(message)
+        self.suffix = suffix
+
+
+def keyed(path: str, e: ValueError) -> str:
+    """The dotted key a coerce/check_bounds error names: the key, with the item and field of a FieldError."""
+    return path + getattr(e, "suffix", "")
+
+
+#: Characters of a surface.file path (the path of a file of a few MiB needs no more).
+MAX_PATH_CHARS = 4096
+
+
+def _coerce_items(key: Key, value: Any) -> tuple:
+    """A list key's value: a tuple of FrozenMap, each field checked and every default filled."""
+    fields = ", ".join(f.path for f in key.items)
+    if isinstance(value, Mapping):
+        raise ValueError(f"expected a list of mappings {{{fields}}}, got a mapping (write it as a list: "
+                         "[{...}, ...] or one '- {...}' line per item)")
+    if not isinstance(value, (list, tuple)):
+        raise ValueError(f"expected a list of mappings {{{fields}}}, got {describe_value(value)}")
+    if len(value) > key.max_items:
+        raise ValueError(f"{len(value)} items is too many (at most {key.max_items})")
+    names = {f.path: f for f in key.items}
+    out = []
+    for i, item in enumerate(value):
+        if not isinstance(item, Mapping):
+            raise FieldError(f"[{i}]", f"expected a mapping {{{fields}}}, got {describe_value(item)}")
+        for name in item:
+            if not isinstance(name, str):
+                raise FieldError(f"[{i}]", f"field names must be strings, got {describe_value(name)}")
+            if name not in names:
+                close = difflib.get_close_matches(name, tuple(names), n=1, cutoff=0.6)
+                hint = f" (did you mean '{close[0]}'?)" if close else f" (the fields are {fields})"
+                raise FieldError(f"[{i}].{name[:80]}", "unknown field" + hint)
+        row = {}
+        for name, field in names.items():
+            if name not in item:
+                if field.required:
+                    raise FieldError(f"[{i}].{name}", "required field missing")
+                row[name] = field.default
+                continue
+            v = item[name]
+            if v is None:
+                raise FieldError(f"[{i}].{name}", "no value given" + (" (required)" if field.required else
+                                 f" (delete it to use the default {field.default!r})"))
+            try:
+                v = coerce(field, v)
+                if field.type in ("float", "int"):
+                    check_bounds(field, v)
+            except ValueError as e:
+                raise FieldError(f"[{i}].{name}", str(e)) from None
+            row[name] = v
+        out.append(FrozenMap(row))
+    return tuple(out)
+
 def coerce(key: Key, value: Any) -> Any:
     """The value converted to the key's type, or ValueError(message)."""
     t = key.type
+    if t == "list":
+        return _coerce_items(key, value)
+    if t == "file":
+        if not isinstance(value, str):
+            raise ValueError(f"expected a path (a string), got {describe_value(value)} (quote it)")
+        if not value.strip():
+            raise ValueError("must not be empty")
+        if "\0" in value or len(value) > MAX_PATH_CHARS:
+            raise ValueError(f"not a usable path (a NUL character, or more than {MAX_PATH_CHARS} characters)")
+        return value
     if t == "str":
         if not isinstance(value, str):
             raise ValueError(f"expected a string, got {describe_value(value)} (quote it)")
@@ -504,10 +604,12 @@ def _digits(v: int) -> str:
 
 
 def check_bounds(key: Key, v: Any) -> None:
-    """ValueError if a number is outside the key's gt/ge/le bounds."""
+    """ValueError if a number is outside the key's gt/ge/lt/le bounds."""
     if key.gt is not None and not v > key.gt:
         raise ValueError(f"must be > {key.gt:g}, got {v!r}")
     if key.ge is not None and not v >= key.ge:
         raise ValueError(f"must be >= {key.ge:g}, got {v!r}")
+    if key.lt is not None and not v < key.lt:
+        raise ValueError(f"must be < {key.lt:g}, got {v!r}")
     if key.le is not None and not v <= key.le:
         raise ValueError(f"must be <= {key.le:g}, got {v!r}")
