@@ -41,7 +41,7 @@ from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
 # parse_overrides are also this module's public API (__all__).
 from .yamlio import (Flat, FrozenMap, Overrides, YamlDumper, YamlLoader, check_bounds, coerce, describe_value,
-                     did_you_mean, flatten_obj, keyed, parse_overrides, read_file, yaml_load)
+                     did_you_mean, flatten_obj, keyed, parse_overrides, read_file, split_indexed, yaml_load)
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
 
@@ -368,12 +368,35 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
 # Resolution
 # ---------------------------------------------------------------------------
 
+def _apply_item_fields(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Dict[str, Tuple[Any, str]]:
+    """Entries such as ``surface.defects[0].height`` (from --set or a sweep) written into their list's item
+    (the list as given, else its default), in order, after every whole-list value; the field is then checked
+    with the whole list."""
+    patches = [(p, vw) for p, vw in items.items() if p not in KEY_BY_PATH]
+    if not patches:
+        return items
+    out = {p: vw for p, vw in items.items() if p in KEY_BY_PATH}
+    for path, (value, where) in patches:
+        key, index, leaf = split_indexed(path)  # Flat admits no other unknown key
+        current, cwhere = out.get(key, (KEY_BY_PATH[key].default, ""))
+        if not isinstance(current, (list, tuple)) or not all(isinstance(it, Mapping) for it in current):
+            continue  # the whole value is wrong: its own check names it
+        if index >= len(current):
+            raise ScenarioError(file, path, f"no item {index}: {key} has {len(current)} item"
+                                            f"{'' if len(current) == 1 else 's'}" + (f" ({where})" if where else ""))
+        rows = [dict(it) for it in current]
+        rows[index][leaf] = value
+        out[key] = (rows, where or cwhere)
+    return out
+
+
 def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
     """Validate user entries and resolve every key.
 
     Returns (values, given): values holds every key in schema order; given holds
     the user's entries after type conversion (auto keys given as null are absent).
     """
+    items = _apply_item_fields(items, file)
     given: Dict[str, Any] = {}
     for path, (value, where) in items.items():
         key = KEY_BY_PATH[path]
@@ -511,6 +534,9 @@ class Scenario:
         """Dotted lookup: sc["controller.kp"]; a section name gives a copy of that section."""
         if key in self._values:
             return self._values[key]
+        parts = split_indexed(key)
+        if parts is not None and parts[1] < len(self._values[parts[0]]) and parts[2] in self._values[parts[0]][parts[1]]:
+            return self._values[parts[0]][parts[1]][parts[2]]  # surface.defects[0].height
         if key in SECTIONS:
             node = _nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})
             for part in key.split("."):

@@ -50,8 +50,8 @@ import yaml
 
 from ..errors import ScenarioError
 from .scenario import Scenario
-from .yamlio import (check_bounds, coerce, describe_value, did_you_mean, keyed, read_file, read_mapping_node,
-                     yaml_problem)
+from .yamlio import (check_bounds, coerce, describe_value, did_you_mean, item_field, keyed, read_file,
+                     read_mapping_node, split_indexed, yaml_problem)
 from .schema import KEY_BY_PATH, SECTIONS
 
 __all__ = ["Sweep", "Case", "load_sweep", "expand", "iter_cases", "case_id", "SWEEP_KEYS", "ID_LENGTH"]
@@ -181,8 +181,15 @@ def _check_no_repeats(file: str, loader, node, prefix: str, done: Optional[set] 
 
 
 def _check_value(file: str, label: str, path: str, value: Any) -> None:
-    """ScenarioError(file, label, ...) if value is wrong for key `path` on its own (type, range, choice)."""
-    key = KEY_BY_PATH[path]
+    """ScenarioError(file, label, ...) if value is wrong for key `path` on its own (type, range, choice);
+    path may name one field of one item of a list key (surface.defects[0].height)."""
+    key = KEY_BY_PATH[path] if path in KEY_BY_PATH else item_field(path)
+    if key is None:  # an item field that the list key's items do not have
+        import difflib
+        fields = [f.path for f in KEY_BY_PATH[split_indexed(path)[0]].items]
+        close = difflib.get_close_matches(split_indexed(path)[2], fields, n=1, cutoff=0.6)
+        raise ScenarioError(file, label, "unknown field" + (f" (did you mean '{close[0]}'?)" if close else
+                                                            f" (the fields are {', '.join(fields)})"))
     if value is None:
         if key.default is None and not key.required:
             return  # null for an auto key: derived
@@ -211,7 +218,7 @@ def _flatten(file: str, label: str, obj: Any, out: Optional[Overrides] = None, p
             raise ScenarioError(file, label, f"keys must be names, got {describe_value(k)}")
         path = f"{prefix}{k}"
         where = f"{label}.{path}"
-        if path in KEY_BY_PATH:
+        if path in KEY_BY_PATH or split_indexed(path) is not None:
             if path in out:
                 raise ScenarioError(file, where, "given twice (nested and dotted)")
             _check_value(file, where, path, v)
@@ -239,7 +246,7 @@ def _grid_axes(file: str, grid: Any, set_keys: Mapping[str, Any]) -> List[Tuple[
 
     def add(path: str, value: Any):
         where = f"grid.{path}"
-        if path in KEY_BY_PATH:
+        if path in KEY_BY_PATH or split_indexed(path) is not None:
             if not isinstance(value, list):
                 raise ScenarioError(file, where, f"expected a list of values, got {describe_value(value)}")
             if not value:

@@ -239,6 +239,25 @@ def describe_value(value: Any) -> str:
     return f"{value!r} ({type(value).__name__})"
 
 
+_INDEXED = re.compile(r"(?P<key>[A-Za-z_][A-Za-z0-9_.]*)\[(?P<index>[0-9]{1,6})\]\.(?P<field>[A-Za-z_][A-Za-z0-9_]*)")
+
+
+def split_indexed(path: str) -> Optional[Tuple[str, int, str]]:
+    """(list key, index, field) of an item-field key such as ``surface.defects[0].height``, else None."""
+    m = _INDEXED.fullmatch(path) if isinstance(path, str) else None
+    if m is None or m["key"] not in KEY_BY_PATH or KEY_BY_PATH[m["key"]].type != "list":
+        return None
+    return m["key"], int(m["index"]), m["field"]
+
+
+def item_field(path: str) -> Optional[Key]:
+    """The schema Key of an item-field key's field (``surface.defects[0].height``), else None."""
+    parts = split_indexed(path)
+    if parts is None:
+        return None
+    return next((f for f in KEY_BY_PATH[parts[0]].items if f.path == parts[2]), None)
+
+
 class Flat:
     """Accumulates dotted key -> (value, where), rejecting unknown and repeated keys."""
 
@@ -260,6 +279,8 @@ class Flat:
         """Route one entry: a leaf key, a section (recurse into children()), or unknown."""
         if path in KEY_BY_PATH:
             # A mapping where a value belongs is kept as {} so the type check reports it.
+            self.put(path, ({} if value is None else value) if is_mapping else value, where)
+        elif split_indexed(path) is not None:  # one field of one item of a list key, applied at resolution
             self.put(path, ({} if value is None else value) if is_mapping else value, where)
         elif path in SECTIONS:
             if value is None and not is_mapping:
@@ -304,7 +325,8 @@ def _flatten_yaml(flat: Flat, loader: YamlLoader, node: yaml.Node) -> None:
                 yield key, None, line, True, (lambda n=vnode, k=key: entries(n, f"{prefix}{k}."))
             else:
                 path = prefix + key
-                if path not in KEY_BY_PATH and path not in SECTIONS:  # before building a value nobody reads
+                if path not in KEY_BY_PATH and path not in SECTIONS and split_indexed(path) is None:
+                    # before building a value nobody reads
                     raise flat.err(path, "unknown key" + did_you_mean(path), line)
                 try:
                     value = loader.construct_object(vnode, deep=True)
