@@ -137,6 +137,10 @@ class Sweep:
 def _short(v: Any) -> str:
     if isinstance(v, float):
         return f"{v:.6g}"
+    if isinstance(v, (list, tuple)):  # a list key's value: [{amplitude: 0.0001, wavelength: 0.02, ...}]
+        return "[" + ", ".join(_short(x) for x in v) + "]"
+    if isinstance(v, Mapping):
+        return "{" + ", ".join(f"{k}: {_short(x)}" for k, x in v.items()) + "}"
     return str(v)
 
 
