@@ -214,9 +214,13 @@ _scenario_entry("surface_kind", "surface kind", "`surface.kind`", "surface_kind"
 
 
 @metric("surface_frequency_hz", label="surface frequency v / lambda", unit="Hz",
-        doc="v / wavelength, the frequency of the texture under the tip (null on a flat surface)",
+        doc="v / period, the frequency of the texture under the tip: the period is the wavelength of a sinusoid, "
+        "of a multisine's dominant component (largest amplitude, on a tie the longest wavelength), of a "
+        "grating; null for a surface without one (flat, random, profile)",
         claim="paper: 0.5 Hz (surface 1), 1 Hz (surface 2)", figure="Fig. 12", report=True, cli=True)
 def _surface_frequency(run):
+    # NaN (null in summary.json) when the lowered Surface's period is NaN; every periodic key below
+    # is taken at this frequency, or is NaN (null) with it (run.textured)
     return run.f_surf
 
 
