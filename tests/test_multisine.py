@@ -136,3 +136,14 @@ def test_flat_run_nulls_periodic_keys_and_records_the_file(tmp_path):
     assert recorded["surface.file"] == str(prof.resolve())
     assert recorded["surface.file_sha256"] == hashlib.sha256(prof.read_bytes()).hexdigest()
     assert recorded == sc
+
+
+def test_multisine_runs_on_the_mujoco_route():
+    """The hfield of a two-component multisine is built and run (the routes' agreement on the tip trajectory,
+    with its bound from the hfield sampling, is tests/test_mujoco_route.py's); every logged signal finite."""
+    sc = load_scenario(PAPER / "sbc_surface1.yaml", overrides=_short(
+        ["surface.kind=multisine", "contact.model=mujoco",
+         "surface.components=[{amplitude: 1e-4, wavelength: 5e-3}, {amplitude: 5e-5, wavelength: 2.5e-3}]"]))
+    sig, _ = api.simulate_scenario(sc)
+    assert all(np.isfinite(sig[name]).all() for name in sig.names)
+    assert math.isfinite(sig.meta["t_steady_start"])  # contact was made and the platform started

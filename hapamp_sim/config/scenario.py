@@ -40,7 +40,7 @@ from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
 # parse_overrides are also this module's public API (__all__).
-from .yamlio import (Flat, FrozenMap, Overrides, YamlDumper, YamlLoader, check_bounds, coerce, describe_value,
+from .yamlio import (Flat, Overrides, YamlDumper, YamlLoader, check_bounds, coerce, describe_value,
                      did_you_mean, flatten_obj, keyed, parse_overrides, read_file, split_indexed, yaml_load)
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
