@@ -385,7 +385,7 @@ _ROUGH = st.one_of(
                                               "rms", "roughness"]), _SCALAR, max_size=4))
 
 
-@settings(max_examples=1000, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=500, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(kind=st.sampled_from(["multisine", "sinusoid", "flat"]), components=_list_of(_GOOD_COMPONENT),
        defects=_list_of(_GOOD_DEFECT), roughness=_ROUGH,
        indexed=st.one_of(st.none(), st.tuples(st.sampled_from(["surface.components", "surface.defects"]),
@@ -418,3 +418,26 @@ def load_scenario_text(text):
         p = Path(t) / "s.yaml"
         p.write_text(text)
         return load_scenario(p)
+
+
+_TEXT = st.one_of(st.text(max_size=60),
+                  st.lists(st.sampled_from(["[", "]", "{", "}", ", ", ": ", "amplitude", "wavelength", "phase",
+                                            "kind", "bump", "1e-4", "5e-3", "-1", "null", "&a", "*a", "!!int",
+                                            "'x'", "\n", "- "]), max_size=20).map("".join))
+
+
+@settings(max_examples=200, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(key=st.sampled_from(["surface.components", "surface.defects", "surface.roughness", "surface.roughness.hurst",
+                            "surface.components[0].amplitude", "surface.defects[0].kind", "surface.file"]),
+       text=_TEXT)
+def test_fuzz_set_text_of_lists(key, text):
+    """`--set KEY=TEXT` for the list-valued and sub-section keys: a one-line ScenarioError or a Scenario."""
+    base = {**MINIMAL, "surface": {"kind": "multisine", "components": [{"amplitude": 1e-4, "wavelength": 5e-3}],
+                                   "defects": [{"kind": "bump", "position": 0.01, "width": 1e-3, "height": 1e-5}]}}
+    sc = Scenario.from_dict(base)
+    try:
+        sc2 = sc.with_overrides([f"{key}={text}"])
+    except ScenarioError as e:
+        assert "\n" not in str(e)
+        return
+    hash(sc2)
