@@ -308,6 +308,9 @@ def test_file_errors(tmp_path, monkeypatch):
         Scenario.from_dict({**base, "surface.file": "/dev/zero"})
     with pytest.raises(ScenarioError, match=r"surface\.file: must not be empty"):
         Scenario.from_dict({**base, "surface.file": " "})
+    with pytest.raises(ScenarioError, match=r"surface\.file: not a usable path \(a control character") as e:
+        Scenario.from_dict({**base, "surface.file": "a\nb.csv"})  # found by the fuzz: a two-line message
+    assert "\n" not in str(e.value)
 
 
 # --------------------------------------------------------------------------- --set and sweeps of lists

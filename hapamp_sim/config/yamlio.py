@@ -562,8 +562,9 @@ def coerce(key: Key, value: Any) -> Any:
             raise ValueError(f"expected a path (a string), got {describe_value(value)} (quote it)")
         if not value.strip():
             raise ValueError("must not be empty")
-        if "\0" in value or len(value) > MAX_PATH_CHARS:
-            raise ValueError(f"not a usable path (a NUL character, or more than {MAX_PATH_CHARS} characters)")
+        if any(ord(c) < 32 or ord(c) == 127 for c in value) or len(value) > MAX_PATH_CHARS:
+            # a control character (NUL, a newline) would also break the one-line error messages naming it
+            raise ValueError(f"not a usable path (a control character, or more than {MAX_PATH_CHARS} characters)")
         return value
     if t == "str":
         if not isinstance(value, str):
