@@ -8,6 +8,9 @@
     hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run] [--replace]
     hapamp render SCENARIO.yaml --out FILE.png|.mp4|.gif [--time T | --start T0 --stop T1] [--set K=V ...]
     hapamp view SCENARIO.yaml [--set K=V ...]
+    hapamp linear SCENARIO.yaml [--set K=V ...] [--out DIR]
+    hapamp stability SCENARIO.yaml --grid KEY=START:STOP:N --grid KEY=[log:]START:STOP:N [--metric M]
+                     [--check N] --out DIR
 
 Exit status: 0 ok; 2 bad input (scenario, arguments, paths), one line on
 stderr naming the file, the dotted key and what is wrong; 1 a run that failed
@@ -240,6 +243,93 @@ def _cmd_view(args) -> int:
     return 0
 
 
+def _cmd_linear(args) -> int:
+    """`hapamp linear`: the linearised loop's folder (hapamp_sim.linear.outputs), as `run` writes its own."""
+    from .results.runfolder import RunFolderError, Staging
+
+    sc = _load(args)
+    lin_out = importlib.import_module("hapamp_sim.linear.outputs")
+    out = Path(os.path.abspath(args.out)) if args.out else _default_out(f"{_safe_name(sc.name)}-linear")
+    try:
+        state = importlib.import_module("hapamp_sim.results.runfolder").classify(out, lin_out.LINEAR)
+    except RunFolderError as e:
+        raise _UsageError(str(e)) from None
+    staging = None
+    try:
+        try:
+            staging = Staging(out)
+        except RunFolderError as e:
+            raise _UsageError(str(e)) from None
+        try:
+            if state == "empty":
+                out.rmdir()
+            out_dir, doc = lin_out.write_linear(out, sc, overwrite=(state == "run"))
+        except FileExistsError as e:
+            raise _UsageError(str(e)) from None
+        finally:
+            if state == "empty" and not out.exists():
+                out.mkdir()
+    finally:
+        if staging is not None:
+            staging.release()
+    print(f"wrote {out_dir}")
+    for line in lin_out.summary_lines(doc):
+        print(line)
+    return 0
+
+
+def _cmd_stability(args) -> int:
+    """`hapamp stability`: a metric of the linear loop over a 2-D grid (hapamp_sim.linear.stability)."""
+    from .results.runfolder import RunFolderError, Staging
+
+    stab = importlib.import_module("hapamp_sim.linear.stability")
+    try:
+        axes = [stab.parse_grid(g) for g in args.grid]
+        stab.check_grids(axes)
+        if args.check < 0:
+            raise stab.GridError(f"--check: N must be >= 0, got {args.check}")
+        if args.check_steps < 1:
+            raise stab.GridError(f"--check-steps: K must be >= 1, got {args.check_steps}")
+        if args.workers is not None and args.workers < 1:
+            raise stab.GridError(f"--workers: must be >= 1, got {args.workers}")
+    except stab.GridError as e:
+        raise _UsageError(str(e)) from None
+    sc = _load(args)
+    out = Path(os.path.abspath(args.out))
+    try:
+        state = importlib.import_module("hapamp_sim.results.runfolder").classify(out, stab.STABILITY)
+    except RunFolderError as e:
+        raise _UsageError(str(e)) from None
+    staging = None
+    try:
+        try:
+            staging = Staging(out)
+        except RunFolderError as e:
+            raise _UsageError(str(e)) from None
+        try:
+            if state == "empty":
+                out.rmdir()
+            out_dir, doc = stab.write_stability(out, sc, args.scenario, axes, metric=args.metric, check=args.check,
+                                                check_steps=args.check_steps, overrides=args.set,
+                                                overlays=args.overlay, workers=args.workers, engine=args.engine,
+                                                overwrite=(state == "run"))
+        except FileExistsError as e:
+            raise _UsageError(str(e)) from None
+        finally:
+            if state == "empty" and not out.exists():
+                out.mkdir()
+    finally:
+        if staging is not None:
+            staging.release()
+    print(f"wrote {out_dir}")
+    print(f"  points {doc['points']}, valid {doc['valid']}, predicted stable {doc['stable']}")
+    chk = doc.get("checks")
+    if chk:
+        print(f"  checks {chk['run']}: {chk['agree']} agree, {chk['disagree']} disagree, "
+              f"{chk['undecided']} undecided (stable side {chk['stable_side']}, unstable side {chk['unstable_side']})")
+    return 0
+
+
 # --- parser ----------------------------------------------------------------
 
 def _parser() -> argparse.ArgumentParser:
@@ -324,6 +414,30 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument("--engine", choices=ENGINES, default="auto",
                     help="closed loop, as for run")
     sp.set_defaults(func=_cmd_view)
+
+    sp = sub.add_parser("linear", help="the linearised closed loop: linear.json, linear.npz, a Bode figure")
+    scenario_args(sp)
+    sp.add_argument("--out", metavar="DIR", help="folder (default runs/<name>-linear-<YYYYmmdd-HHMMSS>); "
+                    "must be new, empty, or a complete hapamp linear folder (then replaced)")
+    sp.set_defaults(func=_cmd_linear)
+
+    sp = sub.add_parser("stability", help="a stability metric of the linear loop over a 2-D grid of keys")
+    scenario_args(sp)
+    sp.add_argument("--grid", action="append", default=[], metavar="KEY=START:STOP:N",
+                    help="an axis: KEY=START:STOP:N or KEY=log:START:STOP:N; KEY may be several keys joined by "
+                         "commas (set together); give two")
+    sp.add_argument("--metric", default="min_damping_ratio",
+                    choices=("min_damping_ratio", "spectral_radius", "slowest_decay_rate_per_s"),
+                    help="drawn in the map (all three are in stability.csv); default min_damping_ratio")
+    sp.add_argument("--check", type=int, default=0, metavar="N",
+                    help="simulate N points in all, half on each side of the predicted boundary (batch runner)")
+    sp.add_argument("--check-steps", type=int, default=1, metavar="K",
+                    help="the checks' distance from the boundary in grid steps (default 1: the nearest points)")
+    sp.add_argument("--workers", type=int, metavar="N", help="--check: local worker processes (default: cores)")
+    sp.add_argument("--engine", choices=ENGINES, default="auto", help="--check: closed loop, as for run")
+    sp.add_argument("--out", metavar="DIR", required=True,
+                    help="folder; must be new, empty, or a complete hapamp stability folder (then replaced)")
+    sp.set_defaults(func=_cmd_stability)
     return p
 
 

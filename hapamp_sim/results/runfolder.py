@@ -30,7 +30,7 @@ import json
 import os
 import shutil
 from pathlib import Path
-from typing import Callable, List, Optional, Union
+from typing import Callable, List, Mapping, NamedTuple, Optional, Union
 
 from ..exits import why
 
@@ -44,6 +44,22 @@ RUN_FILES = frozenset({MARKER, "scenario.yaml", SUMMARY, "versions.json", "signa
 FIGURES = "figures"
 FIGURE_FILES = frozenset({"position.png", "force.png", "fft.png"})
 REQUIRED = (MARKER, "scenario.yaml", SUMMARY, "signals.npz")
+
+
+class Layout(NamedTuple):
+    """What one kind of our output folder holds (the run folder; `hapamp linear`'s and `hapamp stability`'s
+    folders, hapamp_sim.linear.outputs): only a complete folder of the same kind is ever replaced."""
+
+    what: str                    #: in messages: "run folder"
+    files: frozenset             #: every file it writes at the top
+    figures: frozenset           #: every file in its figures/
+    required: tuple              #: present when complete
+    kind: Optional[str] = None   #: the marker's "kind" (None: the run folder's marker, which has none)
+    #: other subfolders it writes: name -> why(path) that folder is not what it writes there (None: it is)
+    subfolders: Mapping[str, Callable[[Path], Optional[str]]] = {}
+
+
+RUN = Layout("run folder", RUN_FILES, FIGURE_FILES, REQUIRED)
 
 
 class RunFolderError(Exception):
@@ -77,8 +93,9 @@ def read_marker(path: Path) -> Optional[dict]:
     return doc if doc is not None and doc.get("package") == PACKAGE else None
 
 
-def not_a_run(folder: Path) -> Optional[str]:
-    """Why `folder` is not a complete hapamp run folder (a short phrase), or None when it is one."""
+def not_a_run(folder: Path, layout: Layout = RUN) -> Optional[str]:
+    """Why `folder` is not a complete hapamp run folder (or `layout`'s folder; a short phrase), or None when it
+    is one."""
     folder = Path(folder)
     if folder.is_symlink():
         return "it is a symbolic link"
@@ -90,9 +107,12 @@ def not_a_run(folder: Path) -> Optional[str]:
         return f"it cannot be listed ({e.strerror or e})"
     if MARKER not in names:
         return f"it has no {MARKER} marker, the file a complete run writes last"
-    if read_marker(folder / MARKER) is None:
+    doc = read_marker(folder / MARKER)
+    if doc is None:
         return f"its {MARKER} is not a {PACKAGE} run marker"
-    foreign = [n for n in names if n not in RUN_FILES and n != FIGURES]
+    if doc.get("kind") != layout.kind:
+        return f"its {MARKER} marks a {doc.get('kind') or 'run'} folder, not a {layout.kind or 'run'} folder"
+    foreign = [n for n in names if n not in layout.files and n != FIGURES and n not in layout.subfolders]
     if foreign:
         return f"it holds {', '.join(foreign[:3])}{' ...' if len(foreign) > 3 else ''}, which a run does not write"
     for n in names:
@@ -100,13 +120,19 @@ def not_a_run(folder: Path) -> Optional[str]:
         if n == FIGURES:
             if p.is_symlink() or not p.is_dir():
                 return f"its {FIGURES} is not a plain folder"
-            extra = sorted(q.name for q in p.iterdir() if q.name not in FIGURE_FILES or q.is_symlink()
+            extra = sorted(q.name for q in p.iterdir() if q.name not in layout.figures or q.is_symlink()
                            or not q.is_file())
             if extra:
                 return f"its {FIGURES}/ holds {', '.join(extra[:3])}, which a run does not write"
+        elif n in layout.subfolders:
+            if p.is_symlink() or not p.is_dir():
+                return f"its {n} is not a plain folder"
+            sub = layout.subfolders[n](p)
+            if sub is not None:
+                return f"its {n}/: {sub}"
         elif p.is_symlink() or not p.is_file():
             return f"its {n} is not a plain file"
-    missing = [n for n in REQUIRED if n not in names]
+    missing = [n for n in layout.required if n not in names]
     if missing:
         return f"it is incomplete ({', '.join(missing)} missing)"
     return None
@@ -123,25 +149,26 @@ def _holds_cwd(out: Path) -> bool:
     return target == here or target in here.parents
 
 
-def check_target(out: Path, overwrite: bool) -> bool:
+def check_target(out: Path, overwrite: bool, layout: Layout = RUN) -> bool:
     """Whether `out` exists and may be replaced (write_run's rule); FileExistsError naming it when it may not.
 
-    Replaced only with `overwrite`, when it is a complete run folder (not_a_run) and not the current folder
-    or one of its parents."""
+    Replaced only with `overwrite`, when it is a complete run folder (not_a_run; or `layout`'s folder) and not
+    the current folder or one of its parents."""
     out = Path(out)
     if not (out.exists() or out.is_symlink()):
         return False
     if not overwrite:
-        raise FileExistsError(f"{out}: already exists (use overwrite to replace a run folder)")
-    why = "it is the current folder or holds it" if _holds_cwd(out) else not_a_run(out)
+        raise FileExistsError(f"{out}: already exists (use overwrite to replace a {layout.what})")
+    why = "it is the current folder or holds it" if _holds_cwd(out) else not_a_run(out, layout)
     if why is not None:
-        raise FileExistsError(f"{out}: exists and is not a complete hapamp run folder ({why}); refusing to "
+        raise FileExistsError(f"{out}: exists and is not a complete hapamp {layout.what} ({why}); refusing to "
                               "replace it")
     return True
 
 
-def classify(out: Path) -> str:
-    """The state of an --out: "new", "empty" (an empty folder) or "run" (a complete run folder, replaced).
+def classify(out: Path, layout: Layout = RUN) -> str:
+    """The state of an --out: "new", "empty" (an empty folder) or "run" (a complete run folder, or `layout`'s
+    folder, replaced).
 
     Raises RunFolderError naming the folder for anything else; nothing is touched.
     """
@@ -165,11 +192,11 @@ def classify(out: Path) -> str:
             raise RunFolderError(f"{out}: --out cannot be listed: {e.strerror or e}") from None
     elif not out.is_symlink():
         raise RunFolderError(f"{out}: --out exists and is not a folder; nothing was replaced")
-    why = not_a_run(out)
+    why = not_a_run(out, layout)
     if why is None:
         return "run"
     what = "exists" if out.is_symlink() else "folder is not empty"
-    raise RunFolderError(f"{out}: --out {what} and is not a complete hapamp run folder ({why}); nothing was "
+    raise RunFolderError(f"{out}: --out {what} and is not a complete hapamp {layout.what} ({why}); nothing was "
                          "replaced: choose another --out, or empty or remove it yourself")
 
 
@@ -276,7 +303,7 @@ def _rmtree(path: Path) -> None:
         shutil.rmtree(path, ignore_errors=True)
 
 
-def publish(out: Path, fill: Callable[[Path], None], overwrite: bool = False) -> Path:
+def publish(out: Path, fill: Callable[[Path], None], overwrite: bool = False, layout: Layout = RUN) -> Path:
     """Write the run folder `out` whole or not at all; return its (absolute) path.
 
     fill(tmp) writes the run's files into the staging folder ``<parent>/.<name>.tmp-<pid>``
@@ -285,24 +312,25 @@ def publish(out: Path, fill: Callable[[Path], None], overwrite: bool = False) ->
     expensive work; it is checked again here just before the rename), and the old folder, once
     renamed away, is checked once more: written to meanwhile, it is put back and nothing deleted
     (FileExistsError). On any exception (KeyboardInterrupt included) the staging folder is removed,
-    signals held, and the exception re-raised."""
+    signals held, and the exception re-raised. `layout`: another kind of our folders (its marker says so)."""
     from ..interrupts import deferred
 
     out = Path(out).absolute()
+    extra = () if layout is RUN else (layout,)  # (a run's check_target is called as it always was)
     out.parent.mkdir(parents=True, exist_ok=True)
     tmp = staging_path(out)
     _rmtree(tmp)
     try:
         tmp.mkdir()
         fill(tmp)
-        (tmp / MARKER).write_text(marker_text())  # last: the folder is complete
+        (tmp / MARKER).write_text(marker_text(**({"kind": layout.kind} if layout.kind else {})))  # last: complete
 
         with deferred():  # a signal waits until the old folder is either back or replaced
-            if check_target(out, overwrite):
+            if check_target(out, overwrite, *extra):
                 old = beside(out, "old")
                 _rmtree(old)
                 os.rename(out, old)
-                why = not_a_run(old)
+                why = not_a_run(old, layout)
                 if why is not None:  # written to between the check and the rename: put it back, delete nothing
                     os.rename(old, out)
                     raise FileExistsError(f"{out}: changed while the run was written ({why}); refusing to "

@@ -1,0 +1,278 @@
+"""`hapamp linear`'s outputs: linear.json, linear.npz, the Bode figure, the python-control objects (spec 9).
+
+The loop itself (its matrices and the numbers of linear.json) is hapamp_sim.linear's ``build`` and
+``analyse``; this module writes them out and reads them back:
+
+    DIR/
+      scenario.yaml        the fully resolved scenario
+      versions.json        package and dependency versions
+      linear.json          the analysis (spec section 9 keys; NaN and inf written as null) and the model's facts
+      linear.npz           A, B, C, D, dt, state_names, input_names, output_names, neutral (JSON text)
+      figures/bode.png     |X_m/X_r| and |F_m/F_r| (RFOB estimates) over frequency, with their phases;
+                           s_x, beta, the surface frequency and both bandwidths marked
+      .hapamp-run          the marker (kind "linear"), written last: only such a folder is ever replaced
+
+The frequency responses here are evaluated with numpy, H(z) = C (z I - A)^-1 B + D at z = exp(j 2 pi f dt)
+(f in Hz, dt the control period in s), one linear solve per frequency for the whole stack: the same
+transfer python-control's ``StateSpace.__call__`` gives, without its per-call overhead.
+"""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
+
+from ..results.runfolder import FIGURES, MARKER, Layout
+
+#: The linear folder's files (hapamp_sim.results.runfolder's rule: only such a complete folder is replaced).
+LINEAR = Layout("linear folder", frozenset({MARKER, "scenario.yaml", "versions.json", "linear.json",
+                                            "linear.npz"}),
+                frozenset({"bode.png"}), (MARKER, "scenario.yaml", "linear.json", "linear.npz"), kind="linear")
+
+#: Inputs and outputs the tools read (i12.md's interface).
+SURFACE, OPERATOR = "surface_height", "operator_force"
+X_M, X_R, F_M, F_R = "x_m", "x_r", "f_m_hat", "f_r_hat"
+#: Where the bandwidth search starts (spec 9: "the lowest frequency above 0.1 Hz").
+F_LOW_HZ = 0.1
+
+
+def core():
+    """The module providing build / build_batch / analyse: hapamp_sim.linear (lincore's loop) or, before that
+    is merged, the clearly-marked toy stand-in (hapamp_sim.linear.standin)."""
+    import hapamp_sim.linear as lin
+    if hasattr(lin, "build") and hasattr(lin, "analyse"):
+        return lin
+    from . import standin
+    return standin
+
+
+def flat_values(values) -> Dict[str, Any]:
+    """The flat {dotted key: value} of a Scenario, a flat dict, or a nested resolved mapping."""
+    if hasattr(values, "flat"):
+        return dict(values.flat)
+    from ..results.analysis import flatten
+    return flatten(values)
+
+
+# --------------------------------------------------------------------------- frequency responses
+def freqresp(loop, freqs_hz, output: str, input: str):
+    """H(f) of one output (by name) to one input of a discrete loop, complex array over freqs_hz (Hz)."""
+    import numpy as np
+
+    A, B, C, D = (np.asarray(m, float) for m in (loop.A, loop.B, loop.C, loop.D))
+    i, o = list(loop.input_names).index(input), list(loop.output_names).index(output)
+    z = np.exp(2j * np.pi * np.asarray(freqs_hz, float) * loop.dt)
+    n = A.shape[0]
+    M = z[:, None, None] * np.eye(n) - A  # (F, n, n)
+    x = np.linalg.solve(M, np.broadcast_to(B[:, i], (z.size, n))[..., None])[..., 0]
+    return x @ C[o] + D[o, i]
+
+
+def ratios(loop, freqs_hz) -> Tuple[Any, Any]:
+    """(X_m/X_r, F_m/F_r) over freqs_hz, both driven by the surface height (RFOB estimates for the forces)."""
+    import numpy as np
+
+    A, B = np.asarray(loop.A, float), np.asarray(loop.B, float)
+    i = list(loop.input_names).index(SURFACE)
+    z = np.exp(2j * np.pi * np.asarray(freqs_hz, float) * loop.dt)
+    n = A.shape[0]
+    x = np.linalg.solve(z[:, None, None] * np.eye(n) - A, np.broadcast_to(B[:, i], (z.size, n))[..., None])[..., 0]
+    C, D = np.asarray(loop.C, float), np.asarray(loop.D, float)
+    out = {name: x @ C[k] + D[k, i] for k, name in enumerate(loop.output_names) if name in (X_M, X_R, F_M, F_R)}
+    return out[X_M] / out[X_R], out[F_M] / out[F_R]
+
+
+def state_space(values):
+    """The scenario's linear loop as a python-control StateSpace (discrete, dt = control period) with named
+    states, inputs and outputs."""
+    return core().build(values).to_control()
+
+
+# --------------------------------------------------------------------------- linear.npz
+def save_npz(loop, path) -> None:
+    """A, B, C, D, dt, names (unicode arrays) and the neutral states (JSON text) into an .npz (no pickles)."""
+    import numpy as np
+
+    np.savez(path, A=np.asarray(loop.A, float), B=np.asarray(loop.B, float), C=np.asarray(loop.C, float),
+             D=np.asarray(loop.D, float), dt=np.float64(loop.dt),
+             state_names=np.array(list(loop.state_names), dtype=str),
+             input_names=np.array(list(loop.input_names), dtype=str),
+             output_names=np.array(list(loop.output_names), dtype=str),
+             neutral=np.array(json.dumps(_neutral_doc(getattr(loop, "neutral", {})))))
+
+
+def _neutral_doc(neutral) -> Any:
+    try:
+        json.dumps(neutral)
+        return neutral
+    except TypeError:
+        return str(neutral)
+
+
+def load_npz(path):
+    """A linear.npz (from `hapamp linear`) back as a python-control StateSpace with its names; ValueError naming
+    the file and what is wrong for anything else."""
+    import numpy as np
+    import control
+
+    try:
+        with np.load(path, allow_pickle=False) as z:
+            A, B, C, D = (np.asarray(z[k], float) for k in "ABCD")
+            dt = float(z["dt"])
+            names = {k: [str(s) for s in z[k]] for k in ("state_names", "input_names", "output_names")}
+    except (OSError, KeyError, ValueError) as e:
+        raise ValueError(f"{path}: not a linear.npz of hapamp linear ({e})") from None
+    n, m, p = A.shape[0], B.shape[1], C.shape[0]
+    if A.shape != (n, n) or B.shape != (n, m) or C.shape != (p, n) or D.shape != (p, m) or \
+            (len(names["state_names"]), len(names["input_names"]), len(names["output_names"])) != (n, m, p):
+        raise ValueError(f"{path}: matrix shapes and names do not agree")
+    return control.ss(A, B, C, D, dt, states=names["state_names"], inputs=names["input_names"],
+                      outputs=names["output_names"])
+
+
+# --------------------------------------------------------------------------- linear.json
+def surface_frequency(values: Mapping[str, Any]) -> float:
+    """v / the surface's period (Hz), NaN on a flat surface (the summary's surface_frequency_hz)."""
+    from ..blocks import surface
+    from ..config.scenario import _nest
+    return float(surface.temporal_frequency(surface.params(_nest(values)), float(values["platform.velocity"])))
+
+
+def linear_doc(loop, values: Mapping[str, Any], analysis: Mapping[str, Any]) -> Dict[str, Any]:
+    """linear.json's content: the scenario's facts, lincore's analysis (spec 9 keys) and the model's names."""
+    from ..results.analysis import to_jsonable, versions
+
+    c = core()
+    doc: Dict[str, Any] = {
+        "scenario": values["name"], "controller": values["controller.kind"],
+        "sbc_inverse": values.get("controller.sbc_inverse"),
+        "surface_frequency_hz": surface_frequency(values),
+        "position_scale_target": float(values["controller.position_scale"]),
+        "force_scale_target": float(values["controller.force_scale"]),
+    }
+    doc.update(analysis)
+    doc["model"] = {
+        "standin": bool(getattr(c, "STANDIN", False)),
+        "discrete": True, "dt": float(loop.dt),
+        "states": len(loop.state_names), "state_names": list(loop.state_names),
+        "input_names": list(loop.input_names), "output_names": list(loop.output_names),
+        "neutral": _neutral_doc(getattr(loop, "neutral", {})),
+        "friction": "viscous part only (Coulomb friction is not linearised)",
+    }
+    doc["versions"] = versions()
+    return to_jsonable(doc)
+
+
+# --------------------------------------------------------------------------- the Bode figure
+def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], path) -> None:
+    """figures/bode.png: magnitude and phase of X_m/X_r and F_m/F_r, targets and frequencies marked."""
+    import numpy as np
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    f_nyq = 0.5 / loop.dt
+    f = np.logspace(-2, math.log10(min(f_nyq * 0.99, 5e3)), 600)
+    px, pf = ratios(loop, f)
+    s_x, beta = float(values["controller.position_scale"]), float(values["controller.force_scale"])
+    f_s = surface_frequency(values)
+    amp = analysis.get("amplification") or {}
+    fig = Figure(figsize=(9, 6.5))
+    FigureCanvasAgg(fig)
+    axes = fig.subplots(2, 2, sharex=True)
+    for col, (h, target, name, bw_key, phase_ref) in enumerate(
+            ((px, s_x, "X_m / X_r", "bandwidth_hz", 0.0), (pf, beta, "F_m / F_r (RFOB)", "force_bandwidth_hz",
+                                                            180.0))):
+        mag, ph = axes[0, col], axes[1, col]
+        mag.loglog(f, np.abs(h), color="C0")
+        mag.axhline(target, color="k", ls="--", lw=0.8, label=f"{'s_x' if col == 0 else 'beta'} = {target:g}")
+        for k in (10 ** (-3 / 20), 10 ** (3 / 20)):
+            mag.axhline(target * k, color="0.6", ls=":", lw=0.8)
+        deg = np.mod(np.degrees(np.angle(h)), 360.0)
+        if col == 0:
+            deg = np.where(deg > 180.0, deg - 360.0, deg)
+        ph.semilogx(f, deg, color="C0")
+        ph.axhline(phase_ref, color="k", ls="--", lw=0.8)
+        if col == 1:
+            for d in (160.0, 200.0):
+                ph.axhline(d, color="0.6", ls=":", lw=0.8)
+        for ax in (mag, ph):
+            if math.isfinite(f_s):
+                ax.axvline(f_s, color="C3", lw=1.0, label=f"surface {f_s:.3g} Hz" if ax is mag else None)
+            bw = amp.get(bw_key)
+            if isinstance(bw, (int, float)) and bw > 0 and math.isfinite(bw):
+                ax.axvline(bw, color="C2", ls="-.", lw=1.0, label=f"bandwidth {bw:.3g} Hz" if ax is mag else None)
+            ax.grid(True, which="both", alpha=0.3)
+        mag.set_title(name)
+        mag.set_ylabel("magnitude")
+        ph.set_ylabel("phase (deg)")
+        ph.set_xlabel("frequency (Hz)")
+        mag.legend(fontsize=7, loc="best")
+    fig.suptitle(f"{values['name']}: linear loop ({'stable' if analysis.get('stable') else 'UNSTABLE'})")
+    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.09, top=0.9, wspace=0.28, hspace=0.12)
+    fig.savefig(path, dpi=110, format="png")
+
+
+# --------------------------------------------------------------------------- hapamp linear
+def linearise(scenario) -> Tuple[Any, Dict[str, Any], Dict[str, Any]]:
+    """(loop, flat values, analysis dict) of a Scenario."""
+    values = flat_values(scenario)
+    c = core()
+    loop = c.build(scenario)
+    return loop, values, c.analyse(loop, scenario)
+
+
+def write_linear(out, scenario, overwrite: bool = False) -> Tuple[Path, Dict[str, Any]]:
+    """Write `hapamp linear`'s folder at `out` atomically (runfolder.publish with the LINEAR layout); return
+    (its path, linear.json's content)."""
+    from ..results import runfolder
+    from ..results.analysis import versions
+
+    out = Path(out).absolute()
+    runfolder.check_target(out, overwrite, LINEAR)
+    loop, values, analysis = linearise(scenario)
+    doc = linear_doc(loop, values, analysis)
+
+    def fill(tmp: Path) -> None:
+        (tmp / "scenario.yaml").write_text(scenario.to_yaml())
+        (tmp / "versions.json").write_text(json.dumps(versions(), indent=2) + "\n")
+        (tmp / "linear.json").write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
+        save_npz(loop, tmp / "linear.npz")
+        (tmp / FIGURES).mkdir()
+        bode_figure(loop, values, analysis, tmp / FIGURES / "bode.png")
+
+    return runfolder.publish(out, fill, overwrite, LINEAR), doc
+
+
+def summary_lines(doc: Mapping[str, Any]) -> Sequence[str]:
+    """The short summary `hapamp linear` prints."""
+    from ..results.metrics import fmt, get
+
+    keys = (("stable", ""), ("spectral_radius", ""), ("min_damping_ratio", ""), ("slowest_decay_rate_per_s", "1/s"),
+            ("at_surface_frequency.position_scale", ""), ("at_surface_frequency.force_scale", ""),
+            ("at_surface_frequency.force_phase_deg", "deg"), ("amplification.bandwidth_hz", "Hz"),
+            ("amplification.force_bandwidth_hz", "Hz"))
+    lines = [f"  {k:<40s} {fmt(get(doc, k), u)}" for k, u in keys]
+    n = len(doc.get("neutral_modes") or [])
+    lines.append(f"  {'neutral_modes':<40s} {n}")
+    if get(doc, "model.standin"):
+        lines.append("  (STAND-IN toy model: not the testbed's loop)")
+    return lines
+
+
+# --------------------------------------------------------------------------- the run summary's keys
+#: Why a run's bandwidth keys are null (docs/stability-maps.md lists them).
+NO_SURFACE = "flat surface: no surface frequency, the loop is not driven by a texture"
+
+
+def run_bandwidths(values) -> Tuple[Optional[float], Optional[float], Optional[str]]:
+    """(bandwidth_hz, force_bandwidth_hz, reason): the linear model's bandwidths of a resolved scenario (nested
+    mapping, flat dict or Scenario), or (None, None, why) where the model cannot be built for it."""
+    flat = flat_values(values)
+    c = core()
+    try:
+        loop = c.build(flat)
+        amp = c.analyse(loop, flat).get("amplification") or {}
+    except Exception as e:  # noqa: BLE001 - the model's own refusal (not in contact ...) becomes null + reason
+        return None, None, f"{type(e).__name__}: {e}"
+    return amp.get("bandwidth_hz"), amp.get("force_bandwidth_hz"), None
