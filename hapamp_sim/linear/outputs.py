@@ -70,16 +70,21 @@ def freqresp(loop, freqs_hz, output: str, input: str):
 
 
 def ratios(loop, freqs_hz) -> Tuple[Any, Any]:
-    """(X_m/X_r, F_m/F_r) over freqs_hz, both driven by the surface height (RFOB estimates for the forces)."""
+    """(X_m/X_r, F_m/F_r) over freqs_hz, both driven by the surface under the tip (RFOB estimates for the
+    forces): the loop's own surface_response where it has one (the height and its rate together)."""
     import numpy as np
 
+    names = list(loop.output_names)
+    if hasattr(loop, "surface_response"):
+        h = loop.surface_response(freqs_hz, (X_M, X_R, F_M, F_R))
+        return h[..., 0] / h[..., 1], h[..., 2] / h[..., 3]
     A, B = np.asarray(loop.A, float), np.asarray(loop.B, float)
     i = list(loop.input_names).index(SURFACE)
     z = np.exp(2j * np.pi * np.asarray(freqs_hz, float) * loop.dt)
     n = A.shape[0]
     x = np.linalg.solve(z[:, None, None] * np.eye(n) - A, np.broadcast_to(B[:, i], (z.size, n))[..., None])[..., 0]
     C, D = np.asarray(loop.C, float), np.asarray(loop.D, float)
-    out = {name: x @ C[k] + D[k, i] for k, name in enumerate(loop.output_names) if name in (X_M, X_R, F_M, F_R)}
+    out = {name: x @ C[names.index(name)] + D[names.index(name), i] for name in (X_M, X_R, F_M, F_R)}
     return out[X_M] / out[X_R], out[F_M] / out[F_R]
 
 

@@ -164,7 +164,8 @@ def overrides_at(axes: Sequence[Axis], i: int, j: int) -> Dict[str, Any]:
 def neutral_mask(loop) -> Optional[Any]:
     """Boolean (n,) of the loop's neutral states (its ``neutral`` names), or None."""
     import numpy as np
-    names = getattr(loop, "neutral", None) or {}
+    neutral = getattr(loop, "neutral", None) or ()
+    names = {n["state"] if isinstance(n, Mapping) else n for n in neutral}
     if not names:
         return None
     return np.array([s in names for s in loop.state_names], bool)
@@ -206,7 +207,7 @@ def structure_key(values: Mapping[str, Any]) -> tuple:
     c = _core()
     if hasattr(c, "structure_key"):
         return c.structure_key(values)
-    return (values.get("controller.kind"), values.get("controller.sbc_inverse"),
+    return (values.get("control_period"), values.get("timestep"), values.get("controller.kind"), values.get("controller.sbc_inverse"),
             values.get("controller.computation_delay"), values.get("contact.model"),
             float(values.get("master.amplifier_time_constant") or 0) > 0,
             float(values.get("replica.amplifier_time_constant") or 0) > 0,

@@ -349,6 +349,28 @@ for _side, _s in _sides:
 _comparisons("truth.", "x_m", "x_r", "f_m_true", "f_r_true", truth=True)
 
 
+def _linear_bandwidths(run):
+    """(bandwidth_hz, force_bandwidth_hz, reason) of the run's scenario from its linear model (computed once per
+    run; hapamp_sim.linear.outputs.run_bandwidths: reason says why both are None where it cannot be built)."""
+    cache = run.__dict__.setdefault("_cache", {})
+    if ("linear",) not in cache:
+        from ..linear.outputs import run_bandwidths
+        cache[("linear",)] = run_bandwidths(run.scenario)
+    return cache[("linear",)]
+
+
+_BW_ROW = "linear model bandwidth: position / force"
+metric("amplification.bandwidth_hz", label="position amplification bandwidth (linear model)", unit="Hz",
+       doc="lowest frequency above 0.1 Hz where the linear loop's abs(X_m/X_r) leaves s_x by 3 dB (0: already at "
+           "0.1 Hz; null where the linear model cannot be built, docs/stability-maps.md)",
+       claim="above the surface frequency", report=_BW_ROW,
+       )(lambda run: _linear_bandwidths(run)[0])
+metric("amplification.force_bandwidth_hz", label="force amplification bandwidth (linear model)", unit="Hz",
+       doc="lowest frequency above 0.1 Hz where the linear loop's abs(F_m/F_r) (RFOB estimates) leaves beta by "
+           "3 dB or its phase leaves 180 +- 20 deg (0: already at 0.1 Hz; null where the model cannot be built)",
+       report=_BW_ROW)(lambda run: _linear_bandwidths(run)[1])
+
+
 @metric("versions", label="versions", unit="", doc="`package`, `mujoco`, `numpy`, `scipy`, `matplotlib`, "
         "`python`: the versions that made the run")
 def _versions(run):

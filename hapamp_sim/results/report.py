@@ -352,6 +352,24 @@ _PAPER_CLAIMS = {
 
 
 
+def bandwidth_warnings(summary: Mapping) -> list:
+    """report.md's warnings where the surface frequency is above a bandwidth of the linear model (summary keys
+    amplification.*): there the realised scales are the loop's, not the targets."""
+    g = lambda k: metrics.get(summary, k)  # noqa: E731
+    f_s, out = g("surface_frequency_hz"), []
+    if not _finite(f_s):
+        return out
+    for key, what, target in (("amplification.force_bandwidth_hz", "force scale is not beta", "force_scale_target"),
+                              ("amplification.bandwidth_hz", "position scale is not s_x", "position_scale_target")):
+        bw = g(key)
+        if _finite(bw) and f_s > bw:
+            out.append(f"**Warning**: {what} here: the surface frequency {metrics.fmt(f_s, 'Hz')} is above the "
+                       f"linear model's {'force ' if 'force' in key else ''}bandwidth {metrics.fmt(bw, 'Hz')} "
+                       f"(`{key}`), so the realised scale is the loop's response there, not the target "
+                       f"{metrics.fmt(g(target))} (see `hapamp linear`).")
+    return out
+
+
 def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
     """Write ``out_dir/report.md``: the three figures and a table of the summary numbers.
 
@@ -373,6 +391,7 @@ def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
         "",
         f"Paper, Section V: {_PAPER_CLAIMS.get(kind, '-')}.",
         "",
+        *[w + "\n" for w in bandwidth_warnings(summary)],
         "| quantity | this run | paper / target |",
         "| --- | --- | --- |",
         *[f"| {a} | {b} | {c} |" for a, b, c in rows],
