@@ -11,7 +11,8 @@ step k is applied at step k+1) and the current actually flowing, for logging (SI
 Parameters: `ActuatorParams` per side, from the master / replica section (current_limit), the
 controller's computation_delay and the model (the lag's act address). State: one float64 array
 of ACT_SIZE per side (`initial_state`): ACT_I_PREV, the previous period's current reference (A).
-Linear form: `linear_form(...)` (z^-1 with the delay, the lag's pole) goes beside `amplifier_input`.
+Linear forms: `linear_form(delayed)` (z^-1 with the delay) beside `amplifier_input`, `lag_linear_form(tau, h)`
+(MuJoCo's filterexact at the physics step) for the amplifier lag.
 """
 from __future__ import annotations
 
@@ -65,3 +66,29 @@ def applied_current(ap, ctrl, act):
         return act[ap.actadr]
     limit = ap.i_limit
     return limit if ctrl > limit else (-limit if ctrl < -limit else ctrl)
+
+
+def linear_form(delayed):
+    """Linear form of amplifier_input: u = i_ref (no delay) or u_k = i_ref_{k-1} (state i_prev)."""
+    from .linear_form import form, static
+    if int(delayed):
+        return form(("i_prev",), ("i_ref",), ("u",), B={("i_prev", "i_ref"): 1.0}, C={("u", "i_prev"): 1.0})
+    return static(("i_ref",), ("u",), {("u", "i_ref"): 1.0})
+
+
+def lag_linear_form(tau, h):
+    """The amplifier (MuJoCo actuator dynamics) over one physics step h (s): the current that makes the force.
+
+    tau > 0 (dyntype filterexact): act' = act + (ctrl - act)(1 - exp(-h / tau)), the exact discretisation of
+    act_dot = (ctrl - act) / tau for ctrl held over the step; the force of the step uses act before the
+    update (MuJoCo's default actearly = false). State act; input ctrl; output i (= act).
+    tau = 0: i = ctrl (no state). The saturation (ctrlrange) is left out: linear inside the limit.
+    https://mujoco.readthedocs.io/en/stable/XMLreference.html#actuator-general-dyntype
+    """
+    import numpy as np
+    from .linear_form import form, static
+    if np.all(np.asarray(tau) == 0.0):
+        return static(("ctrl",), ("i",), {("i", "ctrl"): 1.0})
+    g = 1.0 - np.exp(-h / np.asarray(tau, dtype=float))
+    return form(("act",), ("ctrl",), ("i",), A={("act", "act"): 1.0 - g}, B={("act", "ctrl"): g},
+                C={("i", "act"): 1.0})

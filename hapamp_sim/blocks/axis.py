@@ -15,7 +15,8 @@ configured (M_n, K_fn, f_error model): the axis reads only its encoder count and
 State of one axis (`AX_*` indices into one float64 array of AX_SIZE): previous position, velocity,
 DOB (y, u), RFOB (y, u), previous current reference.
 Signals it logs: `SIGNALS` (per quantity, master then replica), and the current references `CURRENT_SIGNALS`.
-Linear form: `linear_form(ap)` goes beside `axis_observe`/`axis_current` (the linear-loop issue adds it).
+Linear form: `linear_steps(ap, side, theta0)`, the same primitives' linear forms in axis_observe's and
+axis_current's order (blocks/linear_form.py composes them).
 """
 from __future__ import annotations
 
@@ -141,3 +142,41 @@ def axis_current(ap, s, a, fdis):
     i = clip((ap.mn * a + fdis) / ap.kn, ap.i_limit)
     s[AX_I] = i
     return i
+
+
+def linear_steps(ap, side: str, theta0=0.0, enc_in=None):
+    """The axis as linear steps (blocks/linear_form.Step), in axis_sense/axis_reaction/axis_current's order.
+
+    Signals (side = "m" or "r"): reads `enc_in` (default `{side}.enc_in`; the true position: m on the master, rad on the replica),
+    `{side}.a` (the law's acceleration reference); gives `{side}.x` (m), `{side}.theta`, `{side}.v` (m/s),
+    `{side}.fdis`, `{side}.f` (N), `{side}.i` (A). Returns (observe_steps, current_steps): the law goes
+    between them. The previous current reference is a state read at the start (observers) and written by
+    the current step (out ... update). The clip is left out (linear: inside the current limit);
+    the RFOB's f_error enters as its viscous term and the gravity term's slope F_g sin(theta0) (rotary).
+    """
+    from .linear_form import Step, form, static
+    from .observers import observer_linear_form
+    from .sensors import encoder_linear_form, pseudo_derivative_linear_form
+    import numpy as np
+    rot = int(np.max(ap.rotary))  # a structure flag: the same over a batch
+    hold = form(("i_prev",), ("i",), ("i_prev",), B={("i_prev", "i"): 1.0}, C={("i_prev", "i_prev"): 1.0})
+    pos = static(("theta",), ("x",), {("x", "theta"): ap.radius if rot else 1.0})
+    e_th = ap.grav * np.sin(theta0) if rot else 0.0
+    q = side + "."
+    enc_in = enc_in or q + "enc_in"
+    observe = [
+        Step(hold, q + "ax.", {}, {"i_prev": q + "i_prev"}, "out"),
+        Step(encoder_linear_form(), q + "enc.", {"x": enc_in}, {"x_enc": q + "theta"}),
+        Step(pos, q + "pos.", {"theta": q + "theta"}, {"x": q + "x"}),
+        Step(pseudo_derivative_linear_form(ap.pd_a, ap.pd_c), q + "pd.", {"x": q + "x"}, {"v": q + "v"}),
+        Step(observer_linear_form(ap.mn, ap.kn, ap.g_d, ap.dob_a, ap.dob_b), q + "dob.",
+             {"i_prev": q + "i_prev", "v": q + "v", "theta": q + "theta"}, {"f": q + "fdis"}),
+        Step(observer_linear_form(ap.mn, ap.kn, ap.g_r, ap.rfob_a, ap.rfob_b, ap.visc, e_th), q + "rfob.",
+             {"i_prev": q + "i_prev", "v": q + "v", "theta": q + "theta"}, {"f": q + "f"}),
+    ]
+    cur = static(("a", "fdis"), ("i",), {("i", "a"): ap.mn / ap.kn, ("i", "fdis"): 1.0 / ap.kn})
+    current = [
+        Step(cur, q + "cur.", {"a": q + "a", "fdis": q + "fdis"}, {"i": q + "i"}),
+        Step(hold, q + "ax.", {"i": q + "i"}, {}, "update"),
+    ]
+    return observe, current

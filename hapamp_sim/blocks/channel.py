@@ -8,7 +8,7 @@ receiver reads slot (k + 1) mod n = (k - delay) mod n, the payload sent `delay` 
 scenario key) is the ideal channel: this period's payload, unchanged. Delay or packet loss are later parameters of this block, not a new loop.
 
 State: one float64 array per direction, (delay + 1) * PAYLOAD_SIZE. Logs no signals.
-Linear form: `linear_form(cp)` (a pure delay z^-d per direction) goes beside `transmit`.
+Linear form: `linear_form(delay)` (a pure delay z^-d of the payload, d shift states per entry) beside `transmit`.
 """
 from __future__ import annotations
 
@@ -67,3 +67,23 @@ def transmit(buf, delay, k, payload):
     buf[w + 2] = f
     r = ((k + 1) % n) * PAYLOAD_SIZE
     return buf[r], buf[r + 1], buf[r + 2]
+
+
+def linear_form(delay: int):
+    """Linear form of transmit for one direction: y_k = u_{k-d} for each payload entry (x, v, f).
+
+    States `{entry}_{j}` = u_{k-j}, j = 1..d (zero at the start, as the ring buffer); inputs and outputs
+    the payload names. delay 0 is the identity (no state)."""
+    from .linear_form import form
+    d = int(delay)
+    st = tuple(f"{e}_{j}" for e in PAYLOAD for j in range(1, d + 1))
+    outs = tuple("out_" + e for e in PAYLOAD)
+    if d == 0:
+        return form((), PAYLOAD, outs, D={("out_" + e, e): 1.0 for e in PAYLOAD})
+    A, B, C = {}, {}, {}
+    for e in PAYLOAD:
+        B[(f"{e}_1", e)] = 1.0
+        for j in range(2, d + 1):
+            A[(f"{e}_{j}", f"{e}_{j - 1}")] = 1.0
+        C[("out_" + e, f"{e}_{d}")] = 1.0
+    return form(st, PAYLOAD, outs, A=A, B=B, C=C)

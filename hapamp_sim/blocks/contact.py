@@ -125,3 +125,26 @@ def sphere_contact(cu, cz, vu, vz, radius, sp, stiffness, damping, u_start):
     if fn < 0.0:
         fn = 0.0
     return fn, nu, nz, pen, u
+
+
+def linear_form(stiffness, damping, radius, cos0, sin0, f0):
+    """Linear form of the analytic contact (sphere_contact as plant_forces applies it to the hinge) about a
+    steady contact at angle theta0 (cos0, sin0) with normal force f0 (N), surface locally level.
+
+    Inputs theta (rad), theta_dot (rad/s), surface_height s (m, up), surface_rate (m/s, ds/dt); outputs
+    fn (N), tau (N m, on the hinge), f_r_true (N, tip-equivalent):
+      pen = s + r cos0 theta (+ const),  pen_rate = s_dot + r cos0 theta_dot   (tip height r sin theta down),
+      fn = k pen + c pen_rate,  tau = -r cos(theta) fn ~ -r cos0 fn + r sin0 f0 theta,
+      f_r_true = cos(theta) fn ~ cos0 fn - sin0 f0 theta.
+    Left out: the slope's tilt of the normal (nz = 1 / sqrt(1 + h'^2), at most 1.8 % of k on the paper's
+    surfaces, at twice the surface frequency) and the loss of contact (fn >= 0).
+    """
+    from .linear_form import static
+    k, c, r = stiffness, damping, radius
+    fn = {"theta": k * r * cos0, "theta_dot": c * r * cos0, "surface_height": k, "surface_rate": c}
+    D = {("fn", n): v for n, v in fn.items()}
+    D.update({("tau", n): -r * cos0 * v for n, v in fn.items()})
+    D.update({("f_r_true", n): cos0 * v for n, v in fn.items()})
+    D[("tau", "theta")] = D[("tau", "theta")] + r * sin0 * f0
+    D[("f_r_true", "theta")] = D[("f_r_true", "theta")] - sin0 * f0
+    return static(("theta", "theta_dot", "surface_height", "surface_rate"), ("fn", "tau", "f_r_true"), D)

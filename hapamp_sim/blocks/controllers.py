@@ -16,6 +16,8 @@ Kept as one module (rather than folded into the loop) so that the controller is 
 replay: the loop and the tests (the honesty replay) run `controller_step` on encoder counts alone; the
 identification rig (identify.py) uses the axis blocks alone (`axis_sense`, `axis_current`) with its own law.
 
+Linear form: `linear_steps(p, theta0)`, the blocks' linear forms in controller_step's order.
+
 State: `initial_state(p)`, a tuple of per-block arrays (CS_* positions): master axis, replica axis,
 master law, replica law, master->replica channel, replica->master channel. Outputs (`CO_*` indices
 into one array): see `OUTPUT_NAMES`.
@@ -92,3 +94,33 @@ def controller_step(p, cs, k, count_m, count_r, out):
     out[CO_A_R] = a_r
     out[CO_I_M] = i_m
     out[CO_I_R] = i_r
+
+
+def linear_steps(p: ControllerParams, theta0=0.0, count_m="m.enc_in", count_r="r.enc_in"):
+    """controller_step as linear steps (blocks/linear_form.Step), in its order: both axes' observers, the
+    channel each way, each side's law, both currents. Reads the signals count_m (m) and count_r (rad), the
+    true positions the encoders quantise; gives `m.x, m.v, m.f, m.fdis, m.a, m.i` and the same for `r.`;
+    theta0: the replica's operating angle (its RFOB gravity model's slope)."""
+    from .linear_form import Step
+    obs_m, cur_m = ax.linear_steps(p.master, "m", 0.0, count_m)
+    obs_r, cur_r = ax.linear_steps(p.replica, "r", theta0, count_r)
+    pay = chn.PAYLOAD
+
+    def side(q):
+        return {e: f"{q}.{e}" for e in pay}
+
+    chans = [
+        Step(chn.linear_form(p.channel.delay_mr), "ch_mr.", side("m"), {"out_" + e: "at_r." + e for e in pay}),
+        Step(chn.linear_form(p.channel.delay_rm), "ch_rm.", side("r"), {"out_" + e: "at_m." + e for e in pay}),
+    ]
+
+    def law_in(local, remote):
+        w = {f"{e}_loc": f"{local}.{e}" for e in pay}
+        w.update({f"{e}_rem": f"{remote}.{e}" for e in pay})
+        return w
+
+    law = [
+        Step(laws.linear_form(p.law, "m"), "law_m.", law_in("m", "at_m"), {"a": "m.a"}),
+        Step(laws.linear_form(p.law, "r"), "law_r.", law_in("r", "at_r"), {"a": "r.a"}),
+    ]
+    return obs_m + obs_r + chans + law + cur_m + cur_r

@@ -20,7 +20,7 @@ C_p(s) = K_p + K_d s acts on the position error and the pseudo-derivative veloci
 Kinds: `KINDS` (scenario name -> LawKind(code, state_size)); the jitable laws choose by the integer code
 (numba cannot cache functions passed as arguments). Each kind's state is its own float64 array of
 `state_size` per side (0 for the three laws today; an integrator or filter gets its slots there).
-Signals it logs: `SIGNALS`. Linear form: `linear_form(lp)` goes beside `master_law`/`replica_law`.
+Signals it logs: `SIGNALS`. Linear form: `linear_form(lp, side)` beside `master_law`/`replica_law`.
 """
 from __future__ import annotations
 
@@ -147,3 +147,31 @@ def replica_law(lp, s, local, remote):
         a_c, a_d = sbc_modes(lp, x_m, v_m, f_m, x_r, v_r, f_r)
         return lp.sr_c * a_c + lp.sr_d * a_d
     return lp.cf * (lp.f_ref - f_r)
+
+
+LAW_INPUTS = ("x_loc", "v_loc", "f_loc", "x_rem", "v_rem", "f_rem")
+
+
+def linear_form(lp, side: str):
+    """Linear form of master_law (side "m") or replica_law ("r"): a gain from (local x, v, f, remote x, v, f)
+    to the acceleration reference a (the laws are linear; the constant F_r^ref drops out of deviations).
+    Coefficients exactly as the laws evaluate them; lp's fields may be arrays (a batch of one kind)."""
+    import numpy as np
+    from .linear_form import static
+    kind = int(np.max(lp.kind))
+    if side == "m":
+        xm, vm, fm, xr, vr, fr = LAW_INPUTS
+    else:
+        xr, vr, fr, xm, vm, fm = LAW_INPUTS
+    if kind == KIND_SBC:
+        rc, rd = (lp.sm_c, lp.sm_d) if side == "m" else (lp.sr_c, lp.sr_d)
+        g = {fm: -lp.cf * rc, fr: -lp.cf * lp.beta * rc,
+             xm: -rd * lp.kp * lp.gamma, xr: rd * lp.kp * lp.alpha,
+             vm: -rd * lp.kd * lp.gamma, vr: rd * lp.kd * lp.alpha}
+    elif side == "r":
+        g = {fr: -lp.cf}
+    elif kind == KIND_FORCE:
+        g = {fr: -lp.cf * lp.beta, fm: -lp.cf}
+    else:
+        g = {xr: lp.kp * lp.alpha, xm: -lp.kp, vr: lp.kd * lp.alpha, vm: -lp.kd}
+    return static(LAW_INPUTS, ("a",), {("a", k): v for k, v in g.items()})

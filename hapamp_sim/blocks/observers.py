@@ -66,3 +66,22 @@ def observer_step(state, base, i_prev, v, f_error, mass_n, kf_n, g, a, b):
     state[base] = y
     state[base + 1] = u
     return y - mgv
+
+
+def observer_linear_form(mass_n, kf_n, g, a, b, f_error_v=0.0, f_error_theta=0.0):
+    """Linear form of observer_step (exact for a linear f_error): states y (filter output), u (its input),
+    both of the previous step; inputs i_prev (A), v (m/s), theta (rad); output the estimate f (N).
+
+    u_k = K_fn i_prev + (M_n g - e_v) v_k - e_th theta_k,  y_k = a y_{k-1} + b (u_k + u_{k-1}),
+    f_k = y_k - M_n g v_k,  with f_error linearised as e_v v + e_th theta (e_v: the viscous model term;
+    e_th: F_g sin(theta_0), the arm-gravity model's slope at the operating angle; Coulomb dropped).
+    """
+    from .linear_form import form
+    mg = mass_n * g
+    gu = {"i_prev": kf_n, "v": mg - f_error_v, "theta": -f_error_theta}  # du / d(input)
+    B = {("u", k): v for k, v in gu.items()}
+    B.update({("y", k): b * v for k, v in gu.items()})
+    D = {("f", k): b * v for k, v in gu.items()}
+    D[("f", "v")] = D[("f", "v")] - mg
+    return form(("y", "u"), ("i_prev", "v", "theta"), ("f",),
+                A={("y", "y"): a, ("y", "u"): b}, B=B, C={("f", "y"): a, ("f", "u"): b}, D=D)

@@ -10,7 +10,7 @@ uses the true master position and velocity.
 
 State: one float64 array of OP_SIZE (`initial_state`): OP_XBAR, xbar_m (m), set to the master's start
 position by the loop. Signals it logs: SIGNALS.
-Linear form: `linear_form(p)` (K_h, B_h, the mean's pole) goes beside `hand_force`.
+Linear form: `linear_form(p)` (K_h, B_h, the mean's pole) beside `hand_force` and `mean_update`.
 """
 from __future__ import annotations
 
@@ -83,3 +83,19 @@ def mean_update(p, s, x_m):
     """Advance xbar_m = s[OP_XBAR] over one physics step (exact for x_m held over the step)."""
     xbar = s[OP_XBAR]
     s[OP_XBAR] = xbar + p.mean_gain * (x_m - xbar)
+
+
+def linear_form(p):
+    """Linear form of hand_force and mean_update over one physics step (exact: both are linear).
+
+    State xbar (m); inputs x_m (m), v_m (m/s), f_op (N, the pressing force's deviation); output f_h (N):
+    f_h = f_op - K_h (x_m - xbar) - B_h v_m (impedance; f_op alone for constant_force), with xbar before the
+    update; xbar' = xbar + g (x_m - xbar), g = 1 - exp(-h / tau_h) (mean_gain).
+    """
+    import numpy as np
+    from .linear_form import form
+    imp = np.asarray(p.impedance, dtype=float)
+    return form(("xbar",), ("x_m", "v_m", "f_op"), ("f_h",),
+                A={("xbar", "xbar"): 1.0 - p.mean_gain}, B={("xbar", "x_m"): p.mean_gain},
+                C={("f_h", "xbar"): imp * p.stiffness},
+                D={("f_h", "f_op"): 1.0, ("f_h", "x_m"): -imp * p.stiffness, ("f_h", "v_m"): -imp * p.damping})

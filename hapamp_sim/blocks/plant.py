@@ -15,7 +15,9 @@ The tip is at profile coordinate u = -x_p. Replica force quantities are
 tip-equivalent: f_r_true = -tau_contact / r = cos(th) F_z.
 
 Signals it logs: TRUTH_SIGNALS, CONTACT_SIGNALS, PLATFORM_SIGNALS (their places in the log: loop/layout.py).
-Linear form: `linear_form(pp)` (the contact stiffness about an operating point) goes beside `plant_forces`.
+Linear form: `linear_params(d)` and `physics_linear_form(lp)`: one physics step (hand, contact, amplifier lag,
+MuJoCo's Euler step) about the steady contact, composed in plant_forces' and the loop's order; `linear_form(lp)`
+lifts it over the period's substeps.
 """
 from __future__ import annotations
 
@@ -131,3 +133,194 @@ def sensor_contact(sensordata, adr, th):
     fy = -sensordata[adr + 2]
     fz = -sensordata[adr + 3]
     return math.sqrt(fx * fx + fy * fy + fz * fz), math.cos(th) * fz
+
+
+class PlantLinear(NamedTuple):
+    """The plant's linear parameters (SI; fields may be numpy arrays of one shape, a batch).
+
+    h (s) physics step, n_sub steps per control period; master: m_m (kg), d_m (N s/m, joint damping),
+    gear_m (N/A), tau_m (s, amplifier lag, 0 none); replica hinge: j_r (kg m^2), d_r (N m s/rad), gear_r
+    (N m/A), tau_r; radius r (m); operating point cos0, sin0 (theta0), f0 (N, steady normal force),
+    grav_slope (N m/rad, d(gravity torque)/d theta = -M_r g l_c sin theta0); route 0 analytic (k_c N/m,
+    c_c N s/m), 1 mujoco (mj_d impedance, mj_k 1/s^2, mj_b 1/s of the reference acceleration, mj_aratio =
+    the solver's diagonal approximation of the contact's inverse inertia over the exact one); operator."""
+
+    h: float
+    n_sub: int
+    m_m: float
+    d_m: float
+    gear_m: float
+    tau_m: float
+    j_r: float
+    d_r: float
+    gear_r: float
+    tau_r: float
+    radius: float
+    cos0: float
+    sin0: float
+    f0: float
+    grav_slope: float
+    route: int
+    k_c: float
+    c_c: float
+    mj_d: float
+    mj_k: float
+    mj_b: float
+    mj_aratio: float
+    operator: object
+
+
+#: MuJoCo's default solimp (d0, dwidth, width, midpoint, power); the model leaves the tip's solimp at it.
+MUJOCO_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
+
+
+def steady_force(d) -> float:
+    """The steady replica contact force (N, tip-equivalent) the controller holds: F_r^ref for the force and
+    position controllers; F_op / beta for the SBC (common mode f_m + beta f_r = 0 with the hand's f_m = -F_op)."""
+    c = d["controller"]
+    if c["kind"] == "sbc":
+        return d["operator"]["force"] / c["force_scale"]
+    return c["replica_force_reference"]
+
+
+def linear_params(d) -> PlantLinear:
+    """PlantLinear of a resolved scenario (nested dict) about its steady contact: theta0 from the gap, the
+    profile's height under the tip at the start and the static penetration f0 / k (the profile's mean level
+    is where the surface frequency oscillates about)."""
+    from . import operator as opr
+    m, r, c = d["master"], d["replica"], d["contact"]
+    rad = r["arm_radius"]
+    f0 = steady_force(d)
+    mujoco = c["model"] == "mujoco"
+    j_r = r["mass"] * rad * rad
+    pen0 = 0.0 if mujoco else f0 / c["stiffness"]
+    sin0 = (r["initial_gap"] + height(surf.make_params(d), 0.0) + pen0) / rad
+    cos0 = math.sqrt(1.0 - sin0 * sin0)
+    d0, dmax = MUJOCO_SOLIMP[0], MUJOCO_SOLIMP[1]
+    tc = c["solref_timeconst"] if mujoco else 1.0
+    tc = max(tc, 2.0 * d["timestep"]) if mujoco else tc  # MuJoCo's refsafe: timeconst >= 2 timestep
+    dr = c["solref_dampratio"]
+    # the solver regularises with (1 - d)/d times its diagonal approximation of A (body_invweight0 at qpos0:
+    # the mean translational inverse weight of the bodies in contact), not the exact A = (r cos0)^2 / J
+    lc = r["com_distance"]
+    a_exact = (rad * cos0) ** 2 / j_r
+    a_approx = (lc * lc / j_r) / 3.0 + 1.0 / d["platform"]["mass"] / 1.0 if mujoco else a_exact
+    return PlantLinear(
+        h=d["timestep"], n_sub=int(round(d["control_period"] / d["timestep"])),
+        m_m=m["mass"], d_m=m["viscous_friction"], gear_m=m["force_constant"], tau_m=m["amplifier_time_constant"],
+        j_r=j_r, d_r=r["viscous_friction"] * rad * rad, gear_r=r["force_constant"] * rad,
+        tau_r=r["amplifier_time_constant"], radius=rad, cos0=cos0, sin0=sin0, f0=f0,
+        grav_slope=-r["mass"] * d["physics"]["gravity"] * lc * sin0,
+        route=1 if mujoco else 0, k_c=c["stiffness"], c_c=c["damping"],
+        mj_d=d0, mj_k=d0 / (dmax * dmax * tc * tc * dr * dr), mj_b=2.0 / (dmax * tc),
+        mj_aratio=a_approx / a_exact, operator=opr.make_params(d),
+    )
+
+
+def euler_joint_form(mass, damping, h):
+    """One MuJoCo Euler step of a joint (mass: kg or kg m^2; damping: the joint's, integrated implicitly).
+
+    MuJoCo's Euler integrator: qacc = (M + h D)^-1 (f - D qd) (f: every generalised force but the joint
+    damping), then qd' = qd + h qacc and q' = q + h qd' (position with the new velocity):
+      qd' = (M qd + h f) / (M + h D),  q' = q + h qd'.
+    State q, qd; input f; outputs q, qd (before the step).
+    https://mujoco.readthedocs.io/en/stable/computation/index.html#numerical-integration
+    """
+    from .linear_form import form
+    den = mass + h * damping
+    return form(("q", "qd"), ("f",), ("q", "qd"),
+                A={("q", "q"): 1.0, ("q", "qd"): h * mass / den, ("qd", "qd"): mass / den},
+                B={("q", "f"): h * h / den, ("qd", "f"): h / den},
+                C={("q", "q"): 1.0, ("qd", "qd"): 1.0})
+
+
+def mujoco_contact_form(lp):
+    """The mujoco route's soft contact on the hinge, linearised (frictionless, one contact, surface level).
+
+    MuJoCo's constraint force for impedance d and reference acceleration a_ref = -b v_n - k r_n solves
+    f = (a_ref - a0) / (A + R), R = (1 - d)/d A_approx: with a0 = J_n tau_other / J, A = J_n^2 / J,
+    J_n = d(distance)/d(theta) = -r cos0, the hinge gets tau = (1 - e) tau_other + e (J / J_n) a_ref with
+    e = A / (A + R) = 1 / (1 + (1 - d)/d * A_approx/A); distance r_n = -(s + r cos0 theta),
+    v_n = -(s_dot + r cos0 theta_dot). k = d / (dmax^2 tc^2 zeta^2), b = 2 / (dmax tc) (solref, solimp).
+    Inputs tau_other, theta, theta_dot, surface_height, surface_rate; outputs tau (total), fn, f_r_true.
+    https://mujoco.readthedocs.io/en/stable/modeling.html#solver-parameters
+    """
+    from .linear_form import static
+    e = 1.0 / (1.0 + (1.0 - lp.mj_d) / lp.mj_d * lp.mj_aratio)
+    rc = lp.radius * lp.cos0
+    aref = {"theta": lp.mj_k * rc, "theta_dot": lp.mj_b * rc, "surface_height": lp.mj_k, "surface_rate": lp.mj_b}
+    g = -e * lp.j_r / rc  # d tau / d aref (J / J_n times e)
+    D = {("tau", "tau_other"): 1.0 - e}
+    D[("fn", "tau_other")] = e / rc  # fn = e (J / rc^2)(a_ref - a0), a0 = -rc tau_other / J
+    for n, v in aref.items():
+        D[("tau", n)] = g * v
+        D[("fn", n)] = e * lp.j_r / (rc * rc) * v
+    for n in ("tau_other",) + tuple(aref):
+        D[("f_r_true", n)] = lp.cos0 * D[("fn", n)]
+    return static(("tau_other", "theta", "theta_dot", "surface_height", "surface_rate"),
+                  ("tau", "fn", "f_r_true"), D)
+
+
+PLANT_INPUTS = ("ctrl_m", "ctrl_r", "surface_height", "surface_rate", "operator_force")
+PLANT_OUTPUTS = ("x_m", "v_m", "theta", "theta_dot", "x_r", "fn", "f_r_true", "f_h")
+
+
+def physics_linear_form(lp):
+    """One physics step as a LinearForm, composed in the loop's order: the joints' positions and velocities
+    at the step's start -> plant_forces (hand force with the mean's update, contact) -> the actuators'
+    current (amplifier lag) -> generalised forces -> MuJoCo's Euler step. Inputs PLANT_INPUTS (A, A, m, m/s,
+    N), outputs PLANT_OUTPUTS (at the step's start). Gravity enters by its slope about theta0 (MuJoCo's bias
+    force), friction by its viscous part (the joints' damping)."""
+    import numpy as np
+    from . import actuators as act
+    from . import contact as cnt
+    from . import operator as opr
+    from .linear_form import Step, compose, static
+    jm = euler_joint_form(lp.m_m, lp.d_m, lp.h)
+    jr = euler_joint_form(lp.j_r, lp.d_r, lp.h)
+    lag_m, lag_r = act.lag_linear_form(lp.tau_m, lp.h), act.lag_linear_form(lp.tau_r, lp.h)
+    mujoco = int(np.max(lp.route)) == 1
+    steps = [
+        Step(jm, "m.", {}, {"q": "x_m", "qd": "v_m"}, "out"),
+        Step(jr, "r.", {}, {"q": "theta", "qd": "theta_dot"}, "out"),
+        Step(static(("theta",), ("x_r",), {("x_r", "theta"): lp.radius}), "xr.", {"theta": "theta"}, {"x_r": "x_r"}),
+        Step(opr.linear_form(lp.operator), "op.", {"x_m": "x_m", "v_m": "v_m", "f_op": "operator_force"},
+             {"f_h": "f_h"}),
+        Step(lag_m, "lag_m.", {"ctrl": "ctrl_m"}, {"i": "i_m"}, "out"),
+        Step(lag_r, "lag_r.", {"ctrl": "ctrl_r"}, {"i": "i_r"}, "out"),
+        Step(static(("i", "f_h"), ("f",), {("f", "i"): lp.gear_m, ("f", "f_h"): 1.0}), "fm.",
+             {"i": "i_m", "f_h": "f_h"}, {"f": "f_m"}),
+    ]
+    surf_in = {"theta": "theta", "theta_dot": "theta_dot", "surface_height": "surface_height",
+               "surface_rate": "surface_rate"}
+    if mujoco:
+        steps += [
+            Step(static(("i", "theta"), ("f",), {("f", "i"): lp.gear_r, ("f", "theta"): lp.grav_slope}), "fr0.",
+                 {"i": "i_r", "theta": "theta"}, {"f": "tau_other"}),
+            Step(mujoco_contact_form(lp), "mjc.", dict(surf_in, tau_other="tau_other"),
+                 {"tau": "tau_r", "fn": "fn", "f_r_true": "f_r_true"}),
+        ]
+    else:
+        steps += [
+            Step(cnt.linear_form(lp.k_c, lp.c_c, lp.radius, lp.cos0, lp.sin0, lp.f0), "contact.", surf_in,
+                 {"fn": "fn", "tau": "tau_c", "f_r_true": "f_r_true"}),
+            Step(static(("i", "tau_c", "theta"), ("f",),
+                        {("f", "i"): lp.gear_r, ("f", "tau_c"): 1.0, ("f", "theta"): lp.grav_slope}), "fr.",
+                 {"i": "i_r", "tau_c": "tau_c", "theta": "theta"}, {"f": "tau_r"}),
+        ]
+    steps += [
+        Step(lag_m, "lag_m.", {"ctrl": "ctrl_m"}, {}, "update"),
+        Step(lag_r, "lag_r.", {"ctrl": "ctrl_r"}, {}, "update"),
+        Step(jm, "m.", {"f": "f_m"}, {}, "update"),
+        Step(jr, "r.", {"f": "tau_r"}, {}, "update"),
+    ]
+    return compose(steps, PLANT_INPUTS, PLANT_OUTPUTS)
+
+
+def linear_form(lp):
+    """The plant over one control period: physics_linear_form lifted over n_sub substeps with the amplifier
+    input and the surface held (the surface moves by v h per substep: held, an approximation when n_sub > 1);
+    outputs at the period's start, as the loop logs them."""
+    import numpy as np
+    from .linear_form import lift
+    return lift(physics_linear_form(lp), int(np.max(lp.n_sub)))

@@ -34,3 +34,25 @@ def pseudo_derivative_coeffs(cutoff, period):
 def pseudo_derivative(x, x_prev, v_prev, a, c):
     """One step of the pseudo-derivative: velocity estimate (units of x per s)."""
     return a * v_prev + c * (x - x_prev)
+
+
+def encoder_linear_form():
+    """Linear form of encoder_count times its resolution: position (m or rad) -> what the axis reads.
+
+    floor((x + n) / res) res = x - e with the quantisation error e in [0, res): as a gain the resolution
+    cancels (gain 1); e's mean res/2 is a constant that only shifts the operating point and drops out, its
+    fluctuation is the quantisation noise the linear model leaves out.
+    """
+    from .linear_form import static
+    return static(("x",), ("x_enc",), {("x_enc", "x"): 1.0})
+
+
+def pseudo_derivative_linear_form(a, c):
+    """Linear form of pseudo_derivative (exact: the step is linear). States x_prev, v_prev; input x; output v.
+    v_k = a v_{k-1} + c (x_k - x_{k-1}); next (x_prev, v_prev) = (x_k, v_k)."""
+    from .linear_form import form
+    return form(("x_prev", "v_prev"), ("x",), ("v",),
+                A={("v_prev", "v_prev"): a, ("v_prev", "x_prev"): -c},
+                B={("x_prev", "x"): 1.0, ("v_prev", "x"): c},
+                C={("v", "v_prev"): a, ("v", "x_prev"): -c},
+                D={("v", "x"): c})

@@ -1,0 +1,198 @@
+"""The whole closed loop's discrete-time linearisation, composed from the blocks' linear forms.
+
+One control period T exactly as `loop/simulate.py: closed_loop` runs it, each block's linear form in the
+kernel's order (blocks/linear_form.compose does the bookkeeping, no second model of the whole):
+ 1. the plant's joints at the period's start (the encoders read them, the log samples them);
+ 2. controller_step (blocks/controllers.linear_steps): both axes (encoder as gain 1, pseudo-derivative, DOB,
+    RFOB), the channel each way, each side's law, both current references;
+ 3. the actuators' computation delay (amplifier_input);
+ 4. the sequencer: in the steady part the platform runs at constant velocity, so v_ref is a constant and
+    drops out of the deviations; the surface's motion enters as the surface height under the tip (input);
+ 5. n_sub physics steps (blocks/plant.linear_form: hand, contact, amplifier lag, MuJoCo's Euler step).
+About the steady contact: constant terms (gravity, F_op, F_r^ref, the quantisation's mean error) set the
+operating point and drop out. x_{k+1} = A x_k + B w_k, y_k = C x_k + D w_k with x_k the state at the start of
+period k, w_k = (surface_height, surface_rate, operator_force) over period k, y_k sampled at its start.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..blocks import actuators as act
+from ..blocks import controllers as ctl
+from ..blocks import channel as chn
+from ..blocks import plant as plt
+from ..blocks.linear_form import Step, compose
+
+INPUTS = ("surface_height", "surface_rate", "operator_force")
+#: output name -> the composition's signal
+OUTPUTS = {
+    "x_m": "x_m", "x_r": "x_r", "f_m_hat": "m.f", "f_r_hat": "r.f",
+    "x_m_enc": "m.x", "x_r_enc": "r.x", "v_m": "m.v", "v_r": "r.v", "f_dis_m": "m.fdis", "f_dis_r": "r.fdis",
+    "xdd_m_ref": "m.a", "xdd_r_ref": "r.a", "i_m_ref": "m.i", "i_r_ref": "r.i",
+    "f_contact": "fn", "f_r_true": "f_r_true", "f_h": "f_h",
+}
+UNITS = {"x_m": "m", "x_r": "m", "f_m_hat": "N", "f_r_hat": "N", "x_m_enc": "m", "x_r_enc": "m", "v_m": "m/s",
+         "v_r": "m/s", "f_dis_m": "N", "f_dis_r": "N", "xdd_m_ref": "m/s^2", "xdd_r_ref": "m/s^2",
+         "i_m_ref": "A", "i_r_ref": "A", "f_contact": "N", "f_r_true": "N", "f_h": "N",
+         "surface_height": "m", "surface_rate": "m/s", "operator_force": "N"}
+#: states that are neutral by origin (the spec's neutral modes besides those on the unit circle)
+NEUTRAL_STATES = {"plant.op.xbar": "operator's slow mean xbar_m (operator.mean_time_constant)"}
+APPROXIMATIONS = (
+    "friction enters by its viscous part only (Coulomb terms dropped, true and modelled)",
+    "contact linearised about the steady operating point: stiffness and damping along the normal, "
+    "the surface locally level (normal tilt by the slope and loss of contact left out)",
+    "encoder quantisation as a gain of 1 (the resolution cancels; quantisation noise left out)",
+    "current saturation left out (inside the limit)",
+    "platform at constant velocity: the surface height under the tip is an input, held over a control period",
+)
+
+
+@dataclass
+class LinearLoop:
+    """The closed loop's discrete state space at the control period dt (s): x' = A x + B w, y = C x + D w.
+
+    A (..., n, n), B (..., n, p), C (..., q, n), D (..., q, p): numpy, leading batch dims for build_batch.
+    state_names, input_names, output_names: tuples; neutral: [{state, origin}] the states neutral by origin
+    (the operator's slow mean); structure: the flags all points of a batch share."""
+
+    A: np.ndarray
+    B: np.ndarray
+    C: np.ndarray
+    D: np.ndarray
+    dt: float
+    state_names: tuple
+    input_names: tuple
+    output_names: tuple
+    neutral: list = field(default_factory=list)
+    structure: dict = field(default_factory=dict)
+    approximations: tuple = APPROXIMATIONS
+
+    @property
+    def shape(self):
+        return self.A.shape[:-2]
+
+    def index(self, kind: str, name: str) -> int:
+        names = {"state": self.state_names, "input": self.input_names, "output": self.output_names}[kind]
+        return names.index(name)
+
+    def freqresp(self, f_hz, outputs=None, inputs=None):
+        """Frequency response G(e^{j w dt}) = C (zI - A)^-1 B + D at frequencies f_hz (Hz):
+        complex array (..., len(f), q, p) for the chosen output / input names (all by default)."""
+        oi = [self.index("output", o) for o in outputs] if outputs else list(range(len(self.output_names)))
+        ii = [self.index("input", i) for i in inputs] if inputs else list(range(len(self.input_names)))
+        f = np.atleast_1d(np.asarray(f_hz, dtype=float))
+        z = np.exp(2j * np.pi * f * self.dt)
+        n = self.A.shape[-1]
+        A = self.A[..., None, :, :]
+        M = z[:, None, None] * np.eye(n) - A
+        B = np.broadcast_to(self.B[..., None, :, :][..., ii], M.shape[:-1] + (len(ii),))
+        X = np.linalg.solve(M, B)
+        C = self.C[..., None, oi, :]
+        return C @ X + self.D[..., None, oi, :][..., ii]
+
+    def surface_response(self, f_hz, outputs=None):
+        """Response of the outputs to the surface height s = e^{j w t} under the tip (its rate j w s with it):
+        complex array (..., len(f), q) per m of height."""
+        G = self.freqresp(f_hz, outputs, ("surface_height", "surface_rate"))
+        w = 2 * np.pi * np.atleast_1d(np.asarray(f_hz, dtype=float))
+        return G[..., 0] + 1j * w[:, None] * G[..., 1]
+
+    def to_control(self, index=None):
+        """A control.StateSpace (python-control) with the named states, inputs and outputs (dt = the control
+        period); index selects one point of a batch."""
+        import control
+        sel = (lambda m: m[index]) if index is not None else (lambda m: m)
+        if index is None and self.shape:
+            raise ValueError("a batch: pass index= to pick one point")
+        return control.ss(sel(self.A), sel(self.B), sel(self.C), sel(self.D), self.dt,
+                          states=list(self.state_names), inputs=list(self.input_names),
+                          outputs=list(self.output_names))
+
+
+def _nested(values):
+    if hasattr(values, "data"):
+        return values.data
+    if any("." in k for k in values):
+        from ..config.scenario import _nest
+        return _nest(values)
+    return values
+
+
+def _operating_angle(lp):
+    return np.arctan2(lp.sin0, lp.cos0)
+
+
+def _steps(cp, ap_m, ap_r, pl):
+    """The period's steps in closed_loop's order."""
+    plant = plt.linear_form(pl)
+    theta0 = _operating_angle(pl)
+    ext = {w: w for w in INPUTS}
+    steps = [Step(plant, "plant.", ext, {o: o for o in ("x_m", "theta", "x_r", "fn", "f_r_true", "f_h")}, "out")]
+    steps += ctl.linear_steps(cp, theta0, count_m="x_m", count_r="theta")
+    steps += [
+        Step(act.linear_form(ap_m), "act_m.", {"i_ref": "m.i"}, {"u": "ctrl_m"}),
+        Step(act.linear_form(ap_r), "act_r.", {"i_ref": "r.i"}, {"u": "ctrl_r"}),
+        Step(plant, "plant.", dict(ext, ctrl_m="ctrl_m", ctrl_r="ctrl_r"), {}, "update"),
+    ]
+    return steps
+
+
+def _params(d):
+    """The blocks' parameter tuples of one resolved scenario (nested dict), from their own builders."""
+    cp = ctl.make_params(d)
+    delayed = 1 if d["controller"]["computation_delay"] else 0
+    return cp, delayed, delayed, plt.linear_params(d)
+
+
+def _loop(cp, ap_m, ap_r, pl, dt, structure):
+    f = compose(_steps(cp, ap_m, ap_r, pl), INPUTS, tuple(OUTPUTS.values()))
+    neutral = [{"state": s, "origin": o} for s, o in NEUTRAL_STATES.items() if s in f.states]
+    return LinearLoop(A=f.A, B=f.B, C=f.C, D=f.D, dt=dt, state_names=f.states, input_names=INPUTS,
+                      output_names=tuple(OUTPUTS), neutral=neutral, structure=structure)
+
+
+def _structure(d):
+    return {"controller.kind": d["controller"]["kind"], "controller.sbc_inverse": d["controller"]["sbc_inverse"],
+            "controller.computation_delay": bool(d["controller"]["computation_delay"]),
+            "master.lag": d["master"]["amplifier_time_constant"] > 0,
+            "replica.lag": d["replica"]["amplifier_time_constant"] > 0,
+            "operator.model": d["operator"]["model"], "contact.model": d["contact"]["model"],
+            "n_sub": int(round(d["control_period"] / d["timestep"]))}
+
+
+def build(values) -> LinearLoop:
+    """The LinearLoop of one resolved scenario (a Scenario, its `flat` dict or its nested `data`)."""
+    d = _nested(values)
+    cp, am, ar, pl = _params(d)
+    return _loop(cp, am, ar, pl, d["control_period"], _structure(d))
+
+
+def _stack(tuples):
+    """A NamedTuple of numpy arrays from a list of NamedTuples of one type (nested tuples stacked likewise)."""
+    first = tuples[0]
+    out = []
+    for i, v in enumerate(first):
+        col = [t[i] for t in tuples]
+        out.append(_stack(col) if isinstance(v, tuple) else np.asarray(col))
+    return type(first)(*out)
+
+
+def build_batch(points) -> LinearLoop:
+    """The LinearLoop of many resolved scenarios of one structure (same controller kind, SBC inverse, delay,
+    lag on/off, operator model, contact route, substeps): A of shape (N, n, n) and so on."""
+    ds = [_nested(v) for v in points]
+    st = _structure(ds[0])
+    for d in ds[1:]:
+        if _structure(d) != st:
+            raise ValueError(f"build_batch: points of different structure: {st} vs {_structure(d)}")
+    dts = {d["control_period"] for d in ds}
+    if len(dts) != 1:
+        raise ValueError("build_batch: points with different control periods")
+    ps = [_params(d) for d in ds]
+    cps = [p[0] for p in ps]
+    cp = ctl.ControllerParams(master=_stack([c.master for c in cps]), replica=_stack([c.replica for c in cps]),
+                              law=_stack([c.law for c in cps]), channel=cps[0].channel)
+    pl = _stack([p[3] for p in ps])
+    return _loop(cp, ps[0][1], ps[0][2], pl, dts.pop(), st)
