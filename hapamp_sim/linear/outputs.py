@@ -38,13 +38,9 @@ F_LOW_HZ = 0.1
 
 
 def core():
-    """The module providing build / build_batch / analyse: hapamp_sim.linear (lincore's loop) or, before that
-    is merged, the clearly-marked toy stand-in (hapamp_sim.linear.standin)."""
+    """The module providing build / build_batch / analyse (hapamp_sim.linear; tests may stand a toy in)."""
     import hapamp_sim.linear as lin
-    if hasattr(lin, "build") and hasattr(lin, "analyse"):
-        return lin
-    from . import standin
-    return standin
+    return lin
 
 
 def flat_values(values) -> Dict[str, Any]:
@@ -148,7 +144,6 @@ def linear_doc(loop, values: Mapping[str, Any], analysis: Mapping[str, Any]) -> 
     """linear.json's content: the scenario's facts, lincore's analysis (spec 9 keys) and the model's names."""
     from ..results.analysis import to_jsonable, versions
 
-    c = core()
     doc: Dict[str, Any] = {
         "scenario": values["name"], "controller": values["controller.kind"],
         "sbc_inverse": values.get("controller.sbc_inverse"),
@@ -157,8 +152,11 @@ def linear_doc(loop, values: Mapping[str, Any], analysis: Mapping[str, Any]) -> 
         "force_scale_target": float(values["controller.force_scale"]),
     }
     doc.update(analysis)
+    at = dict(doc.get("at_surface_frequency") or {})  # a flat surface: no surface frequency, null values
+    for k in ("position_scale", "force_scale", "force_phase_deg"):
+        at.setdefault(k, None)
+    doc["at_surface_frequency"] = at
     doc["model"] = {
-        "standin": bool(getattr(c, "STANDIN", False)),
         "discrete": True, "dt": float(loop.dt),
         "states": len(loop.state_names), "state_names": list(loop.state_names),
         "input_names": list(loop.input_names), "output_names": list(loop.output_names),
@@ -177,7 +175,7 @@ def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], pa
     from matplotlib.figure import Figure
 
     f_nyq = 0.5 / loop.dt
-    f = np.logspace(-2, math.log10(min(f_nyq * 0.99, 5e3)), 600)
+    f = np.logspace(-2, math.log10(min(f_nyq * 0.99, 5e3)), 300)
     px, pf = ratios(loop, f)
     s_x, beta = float(values["controller.position_scale"]), float(values["controller.force_scale"])
     f_s = surface_frequency(values)
@@ -215,7 +213,7 @@ def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], pa
         mag.legend(fontsize=7, loc="best")
     fig.suptitle(f"{values['name']}: linear loop ({'stable' if analysis.get('stable') else 'UNSTABLE'})")
     fig.subplots_adjust(left=0.09, right=0.98, bottom=0.09, top=0.9, wspace=0.28, hspace=0.12)
-    fig.savefig(path, dpi=110, format="png")
+    fig.savefig(path, dpi=100, format="png")
 
 
 # --------------------------------------------------------------------------- hapamp linear
@@ -260,8 +258,6 @@ def summary_lines(doc: Mapping[str, Any]) -> Sequence[str]:
     lines = [f"  {k:<40s} {fmt(get(doc, k), u)}" for k, u in keys]
     n = len(doc.get("neutral_modes") or [])
     lines.append(f"  {'neutral_modes':<40s} {n}")
-    if get(doc, "model.standin"):
-        lines.append("  (STAND-IN toy model: not the testbed's loop)")
     return lines
 
 

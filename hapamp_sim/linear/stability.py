@@ -178,10 +178,11 @@ def eig_metrics(A, dt: float, neutral_states=None) -> Dict[str, Any]:
 
     A = np.asarray(A, float)
     if neutral_states is not None and np.any(neutral_states):
+        # hapamp_sim.linear.analysis's rule, over the stack: a mode whose largest participation factor
+        # |v_i w_i| (right times left eigenvector) is in a neutral state is that state's neutral mode
         z, V = np.linalg.eig(A)
-        share = np.abs(V) ** 2
-        share /= share.sum(axis=1, keepdims=True)
-        owned = share[:, neutral_states, :].sum(axis=1) > 0.5  # (N, n): the mode lives in a neutral state
+        P = np.abs(V * np.swapaxes(np.linalg.inv(V), -1, -2))  # (N, state, mode)
+        owned = np.asarray(neutral_states, bool)[np.argmax(P, axis=1)]  # (N, mode)
     else:
         z = np.linalg.eigvals(A)
         owned = np.zeros(z.shape, bool)
@@ -488,7 +489,7 @@ def write_stability(out: Path, scenario, scenario_path: str, axes: Sequence[Axis
         "grid": [{"keys": list(ax.keys), "start": ax.values[0], "stop": ax.values[-1], "n": len(ax.values),
                   "log": ax.log, "given": ax.text} for ax in axes],
         "points": len(rows), "valid": len(valid), "stable": sum(bool(r["stable"]) for r in valid),
-        "map_seconds": t_map, "standin": bool(getattr(_core(), "STANDIN", False)),
+        "map_seconds": t_map,
     }
     print(f"map: {len(rows)} points ({len(valid)} valid, {doc['stable']} stable) in {t_map:.3g} s",
           file=stream, flush=True)
