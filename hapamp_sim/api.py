@@ -119,3 +119,18 @@ def run(scenario, out=None, overwrite=False, engine: str = "auto") -> RunResult:
         out_dir = Path(report.write_run(Path(out), scenario.to_yaml(), signals, summary,
                                         write_mat=bool(scenario.data["log"]["mat"]), overwrite=overwrite))
     return RunResult(scenario=scenario, signals=signals, summary=summary, out_dir=out_dir, wall_time_s=wall)
+
+
+def linear_model(scenario):
+    """The scenario's linearised closed loop (spec section 9) as a python-control StateSpace: discrete at the
+    control period, with named states, inputs (surface_height m, surface_rate m/s, operator_force N) and
+    outputs (x_m, x_r m; f_m_hat, f_r_hat N ...). hapamp_sim.linear.build gives the numpy matrices."""
+    from .linear.outputs import state_space
+    return state_space(scenario)
+
+
+def load_linear(path):
+    """A `hapamp linear` folder's linear.npz (the folder or the file) back as a python-control StateSpace."""
+    from .linear.outputs import load_npz
+    p = Path(path)
+    return load_npz(p / "linear.npz" if p.is_dir() else p)
