@@ -183,18 +183,19 @@ def steady_force(d) -> float:
     return c["replica_force_reference"]
 
 
-def linear_params(d) -> PlantLinear:
+def linear_params(d, contact: bool = True) -> PlantLinear:
     """PlantLinear of a resolved scenario (nested dict) about its steady contact: theta0 from the gap, the
     profile's height under the tip at the start and the static penetration f0 / k (the profile's mean level
-    is where the surface frequency oscillates about)."""
+    is where the surface frequency oscillates about). contact=False: the approach, the tip in the air at
+    its start angle theta0 = 0 (no contact force, k = c = 0 whatever the route)."""
     from . import operator as opr
     m, r, c = d["master"], d["replica"], d["contact"]
     rad = r["arm_radius"]
-    f0 = steady_force(d)
-    mujoco = c["model"] == "mujoco"
+    f0 = steady_force(d) if contact else 0.0
+    mujoco = c["model"] == "mujoco" and contact
     j_r = r["mass"] * rad * rad
-    pen0 = 0.0 if mujoco else f0 / c["stiffness"]
-    sin0 = (r["initial_gap"] + height(surf.make_params(d), 0.0) + pen0) / rad
+    pen0 = 0.0 if mujoco or not contact else f0 / c["stiffness"]
+    sin0 = (r["initial_gap"] + height(surf.make_params(d), 0.0) + pen0) / rad if contact else 0.0
     cos0 = math.sqrt(1.0 - sin0 * sin0)
     d0, dmax = MUJOCO_SOLIMP[0], MUJOCO_SOLIMP[1]
     tc = c["solref_timeconst"] if mujoco else 1.0
@@ -211,7 +212,7 @@ def linear_params(d) -> PlantLinear:
         j_r=j_r, d_r=r["viscous_friction"] * rad * rad, gear_r=r["force_constant"] * rad,
         tau_r=r["amplifier_time_constant"], radius=rad, cos0=cos0, sin0=sin0, f0=f0,
         grav_slope=-r["mass"] * d["physics"]["gravity"] * lc * sin0,
-        route=1 if mujoco else 0, k_c=c["stiffness"], c_c=c["damping"],
+        route=1 if mujoco else 0, k_c=c["stiffness"] if contact else 0.0, c_c=c["damping"] if contact else 0.0,
         mj_d=d0, mj_k=d0 / (dmax * dmax * tc * tc * dr * dr), mj_b=2.0 / (dmax * tc),
         mj_aratio=a_approx / a_exact, operator=opr.make_params(d),
     )

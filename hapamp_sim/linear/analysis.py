@@ -30,17 +30,30 @@ def _values(values):
 
 
 def modes(loop):
-    """(eigenvalues, participation (n_modes, n_states)) of one point's A."""
+    """(eigenvalues, participation (n_modes, n_states), right eigenvectors (columns)) of one point's A."""
     lam, V = np.linalg.eig(loop.A)
     W = np.linalg.inv(V)  # rows: left eigenvectors
     P = np.abs(V * W.T)  # P[state, mode]
     P = P / np.maximum(P.sum(axis=0, keepdims=True), 1e-300)
-    return lam, P.T
+    return lam, P.T, V
+
+
+def _integrator_origin(loop, v, p):
+    """Words for a mode on the unit circle: the joint whose position its eigenvector moves most (m; the
+    replica's tip-equivalent r theta), else the states that lead its participation."""
+    names = loop.state_names
+    # both joints' true positions in metres (x_r = r theta), through the loop's outputs
+    pos = {side: abs(loop.C[loop.output_names.index(o)] @ v) for side, o in (("master", "x_m"), ("replica", "x_r"))}
+    if pos and max(pos.values()) > 0.0:
+        side = max(pos, key=pos.get)
+        return f"integrator: the {side}'s position is free (no position feedback holds it; its force loop integrates)"
+    lead = [names[j] for j in np.argsort(p)[::-1][:3] if p[j] > 0.05]
+    return "integrator on the unit circle: " + ", ".join(lead)
 
 
 def neutral_and_other(loop):
     """(neutral: list of dicts, other: eigenvalues of the other modes)."""
-    lam, P = modes(loop)
+    lam, P, V = modes(loop)
     names = loop.state_names
     by_origin = {n["state"]: n["origin"] for n in loop.neutral}
     neutral, other = [], []
@@ -51,8 +64,7 @@ def neutral_and_other(loop):
             if names[top] in by_origin:
                 origin = by_origin[names[top]]
             else:
-                lead = [names[j] for j in np.argsort(P[i])[::-1][:3] if P[i][j] > 0.05]
-                origin = "integrator on the unit circle: " + ", ".join(lead)
+                origin = _integrator_origin(loop, V[:, i], P[i])
             neutral.append({"eigenvalue_re": float(l.real), "eigenvalue_im": float(l.imag),
                             "magnitude": float(abs(l)), "state": names[top], "origin": origin})
         else:
@@ -118,27 +130,72 @@ def bandwidths(loop, sx, beta, n=400):
     return _crossing(f, pos_bad), _crossing(f, force_bad)
 
 
-def analyse(loop, values) -> dict:
-    """The linear.json numbers of one point (spec section 9) for the resolved scenario `values`."""
-    d = _values(values)
-    if loop.shape:
-        raise ValueError("analyse: one point (index a batch first)")
+def mode_metrics(loop) -> dict:
+    """Vectorised over a batch: {stable, spectral_radius, min_damping_ratio, slowest_decay_rate_per_s,
+    n_neutral} as arrays of the batch shape (floats / bools), neutral modes excluded as in neutral_and_other
+    (on the unit circle within NEUTRAL_TOL, or led by a state of loop.neutral)."""
+    lam, V = np.linalg.eig(loop.A)
+    W = np.linalg.inv(V)
+    P = np.abs(V * np.swapaxes(W, -1, -2))  # [..., state, mode]
+    top = np.argmax(P, axis=-2)  # [..., mode]
+    by_origin = np.zeros(len(loop.state_names), dtype=bool)
+    for n in loop.neutral:
+        by_origin[loop.state_names.index(n["state"])] = True
+    neutral = (np.abs(np.abs(lam) - 1.0) <= NEUTRAL_TOL) | by_origin[top]
+    zeta = np.ones(lam.shape)
+    decay = np.full(lam.shape, np.inf)
+    nz = np.abs(lam) > 0.0
+    s = np.log(np.where(nz, lam, 1.0)) / loop.dt
+    absS = np.abs(s)
+    zeta = np.where(nz, -s.real / np.where(absS > 0, absS, 1.0), 1.0)
+    zeta = np.where(nz & (absS == 0), 0.0, zeta)
+    decay = np.where(nz, -s.real, np.inf)
+    other = ~neutral
+    return {
+        "stable": np.all(np.where(other, np.abs(lam) < 1.0, True), axis=-1),
+        "spectral_radius": np.max(np.abs(lam), axis=-1),
+        "min_damping_ratio": np.min(np.where(other, zeta, np.inf), axis=-1),
+        "slowest_decay_rate_per_s": np.min(np.where(other, decay, np.inf), axis=-1),
+        "n_neutral": np.sum(neutral, axis=-1),
+    }
+
+
+def _mode_numbers(loop) -> dict:
     neutral, other = neutral_and_other(loop)
-    lam = np.linalg.eigvals(loop.A)
     zeta, decay = damping(other, loop.dt)
-    from ..blocks import surface as surf
-    f_s = surf.temporal_frequency(surf.params(d), d["platform"]["velocity"])
-    f_s = None if not math.isfinite(f_s) else f_s
-    out = {
+    return {
         "stable": bool(np.all(np.abs(other) < 1.0)),
-        "spectral_radius": float(np.max(np.abs(lam))),
+        "spectral_radius": float(np.max(np.abs(np.linalg.eigvals(loop.A)))),
         "neutral_modes": neutral,
         "min_damping_ratio": float(np.min(zeta)) if zeta.size else 1.0,
         "slowest_decay_rate_per_s": float(np.min(decay)) if decay.size else math.inf,
-        "n_states": len(loop.state_names),
-        "approximations": list(loop.approximations),
     }
-    if f_s is not None:
+
+
+def analyse(loop, values) -> dict:
+    """The linear.json numbers of one point (spec section 9) for the resolved scenario `values`.
+
+    The modes' numbers are the given loop's (the steady contact, as `build` makes it by default). The
+    experiment first runs the approach (the tip in the air): its loop's numbers are under `approach`, and
+    `stable` is true only when both are (`stable_in_contact` is the contact loop's alone): the printed SBC
+    inverse, raised observer cutoffs or amplifier lag destabilise the approach on the paper's gains while the
+    stiff contact loop stays stable, and the simulation then never holds contact."""
+    from .loop import build
+    d = _values(values)
+    if loop.shape:
+        raise ValueError("analyse: one point (index a batch first)")
+    out = _mode_numbers(loop)
+    out["operating_point"] = loop.structure.get("operating_point", "contact")
+    out["n_states"] = len(loop.state_names)
+    out["approximations"] = list(loop.approximations)
+    if out["operating_point"] == "contact":
+        appr = _mode_numbers(build(d, "approach"))
+        out["stable_in_contact"] = out["stable"]
+        out["approach"] = appr
+        out["stable"] = bool(out["stable"] and appr["stable"])
+    from ..blocks import surface as surf
+    f_s = surf.temporal_frequency(surf.params(d), d["platform"]["velocity"])
+    if math.isfinite(f_s):
         pos, fs, ph = scales(loop, f_s)
         out["at_surface_frequency"] = {"frequency_hz": f_s, "position_scale": float(pos),
                                        "force_scale": float(fs), "force_phase_deg": float(ph)}

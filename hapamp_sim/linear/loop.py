@@ -139,11 +139,16 @@ def _steps(cp, ap_m, ap_r, pl):
     return steps
 
 
-def _params(d):
+OPERATING_POINTS = ("contact", "approach")
+
+
+def _params(d, operating_point="contact"):
     """The blocks' parameter tuples of one resolved scenario (nested dict), from their own builders."""
+    if operating_point not in OPERATING_POINTS:
+        raise ValueError(f"operating_point must be one of {OPERATING_POINTS}, got {operating_point!r}")
     cp = ctl.make_params(d)
     delayed = 1 if d["controller"]["computation_delay"] else 0
-    return cp, delayed, delayed, plt.linear_params(d)
+    return cp, delayed, delayed, plt.linear_params(d, contact=operating_point == "contact")
 
 
 def _loop(cp, ap_m, ap_r, pl, dt, structure):
@@ -153,8 +158,9 @@ def _loop(cp, ap_m, ap_r, pl, dt, structure):
                       output_names=tuple(OUTPUTS), neutral=neutral, structure=structure)
 
 
-def _structure(d):
-    return {"controller.kind": d["controller"]["kind"], "controller.sbc_inverse": d["controller"]["sbc_inverse"],
+def _structure(d, operating_point="contact"):
+    return {"operating_point": operating_point, "controller.kind": d["controller"]["kind"],
+            "controller.sbc_inverse": d["controller"]["sbc_inverse"],
             "controller.computation_delay": bool(d["controller"]["computation_delay"]),
             "master.lag": d["master"]["amplifier_time_constant"] > 0,
             "replica.lag": d["replica"]["amplifier_time_constant"] > 0,
@@ -162,11 +168,15 @@ def _structure(d):
             "n_sub": int(round(d["control_period"] / d["timestep"]))}
 
 
-def build(values) -> LinearLoop:
-    """The LinearLoop of one resolved scenario (a Scenario, its `flat` dict or its nested `data`)."""
+def build(values, operating_point: str = "contact") -> LinearLoop:
+    """The LinearLoop of one resolved scenario (a Scenario, its `flat` dict or its nested `data`).
+
+    operating_point: "contact" (the steady contact, the default) or "approach" (the replica in the air before
+    it touches: no contact force; the loop the experiment runs first, where the printed SBC inverse, high
+    observer cutoffs and amplifier lag go unstable)."""
     d = _nested(values)
-    cp, am, ar, pl = _params(d)
-    return _loop(cp, am, ar, pl, d["control_period"], _structure(d))
+    cp, am, ar, pl = _params(d, operating_point)
+    return _loop(cp, am, ar, pl, d["control_period"], _structure(d, operating_point))
 
 
 def _stack(tuples):
@@ -179,18 +189,18 @@ def _stack(tuples):
     return type(first)(*out)
 
 
-def build_batch(points) -> LinearLoop:
+def build_batch(points, operating_point: str = "contact") -> LinearLoop:
     """The LinearLoop of many resolved scenarios of one structure (same controller kind, SBC inverse, delay,
     lag on/off, operator model, contact route, substeps): A of shape (N, n, n) and so on."""
     ds = [_nested(v) for v in points]
-    st = _structure(ds[0])
+    st = _structure(ds[0], operating_point)
     for d in ds[1:]:
-        if _structure(d) != st:
-            raise ValueError(f"build_batch: points of different structure: {st} vs {_structure(d)}")
+        if _structure(d, operating_point) != st:
+            raise ValueError(f"build_batch: points of different structure: {st} vs {_structure(d, operating_point)}")
     dts = {d["control_period"] for d in ds}
     if len(dts) != 1:
         raise ValueError("build_batch: points with different control periods")
-    ps = [_params(d) for d in ds]
+    ps = [_params(d, operating_point) for d in ds]
     cps = [p[0] for p in ps]
     cp = ctl.ControllerParams(master=_stack([c.master for c in cps]), replica=_stack([c.replica for c in cps]),
                               law=_stack([c.law for c in cps]), channel=cps[0].channel)
