@@ -106,7 +106,7 @@ def test_boundary_distance_by_hand():
 # --------------------------------------------------------------------------- the real loop, vectorised
 def test_map_equals_analyse_point_by_point():
     """The batched map (build_batch, eigenvalues over the stack) and analyse() one point at a time agree:
-    stable the same, the metrics to 1e-7 relative (two LAPACK calls on the same matrices; the slowest modes
+    stable the same (contact and approach loops both), the metrics (the worse of the two loops) to 1e-7 relative (two LAPACK calls on the same matrices; the slowest modes
     are near z = 1 where ln z loses ~|1 - z|^-1 ~ 1e5 of the 1e-16 round-off)."""
     import hapamp_sim.linear as lin
     sc = load_scenario(SBC1)
@@ -123,9 +123,11 @@ def test_map_equals_analyse_point_by_point():
                                                   "replica.amplifier_time_constant", "observer.dob_cutoff")})
         a = lin.analyse(lin.build(p), p)
         assert r["stable"] == a["stable"]
+        assert r["stable_contact"] == a["stable_in_contact"] and r["stable_approach"] == a["approach"]["stable"]
         seen.add(a["stable"])
-        for k in stability.METRICS:
-            assert r[k] == pytest.approx(a[k], rel=1e-7, abs=1e-12), k
+        for k in stability.METRICS:  # over both loops: the worse of the two
+            want = (max if k == "spectral_radius" else min)(a[k], a["approach"][k])
+            assert r[k] == pytest.approx(want, rel=1e-7, abs=1e-12), k
     assert seen == {True, False}  # the grid crosses the boundary (lag 2 ms is unstable, 10 us stable)
 
 

@@ -31,6 +31,7 @@ import json
 import math
 from dataclasses import dataclass
 from pathlib import Path
+from types import SimpleNamespace
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from ..errors import HapampError
@@ -246,34 +247,74 @@ def compute_map(scenario, axes: Sequence[Axis]) -> List[Dict[str, Any]]:
     c = _core()
     for idx in groups.values():
         pts = [flats[k] for k in idx]
-        try:
-            loop = c.build_batch(pts)
-            A = np.asarray(loop.A, float)
-            ok = np.ones(len(idx), bool)
-        except Exception:  # noqa: BLE001 - one point the model refuses: build them one by one, record which
-            A, ok, loop = None, np.zeros(len(idx), bool), None
-            mats = []
-            for n, p in enumerate(pts):
-                try:
-                    one = c.build(p)
-                    mats.append(np.asarray(one.A, float))
-                    ok[n] = True
-                    loop = one
-                except Exception as e:  # noqa: BLE001 - recorded per point, the map goes on
-                    rows[idx[n]]["error"] = f"linear model: {type(e).__name__}: {e}"
-            A = np.stack(mats) if mats else None
-        if A is None:
-            continue
-        m = eig_metrics(A, float(loop.dt), neutral_mask(loop))
-        good = [k for k, o in zip(idx, ok) if o]
-        for n, k in enumerate(good):
+        per_op = []  # the metrics of each operating point the model has (contact; approach: the tip in the air)
+        ok = np.ones(len(idx), bool)
+        for op in _operating_points(c):
+            m, good = _group_metrics(c, pts, op, rows, idx)
+            ok &= good
+            per_op.append((op, m, good))
+        for n, k in enumerate(idx):
+            if not ok[n]:
+                continue
             r = rows[k]
             r["valid"] = True
-            r["stable"] = bool(m["stable"][n])
+            stables = {op: bool(m["stable"][n]) for op, m, _ in per_op}
+            r["stable"] = all(stables.values())  # the experiment must survive both (hapamp_sim.linear.analyse)
+            for op, v in stables.items():
+                r[f"stable_{op}"] = v
             for key in METRICS:
-                v = float(m[key][n])
+                vals = [float(m[key][n]) for _, m, _ in per_op]
+                v = max(vals) if key == "spectral_radius" else min(vals)
                 r[key] = v if math.isfinite(v) else None
     return rows
+
+
+def _operating_points(c) -> Tuple[str, ...]:
+    """The operating points whose loops decide `stable`: the steady contact and, where the model has it, the
+    approach (hapamp_sim.linear.analyse: stable only when both are)."""
+    import inspect
+    try:
+        has = "operating_point" in inspect.signature(c.build_batch).parameters
+    except (TypeError, ValueError):
+        has = False
+    return ("contact", "approach") if has else ("contact",)
+
+
+def _group_metrics(c, pts, op: str, rows, idx):
+    """(metrics arrays over the group, which points built) for one operating point: one batch, or point by
+    point when the batch is refused (the refusal recorded on the point's row)."""
+    import numpy as np
+
+    kw = {} if op == "contact" and _operating_points(c) == ("contact",) else {"operating_point": op}
+    good = np.ones(len(pts), bool)
+    try:
+        loop = c.build_batch(pts, **kw)
+        A = np.asarray(loop.A, float)
+    except Exception:  # noqa: BLE001 - one point the model refuses: build them one by one, record which
+        mats, loop = [], None
+        for n, p in enumerate(pts):
+            try:
+                one = c.build(p, **kw)
+                mats.append(np.asarray(one.A, float))
+                loop = one
+            except Exception as e:  # noqa: BLE001 - recorded per point, the map goes on
+                good[n] = False
+                rows[idx[n]]["error"] = f"linear model ({op}): {type(e).__name__}: {e}"
+        if loop is None:
+            return {k: np.full(len(pts), np.nan) for k in ("stable", *METRICS)}, good
+        A = np.stack(mats)
+    mode_metrics = getattr(getattr(c, "analysis", None), "mode_metrics", None)
+    if mode_metrics is not None:  # the model's own definitions (hapamp_sim.linear.analysis), vectorised
+        m = mode_metrics(SimpleNamespace(A=A, dt=loop.dt, state_names=tuple(loop.state_names),
+                                         neutral=list(getattr(loop, "neutral", []) or [])))
+    else:
+        m = eig_metrics(A, float(loop.dt), neutral_mask(loop))
+    if not good.all():  # re-spread over the group's points, NaN where a point did not build
+        full = {k: np.full(len(pts), np.nan) for k in ("stable", *METRICS)}
+        for k in full:
+            full[k][good] = np.asarray(m[k], float)
+        m = full
+    return m, good
 
 
 # --------------------------------------------------------------------------- boundary and checks
@@ -413,7 +454,8 @@ def _cell(v):
 
 
 def map_columns(axes: Sequence[Axis]) -> List[str]:
-    return [k for ax in axes for k in ax.keys] + ["valid", "stable", *METRICS, "error"]
+    return [k for ax in axes for k in ax.keys] + ["valid", "stable", "stable_contact", "stable_approach", *METRICS,
+                                                  "error"]
 
 
 def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks=()) -> None:
