@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import statistics
 import subprocess
@@ -80,29 +81,42 @@ def bench_run_keys() -> None:
     signals, sim_wall = api.simulate_scenario(sc)
     run_wall = time.perf_counter() - t0
     keys = ("amplification.bandwidth_hz", "amplification.force_bandwidth_hz")
+    from hapamp_sim.linear.outputs import run_bandwidths
+    t0 = time.perf_counter()
+    run_bandwidths(sc.data)  # the first call: hapamp_sim.linear's import, build, the bandwidth search
+    t_cold = time.perf_counter() - t0
     saved = dict(metrics._REGISTRY)
+    without = {k: v for k, v in saved.items() if k not in keys}
+
+    def summarize_best(registry, n=5):
+        best = math.inf
+        for _ in range(n):
+            metrics._REGISTRY.clear()
+            metrics._REGISTRY.update(registry)
+            t0 = time.perf_counter()
+            s = analysis.summarize(signals, sc.data)
+            best = min(best, time.perf_counter() - t0)
+        return best, s
+
     try:
-        for k in keys:
-            metrics.unregister(k)
-        t0 = time.perf_counter()
-        analysis.summarize(signals, sc.data)
-        t_without = time.perf_counter() - t0
+        analysis.summarize(signals, sc.data)  # warm every cache
+        t_without, _ = summarize_best(without)
+        t_with, s = summarize_best(saved)
     finally:
         metrics._REGISTRY.clear()
         metrics._REGISTRY.update(saved)
-    t0 = time.perf_counter()
-    s = analysis.summarize(signals, sc.data)
-    t_with_cold = time.perf_counter() - t0
     warm = []
-    for _ in range(3):
+    for _ in range(5):
         t0 = time.perf_counter()
-        analysis.summarize(signals, sc.data)
+        run_bandwidths(sc.data)
         warm.append(time.perf_counter() - t0)
-    added = t_with_cold - t_without
-    print(f"   run (simulate) {run_wall:.2f} s; summarize without the keys {t_without:.3f} s, with them (first, "
-          f"cold import) {t_with_cold:.3f} s, warm {min(warm):.3f} s")
-    print(f"   added by the keys: {added:.3f} s cold ({added / (run_wall + t_without):.2%} of the run), "
-          f"bandwidths {metrics.get(s, keys[0]):.4g} Hz / {metrics.get(s, keys[1]):.4g} Hz")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
+    print(f"   (load average {load:.1f} on {os.cpu_count()} cores: other work shares the machine)")
+    print(f"   simulate {run_wall:.2f} s; summarize best of 5: {t_without:.3f} s without the keys, {t_with:.3f} s "
+          f"with them (ratio {(run_wall + t_with) / (run_wall + t_without):.4f} of the run)")
+    print(f"   the keys' own computation (run_bandwidths): {t_cold:.3f} s the first call (imports), "
+          f"{min(warm):.3f} s best warm; bandwidths {metrics.get(s, keys[0]):.4g} Hz / "
+          f"{metrics.get(s, keys[1]):.4g} Hz")
 
 
 def main(argv=None) -> int:

@@ -205,8 +205,10 @@ def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], pa
             bw = amp.get(bw_key)
             if isinstance(bw, (int, float)) and bw > 0 and math.isfinite(bw):
                 ax.axvline(bw, color="C2", ls="-.", lw=1.0, label=f"bandwidth {bw:.3g} Hz" if ax is mag else None)
-            ax.grid(True, which="both", alpha=0.3)
-        mag.set_title(name)
+            ax.grid(True, which="major", alpha=0.3)
+            ax.minorticks_off()  # log axes' minor ticks: most of the drawing time, little information
+        bw = amp.get(bw_key)
+        mag.set_title(f"{name}: bandwidth {bw:.3g} Hz" if isinstance(bw, (int, float)) else name, fontsize=10)
         mag.set_ylabel("magnitude")
         ph.set_ylabel("phase (deg)")
         ph.set_xlabel("frequency (Hz)")
@@ -273,7 +275,12 @@ def run_bandwidths(values) -> Tuple[Optional[float], Optional[float], Optional[s
     c = core()
     try:
         loop = c.build(flat)
-        amp = c.analyse(loop, flat).get("amplification") or {}
+        bandwidths = getattr(getattr(c, "analysis", None), "bandwidths", None)
+        if bandwidths is not None:  # analyse's own bandwidths, without its modes and approach loop (a run's cost)
+            bw, fbw = bandwidths(loop, float(flat["controller.position_scale"]), float(flat["controller.force_scale"]))
+            amp = {"bandwidth_hz": bw, "force_bandwidth_hz": fbw}
+        else:
+            amp = c.analyse(loop, flat).get("amplification") or {}
     except Exception as e:  # noqa: BLE001 - the model's own refusal (not in contact ...) becomes null + reason
         return None, None, f"{type(e).__name__}: {e}"
     return amp.get("bandwidth_hz"), amp.get("force_bandwidth_hz"), None
