@@ -484,13 +484,27 @@ def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks
     else:
         shown = np.clip(shown, None, np.nanpercentile(shown, 95) if np.isfinite(shown).any() else None)
         cmap = "RdYlGn"
-    mesh = ax.pcolormesh(x, y, shown.T, shading="nearest", cmap=cmap)
+    norm = None
+    if metric != "spectral_radius" and np.isfinite(shown).any() and np.nanmin(shown) < 0 < np.nanmax(shown):
+        from matplotlib.colors import TwoSlopeNorm
+        norm = TwoSlopeNorm(vcenter=0.0, vmin=float(np.nanmin(shown)), vmax=float(np.nanmax(shown)))  # 0: white
+    elif metric == "spectral_radius" and np.isfinite(shown).any() and np.nanmin(shown) < 1 < np.nanmax(shown):
+        from matplotlib.colors import TwoSlopeNorm
+        norm = TwoSlopeNorm(vcenter=1.0, vmin=float(np.nanmin(shown)), vmax=float(np.nanmax(shown)))
+    mesh = ax.pcolormesh(x, y, shown.T, shading="nearest", cmap=cmap, norm=norm)
     fig.colorbar(mesh, ax=ax, label=metric + (" (clipped to [-0.2, 0.5])" if metric == "min_damping_ratio" else ""))
     if (g == -1).any():
         inv = np.where(g == -1, 1.0, np.nan)
         ax.pcolormesh(x, y, inv.T, shading="nearest", cmap="Greys", vmin=0, vmax=2)
     if (g == 1).any() and (g == 0).any():
         ax.contour(x, y, np.where(g >= 0, g, np.nan).T.astype(float), levels=[0.5], colors="k", linewidths=1.8)
+    gc = np.full((n1, n2), np.nan)  # the steady-contact loop alone, where the model has two operating points
+    for r in rows:
+        if r["valid"] and r.get("stable_contact") is not None:
+            gc[r["i"], r["j"]] = 1.0 if r["stable_contact"] else 0.0
+    contact_line = bool(np.nanmin(gc) == 0 and np.nanmax(gc) == 1) if np.isfinite(gc).any() else False
+    if contact_line:
+        ax.contour(x, y, gc.T, levels=[0.5], colors="0.3", linewidths=1.2, linestyles="--")
     marks = {"held": "o", "diverged": "x", "contact lost": "^"}
     k0, k1 = axes[0].keys[0], axes[1].keys[0]
     for c in checks:
@@ -503,6 +517,7 @@ def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks
     ax.set_xlabel(axes[0].label)
     ax.set_ylabel(axes[1].label)
     ax.set_title(title + "\nblack: predicted stability boundary" + (
+        " (dashed: the contact loop alone)" if contact_line else "") + (
         "; checks: o held, x diverged, ^ contact lost (green agrees)" if checks else ""), fontsize=9)
     fig.subplots_adjust(left=0.12, right=0.98, bottom=0.1, top=0.88)
     fig.savefig(path, dpi=110, format="png")
