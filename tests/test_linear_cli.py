@@ -194,3 +194,21 @@ def test_report_warns_above_a_bandwidth(tmp_path):
     summary["amplification"]["force_bandwidth_hz"] = 1.0
     report.write_report_md(tmp_path, summary, {"controller": {"position_scale": 3, "force_scale": 3}})
     assert "force scale is not beta here" in (tmp_path / "report.md").read_text()
+
+
+def test_a_scenario_the_model_refuses_exit_1_nothing_written(tmp_path, monkeypatch, capsys):
+    """The model's own refusal (a route it does not cover) is one line, exit 1 (not bad input), no folder."""
+    from hapamp_sim.linear import outputs
+
+    class Refuses:
+        @staticmethod
+        def build(values):
+            raise ValueError("no linear form for this route")
+
+    monkeypatch.setattr(outputs, "core", lambda: Refuses)
+    out = tmp_path / "lin"
+    assert cli.main(["linear", str(SBC1), "--out", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1
+    assert "the linear model cannot be built" in err and "no linear form for this route" in err
+    assert list(tmp_path.iterdir()) == []

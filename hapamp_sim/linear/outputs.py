@@ -23,7 +23,12 @@ import math
 from pathlib import Path
 from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
 
+from ..errors import HapampError
 from ..results.runfolder import FIGURES, MARKER, Layout
+
+
+class LinearModelError(HapampError):
+    """The linear model cannot be built or analysed for this scenario (the CLI: exit 1, one line)."""
 
 #: The linear folder's files (hapamp_sim.results.runfolder's rule: only such a complete folder is replaced).
 LINEAR = Layout("linear folder", frozenset({MARKER, "scenario.yaml", "versions.json", "linear.json",
@@ -223,8 +228,12 @@ def linearise(scenario) -> Tuple[Any, Dict[str, Any], Dict[str, Any]]:
     """(loop, flat values, analysis dict) of a Scenario."""
     values = flat_values(scenario)
     c = core()
-    loop = c.build(scenario)
-    return loop, values, c.analyse(loop, scenario)
+    try:
+        loop = c.build(scenario)
+        return loop, values, c.analyse(loop, scenario)
+    except Exception as e:  # noqa: BLE001 - the model's refusal of a scenario it does not cover: one line
+        raise LinearModelError(f"{getattr(scenario, 'source', None) or values.get('name')}: the linear model cannot "
+                               f"be built for this scenario: {type(e).__name__}: {e}") from None
 
 
 def write_linear(out, scenario, overwrite: bool = False) -> Tuple[Path, Dict[str, Any]]:
