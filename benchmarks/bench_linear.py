@@ -28,32 +28,43 @@ REPO = Path(__file__).resolve().parents[1]
 PAPER = sorted((REPO / "scenarios" / "paper").glob("*.yaml"))
 
 
-def _cli(args, cwd):
+def _cli(args, cwd, cpu=None):
+    """Wall time (s) of one `hapamp` process; its CPU time (user + sys, s) appended to `cpu` (on a machine
+    shared with other work the wall time includes waiting for a core; the CPU time does not)."""
+    import resource
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     r = subprocess.run([sys.executable, "-m", "hapamp_sim", *args], cwd=cwd, capture_output=True, text=True)
     dt = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if cpu is not None:
+        cpu.append(after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime)
     if r.returncode != 0:
         raise SystemExit(f"hapamp {' '.join(args)} failed ({r.returncode}): {r.stderr.strip()}")
     return dt
 
 
 def bench_linear_cli(repeat: int) -> None:
-    print("1. hapamp linear on the paper scenarios (fresh process, wall s; target < 2 s)")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else math.nan
+    print(f"1. hapamp linear on the paper scenarios (fresh process, s; target < 2 s; load average {load:.1f})")
     with tempfile.TemporaryDirectory() as tmp:
         for sc in PAPER:
-            times = [_cli(["linear", str(sc), "--out", str(Path(tmp) / f"{sc.stem}-{i}")], tmp)
+            cpu = []
+            times = [_cli(["linear", str(sc), "--out", str(Path(tmp) / f"{sc.stem}-{i}")], tmp, cpu)
                      for i in range(repeat)]
-            print(f"   {sc.stem:<20s} best {min(times):.2f}  median {statistics.median(times):.2f}")
+            print(f"   {sc.stem:<20s} wall best {min(times):.2f} median {statistics.median(times):.2f}; "
+                  f"CPU best {min(cpu):.2f}")
 
 
 def bench_map(n: int) -> None:
     grid = [f"observer.dob_cutoff,observer.rfob_cutoff=log:100:2000:{n}", f"contact.stiffness=log:1e5:1e7:{n}"]
     print(f"2. hapamp stability, {n} x {n} map (target < 60 s on 2 cores; this machine: {os.cpu_count()} cores)")
     base = REPO / "scenarios" / "paper" / "sbc_surface1.yaml"
+    cpu = []
     with tempfile.TemporaryDirectory() as tmp:
         wall = _cli(["stability", str(base), "--grid", grid[0], "--grid", grid[1], "--out", str(Path(tmp) / "m")],
-                    tmp)
-    print(f"   CLI wall {wall:.2f} s ({n * n} points, {wall / (n * n) * 1e3:.2f} ms a point)")
+                    tmp, cpu)
+    print(f"   CLI wall {wall:.2f} s, CPU {cpu[0]:.2f} s ({n * n} points, {wall / (n * n) * 1e3:.2f} ms a point)")
     from hapamp_sim.config.scenario import load_scenario
     from hapamp_sim.linear import stability
     sc = load_scenario(base)

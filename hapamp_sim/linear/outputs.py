@@ -138,6 +138,23 @@ def load_npz(path):
 
 
 # --------------------------------------------------------------------------- linear.json
+def versions() -> Dict[str, Optional[str]]:
+    """The versions of the run summary's `versions` (and python-control's), read from the installed
+    distributions' metadata: importing MuJoCo and SciPy only to ask would be most of `hapamp linear`'s time."""
+    import platform
+    from importlib import metadata
+    from .. import __version__
+
+    out: Dict[str, Optional[str]] = {"package": __version__}
+    for mod in ("mujoco", "numpy", "scipy", "matplotlib", "control"):
+        try:
+            out[mod] = metadata.version(mod)
+        except metadata.PackageNotFoundError:
+            out[mod] = None
+    out["python"] = platform.python_version()
+    return out
+
+
 def surface_frequency(values: Mapping[str, Any]) -> float:
     """v / the surface's period (Hz), NaN on a flat surface (the summary's surface_frequency_hz)."""
     from ..blocks import surface
@@ -147,7 +164,7 @@ def surface_frequency(values: Mapping[str, Any]) -> float:
 
 def linear_doc(loop, values: Mapping[str, Any], analysis: Mapping[str, Any]) -> Dict[str, Any]:
     """linear.json's content: the scenario's facts, lincore's analysis (spec 9 keys) and the model's names."""
-    from ..results.analysis import to_jsonable, versions
+    from ..results.analysis import to_jsonable
 
     doc: Dict[str, Any] = {
         "scenario": values["name"], "controller": values["controller.kind"],
@@ -240,7 +257,6 @@ def write_linear(out, scenario, overwrite: bool = False) -> Tuple[Path, Dict[str
     """Write `hapamp linear`'s folder at `out` atomically (runfolder.publish with the LINEAR layout); return
     (its path, linear.json's content)."""
     from ..results import runfolder
-    from ..results.analysis import versions
 
     out = Path(out).absolute()
     runfolder.check_target(out, overwrite, LINEAR)

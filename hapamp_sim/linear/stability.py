@@ -531,7 +531,8 @@ def write_stability(out: Path, scenario, scenario_path: str, axes: Sequence[Axis
     import sys
     import time
     from ..results import runfolder
-    from ..results.analysis import to_jsonable, versions
+    from ..results.analysis import to_jsonable
+    from .outputs import versions
 
     stream = stream or sys.stderr
     out = Path(out).absolute()
