@@ -298,3 +298,29 @@ def test_plant_form_is_mujoco_euler_stepping(d, lag, visc):
     got = np.array(got)
     for j in range(5):
         close(got[:, j], ref[:, j], 1e-11)
+
+
+def test_mujoco_contact_constants_are_the_solvers(d):
+    """The mujoco route's linear contact uses MuJoCo's own constants: the regulariser of each tip contact row
+    is R = (1 - d0)/d0 * diag_approx (solimp d0 = 0.9 at micrometre penetration, far below its width 1 mm),
+    with diag_approx the bodies' inverse weights (plant.mujoco_diag_approx); the reference acceleration's
+    k, b from solref as MuJoCo's docs give them. Checked against MuJoCo's efc_R in contact: d(r) differs from
+    d0 by (dmax - d0) 2 (r / width)^2 (solimp's power-2 sigmoid), which moves R = (1 - d)/d A by that over
+    d0 (1 - d0): at a penetration r <= 1e-6 m, 0.05 * 2e-6 / 0.09 = 1.1e-6 relative; rtol 2e-6."""
+    import mujoco
+    from hapamp_sim.loop.simulate import prepare
+    d = {**d, "contact": dict(d["contact"], model="mujoco"), "physics": dict(d["physics"], gravity=0.0),
+         "replica": dict(d["replica"], initial_gap=-2e-7), "surface": dict(d["surface"], amplitude=0.0)}
+    setup = prepare(d)
+    m, a = setup.model, setup.info
+    data = mujoco.MjData(m)
+    for _ in range(20):
+        data.ctrl[a.act_r] = 0.05
+        mujoco.mj_step(m, data)
+    assert data.ncon >= 1
+    lp = plt.linear_params(d, diag_approx=plt.mujoco_diag_approx(m, a))
+    np.testing.assert_allclose(data.efc_R[:data.nefc], (1 - lp.mj_d) / lp.mj_d * lp.mj_aratio *
+                               (lp.radius * lp.cos0) ** 2 / lp.j_r, rtol=2e-6)
+    tc, dr = d["contact"]["solref_timeconst"], d["contact"]["solref_dampratio"]
+    dmax = plt.MUJOCO_SOLIMP[1]
+    assert lp.mj_b == pytest.approx(2 / (dmax * tc)) and lp.mj_k == pytest.approx(0.9 / (dmax * tc * dr) ** 2)

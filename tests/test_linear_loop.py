@@ -135,6 +135,7 @@ CASES = {
     "force_surface1": ("force_surface1", ()),
     "position_surface1": ("position_surface1", ()),
     "sbc_2hz": ("sbc_surface2", ("platform.velocity=10e-3",)),
+    "sbc_surface1_mujoco": ("sbc_surface1", ("contact.model=mujoco",)),
 }
 
 
@@ -152,12 +153,14 @@ def realised():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("case", ["sbc_surface1", "sbc_surface2", "force_surface1", "position_surface1"])
+@pytest.mark.parametrize("case", ["sbc_surface1", "sbc_surface2", "force_surface1", "position_surface1",
+                                  "sbc_surface1_mujoco"])
 def test_predicted_scales_agree_with_the_paper_runs(realised, case):
     """Position scale within 0.5 %, force scale within 5 % (issue 12's done-when). The simulation is the
     nonlinear loop on the 0.6 mm profile (quantised, contact geometry): the linear model's residuals are the
     second-order geometry (R A k^2 ~ 6e-3 on surface 1, at twice the surface frequency, not at it) and the
-    quantisation noise, both far inside the bounds (measured: < 0.01 % and < 0.1 %)."""
+    quantisation noise, both far inside the bounds (measured: < 0.01 % and < 0.1 %). The mujoco route (the
+    hfield's soft contact by its solref/solimp equivalent) is held to the same bounds."""
     sc, summ, lin = realised[case]
     at = lin["at_surface_frequency"]
     assert at["position_scale"] == pytest.approx(summ["position_scale_realized"], rel=5e-3)

@@ -10,7 +10,7 @@ numpy arrays of a common shape S (a batch of points): then A has shape S + (n, n
 steps before it (or the composite's inputs) and names its outputs. A step's phase is
  - "step": outputs and state update at once;
  - "out": only its outputs (they may use only its state and the signals available so far);
- - "update": only its state update (its outputs were taken earlier by an "out" step of the same block).
+ - "update": its state update (and any outputs it names: those that need the late inputs).
 "out" ... "update" pairs give a state read at the start of the step and written at its end (the previous
 current reference of an axis, the joints of the physics step). `lift(form, n)` is n steps with inputs held.
 
@@ -108,8 +108,9 @@ def compose(steps, inputs, outputs, state_prefix: str = "") -> LinearForm:
         for j, u in enumerate(f.inputs):
             if avail[j]:
                 Ux[..., j, :], Uw[..., j, :] = env[s.ins[u]]
-        if s.phase in ("step", "out"):
-            missing = [u for j, u in enumerate(f.inputs) if not avail[j] and np.any(Fd[..., :, j] != 0.0)]
+        if s.phase in ("step", "out") or s.outs:  # an "update" may name outputs that need its late inputs
+            want = [i for i, y in enumerate(f.outputs) if y in s.outs]
+            missing = [u for j, u in enumerate(f.inputs) if not avail[j] and np.any(Fd[..., want, j] != 0.0)]
             if missing:
                 raise ValueError(f"{s.prefix}: outputs need signals not yet available: {missing}")
             Yx = Fc @ E + Fd @ Ux

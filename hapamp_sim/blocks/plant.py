@@ -143,7 +143,8 @@ class PlantLinear(NamedTuple):
     (N m/A), tau_r; radius r (m); operating point cos0, sin0 (theta0), f0 (N, steady normal force),
     grav_slope (N m/rad, d(gravity torque)/d theta = -M_r g l_c sin theta0); route 0 analytic (k_c N/m,
     c_c N s/m), 1 mujoco (mj_d impedance, mj_k 1/s^2, mj_b 1/s of the reference acceleration, mj_aratio =
-    the solver's diagonal approximation of the contact's inverse inertia over the exact one); operator."""
+    the solver's diagonal approximation of the contact's inverse inertia over the exact one, mj_contacts =
+    how many contact rows MuJoCo's hfield collider makes share the load); operator."""
 
     h: float
     n_sub: int
@@ -167,9 +168,14 @@ class PlantLinear(NamedTuple):
     mj_k: float
     mj_b: float
     mj_aratio: float
+    mj_contacts: float
     operator: object
 
 
+#: Contacts MuJoCo's sphere-hfield collider makes for the tip on the hfield's middle row line between two
+#: columns (one per prism the sphere's lowest point borders; up to 6 at a grid vertex): they share the load
+#: with the same normal, so the solver's regularisation acts as R / n on their sum.
+MUJOCO_HFIELD_CONTACTS = 2
 #: MuJoCo's default solimp (d0, dwidth, width, midpoint, power); the model leaves the tip's solimp at it.
 MUJOCO_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
 
@@ -183,11 +189,13 @@ def steady_force(d) -> float:
     return c["replica_force_reference"]
 
 
-def linear_params(d, contact: bool = True) -> PlantLinear:
+def linear_params(d, contact: bool = True, diag_approx=None) -> PlantLinear:
     """PlantLinear of a resolved scenario (nested dict) about its steady contact: theta0 from the gap, the
     profile's height under the tip at the start and the static penetration f0 / k (the profile's mean level
     is where the surface frequency oscillates about). contact=False: the approach, the tip in the air at
-    its start angle theta0 = 0 (no contact force, k = c = 0 whatever the route)."""
+    its start angle theta0 = 0 (no contact force, k = c = 0 whatever the route). diag_approx (mujoco route):
+    the solver's diagonal approximation of the tip contact's inverse inertia, the sum of the translational
+    body_invweight0 of the arm and the platform (MuJoCo computes it at compile: `mujoco_diag_approx`)."""
     from . import operator as opr
     m, r, c = d["master"], d["replica"], d["contact"]
     rad = r["arm_radius"]
@@ -201,11 +209,13 @@ def linear_params(d, contact: bool = True) -> PlantLinear:
     tc = c["solref_timeconst"] if mujoco else 1.0
     tc = max(tc, 2.0 * d["timestep"]) if mujoco else tc  # MuJoCo's refsafe: timeconst >= 2 timestep
     dr = c["solref_dampratio"]
-    # the solver regularises with (1 - d)/d times its diagonal approximation of A (body_invweight0 at qpos0:
-    # the mean translational inverse weight of the bodies in contact), not the exact A = (r cos0)^2 / J
+    # the solver regularises with (1 - d)/d times its diagonal approximation of A (the bodies' inverse
+    # weights at qpos0), not the exact A = (r cos0)^2 / J
     lc = r["com_distance"]
     a_exact = (rad * cos0) ** 2 / j_r
-    a_approx = (lc * lc / j_r) / 3.0 + 1.0 / d["platform"]["mass"] / 1.0 if mujoco else a_exact
+    if mujoco and diag_approx is None:
+        raise ValueError("the mujoco route's linear contact needs MuJoCo's diag_approx (mujoco_diag_approx)")
+    a_approx = diag_approx if mujoco else a_exact
     return PlantLinear(
         h=d["timestep"], n_sub=int(round(d["control_period"] / d["timestep"])),
         m_m=m["mass"], d_m=m["viscous_friction"], gear_m=m["force_constant"], tau_m=m["amplifier_time_constant"],
@@ -214,8 +224,17 @@ def linear_params(d, contact: bool = True) -> PlantLinear:
         grav_slope=-r["mass"] * d["physics"]["gravity"] * lc * sin0,
         route=1 if mujoco else 0, k_c=c["stiffness"] if contact else 0.0, c_c=c["damping"] if contact else 0.0,
         mj_d=d0, mj_k=d0 / (dmax * dmax * tc * tc * dr * dr), mj_b=2.0 / (dmax * tc),
-        mj_aratio=a_approx / a_exact, operator=opr.make_params(d),
+        mj_aratio=a_approx / a_exact, mj_contacts=float(MUJOCO_HFIELD_CONTACTS), operator=opr.make_params(d),
     )
+
+
+def mujoco_diag_approx(model, info) -> float:
+    """MuJoCo's diagonal approximation of the tip contact's inverse inertia (1/kg): the translational
+    body_invweight0 of the two bodies in contact, arm and platform (what mj_diagApprox uses for a contact's
+    normal row). model: the compiled MjModel of the mujoco route."""
+    b_tip = int(model.geom_bodyid[info.tip_geom])
+    b_surf = int(model.geom_bodyid[info.surface_geom])
+    return float(model.body_invweight0[b_tip, 0] + model.body_invweight0[b_surf, 0])
 
 
 def euler_joint_form(mass, damping, h):
@@ -241,13 +260,15 @@ def mujoco_contact_form(lp):
     MuJoCo's constraint force for impedance d and reference acceleration a_ref = -b v_n - k r_n solves
     f = (a_ref - a0) / (A + R), R = (1 - d)/d A_approx: with a0 = J_n tau_other / J, A = J_n^2 / J,
     J_n = d(distance)/d(theta) = -r cos0, the hinge gets tau = (1 - e) tau_other + e (J / J_n) a_ref with
-    e = A / (A + R) = 1 / (1 + (1 - d)/d * A_approx/A); distance r_n = -(s + r cos0 theta),
+    e = n A / (n A + R) = 1 / (1 + (1 - d)/d * A_approx / (n A)) for n contacts of one normal sharing the load
+    (their sum sees R / n). So in contact the replica acts as a mass J / (1 - e) on a spring e / (1 - e) J k;
+    distance r_n = -(s + r cos0 theta),
     v_n = -(s_dot + r cos0 theta_dot). k = d / (dmax^2 tc^2 zeta^2), b = 2 / (dmax tc) (solref, solimp).
     Inputs tau_other, theta, theta_dot, surface_height, surface_rate; outputs tau (total), fn, f_r_true.
     https://mujoco.readthedocs.io/en/stable/modeling.html#solver-parameters
     """
     from .linear_form import static
-    e = 1.0 / (1.0 + (1.0 - lp.mj_d) / lp.mj_d * lp.mj_aratio)
+    e = 1.0 / (1.0 + (1.0 - lp.mj_d) / lp.mj_d * lp.mj_aratio / lp.mj_contacts)
     rc = lp.radius * lp.cos0
     aref = {"theta": lp.mj_k * rc, "theta_dot": lp.mj_b * rc, "surface_height": lp.mj_k, "surface_rate": lp.mj_b}
     g = -e * lp.j_r / rc  # d tau / d aref (J / J_n times e)

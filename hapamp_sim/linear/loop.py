@@ -129,12 +129,15 @@ def _steps(cp, ap_m, ap_r, pl):
     plant = plt.linear_form(pl)
     theta0 = _operating_angle(pl)
     ext = {w: w for w in INPUTS}
-    steps = [Step(plant, "plant.", ext, {o: o for o in ("x_m", "theta", "x_r", "fn", "f_r_true", "f_h")}, "out")]
+    steps = [Step(plant, "plant.", ext, {o: o for o in ("x_m", "theta", "x_r", "f_h")}, "out")]
     steps += ctl.linear_steps(cp, theta0, count_m="x_m", count_r="theta")
     steps += [
         Step(act.linear_form(ap_m), "act_m.", {"i_ref": "m.i"}, {"u": "ctrl_m"}),
         Step(act.linear_form(ap_r), "act_r.", {"i_ref": "r.i"}, {"u": "ctrl_r"}),
-        Step(plant, "plant.", dict(ext, ctrl_m="ctrl_m", ctrl_r="ctrl_r"), {}, "update"),
+        # the contact force of the period's first step: on the mujoco route the constraint force depends on
+        # the applied current (the loop reads MuJoCo's contact sensor after the step)
+        Step(plant, "plant.", dict(ext, ctrl_m="ctrl_m", ctrl_r="ctrl_r"), {"fn": "fn", "f_r_true": "f_r_true"},
+             "update"),
     ]
     return steps
 
@@ -148,7 +151,13 @@ def _params(d, operating_point="contact"):
         raise ValueError(f"operating_point must be one of {OPERATING_POINTS}, got {operating_point!r}")
     cp = ctl.make_params(d)
     delayed = 1 if d["controller"]["computation_delay"] else 0
-    return cp, delayed, delayed, plt.linear_params(d, contact=operating_point == "contact")
+    contact = operating_point == "contact"
+    diag = None
+    if contact and d["contact"]["model"] == "mujoco":  # MuJoCo's solver constant, from the compiled model
+        from ..blocks import model as model_mod
+        _, model, info = model_mod.build(d)
+        diag = plt.mujoco_diag_approx(model, info)
+    return cp, delayed, delayed, plt.linear_params(d, contact=contact, diag_approx=diag)
 
 
 def _loop(cp, ap_m, ap_r, pl, dt, structure):
