@@ -276,8 +276,8 @@ def _mujoco_plant_run(d, ctrl, fop):
 def test_plant_form_is_mujoco_euler_stepping(d, lag, visc):
     """The physics step's linear form (hand, amplifier lag, joint damping, MuJoCo's semi-implicit Euler)
     against mj_step with known current references, gravity off and the tip in the air (no contact: the form
-    with k = c = 0), from rest at qpos = 0. Linear throughout: agreement to round-off (RTOL of the response);
-    MuJoCo's hinge inertia i_com + M_r l_c^2 equals J = M_r r^2 to a few ulp."""
+    with k = c = 0), from rest at qpos = 0. Linear throughout: agreement to round-off (RTOL of the response;
+    measured 6e-15); MuJoCo's hinge inertia i_com + M_r l_c^2 equals J = M_r r^2 to a few ulp."""
     d = {**d, "physics": dict(d["physics"], gravity=0.0), "operator": dict(d["operator"], ramp_time=0.0)}
     for side in ("master", "replica"):
         d[side] = dict(d[side], amplifier_time_constant=lag, viscous_friction=visc)
@@ -297,7 +297,7 @@ def test_plant_form_is_mujoco_euler_stepping(d, lag, visc):
         x = f.A @ x + f.B @ u
     got = np.array(got)
     for j in range(5):
-        close(got[:, j], ref[:, j], 1e-11)
+        close(got[:, j], ref[:, j])
 
 
 def test_mujoco_contact_constants_are_the_solvers(d):
