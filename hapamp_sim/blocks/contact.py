@@ -14,6 +14,13 @@ the iteration (see closest_point).
 The profile is whatever surface.py's tuple `sp` describes: heights and derivatives come from
 it, and its crest (>= max h) bounds the clearance test.
 
+A TABULATED profile (surface.py) is not searched: its table holds the tip-centre locus L (the
+profile dilated by the tip disc: every centre on it touches the profile), and the contact reads it in
+O(1) (`_tabulated_contact`): the centre (c_u, c_z') penetrates when c_z' < L(c_u), along the locus
+normal n = (-L', 1) / sqrt(1 + L'^2), by delta = (L(c_u) - c_z') / sqrt(1 + L'^2): the distance to the
+locus's tangent line, which is R - d; the locus's curvature kappa_L makes the exact distance differ
+by kappa_L (delta tan(alpha))^2 / 2 at most to second order (alpha: the slope angle; docs/envelope.md).
+
 Penetration is delta = R - d (d: distance from the centre to the curve). The
 compliant law F = k delta + c d(delta)/dt acts along the outward normal and is
 never adhesive (F >= 0). Both bodies get it as generalised forces: the hinge
@@ -23,7 +30,7 @@ from __future__ import annotations
 
 import math
 
-from .surface import height, height_derivatives
+from .surface import TABULATED, height, height_derivatives, tip_locus
 from ..loop.jit import jitable
 
 #: The contact routes (scenario `contact.model`): analytic, this module's sphere on the exact profile applied
@@ -85,6 +92,25 @@ def closest_point(cu, cz, sp, u_start, radius):
 
 
 @jitable
+def _tabulated_contact(cu, cz, vu, vz, radius, sp, stiffness, damping):
+    """sphere_contact on a TABULATED profile: the locus lookup (module docstring); same returns.
+    The closest point is the centre less the distance R - pen along the normal."""
+    lo, lp = tip_locus(sp, cu)
+    inv = 1.0 / math.sqrt(1.0 + lp * lp)
+    nu = -lp * inv
+    nz = inv
+    pen = (lo - cz) * inv
+    u = cu + (radius - pen) * lp * inv
+    if pen <= 0.0:
+        return 0.0, nu, nz, pen, u
+    pen_rate = -(vu * nu + vz * nz)
+    fn = stiffness * pen + damping * pen_rate
+    if fn < 0.0:
+        fn = 0.0
+    return fn, nu, nz, pen, u
+
+
+@jitable
 def sphere_contact(cu, cz, vu, vz, radius, sp, stiffness, damping, u_start):
     """Contact of a sphere (centre cu, cz; velocity vu, vz relative to the surface) with the profile.
 
@@ -95,6 +121,8 @@ def sphere_contact(cu, cz, vu, vz, radius, sp, stiffness, damping, u_start):
     components (nu along travel, nz up), penetration (m; <= 0 when apart, and then only a
     lower bound of minus the gap) and the closest point (m; cu when above every crest).
     """
+    if sp.kind == TABULATED:  # O(1) on the locus table; the harmonics' path below is untouched
+        return _tabulated_contact(cu, cz, vu, vz, radius, sp, stiffness, damping)
     clearance = cz - radius - sp.crest
     if clearance > 0.0:  # above the highest crest: no contact, no Newton iteration needed
         return 0.0, 0.0, 1.0, -clearance, cu

@@ -9,8 +9,9 @@ Every kind lowers to one description, `Surface` (Python numbers: light), of one 
 - HARMONICS: h(u) = sum_i A_i sin(k_i u + phi_i), k_i = 2 pi / lambda_i (at least one term;
   the sinusoid is one term, flat is one term of amplitude 0);
 - TABULATED: a sampled profile and the locus of the tip centre over it (the profile dilated by
-  the tip disc), on a uniform grid; room for the next issue's profile, random and defect kinds
-  (empty here, and the kernel has no tabulated evaluation yet).
+  the tip disc, blocks/envelope.py), on a uniform grid (`tabulated`): the kernel interpolates both
+  with C1 cubic Hermite polynomials on (value, slope) at the nodes, and the contact reads the locus
+  in O(1) (contact.py; lookup error bound in `Surface.lookup_error`, docs/envelope.md).
 Precomputed scalars go with it: the crest (an upper bound of max h, exact for one term, used by
 the contact's clearance test), the trough (lower bound of min h), the characteristic spatial
 period (the dominant component's wavelength; NaN when there is none, e.g. flat) and the margin of
@@ -62,10 +63,13 @@ class Surface(NamedTuple):
     kind: HARMONICS or TABULATED. Harmonics (one entry per term, at least one): amplitudes A_i (m),
     wavelengths lambda_i (m), wavenumbers k_i = 2 pi / lambda_i (rad/m), phases phi_i (rad).
     Tabulated (empty unless kind == TABULATED): table (h, h', envelope, envelope' of each sample in
-    turn: m, -, m, -; the envelope is the tip-centre locus, the profile dilated by the tip disc),
-    tab_u0 (m, first sample), tab_du (m, spacing), tab_period (m, 0 when not periodic).
-    Scalars: crest (m, >= max h), trough (m, <= min h), period (m, characteristic spatial period;
-    NaN when there is none), margin (m, profile shown beyond each end of the travel).
+    turn: m, -, m, -; the envelope is the tip-centre locus, the profile dilated by the tip disc; a
+    read-only float64 numpy array), tab_u0 (m, first sample), tab_du (m, spacing), tab_period (m, 0
+    when not periodic), tab_radius (m, the tip radius of the locus), lookup_error (m, bound of the
+    C1 lookup error of the locus).
+    Scalars: crest (m, >= max h and >= max locus - tip radius), trough (m, <= min h), period (m,
+    characteristic spatial period; NaN when there is none), margin (m, profile shown beyond each end
+    of the travel).
     """
 
     kind: int
@@ -73,7 +77,7 @@ class Surface(NamedTuple):
     wavelengths: Tuple[float, ...]
     wavenumbers: Tuple[float, ...]
     phases: Tuple[float, ...]
-    table: Tuple[float, ...]
+    table: Any
     tab_u0: float
     tab_du: float
     tab_period: float
@@ -81,6 +85,8 @@ class Surface(NamedTuple):
     trough: float
     period: float
     margin: float
+    tab_radius: float = 0.0
+    lookup_error: float = 0.0
 
 
 class SurfaceParams(NamedTuple):
@@ -99,8 +105,60 @@ class SurfaceParams(NamedTuple):
 # --------------------------------------------------------------------------- kernel (jitable)
 
 @jitable
+def _tab_cell(sp, u):
+    """(i, j, t): the table cell [node i, node j] holding u and the fraction t of it (SurfaceParams of a
+    TABULATED surface). Periodic tables wrap (j = 0 after the last node); others hold their end nodes
+    beyond the ends (the lowerings pad the travel, so the tip never gets there)."""
+    n = len(sp.data) // 4
+    x = (u - sp.tab_u0) / sp.tab_du
+    if not x == x:  # NaN: a position gone bad upstream; the lookup stays in the table
+        x = 0.0
+    if sp.tab_period > 0.0:
+        x -= n * math.floor(x / n)
+        i = int(x)
+        if i > n - 1:  # x / n rounded to 1
+            i = n - 1
+        t = x - i
+        j = i + 1
+        if j == n:
+            j = 0
+        return i, j, t
+    if not x > 0.0:
+        return 0, 1, 0.0
+    if x >= n - 1:
+        return n - 2, n - 1, 1.0
+    i = int(x)
+    return i, i + 1, x - i
+
+
+@jitable
+def _hermite(data, i, j, t, du, k):
+    """C1 cubic Hermite interpolation of table column k (0: h, 2: the locus; the slope is column k + 1)
+    between nodes i and j at fraction t: (y (m), y' (-), y'' (1/m))."""
+    y0 = data[4 * i + k]
+    m0 = data[4 * i + k + 1] * du
+    m1 = data[4 * j + k + 1] * du
+    dy = data[4 * j + k] - y0
+    a = 3.0 * dy - 2.0 * m0 - m1
+    b = m0 + m1 - 2.0 * dy
+    return (y0 + t * (m0 + t * (a + t * b)), (m0 + t * (2.0 * a + 3.0 * t * b)) / du,
+            (2.0 * a + 6.0 * t * b) / (du * du))
+
+
+@jitable
+def tip_locus(sp, u):
+    """(L, L'): the tip-centre locus (m above the mean level) and its slope at u (TABULATED only)."""
+    i, j, t = _tab_cell(sp, u)
+    y, yp, _ = _hermite(sp.data, i, j, t, sp.tab_du, 2)
+    return y, yp
+
+
+@jitable
 def height(sp, u):
-    """h(u) in m (sp: SurfaceParams; HARMONICS, the only form kernel_params builds so far)."""
+    """h(u) in m (sp: SurfaceParams)."""
+    if sp.kind == TABULATED:
+        i, j, tt = _tab_cell(sp, u)
+        return _hermite(sp.data, i, j, tt, sp.tab_du, 0)[0]
     t = sp.data
     # The first term alone, as the single sinusoid always computed it (bit for bit), then the rest.
     h = t[0] * math.sin(t[1] * u + t[2])
@@ -112,6 +170,9 @@ def height(sp, u):
 @jitable
 def height_derivatives(sp, u):
     """(h, dh/du, d2h/du2) at u (m, -, 1/m; sp: SurfaceParams)."""
+    if sp.kind == TABULATED:
+        i, j, tt = _tab_cell(sp, u)
+        return _hermite(sp.data, i, j, tt, sp.tab_du, 0)
     t = sp.data
     s = math.sin(t[1] * u + t[2])
     c = math.cos(t[1] * u + t[2])
@@ -155,12 +216,81 @@ def harmonics(amplitudes, wavelengths, phases, period: Optional[float] = None,
                    margin=max(SURFACE_MARGIN, max(lams)))
 
 
+#: The C1 lookup error of the locus a tabulated surface aims at (m): 1/30 of the contact's own
+#: penetration F / k at the defaults (0.8 N / 3e6 N/m = 0.27 um); `tabulated` refines its table to it.
+LOOKUP_TARGET = 1e-8
+#: Refinement factors and table sizes `tabulated` allows itself (samples) before handing the bound on.
+MAX_REFINE = 16
+MAX_TABLE_SAMPLES = 4_000_000
+#: The lookup error a run may have, as a fraction of the contact's penetration F / k (check_lookup).
+LOOKUP_FRACTION = 0.1
+
+
+def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, period: float = math.nan,
+              margin: float = SURFACE_MARGIN) -> Surface:
+    """A TABULATED surface of the true heights h (m, numpy float64) at u = u0 + i du (m).
+
+    periodic: h is one period (len(h) du long) and repeats; tip_radius R (m): the locus is the profile
+    dilated by the disc of radius R (envelope.py, exact over the samples). period: the characteristic
+    spatial period (m; NaN for none); margin (m): profile shown beyond each end of the travel.
+    The table holds h, h' (central differences) and the locus L, L' at every node. Where a cell's
+    lookup bound (envelope.lookup_bound: a crease of the locus, where the tip bridges a trough) exceeds
+    LOOKUP_TARGET, the table is refined by an integer factor (at most MAX_REFINE, MAX_TABLE_SAMPLES):
+    the new nodes take the coarse cubic (which the finer Hermite reproduces exactly) except in the
+    flagged cells, whose nodes get the exact locus. lookup_error is the bound that remains.
+    """
+    import numpy as np
+    from . import envelope as env
+    h = np.array(h, dtype=np.float64).ravel()
+    du, radius = float(du), float(tip_radius)
+    if not (du > 0.0 and math.isfinite(du) and radius > 0.0 and math.isfinite(radius)):
+        raise ValueError(f"tabulated: du = {du!r} m and tip_radius = {radius!r} m must be positive and finite")
+    if len(h) < 2 or not np.all(np.isfinite(h)):
+        raise ValueError("tabulated: h needs at least two finite samples")
+    n = len(h)
+    hp = env.slope(h, du, periodic)
+    lo, lp = env.locus(h, du, radius, periodic)
+    cells = env.lookup_bound(lo, lp, du, periodic, radius)
+    worst = float(cells.max()) if len(cells) else 0.0
+    m = 1
+    if worst > LOOKUP_TARGET:
+        m = int(min(MAX_REFINE, math.ceil(worst / LOOKUP_TARGET), max(1, MAX_TABLE_SAMPLES // n)))
+    if m > 1:
+        flagged = np.nonzero(cells > LOOKUP_TARGET)[0]
+        nf = n * m if periodic else (n - 1) * m + 1
+        uf = np.arange(nf) * (du / m)
+        hf, hpf = env.hermite(h, hp, 0.0, du, n * du if periodic else 0.0, uf)
+        lf, lpf = env.hermite(lo, lp, 0.0, du, n * du if periodic else 0.0, uf)
+        hf[::m], hpf[::m], lf[::m], lpf[::m] = h, hp, lo, lp  # the coarse nodes exactly
+        for q in range(1, m):  # the exact locus at the nodes inside the flagged cells
+            lq, lpq = env.locus(h, du, radius, periodic, frac=q / m, rows=flagged)
+            lf[flagged * m + q] = lq
+            lpf[flagged * m + q] = lpq
+        fine = env.lookup_bound(lf, lpf, du / m, periodic, radius)
+        # unflagged cells keep the coarse cubic, so the coarse bound of each such cell stands
+        coarse_of_fine = np.arange(len(fine)) // m
+        keep = cells[coarse_of_fine] <= LOOKUP_TARGET
+        fine[keep] = cells[coarse_of_fine[keep]]
+        worst = float(fine.max())
+        h, hp, lo, lp, du = hf, hpf, lf, lpf, du / m
+    hi_h, lo_h = env.cell_extremes(h, hp, du, periodic)
+    hi_l, _ = env.cell_extremes(lo, lp, du, periodic)
+    table = np.empty(4 * len(h))
+    table[0::4], table[1::4], table[2::4], table[3::4] = h, hp, lo, lp
+    table.flags.writeable = False
+    return Surface(kind=TABULATED, amplitudes=(), wavelengths=(), wavenumbers=(), phases=(), table=table,
+                   tab_u0=float(u0), tab_du=du, tab_period=len(h) * du if periodic else 0.0,
+                   crest=max(hi_h, hi_l - radius), trough=lo_h, period=float(period), margin=float(margin),
+                   tab_radius=radius, lookup_error=worst)
+
+
 def kernel_params(sf: Surface) -> SurfaceParams:
     """The kernel's SurfaceParams of a Surface (data as a float64 numpy array)."""
     import numpy as np
-    if sf.kind != HARMONICS:  # the kernel would read the table as terms
-        raise NotImplementedError("tabulated surfaces need the kernel's tabulated branch (height, "
-                                  "height_derivatives), which comes with the first tabulated kind")
+    if sf.kind == TABULATED:
+        return SurfaceParams(kind=TABULATED, data=np.ascontiguousarray(sf.table, dtype=np.float64),
+                             tab_u0=float(sf.tab_u0), tab_du=float(sf.tab_du),
+                             tab_period=float(sf.tab_period), crest=float(sf.crest))
     flat = [x for i in range(len(sf.amplitudes)) for x in (sf.amplitudes[i], sf.wavenumbers[i], sf.phases[i])]
     return SurfaceParams(kind=int(sf.kind), data=np.ascontiguousarray(flat, dtype=np.float64),
                          tab_u0=float(sf.tab_u0), tab_du=float(sf.tab_du), tab_period=float(sf.tab_period),
@@ -259,8 +389,8 @@ def _nested(f: Mapping) -> Dict[str, Any]:
 def heights(sp: Surface, u):
     """Vectorised h(u) (numpy array in m) of a Surface, for the model's hfield, analysis and drawings."""
     import numpy as np
-    if sp.kind != HARMONICS:
-        raise NotImplementedError("heights of a tabulated surface: with the first tabulated kind")
+    if sp.kind == TABULATED:
+        return table_heights(sp, u)[0]
     u = np.asarray(u, dtype=float)
     a, k, p = sp.amplitudes, sp.wavenumbers, sp.phases
     h = a[0] * np.sin(k[0] * u + p[0])
@@ -269,13 +399,33 @@ def heights(sp: Surface, u):
     return h
 
 
+def table_heights(sp: Surface, u, column: int = 0):
+    """(y, y') of a TABULATED surface at u (numpy, m and -): column 0 the true profile h, 2 the locus L;
+    the kernel's C1 Hermite interpolation, vectorised."""
+    from .envelope import hermite
+    t = sp.table
+    return hermite(t[column::4], t[column + 1::4], sp.tab_u0, sp.tab_du, sp.tab_period, u)
+
+
 def crest_height(sp) -> float:
     """Highest point of the profile above its mean level (m; an upper bound for several terms)."""
     return sp.crest
 
 
 def curvature_bound(sp: Surface) -> float:
-    """Largest curvature of the profile (1/m): A k^2 for one term, sum A_i k_i^2 (a bound) for more."""
+    """Largest curvature of the profile (1/m): A k^2 for one term, sum A_i k_i^2 (a bound) for more;
+    tabulated: the largest |h''| of the table's cubics (a sharp corner gives about slope jump / du)."""
+    if sp.kind == TABULATED:
+        import numpy as np
+        h, s = np.asarray(sp.table[0::4]), np.asarray(sp.table[1::4])
+        if sp.tab_period > 0.0:
+            h1, s1, h0, s0 = np.roll(h, -1), np.roll(s, -1), h, s
+        else:
+            h0, h1, s0, s1 = h[:-1], h[1:], s[:-1], s[1:]
+        mean = (h1 - h0) / sp.tab_du
+        # h'' of a cell's cubic is linear in t: its ends (6 S - 4 s0 - 2 s1) / du and (-6 S + 2 s0 + 4 s1) / du
+        ends = np.maximum(np.abs(6.0 * mean - 4.0 * s0 - 2.0 * s1), np.abs(-6.0 * mean + 2.0 * s0 + 4.0 * s1))
+        return float(np.max(ends)) / sp.tab_du
     a, k = sp.amplitudes, sp.wavenumbers
     curv = abs(a[0]) * k[0] * k[0]
     for i in range(1, len(a)):
@@ -316,6 +466,8 @@ def display_length(sp: Surface) -> float:
     longest component's wavelength (flat: its unused one), else SURFACE_MARGIN."""
     if is_textured(sp):
         return sp.period
+    if sp.kind == TABULATED:  # no period (random, profile): a margin's worth of it
+        return SURFACE_MARGIN
     return max(sp.wavelengths) if len(sp.wavelengths) else SURFACE_MARGIN
 
 
@@ -392,7 +544,7 @@ def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     sp = _lowered(f)
     radius = f["replica.tip_radius"]
     textured = is_textured(sp)
-    if textured:
+    if textured and sp.kind == HARMONICS:  # a tabulated profile's locus bridges what the tip cannot enter
         # The sphere stays in the troughs only if its radius is below the trough
         # radius of curvature 1/(A k^2); otherwise it bridges them and the profile is lost.
         if len(sp.amplitudes) == 1:
@@ -430,7 +582,7 @@ def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     sine arguments stay finite."""
     sp = _lowered(f)
     textured = is_textured(sp)
-    if f["contact.model"] == "mujoco" and textured:
+    if f["contact.model"] == "mujoco" and textured and sp.kind == HARMONICS:
         lam = min(sp.wavelengths)
         if f["contact.hfield_resolution"] > lam / 8.0:
             raise err("contact.hfield_resolution",
@@ -449,6 +601,32 @@ def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
             raise err("surface.wavelength" if not math.isfinite(sp.wavenumbers[i] * MJ_MAXVAL) else "surface.phase",
                       f"the profile's argument 2 pi / wavelength * u + phase overflows for |u| up to 1e10 m "
                       f"(wavelength = {sp.wavelengths[i]!r} m, phase = {sp.phases[i]!r} rad)")
+
+
+def lookup_penetration(f: Mapping) -> float:
+    """The contact's own penetration F / k (m) the lookup error is judged against: the smaller positive
+    of the replica force reference and the operator's force over contact.stiffness."""
+    forces = [x for x in (f.get("controller.replica_force_reference"), f.get("operator.force"))
+              if x is not None and x > 0.0]
+    return (min(forces) if forces else 0.0) / f["contact.stiffness"]
+
+
+def check_lookup(f: Mapping, err: Callable[[str, str], Exception]) -> None:
+    """Analytic route on a tabulated surface: the locus lookup error bound is at most LOOKUP_FRACTION of
+    the contact's penetration F / k (or 10 nm where no force is asked); the tip radius matches the table."""
+    if f["contact.model"] != "analytic":
+        return
+    sp = _lowered(f)
+    if sp.kind != TABULATED:
+        return
+    pen = lookup_penetration(f)
+    allowed = LOOKUP_FRACTION * pen if pen > 0.0 else LOOKUP_TARGET
+    if not sp.lookup_error <= allowed:
+        raise err("surface.kind",
+                  f"{f['surface.kind']!r}: the tip-centre locus table's lookup error bound "
+                  f"{sp.lookup_error:.3g} m exceeds {LOOKUP_FRACTION:g} of the contact's penetration F / k = "
+                  f"{pen:.3g} m (sharp creases where the tip bridges troughs, "
+                  f"too many to refine the table; a rounder profile or a larger contact force fixes it)")
 
 
 # --------------------------------------------------------------------------- built-in kinds

@@ -243,6 +243,7 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
                            f"{nyquist:.6g} rad/s")
 
     surface.check_sampling(f, err)  # hfield sampling, the arm's reach, finite sine arguments
+    surface.check_lookup(f, err)  # a tabulated surface's locus lookup error against F / k (analytic route)
     # The platform's position servo is applied explicitly each physics step, like the analytic contact
     # below: resolve its oscillator (sqrt(k / m) h < 1) and damping (c h / m < 1).
     mp, h = f["platform.mass"], f["timestep"]

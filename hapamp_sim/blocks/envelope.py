@@ -1,0 +1,180 @@
+"""The tip's view of a sampled profile: the tip-centre locus and the ISO 16610-41 closing envelope.
+
+A sphere of radius R (the read-head tip) resting on a profile h(s) (m, up positive, s along the
+profile coordinate u of surface.py) has its centre on the locus, the profile dilated by the tip disc:
+
+    L(u) = max over |s - u| < R of  h(s) + sqrt(R^2 - (u - s)^2)                        (1)
+
+with slope, by the envelope theorem at the maximising contact point s*,
+
+    L'(u) = (s* - u) / sqrt(R^2 - (s* - u)^2)    (= h'(s*) where the contact is smooth). (2)
+
+The profile the tip traces (its lowest point) is the erosion of L by the same disc, the
+morphological closing of h (ISO 16610-41, disc of radius R):
+
+    C(x) = min over |s - x| < R of  L(s) - sqrt(R^2 - (x - s)^2).                      (3)
+
+C = h wherever the tip touches (everywhere when the profile's smallest radius of curvature exceeds
+R); over a pit narrower than the tip C is the lower arc of the tip bridging it.
+
+Both are computed exactly over the samples h_i = h(u0 + i du): the maximum (minimum) is taken over
+every sample inside the disc, then refined by the vertex of the parabola through the best sample and
+its two neighbours. The sample maximum of f(s) = h(s) + sqrt(R^2 - (u - s)^2) lies below the
+continuous one by at most max|f''| du^2 / 8, |f''| <= |h''| + (1 + L'^2)^(3/2) / R (2.5e-10 m at
+du = 1 um, R = 0.5 mm and a gentle profile); the parabolic vertex removes that leading term (error
+O(du^3 f''')). Periodic profiles wrap; otherwise the profile is taken as absent beyond its ends (the
+locus and the closing are then only valid one tip radius inside them: the lowerings pad the travel).
+
+Cost: (2 R / du + 1) operations per sample per pass in chunked numpy (2e5 samples at du = 1 um with
+R = 0.5 mm: about 0.5 s a pass on this 2-core VM; benchmarks/bench_tabulated.py measures it).
+
+Light: numpy is imported inside the functions.
+"""
+from __future__ import annotations
+
+import math
+
+#: elements of one chunk's (rows x window) array (16 MB of float64): bounds the memory of a pass.
+CHUNK_ELEMENTS = 1 << 21
+
+
+def _half_width(radius: float, du: float, frac: float) -> int:
+    """Samples each side of an output point at fraction frac of a cell that the disc can reach."""
+    return int(math.ceil(radius / du + abs(frac))) + 1
+
+
+def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=None):
+    """max over samples of g(s) + sqrt(R^2 - (u - s)^2), at u = u0 + (i + frac) du for i in rows.
+
+    g: float64 samples (m) at spacing du (m); radius R (m); frac in [0, 1); rows: sample indices
+    (default all). Returns (value, offset): the refined maximum (m) and the maximiser s* - u (m,
+    |s* - u| < R). Beyond the ends of a non-periodic g nothing is there (-inf).
+    """
+    import numpy as np
+    from numpy.lib.stride_tricks import sliding_window_view
+    g = np.asarray(g, dtype=np.float64)
+    n = len(g)
+    w = _half_width(radius, du, frac)
+    o = np.arange(-w, w + 1)
+    d = (o - frac) * du
+    inside = np.abs(d) < radius
+    disc = np.full(len(o), -np.inf)
+    disc[inside] = np.sqrt(radius * radius - d[inside] * d[inside])
+    if periodic:
+        gp = g[np.arange(-w, n + w) % n]
+    else:
+        gp = np.concatenate([np.full(w, -np.inf), g, np.full(w, -np.inf)])
+    win = sliding_window_view(gp, 2 * w + 1)  # row i: g[i - w .. i + w]
+    rows = np.arange(n) if rows is None else np.asarray(rows, dtype=np.int64)
+    value = np.empty(len(rows))
+    offset = np.empty(len(rows))
+    step = max(1, CHUNK_ELEMENTS // (2 * w + 1))
+    last = 2 * w
+    for a in range(0, len(rows), step):
+        r = rows[a:a + step]
+        v = win[r] + disc
+        k = np.arange(len(r))
+        j = np.argmax(v, axis=1)
+        v0 = v[k, j]
+        vm = v[k, np.maximum(j - 1, 0)]
+        vp = v[k, np.minimum(j + 1, last)]
+        den = vm - 2.0 * v0 + vp
+        ok = (j > 0) & (j < last) & np.isfinite(vm) & np.isfinite(vp) & (den < 0.0)
+        # v0 is the largest of the three, so |vm - vp| <= -den: the vertex stays within half a sample
+        dj = np.where(ok, 0.5 * (vm - vp) / np.where(ok, den, -1.0), 0.0)
+        value[a:a + step] = v0 - 0.25 * (vm - vp) * dj
+        offset[a:a + step] = (j - w + dj - frac) * du
+    return value, offset
+
+
+def locus(h, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=None):
+    """The tip-centre locus (1) and its slope (2) at u0 + (i + frac) du: (L (m), L' (-))."""
+    import numpy as np
+    value, off = dilate(h, du, radius, periodic, frac, rows)
+    # |off| < R: a disc-edge sample (off -> R) would be a vertical wall, excluded by construction
+    slope = off / np.sqrt(radius * radius - off * off)
+    return value, slope
+
+
+def closing(h, du: float, radius: float, periodic: bool, centre=None):
+    """The closing envelope (3) of samples h (m) at spacing du by a disc of radius R: the profile the
+    tip traces, at the same samples (m). centre: the locus values if already computed."""
+    import numpy as np
+    if centre is None:
+        centre, _ = dilate(h, du, radius, periodic)
+    value, _ = dilate(-np.asarray(centre), du, radius, periodic)
+    return -value
+
+
+def slope(h, du: float, periodic: bool):
+    """dh/du of samples h at spacing du: central differences (one-sided at the ends of a non-periodic
+    profile). Error du^2 |h'''| / 6 where h is smooth; at an unresolved corner the slope is the chord's."""
+    import numpy as np
+    h = np.asarray(h, dtype=np.float64)
+    if periodic:
+        return (np.roll(h, -1) - np.roll(h, 1)) / (2.0 * du)
+    return np.gradient(h, du)
+
+
+#: Cubic Hermite interpolation of a function with a slope jump Delta inside a cell of width du errs by
+#: at most (4/27) du |Delta| (the kink at a node; 2/16 with the kink mid-cell): see docs/envelope.md.
+KINK_CONSTANT = 4.0 / 27.0
+
+
+def lookup_bound(values, slopes, du: float, periodic: bool, radius: float):
+    """Per-cell bound (m) of the C1 Hermite lookup error of a table (values, slopes) at spacing du.
+
+    KINK_CONSTANT du |L'_{i+1} - L'_i| is the worst case of a slope jump inside the cell (a crease of
+    the locus, where the tip bridges a trough), and for a smooth function it exceeds the Hermite
+    remainder du^4 |L''''| / 384 (it is KINK_CONSTANT |L''| du^2); du^2 / (8 R) covers the curvature of
+    the arcs meeting at a crease (at most 1 / R each). Returns one bound per cell (n, or n - 1).
+    """
+    import numpy as np
+    s = np.asarray(slopes, dtype=np.float64)
+    jump = np.abs(np.roll(s, -1) - s) if periodic else np.abs(np.diff(s))
+    return KINK_CONSTANT * du * jump + du * du / (8.0 * radius)
+
+
+def hermite(values, slopes, u0: float, du: float, period: float, u):
+    """Vectorised C1 cubic Hermite interpolation of a table (values, slopes) at spacing du from u0,
+    wrapping with `period` (m) when > 0, held at the end values otherwise: (y, y') at u (numpy)."""
+    import numpy as np
+    y_tab = np.asarray(values, dtype=np.float64)
+    m_tab = np.asarray(slopes, dtype=np.float64)
+    n = len(y_tab)
+    x = (np.asarray(u, dtype=np.float64) - u0) / du
+    x = np.where(np.isfinite(x), x, 0.0)
+    if period > 0.0:
+        x = x - n * np.floor(x / n)
+        i = np.minimum(x.astype(np.int64), n - 1)
+        j = np.where(i + 1 < n, i + 1, 0)
+        t = x - i
+    else:
+        x = np.clip(x, 0.0, n - 1)
+        i = np.minimum(x.astype(np.int64), n - 2)
+        j = i + 1
+        t = x - i
+    y0, y1 = y_tab[i], y_tab[j]
+    m0, m1 = m_tab[i] * du, m_tab[j] * du
+    dy = y1 - y0
+    a = 3.0 * dy - 2.0 * m0 - m1
+    b = m0 + m1 - 2.0 * dy
+    return y0 + t * (m0 + t * (a + t * b)), (m0 + t * (2.0 * a + 3.0 * t * b)) / du
+
+
+def cell_extremes(values, slopes, du: float, periodic: bool):
+    """(upper, lower) bounds (m) of the Hermite interpolant of a table over every cell.
+
+    On a cell H(t) = (1 - t) y0 + t y1 + t (1 - t) [(1 - t)(m0 - dy) - t (m1 - dy)] (m = slope du,
+    dy = y1 - y0); the bracket is within max(|m0 - dy|, |m1 - dy|) and t (1 - t) <= 1/4."""
+    import numpy as np
+    y = np.asarray(values, dtype=np.float64)
+    m = np.asarray(slopes, dtype=np.float64) * du
+    if periodic:
+        y1, m1 = np.roll(y, -1), np.roll(m, -1)
+        y0, m0 = y, m
+    else:
+        y0, y1, m0, m1 = y[:-1], y[1:], m[:-1], m[1:]
+    dy = y1 - y0
+    bulge = 0.25 * np.maximum(np.abs(m0 - dy), np.abs(m1 - dy))
+    return float(np.max(np.maximum(y0, y1) + bulge)), float(np.min(np.minimum(y0, y1) - bulge))
