@@ -81,8 +81,9 @@ def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=
         den = vm - 2.0 * v0 + vp
         ok = (j > 0) & (j < last) & np.isfinite(vm) & np.isfinite(vp) & (den < 0.0)
         # v0 is the largest of the three, so |vm - vp| <= -den: the vertex stays within half a sample
-        dj = np.where(ok, 0.5 * (vm - vp) / np.where(ok, den, -1.0), 0.0)
-        value[a:a + step] = v0 - 0.25 * (vm - vp) * dj
+        diff = np.where(ok, vm - vp, 0.0)  # (-inf) - (-inf) at an end is no refinement, not NaN
+        dj = 0.5 * diff / np.where(ok, den, -1.0)
+        value[a:a + step] = v0 - 0.25 * diff * dj
         offset[a:a + step] = (j - w + dj - frac) * du
     return value, offset
 
@@ -178,3 +179,54 @@ def cell_extremes(values, slopes, du: float, periodic: bool):
     dy = y1 - y0
     bulge = 0.25 * np.maximum(np.abs(m0 - dy), np.abs(m1 - dy))
     return float(np.max(np.maximum(y0, y1) + bulge)), float(np.min(np.minimum(y0, y1) - bulge))
+
+
+#: At most this many samples in a run folder's surface.npz (the envelope's cost and the file's size).
+MAX_PROFILE_SAMPLES = 1_000_000
+
+
+def run_profile(d):
+    """The realised profile of a run (resolved nested scenario d) over its travel, as surface.npz holds it.
+
+    Returns {x (m, platform travel 0 .. v duration, increasing), height (m, the true profile under the
+    tip at x: u = -x), envelope (m, the closing (3): the profile the tip traces), locus_minus_radius
+    (m, L - R: the tip centre's height less its radius), tip_radius (m), lookup_error (m, the locus
+    table's bound; 0 for harmonics), spacing (m)}. A tabulated surface is sampled at its table's nodes
+    (every k-th where the travel would need more than MAX_PROFILE_SAMPLES); harmonics at
+    min(R / 100, shortest wavelength / 200), where the sampled closing's error (module docstring,
+    before the parabolic refinement) is about du^2 / (4 R) = 12 nm at R = 0.5 mm, and far less after it. The profile is sampled
+    2 R + a spacing beyond each end, so the closing over the travel sees every sample it needs.
+    """
+    import numpy as np
+    from . import surface as surf
+    sf = surf.params(d)
+    radius = float(d["replica"]["tip_radius"])
+    travel = float(d["platform"]["velocity"]) * float(d["duration"])
+    pad = 2.0 * radius
+    if sf.kind == surf.TABULATED:
+        dx = sf.tab_du
+        while (travel + 2.0 * pad) / dx > MAX_PROFILE_SAMPLES:
+            dx += sf.tab_du
+        # start on a table node, so a table's own samples come back unchanged
+        start = sf.tab_u0 + math.floor((-travel - pad - sf.tab_u0) / sf.tab_du) * sf.tab_du
+    else:
+        dx = min(radius / 100.0, min(sf.wavelengths) / 200.0)
+        dx = max(dx, (travel + 2.0 * pad) / MAX_PROFILE_SAMPLES)
+        start = -travel - pad
+    count = int(math.ceil((pad - start) / dx)) + 1  # up to u = +pad
+    u = start + dx * np.arange(count)
+    h = surf.heights(sf, u)
+    centre, _ = dilate(h, dx, radius, False)
+    env = closing(h, dx, radius, False, centre=centre)
+    x = 0.0 - u[::-1]  # 0.0 -: no -0.0
+    keep = (x >= -0.5 * dx) & (x <= travel + 0.5 * dx)
+    return {"x": x[keep], "height": h[::-1][keep], "envelope": env[::-1][keep],
+            "locus_minus_radius": centre[::-1][keep] - radius, "tip_radius": np.float64(radius),
+            "lookup_error": np.float64(sf.lookup_error), "spacing": np.float64(dx)}
+
+
+def write_run_profile(path, d) -> None:
+    """Write run_profile(d) to path (a .npz; the run folder's staging folder: published atomically)."""
+    import numpy as np
+    with open(path, "wb") as fh:
+        np.savez(fh, **run_profile(d))

@@ -8,6 +8,8 @@ A run folder, its files written here by :func:`write_run` and published by runfo
       versions.json        package and dependency versions
       signals.npz          Signals.to_npz (format: hapamp_sim.results.signals docstring)
       signals.mat          optional, Signals.to_mat
+      surface.npz          the realised profile over the travel: x, height, envelope (the tip's closing),
+                           locus_minus_radius (blocks/envelope.py run_profile)
       figures/position.png (a) x_m and s_x x_r vs time, mm        (paper Figs. 9-11 a)
       figures/force.png    (b) f_m and -beta f_r vs time, N       (paper Figs. 9-11 b)
       figures/fft.png      (c) master-side amplitude spectra of position (mm) and force (N)
@@ -35,7 +37,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from . import analysis, metrics, runfolder
-from ..blocks import surface
+from ..blocks import envelope, surface
 from ..errors import ScenarioError
 from ..exits import why
 from .signals import Signals
@@ -428,6 +430,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
         _dump_json(summary, tmp / runfolder.SUMMARY)
         _dump_json(summary.get("versions") or analysis.versions(), tmp / "versions.json")
         signals.to_npz(tmp / "signals.npz")
+        envelope.write_run_profile(tmp / "surface.npz", scenario_data)  # x, true height, tip envelope
         if write_mat:
             signals.to_mat(tmp / "signals.mat")
         (tmp / runfolder.FIGURES).mkdir()

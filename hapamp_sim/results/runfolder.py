@@ -40,7 +40,7 @@ FORMAT = 1
 #: Everything a run writes at the top of its folder, and in figures/.
 SUMMARY = "summary.json"
 RUN_FILES = frozenset({MARKER, "scenario.yaml", SUMMARY, "versions.json", "signals.npz", "signals.mat",
-                       "report.md"})
+                       "report.md", "surface.npz"})
 FIGURES = "figures"
 FIGURE_FILES = frozenset({"position.png", "force.png", "fft.png"})
 REQUIRED = (MARKER, "scenario.yaml", SUMMARY, "signals.npz")
