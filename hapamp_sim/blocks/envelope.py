@@ -19,7 +19,8 @@ R); over a pit narrower than the tip C is the lower arc of the tip bridging it.
 
 Both are computed exactly over the samples h_i = h(u0 + i du): the maximum (minimum) is taken over
 every sample inside the disc, then refined by the vertex of the parabola through the best sample and
-its two neighbours. The sample maximum of f(s) = h(s) + sqrt(R^2 - (u - s)^2) lies below the
+its two neighbours where f is smooth on the sample scale (|f''| <= REFINE_CURVATURE / R; at a corner or a
+crease the sample extremum stands: a parabola would overshoot it). The sample maximum of f(s) = h(s) + sqrt(R^2 - (u - s)^2) lies below the
 continuous one by at most max|f''| du^2 / 8, |f''| <= |h''| + (1 + L'^2)^(3/2) / R (2.5e-10 m at
 du = 1 um, R = 0.5 mm and a gentle profile); the parabolic vertex removes that leading term (error
 O(du^3 f''')). Periodic profiles wrap; otherwise the profile is taken as absent beyond its ends (the
@@ -34,6 +35,9 @@ from __future__ import annotations
 
 import math
 
+#: The parabolic refinement applies where |f''| <= REFINE_CURVATURE / R (f smooth on the sample scale: the
+#: disc's own curvature is (1 + f'^2)^(3/2) / R, 2.8 / R at slope 1); elsewhere the sample extremum stands.
+REFINE_CURVATURE = 4.0
 #: elements of one chunk's (rows x window) array (16 MB of float64): bounds the memory of a pass.
 CHUNK_ELEMENTS = 1 << 21
 
@@ -70,6 +74,7 @@ def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=
     offset = np.empty(len(rows))
     step = max(1, CHUNK_ELEMENTS // (2 * w + 1))
     last = 2 * w
+    smooth = REFINE_CURVATURE / radius * du * du
     for a in range(0, len(rows), step):
         r = rows[a:a + step]
         v = win[r] + disc
@@ -79,7 +84,9 @@ def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=
         vm = v[k, np.maximum(j - 1, 0)]
         vp = v[k, np.minimum(j + 1, last)]
         den = vm - 2.0 * v0 + vp
-        ok = (j > 0) & (j < last) & np.isfinite(vm) & np.isfinite(vp) & (den < 0.0)
+        # refine only where f is smooth on the sample scale (|f''| du^2 = -den): at a corner of the profile
+        # or a crease of the locus den is O(slope jump * du), and the parabola would overshoot the corner
+        ok = (j > 0) & (j < last) & np.isfinite(vm) & np.isfinite(vp) & (den < 0.0) & (-den <= smooth)
         # v0 is the largest of the three, so |vm - vp| <= -den: the vertex stays within half a sample
         diff = np.where(ok, vm - vp, 0.0)  # (-inf) - (-inf) at an end is no refinement, not NaN
         dj = 0.5 * diff / np.where(ok, den, -1.0)
