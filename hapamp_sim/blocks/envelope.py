@@ -111,7 +111,9 @@ def closing(h, du: float, radius: float, periodic: bool, centre=None):
     if centre is None:
         centre, _ = dilate(h, du, radius, periodic)
     value, _ = dilate(-np.asarray(centre), du, radius, periodic)
-    return -value
+    # C >= h holds for the exact closing (every disc under L lies above h); a refining parabola can dip
+    # below h where the erosion's f is flat (the tip on one sample: f = h_i) or cornered: keep the theorem
+    return np.maximum(-value, h)
 
 
 def slope(h, du: float, periodic: bool):
