@@ -281,14 +281,14 @@ def test_run_folder_keeps_the_realised_profile(tmp_path):
     """surface.npz: x over the travel, the true height under the tip (u = -x), the closing envelope (a sine
     gentler than the tip: its own envelope, to the sampling of envelope.run_profile) and L - R."""
     import hapamp_sim as hs
-    sc = make_scenario(surface__kind="tabsine", duration=1.5, platform__start="time", platform__start_time=0.3,
+    sc = make_scenario(surface__kind="tabsine", duration=1.8, platform__start="time", platform__start_time=0.3,
                        analysis__settle_time=0.0, surface__wavelength=3e-3, surface__amplitude=0.1e-3)
     out = tmp_path / "run"
     hs.run(sc, out=out)
     with np.load(out / "surface.npz") as z:
         x, h, c, lr = z["x"], z["height"], z["envelope"], z["locus_minus_radius"]
         assert float(z["tip_radius"]) == R
-    travel = 5e-3 * 1.5
+    travel = 5e-3 * 1.8
     assert x[0] == 0.0 and x[-1] == pytest.approx(travel, abs=2e-6) and np.all(np.diff(x) > 0)
     sf = surface.params(sc.data)
     np.testing.assert_allclose(h, surface.heights(sf, -x), rtol=0, atol=1e-18)

@@ -209,7 +209,11 @@ def run_profile(d):
     import numpy as np
     from . import surface as surf
     sf = surf.params(d)
-    radius = float(d["replica"]["tip_radius"])
+    radius = d.get("replica", {}).get("tip_radius")
+    if radius is None:  # a partial scenario (tests hand the writer one): the schema's default tip
+        from ..config.schema import KEY_BY_PATH
+        radius = KEY_BY_PATH["replica.tip_radius"].default
+    radius = float(radius)
     travel = float(d["platform"]["velocity"]) * float(d["duration"])
     pad = 2.0 * radius
     if sf.kind == surf.TABULATED:
