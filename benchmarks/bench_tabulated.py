@@ -9,7 +9,7 @@ Prints:
 - the kernel: sphere_contact per call, compiled, on the paper's surface 1 (0.3 mm, 10 mm) tabulated at
   1 um (O(1) locus lookup) against the same sine on the harmonic route (Newton search, warm-started
   as the plant does), the median of the per-round ratios (this 2-core VM's timing noise is large);
-- the compiled closed loop per control step on the SBC paper scenario, 4 s, tabulated vs sinusoid,
+- the compiled closed loop per control step on the SBC paper scenario, 6 s, tabulated vs sinusoid,
   alternated, the median ratio.
 Timings are ratios measured here, never asserted by the tests.
 """
@@ -107,7 +107,7 @@ def main(argv=None) -> int:
         return lowered(s["amplitude"], s["wavelength"], s.get("phase", 0.0), d["replica"]["tip_radius"])
 
     try:
-        sc = load_scenario(REPO / "scenarios/paper/sbc_surface1.yaml", overrides={"duration": 4.0,
+        sc = load_scenario(REPO / "scenarios/paper/sbc_surface1.yaml", overrides={"duration": 6.0,
                                                                                    "analysis.settle_time": 0.5})
         setups = {k: simulate.prepare(sc.with_overrides({"surface.kind": k})) for k in ("bench_tabsine", "sinusoid")}
         for s in setups.values():
@@ -118,7 +118,7 @@ def main(argv=None) -> int:
             for k in t:
                 per[k].append(t[k])
             ratios.append(t["bench_tabsine"] / t["sinusoid"])
-        print(f"closed loop (SBC, 4 s), compiled: tabulated {min(per['bench_tabsine']):.3f} us/step, sinusoid "
+        print(f"closed loop (SBC, 6 s), compiled: tabulated {min(per['bench_tabsine']):.3f} us/step, sinusoid "
               f"{min(per['sinusoid']):.3f} us/step (fastest); median ratio {statistics.median(ratios):.3f}")
     finally:
         surface.unregister("bench_tabsine")

@@ -151,3 +151,18 @@ def test_kink_constant_is_the_worst_hermite_error_of_a_slope_jump():
         worst = max(worst, np.max(np.abs(cubic - np.maximum(0.0, t - theta))))
     assert worst == pytest.approx(env.KINK_CONSTANT, rel=1e-6)
 
+
+
+def test_compiled_and_numpy_passes_give_the_same_bits():
+    """envelope.dilate's numba loop (hapamp_sim/morphology.py) and its chunked numpy pass: the same
+    arithmetic in the same order, on a rough profile (refined and unrefined rows, ties, -inf ends)."""
+    rng = np.random.default_rng(9)
+    du = 1e-6
+    h = 1e-4 * np.sin(np.arange(20000) * du / 1e-3) + 1e-7 * rng.normal(size=20000)
+    h[5000:5200] = -1e-4  # a groove: corners and a crease
+    for periodic in (True, False):
+        for frac, rows in ((0.0, None), (0.37, np.arange(3, 20000, 11))):
+            a = env.dilate(h, du, R, periodic, frac, rows, compiled=False)
+            b = env.dilate(h, du, R, periodic, frac, rows, compiled=True)
+            np.testing.assert_array_equal(a[0], b[0])
+            np.testing.assert_array_equal(a[1], b[1])

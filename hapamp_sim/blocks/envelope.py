@@ -26,14 +26,18 @@ du = 1 um, R = 0.5 mm and a gentle profile); the parabolic vertex removes that l
 O(du^3 f''')). Periodic profiles wrap; otherwise the profile is taken as absent beyond its ends (the
 locus and the closing are then only valid one tip radius inside them: the lowerings pad the travel).
 
-Cost: (2 R / du + 1) operations per sample per pass in chunked numpy (2e5 samples at du = 1 um with
-R = 0.5 mm: about 0.5 s a pass on this 2-core VM; benchmarks/bench_tabulated.py measures it).
+Cost: (2 R / du + 1) operations per sample per pass: a numba loop (hapamp_sim/morphology.py, outside the
+blocks: compiled on first use, cached on disk) when numba is installed, else chunked numpy, the same bits
+(2e5 samples at du = 1 um with R = 0.5 mm: about 0.8 s a pass compiled, 2.3 s in numpy, on this shared
+2-core VM; benchmarks/bench_tabulated.py measures it).
 
 Light: numpy is imported inside the functions.
 """
 from __future__ import annotations
 
 import math
+
+from ..loop.jit import HAVE_NUMBA
 
 #: The parabolic refinement applies where |f''| <= REFINE_CURVATURE / R (f smooth on the sample scale: the
 #: disc's own curvature is (1 + f'^2)^(3/2) / R, 2.8 / R at slope 1); elsewhere the sample extremum stands.
@@ -47,11 +51,12 @@ def _half_width(radius: float, du: float, frac: float) -> int:
     return int(math.ceil(radius / du + abs(frac))) + 1
 
 
-def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=None):
+def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=None, compiled: bool = True):
     """max over samples of g(s) + sqrt(R^2 - (u - s)^2), at u = u0 + (i + frac) du for i in rows.
 
     g: float64 samples (m) at spacing du (m); radius R (m); frac in [0, 1); rows: sample indices
-    (default all). Returns (value, offset): the refined maximum (m) and the maximiser s* - u (m,
+    (default all); compiled: use the numba loop when numba is installed (same bits as the numpy
+    pass, faster). Returns (value, offset): the refined maximum (m) and the maximiser s* - u (m,
     |s* - u| < R). Beyond the ends of a non-periodic g nothing is there (-inf).
     """
     import numpy as np
@@ -75,6 +80,13 @@ def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=
     step = max(1, CHUNK_ELEMENTS // (2 * w + 1))
     last = 2 * w
     smooth = REFINE_CURVATURE / radius * du * du
+    if compiled and HAVE_NUMBA:  # the same arithmetic, row by row (hapamp_sim/morphology.py)
+        from ..morphology import dilate_rows
+        j = np.empty(len(rows), dtype=np.int64)
+        dj = np.empty(len(rows))
+        dilate_rows(np.ascontiguousarray(gp), disc, rows, smooth, value, j, dj)
+        offset[:] = (j - w + dj - frac) * du
+        return value, offset
     for a in range(0, len(rows), step):
         r = rows[a:a + step]
         v = win[r] + disc
