@@ -288,7 +288,8 @@ def kernel_params(sf: Surface) -> SurfaceParams:
     """The kernel's SurfaceParams of a Surface (data as a float64 numpy array)."""
     import numpy as np
     if sf.kind == TABULATED:
-        return SurfaceParams(kind=TABULATED, data=np.ascontiguousarray(sf.table, dtype=np.float64),
+        # a writable copy: numba types a read-only array apart, which would compile the loop a second time
+        return SurfaceParams(kind=TABULATED, data=np.array(sf.table, dtype=np.float64, order="C"),
                              tab_u0=float(sf.tab_u0), tab_du=float(sf.tab_du),
                              tab_period=float(sf.tab_period), crest=float(sf.crest))
     flat = [x for i in range(len(sf.amplitudes)) for x in (sf.amplitudes[i], sf.wavenumbers[i], sf.phases[i])]
