@@ -370,7 +370,12 @@ def params(d: Mapping) -> Surface:
 
 def make_params(d: Mapping) -> SurfaceParams:
     """The kernel's surface tuple of a resolved nested scenario d."""
-    return kernel_params(params(d))
+    sf = params(d)
+    if sf.kind == TABULATED and sf.tab_radius != d["replica"]["tip_radius"]:
+        # the locus is the profile dilated by the tip: another tip would ride another locus
+        raise ValueError(f"the tabulated surface's locus was built for a tip of radius {sf.tab_radius!r} m, "
+                         f"the scenario's replica.tip_radius is {d['replica']['tip_radius']!r} m")
+    return kernel_params(sf)
 
 
 def _nested(f: Mapping) -> Dict[str, Any]:
