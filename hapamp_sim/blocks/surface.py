@@ -234,7 +234,8 @@ def missing_keys(kind_name: str, given) -> Tuple[str, ...]:
 
 def params(d: Mapping) -> Surface:
     """The lowered surface of a resolved nested scenario d (Python numbers: light)."""
-    return KINDS[d["surface"]["kind"]].lower(d)
+    # roughness or defects on a harmonic kind lower it to TABULATED (surface_kinds)
+    return surface_kinds.overlaid(d, KINDS[d["surface"]["kind"]].lower(d))
 
 
 def make_params(d: Mapping) -> SurfaceParams:
@@ -359,6 +360,7 @@ def _lowered(f: Mapping) -> Surface:
 
 def check_extent(f: Mapping, err: Callable[[str, str], Exception], max_columns: float) -> None:
     """The mujoco route's hfield sample count over the travel plus the margins (flat values f)."""
+    surface_kinds.check(f, err)  # the new kinds' and overlays' input, before anything below lowers them
     if f["contact.model"] != "mujoco":
         return
     sp = _lowered(f)
@@ -392,7 +394,7 @@ def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     sp = _lowered(f)
     radius = f["replica.tip_radius"]
     textured = is_textured(sp)
-    if textured:
+    if textured and sp.kind == HARMONICS:  # a table's narrow troughs are bridged: the envelope, no error
         # The sphere stays in the troughs only if its radius is below the trough
         # radius of curvature 1/(A k^2); otherwise it bridges them and the profile is lost.
         if len(sp.amplitudes) == 1:
@@ -430,7 +432,7 @@ def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     sine arguments stay finite."""
     sp = _lowered(f)
     textured = is_textured(sp)
-    if f["contact.model"] == "mujoco" and textured:
+    if f["contact.model"] == "mujoco" and textured and sp.kind == HARMONICS:  # tables: surface_kinds.check
         lam = min(sp.wavelengths)
         if f["contact.hfield_resolution"] > lam / 8.0:
             raise err("contact.hfield_resolution",
@@ -467,3 +469,6 @@ def _flat(d):
     s = d["surface"]
     sp = harmonics([0.0], [s["wavelength"]], [s.get("phase", 0.0)])
     return sp._replace(period=math.nan)
+
+
+from . import surface_kinds  # noqa: E402  (registers grating, random, profile; the overlays)
