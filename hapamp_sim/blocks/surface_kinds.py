@@ -36,12 +36,14 @@ period starts), repeated.
 Overlays, added to any kind's true heights (a sinusoid or multisine then lowers to TABULATED; the base
 kind's characteristic period is kept):
 - roughness: the random kind's generator with the surface.roughness.* keys (rms_height 0: none);
-- defects, each at position c (its centre), width w, height H > 0:
+- defects, each at position c (its centre; a step's start), width w, height H > 0 (a pit's or
+  scratch's depth); each must lie on the travelled surface [0, v duration] (the full travel: with
+  platform.start: contact the platform may start at once):
   bump / pit  z = +-H (1 + cos(2 pi (p - c) / w)) / 2 for |p - c| < w / 2 (raised cosine, full width w,
               peak H, area H w / 2);
   scratch     z = -H (1 - 2 |p - c| / w) for |p - c| < w / 2 (a V-groove: depth H, area H w / 2);
-  step        z = H (1 - cos(pi (p - c + w / 2) / w)) / 2 over |p - c| < w / 2, H beyond (a half-cosine
-              rise of width w centred on c).
+  step        z = H (1 - cos(pi (p - c) / w)) / 2 over c <= p < c + w, H beyond (a half-cosine rise of
+              length w starting at c: the surface beyond `position` raised by H).
 
 Sampling rule (the TRUE profile is resolved): du <= (shortest feature) / SAMPLES_PER_FEATURE (64), where the
 features are every wavelength of the base (sinusoid components, the grating's wavelength, the square's
@@ -79,6 +81,7 @@ from __future__ import annotations
 
 import math
 import os
+import warnings
 from functools import lru_cache
 from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple
 
@@ -277,8 +280,9 @@ def defect_heights(p, defects) -> Any:
         elif k == "scratch":
             z[inside] -= hgt * (1.0 - 2.0 * np.abs(r[inside]) / w)
         elif k == "step":
-            z[inside] += hgt * 0.5 * (1.0 - np.cos(math.pi * (r[inside] + 0.5 * w) / w))
-            z[r >= 0.5 * w] += hgt
+            rise = (r >= 0.0) & (r < w)
+            z[rise] += hgt * 0.5 * (1.0 - np.cos(math.pi * r[rise] / w))
+            z[r >= w] += hgt
         else:
             raise SurfaceInputError("surface.defects", f"kind {k!r}: must be one of {', '.join(DEFECT_KINDS)}")
     return z
@@ -307,8 +311,11 @@ def random_profile(rms_height: float, hurst: float, short_cutoff: float, long_cu
     k_low = du / long_cutoff * (1.0 - 1e-9)
     k_high = min(du / short_cutoff * (1.0 + 1e-9), 0.5)
     rng = np.random.default_rng(np.random.SeedSequence([int(seed), int(stream)]))
-    z = np.asarray(selfaffine_field(dim=1, N=n, Hurst=hurst, k_low=k_low, k_high=k_high, noise=True, rng=rng),
-                   dtype=float)
+    with warnings.catch_warnings():
+        # rfgen 0.2.3 calls irfftn(s=...) without axes, which NumPy 2 deprecates; the same in 1-D
+        warnings.simplefilter("ignore", DeprecationWarning)
+        z = np.asarray(selfaffine_field(dim=1, N=n, Hurst=hurst, k_low=k_low, k_high=k_high, noise=True,
+                                        rng=rng), dtype=float)
     z = z - z.mean()
     z *= rms_height / math.sqrt(float(np.mean(z * z)))
     return du, z
@@ -587,9 +594,10 @@ def _check_defect(df: Mapping, i: int, travel: float) -> None:
         raise SurfaceInputError(f"{key}.height", f"{hgt!r} m: must be > 0 (a pit or scratch is given by its depth)")
     if hgt > MAX_PROFILE_HEIGHT:
         raise SurfaceInputError(f"{key}.height", f"{hgt!r} is above {MAX_PROFILE_HEIGHT:g} m: metres?")
-    if not (c - 0.5 * w >= 0.0 and c + 0.5 * w <= travel):
+    lo, hi = (c, c + w) if df["kind"] == "step" else (c - 0.5 * w, c + 0.5 * w)
+    if not (lo >= 0.0 and hi <= travel):
         raise SurfaceInputError(f"{key}.position",
-                                f"the {df['kind']} over [{c - 0.5 * w:.6g}, {c + 0.5 * w:.6g}] m is not on the "
+                                f"the {df['kind']} over [{lo:.6g}, {hi:.6g}] m is not on the "
                                 f"travelled surface [0, {travel:.6g}] m (platform.velocity * duration)")
 
 
