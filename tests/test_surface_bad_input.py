@@ -1,0 +1,166 @@
+"""Bad surface input (spec section 8, issue 11 item 6): each refused before simulating, naming its key.
+
+The checks (surface_kinds.check_surface) are exercised on hand-built resolved sections; the same through
+`load_scenario` on a scenario file where the schema has the keys (tests at the end).
+"""
+import math
+
+import numpy as np
+import pytest
+
+from hapamp_sim.blocks import surface
+from hapamp_sim.blocks import surface_kinds as sk
+
+TIP = 0.5e-3
+
+
+def scen(section, duration=2.0, velocity=5e-3, model="analytic", resolution=1e-4):
+    return {"surface": section, "replica": {"tip_radius": TIP}, "platform": {"velocity": velocity},
+            "duration": duration, "seed": 1, "contact": {"model": model, "hfield_resolution": resolution}}
+
+
+def refused(d):
+    with pytest.raises(sk.SurfaceInputError) as e:
+        sk.check_surface(d)
+    return e.value.key, e.value.message
+
+
+def csv(tmp_path, text, name="p.csv"):
+    path = tmp_path / name
+    path.write_text(text)
+    return str(path)
+
+
+def good_rows(n=300, dx=1e-3, amp=1e-5):
+    x = np.arange(n) * dx - 0.01
+    return "x_m,z_m\n" + "".join(f"{float(a)!r},{amp * math.sin(a * 500)!r}\n" for a in x)
+
+
+def test_a_good_profile_passes(tmp_path):
+    sk.check_surface(scen({"kind": "profile", "file": csv(tmp_path, good_rows())}))
+
+
+@pytest.mark.parametrize("text,what", [
+    ("x,z\n0,0\n1,1e-6\n", "header"),
+    ("x_m,z_m\n0,0\n", "at least 2"),
+    ("x_m,z_m\n0,0,1\n1,1e-6,2\n", "fields"),
+    ("x_m,z_m\n0,abc\n1,1e-6\n", "not two numbers"),
+    ("x_m,z_m\n0,0\n0.001,nan\n0.2,1e-6\n", "not finite"),
+    ("x_m,z_m\n0,0\n0.001,inf\n0.2,1e-6\n", "not finite"),
+    ("x_m,z_m\n0,0\n0.002,1e-6\n0.001,0\n0.2,1e-6\n", "strictly increasing"),
+    ("x_m,z_m\n0,0\n0.1,20\n0.2,0\n", "metres?"),
+    ("x_m,z_m\n0,0\n0.1,1e-12\n0.2,0\n", "metres?"),
+])
+def test_malformed_profile_files(tmp_path, text, what):
+    key, msg = refused(scen({"kind": "profile", "file": csv(tmp_path, text)}))
+    assert key == "surface.file" and what in msg, msg
+
+
+def test_missing_unreadable_and_wrong_kind_of_file(tmp_path):
+    key, msg = refused(scen({"kind": "profile", "file": str(tmp_path / "none.csv")}))
+    assert key == "surface.file" and "cannot be read" in msg
+    key, msg = refused(scen({"kind": "profile", "file": csv(tmp_path, "x", "p.txt")}))
+    assert key == "surface.file" and ".csv" in msg
+    (tmp_path / "bin.csv").write_bytes(b"\xff\xfe\x00\x81x_m")
+    key, msg = refused(scen({"kind": "profile", "file": str(tmp_path / "bin.csv")}))
+    assert key == "surface.file"
+
+
+def test_npy_shape_dtype_and_pickle(tmp_path):
+    np.save(tmp_path / "a.npy", np.zeros((10, 3)))
+    key, msg = refused(scen({"kind": "profile", "file": str(tmp_path / "a.npy")}))
+    assert key == "surface.file" and "(N, 2)" in msg
+    np.save(tmp_path / "b.npy", np.array([["a", "b"], ["c", "d"]]))
+    key, msg = refused(scen({"kind": "profile", "file": str(tmp_path / "b.npy")}))
+    assert key == "surface.file" and "numbers" in msg
+    np.save(tmp_path / "c.npy", np.array([[{}, 1], [2, 3]], dtype=object), allow_pickle=True)
+    key, msg = refused(scen({"kind": "profile", "file": str(tmp_path / "c.npy")}))
+    assert key == "surface.file" and "cannot be read" in msg
+
+
+def test_profile_shorter_than_the_run(tmp_path):
+    """The file spans [-0.01, 0.289] m; 0.3 m of travel (60 s at 5 mm/s) does not fit, unless periodic."""
+    path = csv(tmp_path, good_rows())
+    key, msg = refused(scen({"kind": "profile", "file": path}, duration=60.0))
+    assert key == "surface.file" and "periodic" in msg and "0.3" in msg
+    sk.check_surface(scen({"kind": "profile", "file": path, "periodic": True}, duration=60.0))
+    sk.check_surface(scen({"kind": "profile", "file": path}, duration=40.0))
+
+
+def test_square_edge_the_tip_cannot_ride():
+    """2A - r_e >= R jams (R = 0.5 mm): 2A = 0.6 mm with r_e = 0.05 mm jams, with r_e = 0.15 mm rides."""
+    g = {"kind": "grating", "shape": "square", "amplitude": 3e-4, "wavelength": 1e-2, "edge_radius": 5e-5}
+    key, msg = refused(scen(g))
+    assert key == "surface.amplitude" and "jams" in msg
+    sk.check_surface(scen(dict(g, edge_radius=1.5e-4)))
+    # triangle and sawtooth have no wall facing the tip
+    sk.check_surface(scen(dict(g, shape="triangle", edge_radius=0.0)))
+    sk.check_surface(scen(dict(g, shape="sawtooth", edge_radius=0.0)))
+
+
+def test_step_higher_than_the_tip_can_ride():
+    base = {"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2}
+    step = {"kind": "step", "position": 5e-3, "width": 1e-4, "height": 6e-4}
+    key, msg = refused(scen(dict(base, defects=[step])))
+    assert key == "surface.defects[0].height" and "ride" in msg
+    sk.check_surface(scen(dict(base, defects=[dict(step, height=4e-4)])))  # below the tip radius
+    sk.check_surface(scen(dict(base, defects=[dict(step, width=1e-3)])))  # pi H / (2 w) = 0.94 <= 1
+
+
+def test_defect_outside_the_travel():
+    base = {"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2}
+    for df in ({"kind": "bump", "position": 0.0095, "width": 2e-3, "height": 1e-5},  # travel 0.01 m
+               {"kind": "pit", "position": 5e-4, "width": 2e-3, "height": 1e-5},
+               {"kind": "step", "position": 0.0095, "width": 1e-3, "height": 1e-5}):
+        key, msg = refused(scen(dict(base, defects=[df])))
+        assert key == "surface.defects[0].position" and "travelled" in msg
+    key, _ = refused(scen(dict(base, defects=[{"kind": "dent", "position": 5e-3, "width": 1e-3, "height": 1e-5}])))
+    assert key == "surface.defects[0].kind"
+
+
+def test_random_cutoffs():
+    r = {"kind": "random", "rms_height": 2e-6, "hurst": 0.8, "short_cutoff": 1e-4, "long_cutoff": 1e-2}
+    sk.check_surface(scen(r))
+    key, msg = refused(scen(r, model="mujoco", resolution=2e-4))
+    assert key == "surface.short_cutoff" and "hfield" in msg
+    key, _ = refused(scen(dict(r, long_cutoff=1e-4)))
+    assert key == "surface.short_cutoff"
+    key, _ = refused(scen(dict(r, long_cutoff=0.5)))
+    assert key == "surface.long_cutoff"
+    key, msg = refused(scen(dict(r, short_cutoff=1e-8)))  # 0.2 m at 64 samples per 10 nm
+    assert key == "surface.short_cutoff" and "limit" in msg
+
+
+def test_roughness_on_the_mujoco_route():
+    s = {"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2, "roughness": {"rms_height": 1e-6}}
+    key, msg = refused(scen(s, model="mujoco", resolution=2e-4))  # default short cutoff 0.1 mm
+    assert key == "surface.roughness.short_cutoff" and "hfield" in msg
+    sk.check_surface(scen(s, model="mujoco", resolution=1e-4))
+
+
+def test_grating_arcs_that_do_not_fit():
+    g = {"kind": "grating", "shape": "triangle", "amplitude": 1e-4, "wavelength": 1e-3, "edge_radius": 5e-3}
+    key, msg = refused(scen(g))
+    assert key == "surface.edge_radius" and "overlap" in msg
+
+
+def test_too_many_samples():
+    """A scratch (a corner: 1 um spacing) over 2e3 m of travel is more than MAX_TABLE_SAMPLES."""
+    s = {"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2,
+         "defects": [{"kind": "scratch", "position": 5e-3, "width": 1e-3, "height": 1e-5}]}
+    key, msg = refused(scen(s, duration=400.0, velocity=5.0))
+    assert "limit" in msg and key.startswith("surface.defects[0]")
+
+
+def test_check_wraps_in_the_scenario_error():
+    """surface_kinds.check turns a SurfaceInputError into err(key, message) (flat values)."""
+    f = {"surface.kind": "grating", "surface.amplitude": 3e-4, "surface.wavelength": 1e-2,
+         "surface.edge_radius": 0.0, "replica.tip_radius": TIP, "platform.velocity": 5e-3, "duration": 2.0,
+         "seed": 1, "contact.model": "analytic", "contact.hfield_resolution": 1e-4}
+
+    class E(Exception):
+        pass
+
+    with pytest.raises(E) as e:
+        sk.check(f, lambda key, msg: E(key, msg))
+    assert e.value.args[0] == "surface.amplitude"
