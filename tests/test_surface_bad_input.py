@@ -164,3 +164,60 @@ def test_check_wraps_in_the_scenario_error():
     with pytest.raises(E) as e:
         sk.check(f, lambda key, msg: E(key, msg))
     assert e.value.args[0] == "surface.amplitude"
+
+
+# --------------------------------------------------------------------------- through load_scenario and the CLI
+
+from conftest import PAPER  # noqa: E402
+from hapamp_sim import load_scenario  # noqa: E402
+from hapamp_sim.config import schema  # noqa: E402
+from hapamp_sim.errors import ScenarioError  # noqa: E402
+
+needs_keys = pytest.mark.skipif("surface.defects" not in schema.KEY_BY_PATH,
+                                reason="the schema's keys of spec section 8 (branch i11-schema)")
+SHORT = ["duration=2.0", "platform.start_time=0.1", "analysis.settle_time=0.0"]
+
+
+def load_refused(overrides):
+    with pytest.raises(ScenarioError) as e:
+        load_scenario(PAPER / "sbc_surface1.yaml", overrides=SHORT + overrides)
+    return e.value.key, e.value.message
+
+
+@needs_keys
+def test_through_load_scenario(tmp_path):
+    path = csv(tmp_path, "x_m,z_m\n0,0\n0.001,nan\n0.2,1e-6\n")
+    key, msg = load_refused(["surface.kind=profile", f"surface.file={path}"])
+    assert key == "surface.file" and "not finite" in msg
+    key, msg = load_refused(["surface.kind=grating", "surface.amplitude=3e-4", "surface.wavelength=1e-2"])
+    assert key == "surface.amplitude" and "jams" in msg
+    key, msg = load_refused(["surface.defects=[{kind: bump, position: 0.02, width: 1e-3, height: 1e-5}]"])
+    assert key == "surface.defects[0].position" and "travelled" in msg
+    key, msg = load_refused(["surface.kind=random", "surface.rms_height=2e-6", "surface.hurst=0.8",
+                             "surface.short_cutoff=1e-4", "surface.long_cutoff=1e-2", "contact.model=mujoco",
+                             "contact.hfield_resolution=2e-4"])
+    assert key == "surface.short_cutoff" and "hfield" in msg
+    key, msg = load_refused(["surface.roughness.rms_height=1e-6", "contact.model=mujoco",
+                             "contact.hfield_resolution=2e-4"])
+    assert key == "surface.roughness.short_cutoff"
+    # and what is fine loads
+    sc = load_scenario(PAPER / "sbc_surface1.yaml", overrides=SHORT + [
+        "surface.roughness.rms_height=5e-6",
+        "surface.defects=[{kind: bump, position: 0.005, width: 2e-3, height: 2e-5}]"])
+    sp = surface.params(sc.data)
+    assert sp.kind == surface.TABULATED and sp.period == sc["surface.wavelength"]
+
+
+@needs_keys
+def test_cli_exit_2_one_line(tmp_path):
+    import subprocess
+    import sys
+    text = (PAPER / "sbc_surface1.yaml").read_text()
+    bad = tmp_path / "bad.yaml"
+    (tmp_path / "p.csv").write_text("x_m,z_m\n0,0\n0.002,1e-6\n0.001,0\n")
+    bad.write_text(text.replace("kind: sinusoid", "kind: profile\n  file: p.csv"))
+    r = subprocess.run([sys.executable, "-m", "hapamp_sim.cli", "validate", str(bad)], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    lines = [x for x in r.stderr.splitlines() if x.strip()]
+    assert len(lines) == 1 and "surface.file" in lines[0] and "strictly increasing" in lines[0], r.stderr

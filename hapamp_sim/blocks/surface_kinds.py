@@ -642,7 +642,7 @@ def _tabulated():
     return getattr(surface, "tabulated", None) or _standin_tabulated
 
 
-@lru_cache(maxsize=16)
+@lru_cache(maxsize=4)  # a table can be large (up to MAX_TABLE_SAMPLES samples): a few at a time
 def _lower_cached(key) -> surface.Surface:
     section, tip, travel, seed = key
     d = {"surface": _thaw(section), "replica": {"tip_radius": tip}, "travel": travel, "seed": seed}
