@@ -394,7 +394,7 @@ def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     sp = _lowered(f)
     radius = f["replica.tip_radius"]
     textured = is_textured(sp)
-    if textured and sp.kind == HARMONICS:  # a table's narrow troughs are bridged: the envelope, no error
+    if textured and sp.kind == HARMONICS:  # a tabulated profile's locus bridges what the tip cannot enter
         # The sphere stays in the troughs only if its radius is below the trough
         # radius of curvature 1/(A k^2); otherwise it bridges them and the profile is lost.
         if len(sp.amplitudes) == 1:
@@ -432,7 +432,7 @@ def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     sine arguments stay finite."""
     sp = _lowered(f)
     textured = is_textured(sp)
-    if f["contact.model"] == "mujoco" and textured and sp.kind == HARMONICS:  # tables: surface_kinds.check
+    if f["contact.model"] == "mujoco" and textured and sp.kind == HARMONICS:
         lam = min(sp.wavelengths)
         if f["contact.hfield_resolution"] > lam / 8.0:
             raise err("contact.hfield_resolution",
