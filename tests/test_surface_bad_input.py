@@ -202,7 +202,7 @@ def test_through_load_scenario(tmp_path):
     assert key == "surface.roughness.short_cutoff"
     # and what is fine loads
     sc = load_scenario(PAPER / "sbc_surface1.yaml", overrides=SHORT + [
-        "surface.roughness.rms_height=5e-6",
+        "duration=4.5", "surface.roughness.rms_height=5e-6",  # two periods of 10 mm at 5 mm/s after 0.1 s
         "surface.defects=[{kind: bump, position: 0.005, width: 2e-3, height: 2e-5}]"])
     sp = surface.params(sc.data)
     assert sp.kind == surface.TABULATED and sp.period == sc["surface.wavelength"]

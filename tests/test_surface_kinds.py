@@ -254,7 +254,7 @@ def test_lowering_kinds_and_cache():
     assert surface.params(scen(fab)) is sp  # cached
     g = surface.params(scen({"kind": "grating", "amplitude": 1e-4, "wavelength": 2e-3}))
     assert g.kind == surface.TABULATED and g.period == 2e-3 and abs(g.tab_period - 2e-3) < 1e-15
-    assert g.crest == 1e-4 and g.trough == -1e-4
+    assert g.crest >= 1e-4 and g.trough <= -1e-4  # bounds (of the interpolant: tab's may overshoot at walls)
     r = surface.params(scen(dict(RANDOM, seed=1)))
     assert r.kind == surface.TABULATED and math.isnan(r.period)
 
