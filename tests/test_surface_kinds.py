@@ -297,3 +297,26 @@ def test_square_trough_narrower_than_the_tip_is_bridged():
     R = TIP
     assert not sk.square_edge_jams(2 * R, 1.8 * R, 0.5, 0.0, R)  # trough 0.9 R < 2 R
     assert sk.square_edge_jams(2 * R, 10 * R, 0.5, 0.0, R)
+
+
+@pytest.mark.parametrize("shape,r", [("triangle", 2e-4), ("sawtooth", 4e-5)])
+def test_rounded_corners_have_curvature_one_over_r(shape, r):
+    """A filleted polyline is made of straight lines (curvature 0) and arcs of radius r_e (curvature
+    exactly 1 / r_e), joined with a continuous slope. The curvature z'' / (1 + z'^2)^1.5 from second
+    differences on a grid of h carries an error of about h^2 z^(4) / 12 relative, far below 1e-3 where
+    the slope stays below 1 (away from the sawtooth's wall, whose arcs turn vertical); a difference that
+    straddles a joint (curvature jumping 0 <-> 1 / r_e) is neither: at most 2 samples a joint."""
+    A, lam = 1e-4, 2e-3
+    s = np.linspace(0.0, lam, 200001)
+    h = s[1] - s[0]
+    z = sk.grating_heights(s, shape, A, lam, edge_radius=r)
+    zp = np.gradient(z, h)
+    zpp = (z[2:] - 2 * z[1:-1] + z[:-2]) / h ** 2
+    kappa = np.abs(zpp) / (1 + zp[1:-1] ** 2) ** 1.5
+    gentle = (np.abs(zp[1:-1]) < 1.0) & (np.abs(zp[2:]) < 1.0) & (np.abs(zp[:-2]) < 1.0)
+    k = kappa[gentle] * r
+    on_arc, straight = np.abs(k - 1.0) < 1e-3, k < 1e-3
+    joints = 4 if shape == "triangle" else 2  # the gentle parts: two arcs' two ends / one arc's end each
+    assert on_arc.sum() > 100 and straight.sum() > 100
+    assert (~(on_arc | straight)).sum() <= 2 * joints
+    assert np.max(np.abs(np.diff(zp[1:-1][gentle]))) < 1e-2  # no kink: the slope is continuous
