@@ -221,3 +221,25 @@ def test_cli_exit_2_one_line(tmp_path):
     assert r.returncode == 2, r.stderr
     lines = [x for x in r.stderr.splitlines() if x.strip()]
     assert len(lines) == 1 and "surface.file" in lines[0] and "strictly increasing" in lines[0], r.stderr
+
+
+def test_hostile_profile_bytes_give_the_clear_error(tmp_path):
+    """Whatever the bytes of a .csv or .npy, reading it either succeeds or raises SurfaceInputError naming
+    surface.file (never another exception, which would be a traceback)."""
+    from hypothesis import HealthCheck, given, settings
+    from hypothesis import strategies as st
+
+    heads = st.sampled_from([b"", b"x_m,z_m\n", b"\x93NUMPY\x01\x00v\x00{'descr': '<f8', 'fortran_order': False, "
+                                                 b"'shape': (3, 2), }"])
+
+    @settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
+    @given(head=heads, body=st.binary(max_size=300), ext=st.sampled_from([".csv", ".npy"]))
+    def check(head, body, ext):
+        path = tmp_path / ("f" + ext)
+        path.write_bytes(head + body)
+        try:
+            sk.read_profile(str(path))
+        except sk.SurfaceInputError as e:
+            assert e.key == "surface.file"
+
+    check()
