@@ -320,3 +320,22 @@ def test_rounded_corners_have_curvature_one_over_r(shape, r):
     assert on_arc.sum() > 100 and straight.sum() > 100
     assert (~(on_arc | straight)).sum() <= 2 * joints
     assert np.max(np.abs(np.diff(zp[1:-1][gentle]))) < 1e-2  # no kink: the slope is continuous
+
+
+@pytest.mark.skipif("multisine" not in surface.KINDS, reason="the multisine kind (branch i11-schema)")
+def test_multisine_with_roughness_keeps_its_dominant_period():
+    """A multisine with an overlay lowers to TABULATED at the dominant component's period; its table's
+    heights are the sum of sines A_i sin(k_i u + phi_i) plus the roughness (to rounding)."""
+    comps = [{"amplitude": 1e-4, "wavelength": 2e-2, "phase": 0.0}, {"amplitude": 5e-5, "wavelength": 5e-3,
+                                                                      "phase": 0.3}]
+    sec = {"kind": "multisine", "components": comps, "roughness": {"rms_height": 1e-6, "seed": 2}}
+    sm = sk.samples(scen(sec))
+    assert not sm.periodic and sm.period == 2e-2
+    u = sm.u0 + np.arange(len(sm.h)) * sm.du
+    sines = sum(c["amplitude"] * np.sin(2 * math.pi / c["wavelength"] * u + c["phase"]) for c in comps)
+    du_g, zg = sk.random_profile(1e-6, 0.8, 1e-4, 1e-2, 0.2, seed=2, stream=sk.ROUGHNESS_STREAM)  # the defaults
+    p = -u
+    # the grid divides the roughness's own spacing: its samples are taken as they are (up to p mod L rounding)
+    assert abs(du_g / sm.du - round(du_g / sm.du)) < 1e-9
+    np.testing.assert_allclose(sm.h - sines, sk._periodic_lookup(du_g, zg, p), rtol=0, atol=1e-17)
+    assert surface.params(scen(sec)).period == 2e-2
