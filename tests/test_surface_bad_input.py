@@ -243,3 +243,42 @@ def test_hostile_profile_bytes_give_the_clear_error(tmp_path):
             assert e.key == "surface.file"
 
     check()
+
+
+def test_extreme_numbers_give_the_clear_error():
+    """Every length, height and ratio of the new kinds at the float extremes (5e-324 ... 1.8e308) either
+    passes or raises SurfaceInputError (no ZeroDivisionError, OverflowError: a traceback)."""
+    import warnings
+    tiny, huge = 5e-324, 1.7976931348623157e308
+    vals = [tiny, 1e-300, 1e-12, 1e-3, 0.5, 1.0, 1e6, 1e300, huge]
+    r = {"kind": "random", "rms_height": 2e-6, "hurst": 0.8, "short_cutoff": 1e-4, "long_cutoff": 1e-2, "length": 0.2}
+    g = {"kind": "grating", "shape": "square", "amplitude": 1e-4, "wavelength": 2e-3, "duty": 0.5, "edge_radius": 0.0}
+    s = {"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2}
+    cases = []
+    for k in ("rms_height", "hurst", "short_cutoff", "long_cutoff", "length"):
+        for v in vals:
+            cases.append(scen(dict(r, **{k: v})))
+            cases.append(scen(dict(s, roughness={**{x: r[x] for x in r if x != "kind"}, k: v})))
+    for k in ("amplitude", "wavelength", "duty", "edge_radius"):
+        for v in vals:
+            for shape in ("square", "triangle", "sawtooth"):
+                cases.append(scen(dict(g, shape=shape, **{k: v})))
+    for k in ("position", "width", "height"):
+        for v in vals + [-1.0, -huge]:
+            for kind in ("bump", "pit", "step", "scratch"):
+                cases.append(scen(dict(s, defects=[{"kind": kind, "position": 5e-3, "width": 1e-3, "height": 1e-5,
+                                                    k: v}])))
+    for dur, v in ((huge, 5e-3), (2.0, huge), (1e300, 1e-300), (tiny, 5e-3), (1e6, 1e-3)):
+        for sec in (dict(s, defects=[{"kind": "bump", "position": 1e-3, "width": 1e-3, "height": 1e-5}]), r, g,
+                    dict(s, roughness={"rms_height": 1e-6})):
+            cases.append(scen(sec, duration=dur, velocity=v))
+    passed = 0
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RuntimeWarning)
+        for d in cases:
+            try:
+                sk.check_surface(d)
+                passed += 1
+            except sk.SurfaceInputError as e:
+                assert e.key.startswith("surface.") or e.key.startswith("contact."), e.key
+    assert 0 < passed < len(cases)

@@ -99,6 +99,8 @@ MAX_FILE_BYTES = 256 * 2**20
 MAX_PROFILE_HEIGHT = 1e-2
 #: m: a profile's peak-to-valley below this is taken for a unit mistake.
 MIN_PROFILE_RELIEF = 1e-9
+#: m: a feature length (wavelength, width, cutoff, radius) below this is taken for a unit mistake.
+MIN_FEATURE = 1e-9
 #: SeedSequence stream of the random kind and of the roughness overlay.
 RANDOM_STREAM = 1
 ROUGHNESS_STREAM = 2
@@ -427,9 +429,22 @@ def _profile_points(s: Mapping):
 # --------------------------------------------------------------------------- lowering
 
 def _check_extent_cap(n: float, key: str, what: str) -> None:
-    if not n <= MAX_TABLE_SAMPLES:
+    if not n <= MAX_TABLE_SAMPLES:  # before any int(): n may be inf
         raise SurfaceInputError(key, f"{what} needs {n:.4g} samples (the sampling rule of docs/surfaces.md); "
                                      f"the limit is {MAX_TABLE_SAMPLES:.0e}")
+
+
+def _count(length: float, du: float, key: str, what: str) -> int:
+    """ceil(length / du), refused above MAX_TABLE_SAMPLES (computed in floats first: no overflow)."""
+    n = length / du * (1.0 - 1e-12)
+    _check_extent_cap(n, key, what)
+    return max(int(math.ceil(n)), 1)
+
+
+def _check_features(features) -> None:
+    for length, key in features:
+        if not (math.isfinite(length) and length >= MIN_FEATURE):
+            raise SurfaceInputError(key, f"a feature length of {length!r} m is below {MIN_FEATURE:g} m: metres?")
 
 
 def samples(d: Mapping) -> Samples:
@@ -454,6 +469,7 @@ def samples(d: Mapping) -> Samples:
             features.append((min(duty, 1.0 - duty) * lam, "surface.duty"))
         if r_e > 0.0:
             features.append((r_e, "surface.edge_radius"))
+        _check_features(features)
         edges = shape in ("square", "sawtooth") or r_e == 0.0
         _fillets(_grating_vertices(shape, a, lam, duty), r_e)  # the arcs fit (else SurfaceInputError)
 
@@ -510,6 +526,7 @@ def samples(d: Mapping) -> Samples:
         _check_defect(df, i, travel)
         features.append((float(df["width"]), f"surface.defects[{i}].width"))
         edges = edges or df["kind"] == "scratch"
+    _check_features(features)
     du_max = math.inf
     key = "surface.kind"
     for length, k in features:
@@ -523,8 +540,7 @@ def samples(d: Mapping) -> Samples:
         du_max = surface.SURFACE_MARGIN / SAMPLES_PER_FEATURE
     overlays = rough is not None or bool(defects)
     if math.isfinite(base_period) and not overlays:
-        n = math.ceil(base_period / du_max * (1.0 - 1e-12))
-        _check_extent_cap(n, key, f"one period ({base_period:.6g} m)")
+        n = _count(base_period, du_max, key, f"one period ({base_period:.6g} m)")
         du = base_period / n
         if kind == "random":  # the generator's own samples, as they are
             n, du = len(zr), du_r
@@ -533,14 +549,15 @@ def samples(d: Mapping) -> Samples:
             p = p + float(x[0])
         periodic = True
     else:
+        what = f"the travel and its margins ({travel + 2.0 * margin:.6g} m)"
+        _check_extent_cap((travel + 2.0 * margin) / du_max, key, what)
         if rough is not None:  # the roughness's own grid, so that its samples are taken as they are
-            du = du_g / math.ceil(du_g / du_max * (1.0 - 1e-12))
+            du = du_g / _count(du_g, du_max, key, what)
         elif kind == "profile":
-            du = own_spacing if own_spacing <= du_max else own_spacing / math.ceil(own_spacing / du_max)
+            du = own_spacing if own_spacing <= du_max else own_spacing / _count(own_spacing, du_max, key, what)
         else:
             du = du_max
-        n = math.ceil((travel + 2.0 * margin) / du) + 2
-        _check_extent_cap(n, key, f"the travel and its margins ({travel + 2.0 * margin:.6g} m)")
+        n = _count(travel + 2.0 * margin, du, key, what) + 2
         origin = float(x[0]) if kind == "profile" else 0.0  # the grid through the file's points
         i0 = math.ceil((margin + origin) / du)
         p = origin + (np.arange(n) - i0) * du
@@ -567,6 +584,9 @@ def _check_random(rk: Mapping, prefix: str) -> None:
     if not ll <= length * (1.0 + 1e-12):
         raise SurfaceInputError(f"{prefix}.long_cutoff", f"{ll!r} m is longer than the profile it repeats "
                                                          f"({prefix}.length = {length!r} m)")
+    _check_features([(ls, f"{prefix}.short_cutoff")])
+    _check_extent_cap(length / ls * SAMPLES_PER_FEATURE, f"{prefix}.short_cutoff",
+                      f"a {length!r} m profile at {SAMPLES_PER_FEATURE} samples per short cutoff")
     modes = math.floor(length / ls * (1 + 1e-9)) - math.ceil(length / ll * (1 - 1e-9)) + 1
     if modes < 2:
         raise SurfaceInputError(f"{prefix}.short_cutoff", f"the band [{ls!r}, {ll!r}] m holds {modes} Fourier "
