@@ -568,6 +568,9 @@ def samples(d: Mapping) -> Samples:
     if defects:
         h = h + defect_heights(p, defects)
     h = np.ascontiguousarray(h[::-1], dtype=np.float64)
+    if not np.isfinite(h).all():  # e.g. a harmonic base of absurd amplitude under an overlay
+        raise SurfaceInputError("surface.components" if kind == "multisine" else "surface.amplitude",
+                                "the profile's heights are not all finite numbers")
     return Samples(u0=float(-p[-1]), du=float(du), h=h, periodic=periodic, period=float(period), margin=margin)
 
 
@@ -715,6 +718,8 @@ def check_surface(d: Mapping) -> None:
             raise SurfaceInputError("surface.duty", f"{duty!r}: must satisfy 0 < duty < 1")
         if not a > 0.0:
             raise SurfaceInputError("surface.amplitude", f"{a!r} m: a grating needs amplitude > 0")
+        if a > MAX_PROFILE_HEIGHT:
+            raise SurfaceInputError("surface.amplitude", f"{a!r} is above {MAX_PROFILE_HEIGHT:g} m: metres?")
         if not r_e >= 0.0:
             raise SurfaceInputError("surface.edge_radius", f"{r_e!r} m: must be >= 0")
         if shape == "square" and square_edge_jams(a, lam, duty, r_e, tip):
@@ -753,7 +758,12 @@ def check_surface(d: Mapping) -> None:
                                     f"steepest slope pi height / (2 rise) at most 1 (rise >= "
                                     f"{math.pi * hgt / 2:.6g} m)")
     if kind in ("grating", "random", "profile") or has_overlays(d):
-        lower(d)  # files, arcs, extents and sample counts; cached, so the model build reuses it
+        try:
+            lower(d)  # files, arcs, extents and sample counts; cached, so the model build reuses it
+        except SurfaceInputError:
+            raise
+        except (ValueError, OverflowError, ZeroDivisionError) as e:  # the table itself refused (a bug, or a
+            raise SurfaceInputError("surface.kind", f"{kind}: the profile cannot be tabulated: {e}") from None
 
 
 def check(f: Mapping, err: Callable[[str, str], Exception]) -> None:
