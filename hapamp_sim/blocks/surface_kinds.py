@@ -762,7 +762,7 @@ def check_surface(d: Mapping) -> None:
             lower(d)  # files, arcs, extents and sample counts; cached, so the model build reuses it
         except SurfaceInputError:
             raise
-        except (ValueError, OverflowError, ZeroDivisionError) as e:  # the table itself refused (a bug, or a
+        except (ValueError, OverflowError, ZeroDivisionError) as e:  # the table refused absurd numbers: exit 2
             raise SurfaceInputError("surface.kind", f"{kind}: the profile cannot be tabulated: {e}") from None
 
 
