@@ -366,7 +366,8 @@ def missing_keys(kind_name: str, given) -> Tuple[str, ...]:
 
 def params(d: Mapping) -> Surface:
     """The lowered surface of a resolved nested scenario d (Python numbers: light)."""
-    return KINDS[d["surface"]["kind"]].lower(d)
+    # roughness or defects on a harmonic kind lower it to TABULATED (surface_kinds)
+    return surface_kinds.overlaid(d, KINDS[d["surface"]["kind"]].lower(d))
 
 
 def make_params(d: Mapping) -> SurfaceParams:
@@ -527,6 +528,7 @@ def _term_key(f: Mapping, leaf: str, i: Optional[int] = None) -> str:
 
 def check_extent(f: Mapping, err: Callable[[str, str], Exception], max_columns: float) -> None:
     """The mujoco route's hfield sample count over the travel plus the margins (flat values f)."""
+    surface_kinds.check(f, err)  # the new kinds' and overlays' input, before anything below lowers them
     if f["contact.model"] != "mujoco":
         return
     sp = _lowered(f)
@@ -681,3 +683,6 @@ def check_multisine(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     if f["surface.kind"] == "multisine" and not f.get("surface.components"):
         raise err("surface.components", "a multisine needs at least one component "
                                         "[{amplitude: m, wavelength: m, phase: rad}, ...]")
+
+
+from . import surface_kinds  # noqa: E402  (registers grating, random, profile; the overlays)
