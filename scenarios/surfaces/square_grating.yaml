@@ -1,0 +1,27 @@
+# A square grating the tip can ride: 0.1 mm edges (amplitude 50 um), 4 mm pitch (1.25 Hz at 5 mm/s),
+# corners rounded to 0.1 mm; the edge stays below what the 0.5 mm tip rides (tip_radius - edge_radius).
+name: square_grating
+description: "Surface library: square grating"
+duration: 20.0
+timestep: 35.0e-6
+control_period: 35.0e-6
+seed: 1
+controller:
+  kind: sbc
+  position_scale: 3.0
+  force_scale: 3.0
+  kp: 1500.0
+  kd: 1000.0
+  cf: 1.0
+  replica_force_reference: 0.8
+platform:
+  velocity: 5.0e-3
+contact:
+  model: analytic
+surface:
+  kind: grating
+  shape: square
+  amplitude: 50.0e-6
+  wavelength: 4.0e-3
+  duty: 0.5
+  edge_radius: 0.1e-3
