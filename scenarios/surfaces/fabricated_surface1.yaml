@@ -28,4 +28,4 @@ surface:
     short_cutoff: 0.1e-3
     long_cutoff: 10.0e-3
   defects:
-    - {kind: bump, position: 60.0e-3, width: 2.0e-3, height: 20.0e-6}
+    - {kind: bump, position: 25.0e-3, width: 2.0e-3, height: 20.0e-6}

@@ -1,5 +1,5 @@
 # A square grating the tip can ride: 0.1 mm edges (amplitude 50 um), 4 mm pitch (1.25 Hz at 5 mm/s),
-# corners rounded to 0.1 mm; the edge stays below what the 0.5 mm tip rides (tip_radius - edge_radius).
+# corners rounded to 25 um (two arcs fit the 0.1 mm side); the edge stays below what the 0.5 mm tip rides (tip_radius - edge_radius).
 name: square_grating
 description: "Surface library: square grating"
 duration: 20.0
@@ -24,4 +24,4 @@ surface:
   amplitude: 50.0e-6
   wavelength: 4.0e-3
   duty: 0.5
-  edge_radius: 0.1e-3
+  edge_radius: 25.0e-6

@@ -1,4 +1,4 @@
-# Surface 1 with a 20 um raised-cosine bump, 2 mm wide, 60 mm along the travel (t ~ 13 s, inside the steady window).
+# Surface 1 with a 20 um raised-cosine bump, 2 mm wide, 25 mm along the travel (t ~ 5.7 s, inside the steady window).
 name: surface1_bump
 description: "Surface library: surface 1 with a 20 um bump"
 duration: 20.0
@@ -22,4 +22,4 @@ surface:
   amplitude: 0.3e-3
   wavelength: 10.0e-3
   defects:
-    - {kind: bump, position: 60.0e-3, width: 2.0e-3, height: 20.0e-6}
+    - {kind: bump, position: 25.0e-3, width: 2.0e-3, height: 20.0e-6}
