@@ -1,14 +1,15 @@
 """The mujoco contact route: its contact parameters, its compliance, and its agreement with the analytic route
 for every surface kind (docs/contact-routes.md).
 
-To add a kind: append a `KindCase` to KIND_SCENARIOS (its scenario overrides; `register` for a kind the test
-registers itself). The agreement bound is derived from the lowered Surface and the two runs' logs, so nothing
-else needs to change for a HARMONICS kind; a TABULATED kind needs `curvature` and `slope` (below) for its table.
+To add a kind: append a `KindCase` to KIND_SCENARIOS (its scenario overrides, with its hfield spacing). The
+agreement bound is derived from the lowered Surface, the built hfield and the two runs' logs, so nothing else
+needs to change: HARMONICS from its closed-form slope and curvature, TABULATED from its locus (`locus_error`).
 """
 from __future__ import annotations
 
 import math
-from typing import Callable, NamedTuple, Optional
+from pathlib import Path
+from typing import NamedTuple, Optional
 
 import mujoco
 import numpy as np
@@ -17,47 +18,63 @@ import pytest
 from conftest import make_scenario
 from hapamp_sim import api
 from hapamp_sim.blocks import model as model_mod
+from hapamp_sim.blocks import envelope as env
 from hapamp_sim.blocks import surface as surf
 
 START, SETTLE = 0.5, 1.0  # s: platform start and settling before the compared window
 
 
 class KindCase(NamedTuple):
-    """One kind's agreement run: id, scenario overrides (dotted keys), an optional registration
-    (a context manager factory for a kind the test adds), and the run's duration (s; None: the
-    shortest the scenario accepts, start + settle + 2 periods, at least 3 s)."""
+    """One kind's agreement run: id, scenario overrides (dotted keys) and the run's duration (s; None:
+    the shortest the scenario accepts, start + settle + 2 periods, at least 3 s)."""
 
     id: str
     overrides: dict
-    register: Optional[Callable] = None
     duration: Optional[float] = None
 
 
-STANDIN_MULTISINE = "multisine_standin"
+ROOT = Path(__file__).resolve().parent.parent
+MEASURED_TRACE = str(ROOT / "scenarios" / "surfaces" / "measured_trace.csv")
 
-
-class _standin_multisine:
-    """A two-term multisine registered for the test (the `multisine` kind comes with another branch):
-    A sin(k u) + A/3 sin(4 k u + 0.5), through surface.harmonics like the real one."""
-
-    def __enter__(self):
-        @surf.kind(STANDIN_MULTISINE, requires=("surface.amplitude", "surface.wavelength"))
-        def _lower(d):
-            s = d["surface"]
-            return surf.harmonics([s["amplitude"], s["amplitude"] / 3.0],
-                                  [s["wavelength"], s["wavelength"] / 4.0], [0.0, 0.5])
-        return self
-
-    def __exit__(self, *exc):
-        surf.unregister(STANDIN_MULTISINE)
-
-
+# Per-kind hfield spacings (contact.hfield_resolution, m). Each is chosen so that the hfield's locus (the
+# piecewise-linear hfield dilated by the tip disc, what MuJoCo's sphere rides) is within about the
+# contact's own penetration F / k (0.27 um) of the true locus over the compared window, at a few seconds
+# per run; where it cannot be (sharp edges), the bound says so by being large (docs/contact-routes.md,
+# `python tools/route_limits.py tabulated` measures the locus error against dx). The bound is computed
+# from the table and the built hfield in every case, never from these numbers.
 KIND_SCENARIOS = [
     KindCase("flat", {"surface.kind": "flat"}),
     KindCase("sinusoid", {}),  # the paper's surface 1: A = 0.3 mm, lambda = 10 mm
     KindCase("sinusoid_5mm", {"surface.wavelength": 5e-3}),  # surface 2's wavelength: 4x the faceting
-    KindCase("multisine", {"surface.kind": STANDIN_MULTISINE, "surface.amplitude": 0.2e-3},
-             register=_standin_multisine),
+    KindCase("multisine", {"surface.kind": "multisine",
+                           "surface.components": [{"amplitude": 0.2e-3, "wavelength": 10e-3},
+                                                  {"amplitude": 0.2e-3 / 3, "wavelength": 2.5e-3, "phase": 0.5}]}),
+    # square and sawtooth: 50 um vertical edges rounded to 20 um; the hfield cannot hold a vertical edge (its
+    # chord across one is dx wide), so dx must be well below the edge radius: 5 um (46 contacts, ~20 s: slow).
+    # At 1 mm/s: at 5 mm/s the tip lands on the foot of each edge (a crease of the locus, slope jump ~0.5)
+    # hard enough to bounce off for a step on both routes, and the bound holds only while both ride.
+    pytest.param(KindCase("grating_square", {"surface.kind": "grating", "surface.shape": "square",
+                                             "surface.amplitude": 25e-6, "surface.wavelength": 1e-3,
+                                             "surface.edge_radius": 20e-6, "platform.velocity": 1e-3,
+                                             "contact.hfield_resolution": 5e-6}), marks=pytest.mark.slow),
+    KindCase("grating_triangle", {"surface.kind": "grating", "surface.shape": "triangle",
+                                  "surface.amplitude": 0.1e-3, "surface.wavelength": 4e-3,
+                                  "surface.edge_radius": 0.5e-3, "contact.hfield_resolution": 20e-6}),
+    pytest.param(KindCase("grating_sawtooth", {"surface.kind": "grating", "surface.shape": "sawtooth",
+                                               "surface.amplitude": 25e-6, "surface.wavelength": 1e-3,
+                                               "surface.edge_radius": 20e-6, "platform.velocity": 1e-3,
+                                               "contact.hfield_resolution": 5e-6}), marks=pytest.mark.slow),
+    KindCase("random", {"surface.kind": "random", "surface.rms_height": 2e-6, "surface.hurst": 0.8,
+                        "surface.short_cutoff": 0.1e-3, "surface.long_cutoff": 10e-3, "surface.seed": 7,
+                        "contact.hfield_resolution": 20e-6}),
+    KindCase("profile", {"surface.kind": "profile", "surface.file": MEASURED_TRACE,
+                         "contact.hfield_resolution": 20e-6}),
+    KindCase("sinusoid_overlays", {"surface.roughness.rms_height": 2e-6, "surface.roughness.short_cutoff": 0.1e-3,
+                                   "surface.defects": [{"kind": "bump", "position": 8e-3, "width": 2e-3,
+                                                        "height": 20e-6},
+                                                       {"kind": "scratch", "position": 11e-3, "width": 0.2e-3,
+                                                        "height": 5e-6}],
+                                   "contact.hfield_resolution": 20e-6}),
 ]
 
 
@@ -138,24 +155,64 @@ def test_mujoco_contact_at_rest_has_the_derived_stiffness():
 # --------------------------------------------------------------------------- route agreement per kind
 
 def _slope_curvature(sp):
-    """(max |h'|, max |h''|) bounds of a lowered surface (HARMONICS: sum A k, sum A k^2)."""
-    if sp.kind == surf.HARMONICS:
-        slope = sum(abs(a) * k for a, k in zip(sp.amplitudes, sp.wavenumbers))
-        return slope, surf.curvature_bound(sp)
-    raise NotImplementedError("a tabulated kind: max |h'| and |h''| of its table")
+    """(max |h'|, max |h''|) bounds of a HARMONICS surface (sum A k, sum A k^2)."""
+    slope = sum(abs(a) * k for a, k in zip(sp.amplitudes, sp.wavenumbers))
+    return slope, surf.curvature_bound(sp)
 
 
-def agreement_bound(sp, dx, f_max, k_analytic, k_mujoco, dxp_max, relief):
+def hfield_profile(m, info):
+    """(u, P): the built hfield's sample positions along u (m) and its heights above the mean level (m),
+    as MuJoCo holds them: the float32 elevations (0..1) times the relief, from the geom's level (at
+    qpos = 0 a world x is the profile coordinate u)."""
+    d = mujoco.MjData(m)
+    mujoco.mj_forward(m, d)
+    g = info.surface_geom
+    hid = int(m.geom_dataid[g])
+    ncol, adr = int(m.hfield_ncol[hid]), int(m.hfield_adr[hid])
+    half, relief = float(m.hfield_size[hid, 0]), float(m.hfield_size[hid, 2])
+    u = d.geom_xpos[g][0] + np.linspace(-half, half, ncol)
+    return u, (d.geom_xpos[g][2] - info.surface_z) + m.hfield_data[adr:adr + ncol].astype(np.float64) * relief
+
+
+def locus_error(sp, m, info, u_lo, u_hi, fine=8):
+    """(e_geom, slope, relief) of a TABULATED surface over the tip's range [u_lo, u_hi] (m).
+
+    The analytic tip centre rides the table's locus L (the true profile dilated by the tip disc, C1
+    lookup within sp.lookup_error); MuJoCo's sphere rides the dilation of the hfield's piecewise-linear
+    interpolant P. Both are computed here: P resampled at delta = dx / fine (exact: P is linear between
+    its samples) and dilated over those points (envelope.dilate), which is below the dilation of the
+    segments by at most the sagitta R - sqrt(R^2 - (l / 2)^2) of a chord l = delta sqrt(1 + max|P'|^2).
+    e_geom = max |L_hfield - L| + that sagitta + lookup_error. slope: max |L'| of either locus (their
+    normals tilt the penetration and the platform's yield); relief: ptp of L over the range."""
+    radius = sp.tab_radius
+    uh, ph = hfield_profile(m, info)
+    dx = info.hfield_dx
+    delta = dx / fine
+    uf = np.arange(u_lo - radius - 2 * dx, u_hi + radius + 2 * dx, delta)
+    pf = np.interp(uf, uh, ph)
+    l_mj, _ = env.dilate(pf, delta, radius, False)
+    l_true, lp_true = surf.table_heights(sp, uf, 2)
+    inside = (uf >= u_lo) & (uf <= u_hi)
+    chord = delta * math.sqrt(1.0 + float(np.max(np.abs(np.diff(pf)))) ** 2 / delta ** 2)
+    sag = radius - math.sqrt(radius * radius - 0.25 * chord * chord)
+    e_geom = float(np.max(np.abs(l_mj - l_true)[inside])) + sag + sp.lookup_error
+    slope = max(float(np.max(np.abs(lp_true[inside]))), float(np.max(np.abs(np.gradient(l_mj, delta)[inside]))))
+    return e_geom, slope, float(np.ptp(l_true[inside]))
+
+
+def agreement_bound(e_geom, slope, f_max, k_analytic, k_mujoco, dxp_max, relief):
     """Bound (m) on |x_r(analytic) - x_r(mujoco)| while both tips ride the surface (test docstring below)."""
-    slope, curv = _slope_curvature(sp)
-    e_geom = 2.0 * dx * dx * curv / 8.0
     e_pen = 1.02 * max(f_max / k_analytic, f_max / k_mujoco) * math.sqrt(1.0 + slope * slope)
     e_plat = slope * dxp_max
     e_f32 = relief * 2.0 ** -23
     return e_geom + e_pen + e_plat + e_f32
 
 
-@pytest.mark.parametrize("case", KIND_SCENARIOS, ids=[c.id for c in KIND_SCENARIOS])
+def _case_id(c):
+    return (c.values[0] if hasattr(c, "values") else c).id
+
+
+@pytest.mark.parametrize("case", KIND_SCENARIOS, ids=_case_id)
 def test_routes_agree_on_the_tip_trajectory(case):
     """Same SBC run on both routes; the tip trajectories x_r (= r theta: the tip's height, + down) agree within
 
@@ -176,32 +233,32 @@ def test_routes_agree_on_the_tip_trajectory(case):
       differently on the two routes; its logged position difference moves the point under the tip.
     - e_f32 = relief 2^-23: the hfield stores its elevations as float32.
 
+    For a TABULATED surface (grating, random, profile, any overlay) e_geom is instead the locus difference
+    computed by `locus_error` from the table and the built hfield over the window's range of u: the
+    analytic tip rides the exact locus (the profile dilated by the tip disc), MuJoCo's sphere the dilation
+    of the hfield's piecewise-linear interpolant; slope is the loci's max |L'|. Where the hfield cannot
+    resolve an edge (a chord dx wide across a vertical side), this e_geom is large and the bound says so.
+
     The mean difference is also checked against F/k: that is the route's constant offset (the analytic
     compliance), which the averaged solref of the old model (0.01 s) turned into -1.6 um.
     """
-    ctx = case.register() if case.register else None
-    if ctx:
-        ctx.__enter__()
-    try:
-        over = {k.replace(".", "__"): v for k, v in case.overrides.items()}
-        probe = make_scenario(**over)
-        sp = surf.params(probe.data)
-        v = probe["platform.velocity"]
-        if case.duration:
-            dur = case.duration
-        elif surf.is_textured(sp):
-            dur = max(3.0, START + SETTLE + 2.0 * sp.period / v + 0.1)
-        else:
-            dur = 3.0
-        runs = {}
-        for route in ("analytic", "mujoco"):
-            sc = make_scenario(**over, duration=dur, contact__model=route, platform__start="time",
-                               platform__start_time=START, analysis__settle_time=SETTLE)
-            runs[route], _ = api.simulate_scenario(sc)
-        _, m, info = model_mod.build(sc)
-    finally:
-        if ctx:
-            ctx.__exit__(None, None, None)
+    over = {k.replace(".", "__"): v for k, v in case.overrides.items()}
+    probe = make_scenario(**over)
+    sp = surf.params(probe.data)
+    v = probe["platform.velocity"]
+    if case.duration:
+        dur = case.duration
+    elif surf.is_textured(sp):
+        dur = max(3.0, START + SETTLE + 2.0 * sp.period / v + 0.1)
+    else:
+        dur = 3.0
+    runs = {}
+    for route in ("analytic", "mujoco"):
+        sc = make_scenario(**over, duration=dur, contact__model=route, platform__start="time",
+                           platform__start_time=START, analysis__settle_time=SETTLE)
+        runs[route], _ = api.simulate_scenario(sc)
+    sp = surf.params(sc.data)  # the run's own lowering (a table covers the run's travel)
+    _, m, info = model_mod.build(sc)
     a, mj = runs["analytic"], runs["mujoco"]
     np.testing.assert_array_equal(a.t, mj.t)
     w = a.t >= START + SETTLE
@@ -211,17 +268,25 @@ def test_routes_agree_on_the_tip_trajectory(case):
     k = probe["contact.stiffness"]
     k_mj = model_mod.contact_stiffness(m, info)
     dxp = np.abs(a["x_platform"][w] - mj["x_platform"][w]).max()
+    if sp.kind == surf.HARMONICS:
+        slope, curv = _slope_curvature(sp)
+        e_geom = 2.0 * info.hfield_dx ** 2 * curv / 8.0
+        followed = 1.5 * sp.amplitudes[0]
+    else:
+        xp = np.concatenate([a["x_platform"][w], mj["x_platform"][w]])
+        e_geom, slope, locus_relief = locus_error(sp, m, info, -xp.max(), -xp.min())
+        followed = 0.5 * locus_relief
     _, relief = surf.hfield_range(sp)
-    bound = agreement_bound(sp, info.hfield_dx, f_max, k, k_mj, dxp, relief)
+    bound = agreement_bound(e_geom, slope, f_max, k, k_mj, dxp, relief)
+    print(f"{case.id}: max|diff| {np.abs(diff).max() * 1e6:.3f} um, bound {bound * 1e6:.3f} um "
+          f"(e_geom {e_geom * 1e6:.3f} um, dx {info.hfield_dx * 1e6:.3g} um)")  # shown with pytest -s
     assert np.abs(diff).max() <= bound, (np.abs(diff).max(), bound)
     # The offset: mean(diff) = mean(F)/k (analytic compliance) - MuJoCo's (sub-nm), give or take the
     # faceting, whose mean over whole periods is smaller than its peak; bounded by the same terms.
-    slope, curv = _slope_curvature(sp)
     offset = a["f_contact"][w].mean() / k
-    assert abs(diff.mean() - offset) <= 2.0 * info.hfield_dx ** 2 * curv / 8.0 + f_max / k_mj \
-        + slope * dxp + 0.02 * offset + relief * 2.0 ** -23
-    if surf.is_textured(sp):  # the texture was followed, not skipped
-        assert np.ptp(a["x_r"][w]) > 1.5 * sp.amplitudes[0]
+    assert abs(diff.mean() - offset) <= e_geom + f_max / k_mj + slope * dxp + 0.02 * offset + relief * 2.0 ** -23
+    if surf.is_textured(sp) or sp.kind == surf.TABULATED:  # the texture was followed, not skipped
+        assert np.ptp(a["x_r"][w]) > followed
 
 
 # --------------------------------------------------------------------------- the hfield of any profile
