@@ -12,9 +12,12 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from conftest import make_scenario
+from test_mujoco_route import hfield_profile
 from hapamp_sim import api
+from hapamp_sim.blocks import model as model_mod
 from hapamp_sim.blocks import surface as surf
 from hapamp_sim.results.analysis import relative_response
 
@@ -70,9 +73,38 @@ def test_profile_of_the_paper_sine_gives_the_sinusoids_scales(tmp_path):
     pos_s, force_s, fr_s = _scales(runs["sinusoid"], f)
     pos_p, force_p, _ = _scales(runs["profile"], f)
     k = sc0["contact.stiffness"]
-    print(f"e {e:.3g} m; position {pos_s:.6f} / {pos_p:.6f}; force {force_s:.6f} / {force_p:.6f}; "
-          f"|F_r| {fr_s:.4g} N")  # shown with pytest -s
+    print(f"e {e:.3g} m; position {pos_s:.7f} / {pos_p:.7f} (tol {4 * e / A:.2g}); force {force_s:.7f} / "
+          f"{force_p:.7f} (tol {4 * k * e / fr_s:.2g}); |F_r| {fr_s:.4g} N")  # shown with pytest -s
     assert abs(pos_p / pos_s - 1.0) <= 4.0 * e / A
     assert abs(force_p / force_s - 1.0) <= 4.0 * k * e / fr_s
     # the scales are the paper's: the sinusoid's own targets (a sanity check that the window is steady)
     assert abs(pos_s / sc0["controller.position_scale"] - 1.0) < 0.05
+
+
+@pytest.mark.slow  # two 7 s mujoco runs: about 20 s on the shared VM
+def test_profile_of_the_paper_sine_gives_the_sinusoids_position_scale_on_the_mujoco_route(tmp_path):
+    """The same on the mujoco route (position scale only: MuJoCo's contact is rigid, 1.4e9 N/m per contact,
+    so a force bound k e says nothing). The two hfields differ: the sinusoid's spans its bounds +-A
+    (surface.hfield_samples) over a margin of one wavelength, the profile's its samples' own range over
+    SURFACE_MARGIN, so their samples lie at other points. Both are piecewise linear; e = max |P_sin - P_prof|
+    over the travel (+- the tip radius), measured on a grid 20 times finer than the hfields, is what the
+    sphere's loci can differ by (the dilation moves by no more than the profile), and as above the position
+    scale within 4 e / A relative. e is the faceting of either, up to dx^2 A k^2 / 8 = 0.15 um each."""
+    sc0 = make_scenario(duration=DURATION)
+    travel = sc0["platform.velocity"] * DURATION
+    path = _write_sine(tmp_path / "surface1.csv", travel)
+    runs, fields = {}, {}
+    for name, over in (("sinusoid", {}), ("profile", {"surface__kind": "profile", "surface__file": path})):
+        sc = make_scenario(duration=DURATION, contact__model="mujoco", **over)
+        runs[name], _ = api.simulate_scenario(sc)
+        _, m, info = model_mod.build(sc)
+        fields[name] = hfield_profile(m, info)
+    radius = sc0["replica.tip_radius"]
+    u = np.arange(-travel - 2 * radius, 2 * radius, info.hfield_dx / 20)
+    e = float(np.max(np.abs(np.interp(u, *fields["sinusoid"]) - np.interp(u, *fields["profile"]))))
+    assert e < 2 * info.hfield_dx ** 2 * A * (2 * math.pi / LAM) ** 2 / 8 + 2 * A * 2.0 ** -23
+    f = sc0["platform.velocity"] / LAM
+    pos_s = _scales(runs["sinusoid"], f)[0]
+    pos_p = _scales(runs["profile"], f)[0]
+    print(f"mujoco: e {e:.3g} m; position {pos_s:.6f} / {pos_p:.6f}")  # shown with pytest -s
+    assert abs(pos_p / pos_s - 1.0) <= 4.0 * e / A
