@@ -132,3 +132,70 @@ def test_slope_is_the_central_difference():
     np.testing.assert_allclose(got[1:-1], 2 * a * u[1:-1], rtol=0, atol=1e-9 * 2 * a * u[-1])
     assert got[0] == pytest.approx(a * du, rel=1e-9)
     assert got[-1] == pytest.approx(2 * a * u[-1] - a * du, rel=1e-9)
+
+
+@pytest.mark.parametrize("frac", [0.37, 0.8])
+def test_locus_between_samples_of_a_single_peak_is_its_circle(frac):
+    """The locus at u = (i + frac) du (the refinement's in-cell nodes) of one sample at s0 on a floor -10 R
+    below: the peak's circle sqrt(R^2 - (u - s0)^2), slope (s0 - u) / sqrt(.); the peak wins and is a corner
+    (no refinement), so exact to the sqrt's rounding (test_envelope's frac = 0 case)."""
+    du, n, s0 = 1e-6, 2001, 1000
+    h = np.full(n, -10 * R)
+    h[s0] = 0.0
+    rows = np.arange(600, 1400)
+    for compiled in (True, False):
+        value, off = env.dilate(h, du, R, False, frac, rows, compiled=compiled)
+        d = (rows + frac - s0) * du
+        np.testing.assert_allclose(value, np.sqrt(R * R - d * d), rtol=0, atol=8 * EPS * R)
+        np.testing.assert_allclose(off, -d, rtol=0, atol=1e-9 * du)
+
+
+def test_run_profile_of_a_gentle_sine_is_its_own_envelope_with_the_crests_under_the_centre():
+    """run_profile on the minimal scenario's sine (A = 0.3 mm, lambda = 10 mm, R A k^2 = 0.059 < 1): x runs
+    0 .. v T at dx = min(R / 100, lambda / 200) = 5 um (ending within dx / 2 of v T), height is h(u = -x), the closing is h itself (within
+    twice the sample bound) and L - R >= h, with L - R = h at the crests and troughs (h' = 0: the centre right
+    above the contact point; the grid misses the extremum by dx / 2, a (dx / 2)^2 R (A k^2)^2 difference)."""
+    from conftest import make_scenario
+    from hapamp_sim.blocks import surface
+    sc = make_scenario()
+    p = env.run_profile(sc.data)
+    x, h, c, lr = p["x"], p["height"], p["envelope"], p["locus_minus_radius"]
+    amp, lam, dx = 0.3e-3, 10e-3, 5e-6
+    k = 2 * math.pi / lam
+    assert float(p["spacing"]) == pytest.approx(dx, rel=1e-12)
+    assert float(p["tip_radius"]) == R and float(p["lookup_error"]) == 0.0
+    assert x[0] == 0.0 and abs(x[-1] - 5e-3 * 10.0) <= 0.5 * dx and np.all(np.diff(x) > 0)
+    np.testing.assert_allclose(h, surface.heights(surface.params(sc.data), -x), rtol=0, atol=1e-18)
+    bound = dx * dx / 8 * (amp * k * k / (1 - R * amp * k * k) + (1 + (amp * k) ** 2) ** 1.5 / R)
+    assert np.max(np.abs(c - h)) <= 2 * bound
+    assert np.all(lr >= h - bound)
+    for i in (np.argmax(h), np.argmin(h)):
+        assert lr[i] == pytest.approx(h[i], abs=bound + (dx / 2) ** 2 * R * (amp * k * k) ** 2)
+
+
+def test_run_profile_of_a_table_starts_on_its_nodes_and_covers_the_travel():
+    """A periodic table (a gentle sine, lambda = 10 mm, du = 5 um: no refinement, du^2 / (8 R) < LOOKUP_TARGET) whose first node is at u0 = 3.0003 mm, off
+    the origin and off the du grid through 0: run_profile samples at the table's own nodes (u - u0 a whole
+    number of du, so the heights are the table's samples) and still covers x = 0 .. v T, ending within
+    dx / 2 of v T."""
+    from conftest import make_scenario
+    from hapamp_sim.blocks import surface
+    amp, lam, du, u0 = 0.3e-3, 10e-3, 5e-6, 3.0003e-3
+    n = int(round(lam / du))
+    samples = amp * np.sin(2 * math.pi * (u0 + du * np.arange(n)) / lam)
+    sf = surface.tabulated(u0, du, samples, periodic=True, tip_radius=R, period=lam)
+
+    @surface.kind("tab_offset_test", requires=(), doc="test: a table off the origin")
+    def _tab(d):
+        return sf
+
+    try:
+        p = env.run_profile(make_scenario(surface__kind="tab_offset_test").data)
+    finally:
+        surface.unregister("tab_offset_test")
+    x, h = p["x"], p["height"]
+    assert sf.tab_du == du and float(p["spacing"]) == du
+    assert x[0] == pytest.approx(0.0, abs=0.5 * du) and abs(x[-1] - 5e-3 * 10.0) <= 0.5 * du
+    node = (-x - u0) / du
+    np.testing.assert_allclose(node, np.round(node), rtol=0, atol=1e-6)
+    np.testing.assert_allclose(h, samples[np.round(node).astype(np.int64) % n], rtol=0, atol=1e-15)
