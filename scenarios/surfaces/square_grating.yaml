@@ -1,4 +1,6 @@
-# A square grating the tip can ride: 0.1 mm edges (amplitude 50 um), 4 mm pitch (1.25 Hz at 5 mm/s),
+# A square grating the tip can ride: 0.1 mm edges (amplitude 50 um), 4 mm pitch, dragged at 2 mm/s (0.5 Hz):
+# at 5 mm/s the tip leaves the surface for a step at the foot of each rising edge (contact_lost_fraction > 0),
+# at 2 mm/s it stays on (measured: `hapamp run ... --set platform.velocity=5e-3`);
 # corners rounded to 25 um (two arcs fit the 0.1 mm side); the edge stays below what the 0.5 mm tip rides (tip_radius - edge_radius).
 name: square_grating
 description: "Surface library: square grating"
@@ -15,7 +17,7 @@ controller:
   cf: 1.0
   replica_force_reference: 0.8
 platform:
-  velocity: 5.0e-3
+  velocity: 2.0e-3
 contact:
   model: analytic
 surface:

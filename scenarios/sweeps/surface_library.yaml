@@ -9,6 +9,6 @@ cases:
   - {surface.kind: sinusoid, surface.wavelength: 10.0e-3}
   - {surface.kind: sinusoid, surface.wavelength: 5.0e-3}
   - {surface.kind: multisine, surface.components: [{amplitude: 0.3e-3, wavelength: 10.0e-3}, {amplitude: 0.1e-3, wavelength: 2.5e-3}]}
-  - {surface.kind: grating, surface.shape: square, surface.amplitude: 50.0e-6, surface.wavelength: 4.0e-3, surface.edge_radius: 25.0e-6}
+  - {surface.kind: grating, surface.shape: square, surface.amplitude: 50.0e-6, surface.wavelength: 4.0e-3, surface.edge_radius: 25.0e-6, platform.velocity: 2.0e-3}
   - {surface.kind: random, surface.rms_height: 2.0e-6, surface.hurst: 0.8, surface.short_cutoff: 0.1e-3, surface.long_cutoff: 10.0e-3, surface.seed: 7}
   - {surface.kind: sinusoid, surface.roughness.rms_height: 5.0e-6, surface.defects: [{kind: bump, position: 40.0e-3, width: 2.0e-3, height: 20.0e-6}]}
