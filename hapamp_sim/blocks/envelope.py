@@ -143,18 +143,24 @@ def slope(h, du: float, periodic: bool):
 KINK_CONSTANT = 4.0 / 27.0
 
 
-def lookup_bound(values, slopes, du: float, periodic: bool, radius: float):
+def lookup_bound(values, slopes, du: float, periodic: bool, radius: float, sample_du=None):
     """Per-cell bound (m) of the C1 Hermite lookup error of a table (values, slopes) at spacing du.
 
     KINK_CONSTANT du |L'_{i+1} - L'_i| is the worst case of a slope jump inside the cell (a crease of
     the locus, where the tip bridges a trough), and for a smooth function it exceeds the Hermite
     remainder du^4 |L''''| / 384 (it is KINK_CONSTANT |L''| du^2); du^2 / (8 R) covers the curvature of
-    the arcs meeting at a crease (at most 1 / R each). Returns one bound per cell (n, or n - 1).
+    the arcs meeting at a crease (at most 1 / R each). sample_du: the profile's sample spacing (m); when
+    given, the node values' own error (node_error, the larger of the cell's two nodes) is added.
+    Returns one bound per cell (n, or n - 1).
     """
     import numpy as np
     s = np.asarray(slopes, dtype=np.float64)
     jump = np.abs(np.roll(s, -1) - s) if periodic else np.abs(np.diff(s))
-    return KINK_CONSTANT * du * jump + du * du / (8.0 * radius)
+    out = KINK_CONSTANT * du * jump + du * du / (8.0 * radius)
+    if sample_du is not None:
+        e = node_error(s, sample_du, radius)
+        out = out + (np.maximum(e, np.roll(e, -1)) if periodic else np.maximum(e[:-1], e[1:]))
+    return out
 
 
 def hermite(values, slopes, u0: float, du: float, period: float, u):
@@ -255,3 +261,114 @@ def write_run_profile(path, d) -> None:
     import numpy as np
     with open(path, "wb") as fh:
         np.savez(fh, **run_profile(d))
+
+
+def node_error(slopes, du: float, radius: float):
+    """Bound (m) of a sampled node value's own error: the sample maximum of f = h + disc lies below the
+    continuous one by at most |f''| du^2 / 8, the disc's |f''| = (1 + L'^2)^(3/2) / R (3e-8 m at L' = 5,
+    du = 1 um, R = 0.5 mm); h'' is taken as resolved by the sampling (surface_kinds' rule)."""
+    import numpy as np
+    s = np.asarray(slopes, dtype=np.float64)
+    return (1.0 + s * s) ** 1.5 * du * du / (8.0 * radius)
+
+
+def _sample_max(h, du: float, radius: float, periodic: bool, cells, frac):
+    """Unrefined sample maximum of h_k + sqrt(R^2 - ((k - i - f) du)^2) at u = (i + f) du, for each cell i
+    and its own fraction f: (k: the maximising sample, unwrapped; value (m); slope L' (-))."""
+    import numpy as np
+    h = np.asarray(h, dtype=np.float64)
+    n = len(h)
+    w = _half_width(radius, du, 1.0)
+    o = np.arange(-w, w + 2)
+    cells = np.asarray(cells, dtype=np.int64)
+    frac = np.broadcast_to(np.asarray(frac, dtype=np.float64), cells.shape)
+    k = cells[:, None] + o[None, :]
+    d = (o[None, :] - frac[:, None]) * du
+    inside = np.abs(d) < radius
+    if periodic:
+        g = h[k % n]
+    else:
+        g = np.where((k >= 0) & (k < n), h[np.clip(k, 0, n - 1)], -np.inf)
+    v = np.where(inside, g + np.sqrt(np.where(inside, radius * radius - d * d, 1.0)), -np.inf)
+    j = np.argmax(v, axis=1)
+    r = np.arange(len(cells))
+    dd = d[r, j]
+    return k[r, j], v[r, j], -dd / np.sqrt(radius * radius - dd * dd)
+
+
+#: bisection steps locating a crease inside a cell (2^-50 of a cell)
+CREASE_STEPS = 50
+
+
+def crease_cells(h, values, slopes, du: float, radius: float, periodic: bool, cells):
+    """Records for cells whose locus is not one smooth cubic (tabulated's creased table; docs/envelope.md).
+
+    For each cell i (from node i to node i + 1), the maximising sample k(f) of the sampled locus is
+    followed across the cell: where it jumps (a crease: two arcs meet, where the tip bridges a trough or
+    lands after a fall) the crease fraction t_c is found by bisection; each side of it is either the
+    circle of one sample (the maximiser fixed on that side and the node value that circle's: exact) or a
+    Hermite cubic between the node and the crease (bound KINK_CONSTANT w |Delta L'| + w^2 / (8R) +
+    node_error over its width w). A cell with no jump whose maximiser is one sample is that sample's
+    circle over the whole cell (t_c = 1). Returns (records (c, 7): t_c, kind_L, a_L, b_L, kind_R, a_R,
+    b_R; kind 1: circle of the sample at offset a (m, from node i) and height b; kind 0: Hermite to
+    (value a, slope b) at the crease), the cells they belong to, their bounds (m)).
+    """
+    import numpy as np
+    h = np.asarray(h, dtype=np.float64)
+    lo = np.asarray(values, dtype=np.float64)
+    lp = np.asarray(slopes, dtype=np.float64)
+    n = len(h)
+    cells = np.asarray(cells, dtype=np.int64)
+    if len(cells) == 0:
+        return np.zeros((0, 7)), cells, np.zeros(0)
+    nxt = (cells + 1) % n
+    k0, _, _ = _sample_max(h, du, radius, periodic, cells, 0.0)
+    k1, _, _ = _sample_max(h, du, radius, periodic, cells, 1.0)
+    fl = np.zeros(len(cells))
+    fr = np.ones(len(cells))
+    kl, kr = k0.copy(), k1.copy()
+    for _ in range(CREASE_STEPS):
+        fm = 0.5 * (fl + fr)
+        km, _, _ = _sample_max(h, du, radius, periodic, cells, fm)
+        right = np.abs(kr - km) >= np.abs(km - kl)  # the larger jump of the maximiser lies right of fm
+        fl = np.where(right, fm, fl)
+        kl = np.where(right, km, kl)
+        fr = np.where(right, fr, fm)
+        kr = np.where(right, kr, km)
+    crease = np.abs(kr - kl) > 2  # a contact point that jumps by more than the cell moves it
+    _, vl, sl = _sample_max(h, du, radius, periodic, cells, fl)
+    _, vr, sr = _sample_max(h, du, radius, periodic, cells, fr)
+
+    def circle_value(k, f):
+        d = (f - (k - cells)) * du
+        return h[k % n] + np.sqrt(np.maximum(radius * radius - d * d, 0.0))
+
+    def fixed(ka, fa, fb):  # the maximiser is sample ka at fa, fb and between
+        kmid, _, _ = _sample_max(h, du, radius, periodic, cells, 0.5 * (fa + fb))
+        return kmid == ka
+
+    tol = 1e-13
+    rec = np.zeros((len(cells), 7))
+    bound = np.zeros(len(cells))
+    # left side: node i .. t_c (t_c = 1 without a crease)
+    tc = np.where(crease, fl, 1.0)
+    left_circle = (k0 == kl) & fixed(k0, 0.0, tc) & (np.abs(circle_value(k0, 0.0) - lo[cells]) <= tol)
+    right_circle = crease & (k1 == kr) & fixed(k1, fr, 1.0) & (np.abs(circle_value(k1, 1.0) - lo[nxt]) <= tol)
+    whole = ~crease & left_circle & (k1 == k0) & (np.abs(circle_value(k0, 1.0) - lo[nxt]) <= tol)
+    left_circle &= crease | whole
+    keep = crease | whole
+    rec[:, 0] = np.clip(tc, 1e-9, 1.0)
+    rec[:, 1] = left_circle
+    rec[:, 2] = np.where(left_circle, (k0 - cells) * du, vl)
+    rec[:, 3] = np.where(left_circle, h[k0 % n], sl)
+    rec[:, 4] = right_circle
+    rec[:, 5] = np.where(right_circle, (k1 - cells) * du, vr)
+    rec[:, 6] = np.where(right_circle, h[k1 % n], sr)
+    wl, wr = tc * du, (1.0 - tc) * du
+    bl = np.where(left_circle, 0.0, KINK_CONSTANT * wl * np.abs(sl - lp[cells]) + wl * wl / (8.0 * radius)
+                  + np.maximum(node_error(sl, du, radius), node_error(lp[cells], du, radius)))
+    br = np.where(right_circle | ~crease, 0.0,
+                  KINK_CONSTANT * wr * np.abs(lp[nxt] - sr) + wr * wr / (8.0 * radius)
+                  + np.maximum(node_error(sr, du, radius), node_error(lp[nxt], du, radius)))
+    bound = np.maximum(bl, br)
+    return rec[keep], cells[keep], bound[keep]

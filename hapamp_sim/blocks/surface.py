@@ -87,6 +87,7 @@ class Surface(NamedTuple):
     margin: float
     tab_radius: float = 0.0
     lookup_error: float = 0.0
+    tab_cells: Any = ()
 
 
 class SurfaceParams(NamedTuple):
@@ -104,12 +105,25 @@ class SurfaceParams(NamedTuple):
 
 # --------------------------------------------------------------------------- kernel (jitable)
 
+#: floats of one special cell's record in a creased table (tabulated: t_c, then each side's kind, a, b)
+CELL_RECORD = 7
+
+
+@jitable
+def _tab_nodes(data):
+    """Nodes of a TABULATED table: len / 4, or, for a creased table (length 1 mod 4), its last float."""
+    m = len(data)
+    if m % 4 == 1:
+        return int(data[m - 1])
+    return m // 4
+
+
 @jitable
 def _tab_cell(sp, u):
     """(i, j, t): the table cell [node i, node j] holding u and the fraction t of it (SurfaceParams of a
     TABULATED surface). Periodic tables wrap (j = 0 after the last node); others hold their end nodes
     beyond the ends (the lowerings pad the travel, so the tip never gets there)."""
-    n = len(sp.data) // 4
+    n = _tab_nodes(sp.data)
     x = (u - sp.tab_u0) / sp.tab_du
     if not x == x:  # NaN: a position gone bad upstream; the lookup stays in the table
         x = 0.0
@@ -146,10 +160,45 @@ def _hermite(data, i, j, t, du, k):
 
 
 @jitable
+def _piece(kind, a, b, y0, s0, y1, s1, w, t, x, radius):
+    """One side of a creased cell: kind 1 the circle of one sample (a: its offset from the cell's first
+    node, b: its height; exact), else the Hermite cubic from (y0, s0) to (y1, s1) over width w (m) at
+    fraction t. x: the offset from the cell's first node (m). Returns (L, L')."""
+    if kind > 0.5:
+        d = x - a
+        q = radius * radius - d * d
+        if q < 1e-30 * radius * radius:  # the disc's edge: |d| < R holds at every point it covers
+            q = 1e-30 * radius * radius
+        r = math.sqrt(q)
+        return b + r, -d / r
+    m0 = s0 * w
+    m1 = s1 * w
+    dy = y1 - y0
+    aa = 3.0 * dy - 2.0 * m0 - m1
+    bb = m0 + m1 - 2.0 * dy
+    return y0 + t * (m0 + t * (aa + t * bb)), (m0 + t * (2.0 * aa + 3.0 * t * bb)) / w
+
+
+@jitable
 def tip_locus(sp, u):
     """(L, L'): the tip-centre locus (m above the mean level) and its slope at u (TABULATED only)."""
     i, j, t = _tab_cell(sp, u)
-    y, yp, _ = _hermite(sp.data, i, j, t, sp.tab_du, 2)
+    data = sp.data
+    n = _tab_nodes(data)
+    if len(data) > 4 * n:  # a creased table: cell i may hold a record (tabulated, docs/envelope.md)
+        r = data[4 * n + i]
+        if r >= 0.0:
+            k = int(r)
+            radius = data[len(data) - 2]
+            du = sp.tab_du
+            tc = data[k]
+            if t < tc or tc >= 1.0:  # from node i to the crease (tc = 1: one circle over the whole cell)
+                return _piece(data[k + 1], data[k + 2], data[k + 3], data[4 * i + 2], data[4 * i + 3],
+                              data[k + 2], data[k + 3], tc * du, t / tc, t * du, radius)
+            return _piece(data[k + 4], data[k + 5], data[k + 6], data[k + 5], data[k + 6],
+                          data[4 * j + 2], data[4 * j + 3], (1.0 - tc) * du, (t - tc) / (1.0 - tc),
+                          t * du, radius)
+    y, yp, _ = _hermite(data, i, j, t, sp.tab_du, 2)
     return y, yp
 
 
@@ -251,11 +300,24 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
     n = len(h)
     hp = env.slope(h, du, periodic)
     lo, lp = env.locus(h, du, radius, periodic)
-    cells = env.lookup_bound(lo, lp, du, periodic, radius)
+    cells = env.lookup_bound(lo, lp, du, periodic, radius, sample_du=du)
     worst = float(cells.max()) if len(cells) else 0.0
     m = 1
     if worst > LOOKUP_TARGET:
         m = int(min(MAX_REFINE, math.ceil(worst / LOOKUP_TARGET), max(1, MAX_TABLE_SAMPLES // n)))
+    extra = np.zeros(0)
+    if m > 1 and m * LOOKUP_TARGET < worst:
+        # no refinement the caps allow reaches the target: split the cells at their creases instead
+        flagged = np.nonzero(cells > LOOKUP_TARGET)[0]
+        rec, where, bound = env.crease_cells(h, lo, lp, du, radius, periodic, flagged)
+        split = cells.copy()
+        split[where] = bound
+        if len(where) and float(split.max()) < worst:
+            worst, m = float(split.max()), 1
+            cmap = np.full(len(cells) if periodic else n, -1.0)
+            cmap[where] = 5 * n + CELL_RECORD * np.arange(len(where))
+            pad = (-(n + CELL_RECORD * len(where) + 1)) % 4
+            extra = np.concatenate([cmap, rec.ravel(), np.zeros(pad), [radius, float(n)]])
     if m > 1:
         flagged = np.nonzero(cells > LOOKUP_TARGET)[0]
         nf = n * m if periodic else (n - 1) * m + 1
@@ -267,7 +329,7 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
             lq, lpq = env.locus(h, du, radius, periodic, frac=q / m, rows=flagged)
             lf[flagged * m + q] = lq
             lpf[flagged * m + q] = lpq
-        fine = env.lookup_bound(lf, lpf, du / m, periodic, radius)
+        fine = env.lookup_bound(lf, lpf, du / m, periodic, radius, sample_du=du)
         # unflagged cells keep the coarse cubic, so the coarse bound of each such cell stands
         coarse_of_fine = np.arange(len(fine)) // m
         keep = cells[coarse_of_fine] <= LOOKUP_TARGET
@@ -279,10 +341,11 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
     table = np.empty(4 * len(h))
     table[0::4], table[1::4], table[2::4], table[3::4] = h, hp, lo, lp
     table.flags.writeable = False
+    extra.flags.writeable = False
     return Surface(kind=TABULATED, amplitudes=(), wavelengths=(), wavenumbers=(), phases=(), table=table,
                    tab_u0=float(u0), tab_du=du, tab_period=len(h) * du if periodic else 0.0,
                    crest=max(hi_h, hi_l - radius), trough=lo_h, period=float(period), margin=float(margin),
-                   tab_radius=radius, lookup_error=worst)
+                   tab_radius=radius, lookup_error=worst, tab_cells=extra)
 
 
 def kernel_params(sf: Surface) -> SurfaceParams:
@@ -290,7 +353,10 @@ def kernel_params(sf: Surface) -> SurfaceParams:
     import numpy as np
     if sf.kind == TABULATED:
         # a writable copy: numba types a read-only array apart, which would compile the loop a second time
-        return SurfaceParams(kind=TABULATED, data=np.array(sf.table, dtype=np.float64, order="C"),
+        data = np.array(sf.table, dtype=np.float64, order="C")
+        if len(sf.tab_cells):  # a creased table: the cell map, records, radius and node count follow
+            data = np.concatenate([data, np.asarray(sf.tab_cells, dtype=np.float64)])
+        return SurfaceParams(kind=TABULATED, data=data,
                              tab_u0=float(sf.tab_u0), tab_du=float(sf.tab_du),
                              tab_period=float(sf.tab_period), crest=float(sf.crest))
     flat = [x for i in range(len(sf.amplitudes)) for x in (sf.amplitudes[i], sf.wavenumbers[i], sf.phases[i])]
