@@ -109,11 +109,32 @@ def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=
 
 def locus(h, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=None):
     """The tip-centre locus (1) and its slope (2) at u0 + (i + frac) du: (L (m), L' (-))."""
+    value, slope, _ = locus_refined(h, du, radius, periodic, frac, rows)
+    return value, slope
+
+
+def locus_refined(h, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=None):
+    """locus(...) and which values the parabola refined (the maximiser off the sample grid): (L, L', mask)."""
     import numpy as np
     value, off = dilate(h, du, radius, periodic, frac, rows)
     # |off| < R: a disc-edge sample (off -> R) would be a vertical wall, excluded by construction
     slope = off / np.sqrt(radius * radius - off * off)
-    return value, slope
+    # dilate's own test, at the maximising sample: f smooth on the sample scale, so the parabola refined it
+    g = np.asarray(h, dtype=np.float64)
+    n = len(g)
+    rows = np.arange(n) if rows is None else np.asarray(rows, dtype=np.int64)
+    o = np.round(off / du + frac).astype(np.int64)
+    v = []
+    for e in (-1, 0, 1):
+        k = rows + o + e
+        d = (o + e - frac) * du
+        gk = g[k % n] if periodic else np.where((k >= 0) & (k < n), g[np.clip(k, 0, n - 1)], -np.inf)
+        inside = np.abs(d) < radius
+        v.append(np.where(inside, gk + np.sqrt(np.where(inside, radius * radius - d * d, 1.0)), -np.inf))
+    den = v[0] - 2.0 * v[1] + v[2]
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(den) & (den < 0.0) & (-den <= REFINE_CURVATURE / radius * du * du)
+    return value, slope, ok
 
 
 def closing(h, du: float, radius: float, periodic: bool, centre=None):
@@ -143,14 +164,15 @@ def slope(h, du: float, periodic: bool):
 KINK_CONSTANT = 4.0 / 27.0
 
 
-def lookup_bound(values, slopes, du: float, periodic: bool, radius: float, sample_du=None):
+def lookup_bound(values, slopes, du: float, periodic: bool, radius: float, sample_du=None, refined=None):
     """Per-cell bound (m) of the C1 Hermite lookup error of a table (values, slopes) at spacing du.
 
     KINK_CONSTANT du |L'_{i+1} - L'_i| is the worst case of a slope jump inside the cell (a crease of
     the locus, where the tip bridges a trough), and for a smooth function it exceeds the Hermite
     remainder du^4 |L''''| / 384 (it is KINK_CONSTANT |L''| du^2); du^2 / (8 R) covers the curvature of
     the arcs meeting at a crease (at most 1 / R each). sample_du: the profile's sample spacing (m); when
-    given, the node values' own error (node_error, the larger of the cell's two nodes) is added.
+    given, the node values' own error (node_error, the larger of the cell's two nodes; refined: which
+    nodes the parabola refined, None for none) is added.
     Returns one bound per cell (n, or n - 1).
     """
     import numpy as np
@@ -158,7 +180,7 @@ def lookup_bound(values, slopes, du: float, periodic: bool, radius: float, sampl
     jump = np.abs(np.roll(s, -1) - s) if periodic else np.abs(np.diff(s))
     out = KINK_CONSTANT * du * jump + du * du / (8.0 * radius)
     if sample_du is not None:
-        e = node_error(s, sample_du, radius)
+        e = node_error(s, sample_du, radius, refined)
         out = out + (np.maximum(e, np.roll(e, -1)) if periodic else np.maximum(e[:-1], e[1:]))
     return out
 
@@ -263,13 +285,23 @@ def write_run_profile(path, d) -> None:
         np.savez(fh, **run_profile(d))
 
 
-def node_error(slopes, du: float, radius: float):
-    """Bound (m) of a sampled node value's own error: the sample maximum of f = h + disc lies below the
+def node_error(slopes, du: float, radius: float, refined=None):
+    """Bound (m) of a sampled node value's own error against the maximum over the continuous profile.
+
+    Unrefined (a corner or crease, or refined=None): the sample maximum of f = h + disc lies below the
     continuous one by at most |f''| du^2 / 8, the disc's |f''| = (1 + L'^2)^(3/2) / R (3e-8 m at L' = 5,
-    du = 1 um, R = 0.5 mm); h'' is taken as resolved by the sampling (surface_kinds' rule)."""
+    du = 1 um, R = 0.5 mm). Refined (refined[i] true: the parabola through three samples): its error
+    f''' (x + du) x (x - du) / 6 is at most 0.385 du^3 |f'''| / 6 within a sample of the vertex, with
+    the disc's |f'''| = 3 |L'| (1 + L'^2)^2 / R^2 (1.6e-13 m on surface 1 at 1 um).
+    The profile's own h'', h''' are taken as resolved by its sampling (surface_kinds' rule)."""
     import numpy as np
     s = np.asarray(slopes, dtype=np.float64)
-    return (1.0 + s * s) ** 1.5 * du * du / (8.0 * radius)
+    q = 1.0 + s * s
+    coarse = q ** 1.5 * du * du / (8.0 * radius)
+    if refined is None:
+        return coarse
+    fine = (0.385 / 6.0) * 3.0 * np.abs(s) * q * q * du ** 3 / (radius * radius)
+    return np.where(refined, fine, coarse)
 
 
 def _sample_max(h, du: float, radius: float, periodic: bool, cells, frac):

@@ -299,14 +299,18 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
         raise ValueError("tabulated: h needs at least two finite samples")
     n = len(h)
     hp = env.slope(h, du, periodic)
-    lo, lp = env.locus(h, du, radius, periodic)
-    cells = env.lookup_bound(lo, lp, du, periodic, radius, sample_du=du)
+    lo, lp, refined = env.locus_refined(h, du, radius, periodic)
+    cells = env.lookup_bound(lo, lp, du, periodic, radius, sample_du=du, refined=refined)
     worst = float(cells.max()) if len(cells) else 0.0
-    m = 1
+    m = m_need = 1
     if worst > LOOKUP_TARGET:
-        m = int(min(MAX_REFINE, math.ceil(worst / LOOKUP_TARGET), max(1, MAX_TABLE_SAMPLES // n)))
+        # refinement divides the Hermite part of a cell's bound by m; the node values' error stays
+        kink = env.lookup_bound(lo, lp, du, periodic, radius)
+        room = LOOKUP_TARGET - float((cells - kink).max())
+        m_need = math.ceil(float(kink.max()) / room) if room > 0.0 else math.inf
+        m = int(min(MAX_REFINE, m_need, max(1, MAX_TABLE_SAMPLES // n)))
     extra = np.zeros(0)
-    if m > 1 and m * LOOKUP_TARGET < worst:
+    if m < m_need:
         # no refinement the caps allow reaches the target: split the cells at their creases instead
         flagged = np.nonzero(cells > LOOKUP_TARGET)[0]
         rec, where, bound = env.crease_cells(h, lo, lp, du, radius, periodic, flagged)
@@ -325,11 +329,14 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
         hf, hpf = env.hermite(h, hp, 0.0, du, n * du if periodic else 0.0, uf)
         lf, lpf = env.hermite(lo, lp, 0.0, du, n * du if periodic else 0.0, uf)
         hf[::m], hpf[::m], lf[::m], lpf[::m] = h, hp, lo, lp  # the coarse nodes exactly
+        rf = np.ones(nf, dtype=bool)  # nodes off the flagged cells keep their coarse cells' bounds (below)
+        rf[::m] = refined
         for q in range(1, m):  # the exact locus at the nodes inside the flagged cells
-            lq, lpq = env.locus(h, du, radius, periodic, frac=q / m, rows=flagged)
+            lq, lpq, rq = env.locus_refined(h, du, radius, periodic, frac=q / m, rows=flagged)
             lf[flagged * m + q] = lq
             lpf[flagged * m + q] = lpq
-        fine = env.lookup_bound(lf, lpf, du / m, periodic, radius, sample_du=du)
+            rf[flagged * m + q] = rq
+        fine = env.lookup_bound(lf, lpf, du / m, periodic, radius, sample_du=du, refined=rf)
         # unflagged cells keep the coarse cubic, so the coarse bound of each such cell stands
         coarse_of_fine = np.arange(len(fine)) // m
         keep = cells[coarse_of_fine] <= LOOKUP_TARGET
