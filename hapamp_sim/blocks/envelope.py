@@ -137,16 +137,39 @@ def locus_refined(h, du: float, radius: float, periodic: bool, frac: float = 0.0
     return value, slope, ok
 
 
-def closing(h, du: float, radius: float, periodic: bool, centre=None):
-    """The closing envelope (3) of samples h (m) at spacing du by a disc of radius R: the profile the
-    tip traces, at the same samples (m). centre: the locus values if already computed."""
+def erosion(centre, du: float, radius: float, periodic: bool):
+    """The erosion (3) of locus samples L (m) at spacing du by the disc of radius R, unclamped (m)."""
     import numpy as np
+    value, _ = dilate(-np.asarray(centre, dtype=np.float64), du, radius, periodic)
+    return -value
+
+
+def clamp_bound(du: float, radius: float) -> float:
+    """Bound (m) of how far the sampled erosion of the samples' own locus can dip below h (closing's clamp).
+
+    At sample i the refined locus is at least h_i + disc at every sample (a refinement only raises the
+    sample maximum), so the unrefined erosion is >= h_i; only the erosion's parabolic vertex can go lower,
+    by 0.25 |diff dj| <= |den| / 8 <= REFINE_CURVATURE du^2 / (8 R) (den: its second difference, which the
+    refinement allows up to REFINE_CURVATURE du^2 / R). 1e-9 m at du = 1 um, R = 0.5 mm."""
+    return REFINE_CURVATURE * du * du / (8.0 * radius)
+
+
+def closing(h, du: float, radius: float, periodic: bool, centre=None, moved: bool = False):
+    """The closing envelope (3) of samples h (m) at spacing du by a disc of radius R: the profile the
+    tip traces, at the same samples (m). centre: the locus values if already computed. moved: also
+    return how far the clamp C >= h raised the erosion (m; clamp_bound bounds it for the samples'
+    own locus)."""
+    import numpy as np
+    h = np.asarray(h, dtype=np.float64)
     if centre is None:
         centre, _ = dilate(h, du, radius, periodic)
-    value, _ = dilate(-np.asarray(centre), du, radius, periodic)
+    value = erosion(centre, du, radius, periodic)
     # C >= h holds for the exact closing (every disc under L lies above h); a refining parabola can dip
     # below h where the erosion's f is flat (the tip on one sample: f = h_i) or cornered: keep the theorem
-    return np.maximum(-value, h)
+    out = np.maximum(value, h)
+    if moved:
+        return out, float(np.max(h - value, initial=0.0))
+    return out
 
 
 def slope(h, du: float, periodic: bool):
@@ -240,11 +263,18 @@ def run_profile(d):
     Returns {x (m, platform travel 0 .. v duration, increasing), height (m, the true profile under the
     tip at x: u = -x), envelope (m, the closing (3): the profile the tip traces), locus_minus_radius
     (m, L - R: the tip centre's height less its radius), tip_radius (m), lookup_error (m, the locus
-    table's bound; 0 for harmonics), spacing (m)}. A tabulated surface is sampled at its table's nodes
-    (every k-th where the travel would need more than MAX_PROFILE_SAMPLES); harmonics at
-    min(R / 100, shortest wavelength / 200), where the sampled closing's error (module docstring,
-    before the parabolic refinement) is about du^2 / (4 R) = 12 nm at R = 0.5 mm, and far less after it. The profile is sampled
-    2 R + a spacing beyond each end, so the closing over the travel sees every sample it needs.
+    table's bound; 0 for harmonics), spacing (m), envelope_clamp (m, how far the clamp C >= h moved the
+    erosion)}.
+
+    A tabulated surface: L is the table's own locus (surface.table_locus, the kernel's lookup: one owner),
+    read at every k-th node, k the largest with k du <= max(du, R / 100) (and the travel within
+    MAX_PROFILE_SAMPLES); the closing is the erosion of those L samples. Its error: the sampled minimum of
+    f = L - disc lies above the continuous one by at most |f''| dx^2 / 8 <= (1 + L'^2)^(3/2) dx^2 / (4 R)
+    (12 nm at dx = 5 um, R = 0.5 mm, L' small; the parabolic vertex removes the leading term where f is
+    smooth), plus the table's lookup_error. Cost O(N R / dx): 200 operations a sample at R / 100.
+    Harmonics (no table): L is the dilation of samples at min(R / 100, shortest wavelength / 200), with
+    the same closing error. The profile is sampled 2 R + a spacing beyond each end, so the closing over
+    the travel sees every sample it needs.
     """
     import numpy as np
     from . import surface as surf
@@ -257,25 +287,31 @@ def run_profile(d):
     travel = float(d["platform"]["velocity"]) * float(d["duration"])
     pad = 2.0 * radius
     if sf.kind == surf.TABULATED:
-        dx = sf.tab_du
-        while (travel + 2.0 * pad) / dx > MAX_PROFILE_SAMPLES:
-            dx += sf.tab_du
-        # start on a table node, so a table's own samples come back unchanged
-        start = sf.tab_u0 + math.floor((-travel - pad - sf.tab_u0) / sf.tab_du) * sf.tab_du
+        k = max(1, int(math.floor(radius / 100.0 / sf.tab_du * (1.0 + 1e-12))))
+        while (travel + 2.0 * pad) / (k * sf.tab_du) > MAX_PROFILE_SAMPLES:
+            k += 1
+        dx = k * sf.tab_du
+        # on table nodes, the one nearest u = 0 among them, so a table's own samples come back unchanged
+        near0 = round((0.0 - sf.tab_u0) / sf.tab_du)
+        steps = np.arange(-int(math.ceil((travel + pad) / dx)), int(math.ceil(pad / dx)) + 1)
+        u = sf.tab_u0 + (near0 + k * steps) * sf.tab_du
+        h = surf.heights(sf, u)
+        centre, _ = surf.table_locus(sf, u)
     else:
         dx = min(radius / 100.0, min(sf.wavelengths) / 200.0)
         dx = max(dx, (travel + 2.0 * pad) / MAX_PROFILE_SAMPLES)
         start = -travel - pad
-    count = int(math.ceil((pad - start) / dx)) + 1  # up to u = +pad
-    u = start + dx * np.arange(count)
-    h = surf.heights(sf, u)
-    centre, _ = dilate(h, dx, radius, False)
-    env = closing(h, dx, radius, False, centre=centre)
+        count = int(math.ceil((pad - start) / dx)) + 1  # up to u = +pad
+        u = start + dx * np.arange(count)
+        h = surf.heights(sf, u)
+        centre, _ = dilate(h, dx, radius, False)
+    env, moved = closing(h, dx, radius, False, centre=centre, moved=True)
     x = 0.0 - u[::-1]  # 0.0 -: no -0.0
     keep = (x >= -0.5 * dx) & (x <= travel + 0.5 * dx)
     return {"x": x[keep], "height": h[::-1][keep], "envelope": env[::-1][keep],
             "locus_minus_radius": centre[::-1][keep] - radius, "tip_radius": np.float64(radius),
-            "lookup_error": np.float64(sf.lookup_error), "spacing": np.float64(dx)}
+            "lookup_error": np.float64(sf.lookup_error), "spacing": np.float64(dx),
+            "envelope_clamp": np.float64(moved)}
 
 
 def write_run_profile(path, d) -> None:

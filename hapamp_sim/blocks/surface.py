@@ -489,6 +489,28 @@ def table_heights(sp: Surface, u, column: int = 0):
     return hermite(t[column::4], t[column + 1::4], sp.tab_u0, sp.tab_du, sp.tab_period, u)
 
 
+def table_locus(sp: Surface, u):
+    """(L, L') of a TABULATED surface at u (numpy, m and -): the kernel's tip_locus, vectorised (the Hermite
+    of the locus column, and the kernel's own evaluation in the cells a creased table splits)."""
+    import numpy as np
+    u = np.asarray(u, dtype=np.float64)
+    y, yp = table_heights(sp, u, 2)
+    if len(sp.tab_cells):
+        n = len(sp.table) // 4
+        x = (u - sp.tab_u0) / sp.tab_du
+        x = np.where(np.isfinite(x), x, 0.0)
+        if sp.tab_period > 0.0:
+            i = np.minimum((x - n * np.floor(x / n)).astype(np.int64), n - 1)
+        else:
+            i = np.clip(x, 0.0, n - 2).astype(np.int64)
+        special = np.nonzero(np.asarray(sp.tab_cells[:n])[i] >= 0.0)[0]
+        if len(special):
+            kp = kernel_params(sp)
+            for q in special:
+                y[q], yp[q] = tip_locus(kp, float(u[q]))
+    return y, yp
+
+
 def crest_height(sp) -> float:
     """Highest point of the profile above its mean level (m; an upper bound for several terms)."""
     return sp.crest
