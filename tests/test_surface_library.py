@@ -78,3 +78,9 @@ def test_library_runs_short_on_both_routes(tmp_path, path, route):
     assert x.shape == h.shape == env.shape and np.all(np.diff(x) > 0)
     # the closing lies on or above the profile (to the float rounding of the heights)
     assert np.all(env >= h - 1e-12)
+    # ... and the clamp that keeps it there moved the erosion by no more than its derived bound: the
+    # erosion's parabolic vertex (envelope.clamp_bound at the profile's spacing) plus the table's lookup error
+    from hapamp_sim.blocks import envelope
+    radius = float(z["tip_radius"])
+    assert float(z["envelope_clamp"]) <= (envelope.clamp_bound(float(z["spacing"]), radius)
+                                          + float(z["lookup_error"]) + 4 * np.spacing(1e-4))

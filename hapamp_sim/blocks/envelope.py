@@ -297,6 +297,7 @@ def run_profile(d):
         u = sf.tab_u0 + (near0 + k * steps) * sf.tab_du
         h = surf.heights(sf, u)
         centre, _ = surf.table_locus(sf, u)
+        low = _crease_arcs(sf, u, dx, radius)
     else:
         dx = min(radius / 100.0, min(sf.wavelengths) / 200.0)
         dx = max(dx, (travel + 2.0 * pad) / MAX_PROFILE_SAMPLES)
@@ -305,13 +306,72 @@ def run_profile(d):
         u = start + dx * np.arange(count)
         h = surf.heights(sf, u)
         centre, _ = dilate(h, dx, radius, False)
-    env, moved = closing(h, dx, radius, False, centre=centre, moved=True)
+        low = None
+    value = erosion(centre, dx, radius, False)
+    if low is not None:  # the creases of L between the samples: the tip's arcs from them (_crease_arcs)
+        value = np.minimum(value, low)
+    env = np.maximum(value, h)  # as closing(): C >= h
+    moved = float(np.max(h - value, initial=0.0))
     x = 0.0 - u[::-1]  # 0.0 -: no -0.0
     keep = (x >= -0.5 * dx) & (x <= travel + 0.5 * dx)
     return {"x": x[keep], "height": h[::-1][keep], "envelope": env[::-1][keep],
             "locus_minus_radius": centre[::-1][keep] - radius, "tip_radius": np.float64(radius),
             "lookup_error": np.float64(sf.lookup_error), "spacing": np.float64(dx),
             "envelope_clamp": np.float64(moved)}
+
+
+def _crease_arcs(sf, u, dx: float, radius: float):
+    """min over the locus's creases s_c near the grid u (spacing dx) of L(s_c) - sqrt(R^2 - (u - s_c)^2).
+
+    The erosion's f = L - disc is kinked where L creases (the tip bridging two contacts), and a grid of
+    spacing dx misses the kink's minimum by up to |f'| dx / 2 (1e-6 m at dx = 5 um over a grating's edge).
+    Adding the creases' own arcs closes that: a creased table's crease points exactly, else both nodes of
+    every table cell whose slope jump exceeds twice what the tip's own disc bends over it
+    (2 (1 + L'^2)^(3/2) du / R): there the residue is |Delta L'| du / 2 at most (du the table's spacing).
+    Returns an array like u (+inf away from every crease)."""
+    import numpy as np
+    from . import surface as surf
+    t = sf.table
+    n = len(t) // 4
+    lp = np.asarray(t[3::4])
+    periodic = sf.tab_period > 0.0
+    nxt = np.roll(lp, -1) if periodic else np.append(lp[1:], lp[-1])
+    bend = 2.0 * (1.0 + np.maximum(lp * lp, nxt * nxt)) ** 1.5 * sf.tab_du / radius
+    cells = np.nonzero(np.abs(nxt - lp) > bend)[0]
+    pos = [cells * sf.tab_du, (cells + 1) * sf.tab_du]  # offsets from u0 (m)
+    if len(sf.tab_cells):
+        cmap = np.asarray(sf.tab_cells[:n])
+        where = np.nonzero(cmap >= 0.0)[0]
+        tc = np.asarray(sf.tab_cells)[cmap[where].astype(np.int64) - 4 * n]
+        c = tc < 1.0
+        pos.append((where[c] + tc[c]) * sf.tab_du)
+    base = np.unique(np.concatenate(pos)) + sf.tab_u0
+    out = np.full(len(u), np.inf)
+    if len(base) == 0:
+        return out
+    if periodic:  # every copy of the period over the grid
+        first = math.floor((u[0] - radius - sf.tab_u0) / sf.tab_period)
+        last = math.ceil((u[-1] + radius - sf.tab_u0) / sf.tab_period)
+        base = (base[None, :] + sf.tab_period * np.arange(first, last + 1)[:, None]).ravel()
+    base = base[(base > u[0] - radius) & (base < u[-1] + radius)]
+    # the locus just left and right of each (a crease may be a step of L where the tip drops off an edge)
+    eps = 1e-9 * sf.tab_du
+    w = int(math.ceil(radius / dx)) + 1
+    o = np.arange(-w, w + 1)
+    for side in (-eps, 0.0):
+        s = base + side
+        ls, _ = surf.table_locus(sf, s)
+        for a in range(0, len(s), 4096):
+            sa, la = s[a:a + 4096], ls[a:a + 4096]
+            i0 = np.rint((sa - u[0]) / dx).astype(np.int64)
+            idx = i0[:, None] + o[None, :]
+            ok = (idx >= 0) & (idx < len(u))
+            idx = np.clip(idx, 0, len(u) - 1)
+            d = u[idx] - sa[:, None]
+            ok &= np.abs(d) < radius
+            val = np.where(ok, la[:, None] - np.sqrt(np.where(ok, radius * radius - d * d, 1.0)), np.inf)
+            np.minimum.at(out, idx.ravel(), val.ravel())
+    return out
 
 
 def write_run_profile(path, d) -> None:
