@@ -66,7 +66,8 @@ class Surface(NamedTuple):
     turn: m, -, m, -; the envelope is the tip-centre locus, the profile dilated by the tip disc; a
     read-only float64 numpy array), tab_u0 (m, first sample), tab_du (m, spacing), tab_period (m, 0
     when not periodic), tab_radius (m, the tip radius of the locus), lookup_error (m, bound of the
-    C1 lookup error of the locus).
+    C1 lookup error of the locus), tab_cells (a creased table's cell map, records, R and n, appended to
+    the kernel's data; () when none).
     Scalars: crest (m, >= max h and >= max locus - tip radius), trough (m, <= min h), period (m,
     characteristic spatial period; NaN when there is none), margin (m, profile shown beyond each end
     of the travel).
@@ -287,7 +288,11 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
     lookup bound (envelope.lookup_bound: a crease of the locus, where the tip bridges a trough) exceeds
     LOOKUP_TARGET, the table is refined by an integer factor (at most MAX_REFINE, MAX_TABLE_SAMPLES):
     the new nodes take the coarse cubic (which the finer Hermite reproduces exactly) except in the
-    flagged cells, whose nodes get the exact locus. lookup_error is the bound that remains.
+    flagged cells, whose nodes get the exact locus. Where no factor within those caps reaches the target
+    (a fall, a trough bridged sharply), the flagged cells are split at their creases instead
+    (envelope.crease_cells: each side the exact circle of one sample or a Hermite cubic to the crease;
+    tab_cells holds the cell map and records the kernel reads, docs/envelope.md). lookup_error is the
+    bound that remains, the node values' own sampling error (envelope.node_error) included.
     """
     import numpy as np
     from . import envelope as env
