@@ -131,8 +131,8 @@ def locus_refined(h, du: float, radius: float, periodic: bool, frac: float = 0.0
         gk = g[k % n] if periodic else np.where((k >= 0) & (k < n), g[np.clip(k, 0, n - 1)], -np.inf)
         inside = np.abs(d) < radius
         v.append(np.where(inside, gk + np.sqrt(np.where(inside, radius * radius - d * d, 1.0)), -np.inf))
-    den = v[0] - 2.0 * v[1] + v[2]
-    with np.errstate(invalid="ignore"):
+    with np.errstate(invalid="ignore"):  # (-inf) - (-inf) at an end: NaN, not refined
+        den = v[0] - 2.0 * v[1] + v[2]
         ok = np.isfinite(den) & (den < 0.0) & (-den <= REFINE_CURVATURE / radius * du * du)
     return value, slope, ok
 
