@@ -305,28 +305,24 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
     n = len(h)
     hp = env.slope(h, du, periodic)
     lo, lp, refined = env.locus_refined(h, du, radius, periodic)
+    ends = int(math.ceil(radius / du)) + 1
+    if not periodic:
+        # within R of a non-periodic table's ends the locus is not the profile's (no samples beyond them;
+        # the lowerings pad the travel by more): its node values' error is not counted there
+        refined[:ends] = True
+        refined[-ends:] = True
     cells = env.lookup_bound(lo, lp, du, periodic, radius, sample_du=du, refined=refined)
     worst = float(cells.max()) if len(cells) else 0.0
-    m = m_need = 1
+    m = 1
     if worst > LOOKUP_TARGET:
-        # refinement divides the Hermite part of a cell's bound by m; the node values' error stays
+        # refinement divides the Hermite part of a cell's bound by m at least (m^2 where smooth); the node
+        # values' error stays: leave room for it
         kink = env.lookup_bound(lo, lp, du, periodic, radius)
         room = LOOKUP_TARGET - float((cells - kink).max())
-        m_need = math.ceil(float(kink.max()) / room) if room > 0.0 else math.inf
+        m_need = math.ceil(float(kink.max()) / room) if room > 0.0 else math.ceil(worst / LOOKUP_TARGET)
         m = int(min(MAX_REFINE, m_need, max(1, MAX_TABLE_SAMPLES // n)))
     extra = np.zeros(0)
-    if m < m_need:
-        # no refinement the caps allow reaches the target: split the cells at their creases instead
-        flagged = np.nonzero(cells > LOOKUP_TARGET)[0]
-        rec, where, bound = env.crease_cells(h, lo, lp, du, radius, periodic, flagged)
-        split = cells.copy()
-        split[where] = bound
-        if len(where) and float(split.max()) < worst:
-            worst, m = float(split.max()), 1
-            cmap = np.full(len(cells) if periodic else n, -1.0)
-            cmap[where] = 5 * n + CELL_RECORD * np.arange(len(where))
-            pad = (-(n + CELL_RECORD * len(where) + 1)) % 4
-            extra = np.concatenate([cmap, rec.ravel(), np.zeros(pad), [radius, float(n)]])
+    refined_table = None
     if m > 1:
         flagged = np.nonzero(cells > LOOKUP_TARGET)[0]
         nf = n * m if periodic else (n - 1) * m + 1
@@ -338,6 +334,8 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
         rf[::m] = refined
         for q in range(1, m):  # the exact locus at the nodes inside the flagged cells
             lq, lpq, rq = env.locus_refined(h, du, radius, periodic, frac=q / m, rows=flagged)
+            if not periodic:
+                rq |= (flagged < ends) | (flagged >= n - 1 - ends)
             lf[flagged * m + q] = lq
             lpf[flagged * m + q] = lpq
             rf[flagged * m + q] = rq
@@ -346,8 +344,22 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
         coarse_of_fine = np.arange(len(fine)) // m
         keep = cells[coarse_of_fine] <= LOOKUP_TARGET
         fine[keep] = cells[coarse_of_fine[keep]]
-        worst = float(fine.max())
-        h, hp, lo, lp, du = hf, hpf, lf, lpf, du / m
+        refined_table = (hf, hpf, lf, lpf, du / m, float(fine.max()))
+    if worst > LOOKUP_TARGET and (refined_table is None or refined_table[5] > LOOKUP_TARGET):
+        # no refinement the caps allow reaches the target: try splitting the cells at their creases instead
+        flagged = np.nonzero(cells > LOOKUP_TARGET)[0]
+        rec, where, bound = env.crease_cells(h, lo, lp, du, radius, periodic, flagged)
+        split = cells.copy()
+        split[where] = bound
+        best = worst if refined_table is None else refined_table[5]
+        if len(where) and float(split.max()) < best:
+            worst, refined_table = float(split.max()), None
+            cmap = np.full(len(cells) if periodic else n, -1.0)
+            cmap[where] = 5 * n + CELL_RECORD * np.arange(len(where))
+            pad = (-(n + CELL_RECORD * len(where) + 1)) % 4
+            extra = np.concatenate([cmap, rec.ravel(), np.zeros(pad), [radius, float(n)]])
+    if refined_table is not None:
+        h, hp, lo, lp, du, worst = refined_table
     hi_h, lo_h = env.cell_extremes(h, hp, du, periodic)
     hi_l, _ = env.cell_extremes(lo, lp, du, periodic)
     table = np.empty(4 * len(h))
