@@ -109,23 +109,67 @@ def dilate(g, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=
 
 def locus(h, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=None):
     """The tip-centre locus (1) and its slope (2) at u0 + (i + frac) du: (L (m), L' (-))."""
+    value, slope, _ = locus_refined(h, du, radius, periodic, frac, rows)
+    return value, slope
+
+
+def locus_refined(h, du: float, radius: float, periodic: bool, frac: float = 0.0, rows=None):
+    """locus(...) and which values the parabola refined (the maximiser off the sample grid): (L, L', mask)."""
     import numpy as np
     value, off = dilate(h, du, radius, periodic, frac, rows)
     # |off| < R: a disc-edge sample (off -> R) would be a vertical wall, excluded by construction
     slope = off / np.sqrt(radius * radius - off * off)
-    return value, slope
+    # dilate's own test, at the maximising sample: f smooth on the sample scale, so the parabola refined it
+    g = np.asarray(h, dtype=np.float64)
+    n = len(g)
+    rows = np.arange(n) if rows is None else np.asarray(rows, dtype=np.int64)
+    o = np.round(off / du + frac).astype(np.int64)
+    v = []
+    for e in (-1, 0, 1):
+        k = rows + o + e
+        d = (o + e - frac) * du
+        gk = g[k % n] if periodic else np.where((k >= 0) & (k < n), g[np.clip(k, 0, n - 1)], -np.inf)
+        inside = np.abs(d) < radius
+        v.append(np.where(inside, gk + np.sqrt(np.where(inside, radius * radius - d * d, 1.0)), -np.inf))
+    with np.errstate(invalid="ignore"):  # (-inf) - (-inf) at an end: NaN, not refined
+        den = v[0] - 2.0 * v[1] + v[2]
+        ok = np.isfinite(den) & (den < 0.0) & (-den <= REFINE_CURVATURE / radius * du * du)
+    return value, slope, ok
 
 
-def closing(h, du: float, radius: float, periodic: bool, centre=None):
-    """The closing envelope (3) of samples h (m) at spacing du by a disc of radius R: the profile the
-    tip traces, at the same samples (m). centre: the locus values if already computed."""
+def erosion(centre, du: float, radius: float, periodic: bool):
+    """The erosion (3) of locus samples L (m) at spacing du by the disc of radius R, unclamped (m)."""
     import numpy as np
+    value, _ = dilate(-np.asarray(centre, dtype=np.float64), du, radius, periodic)
+    return -value
+
+
+def clamp_bound(du: float, radius: float) -> float:
+    """Bound (m) of how far the sampled erosion of the samples' own locus can dip below h (closing's clamp).
+
+    At sample i the refined locus is at least h_i + disc at every sample (a refinement only raises the
+    sample maximum), so the unrefined erosion is >= h_i; only the erosion's parabolic vertex can go lower,
+    by 0.25 |diff dj| <= |den| / 8 <= REFINE_CURVATURE du^2 / (8 R) (den: its second difference, which the
+    refinement allows up to REFINE_CURVATURE du^2 / R). 1e-9 m at du = 1 um, R = 0.5 mm."""
+    return REFINE_CURVATURE * du * du / (8.0 * radius)
+
+
+def closing(h, du: float, radius: float, periodic: bool, centre=None, moved: bool = False):
+    """The closing envelope (3) of samples h (m) at spacing du by a disc of radius R: the profile the
+    tip traces, at the same samples (m). centre: the locus values if already computed. moved: also
+    return how far the clamp C >= h raised the erosion (m; clamp_bound bounds it for the samples'
+    own locus)."""
+    import numpy as np
+    h = np.asarray(h, dtype=np.float64)
     if centre is None:
         centre, _ = dilate(h, du, radius, periodic)
-    value, _ = dilate(-np.asarray(centre), du, radius, periodic)
+    value = erosion(centre, du, radius, periodic)
     # C >= h holds for the exact closing (every disc under L lies above h); a refining parabola can dip
     # below h where the erosion's f is flat (the tip on one sample: f = h_i) or cornered: keep the theorem
-    return np.maximum(-value, h)
+    out = np.maximum(value, h)
+    if moved:
+        return out, float(np.max(h - value, initial=0.0))
+    return out
 
 
 def slope(h, du: float, periodic: bool):
@@ -143,18 +187,25 @@ def slope(h, du: float, periodic: bool):
 KINK_CONSTANT = 4.0 / 27.0
 
 
-def lookup_bound(values, slopes, du: float, periodic: bool, radius: float):
+def lookup_bound(values, slopes, du: float, periodic: bool, radius: float, sample_du=None, refined=None):
     """Per-cell bound (m) of the C1 Hermite lookup error of a table (values, slopes) at spacing du.
 
     KINK_CONSTANT du |L'_{i+1} - L'_i| is the worst case of a slope jump inside the cell (a crease of
     the locus, where the tip bridges a trough), and for a smooth function it exceeds the Hermite
     remainder du^4 |L''''| / 384 (it is KINK_CONSTANT |L''| du^2); du^2 / (8 R) covers the curvature of
-    the arcs meeting at a crease (at most 1 / R each). Returns one bound per cell (n, or n - 1).
+    the arcs meeting at a crease (at most 1 / R each). sample_du: the profile's sample spacing (m); when
+    given, the node values' own error (node_error, the larger of the cell's two nodes; refined: which
+    nodes the parabola refined, None for none) is added.
+    Returns one bound per cell (n, or n - 1).
     """
     import numpy as np
     s = np.asarray(slopes, dtype=np.float64)
     jump = np.abs(np.roll(s, -1) - s) if periodic else np.abs(np.diff(s))
-    return KINK_CONSTANT * du * jump + du * du / (8.0 * radius)
+    out = KINK_CONSTANT * du * jump + du * du / (8.0 * radius)
+    if sample_du is not None:
+        e = node_error(s, sample_du, radius, refined)
+        out = out + (np.maximum(e, np.roll(e, -1)) if periodic else np.maximum(e[:-1], e[1:]))
+    return out
 
 
 def hermite(values, slopes, u0: float, du: float, period: float, u):
@@ -212,11 +263,18 @@ def run_profile(d):
     Returns {x (m, platform travel 0 .. v duration, increasing), height (m, the true profile under the
     tip at x: u = -x), envelope (m, the closing (3): the profile the tip traces), locus_minus_radius
     (m, L - R: the tip centre's height less its radius), tip_radius (m), lookup_error (m, the locus
-    table's bound; 0 for harmonics), spacing (m)}. A tabulated surface is sampled at its table's nodes
-    (every k-th where the travel would need more than MAX_PROFILE_SAMPLES); harmonics at
-    min(R / 100, shortest wavelength / 200), where the sampled closing's error (module docstring,
-    before the parabolic refinement) is about du^2 / (4 R) = 12 nm at R = 0.5 mm, and far less after it. The profile is sampled
-    2 R + a spacing beyond each end, so the closing over the travel sees every sample it needs.
+    table's bound; 0 for harmonics), spacing (m), envelope_clamp (m, how far the clamp C >= h moved the
+    erosion)}.
+
+    A tabulated surface: L is the table's own locus (surface.table_locus, the kernel's lookup: one owner),
+    read at every k-th node, k the largest with k du <= max(du, R / 100) (and the travel within
+    MAX_PROFILE_SAMPLES); the closing is the erosion of those L samples. Its error: the sampled minimum of
+    f = L - disc lies above the continuous one by at most |f''| dx^2 / 8 <= (1 + L'^2)^(3/2) dx^2 / (4 R)
+    (12 nm at dx = 5 um, R = 0.5 mm, L' small; the parabolic vertex removes the leading term where f is
+    smooth), plus the table's lookup_error. Cost O(N R / dx): 200 operations a sample at R / 100.
+    Harmonics (no table): L is the dilation of samples at min(R / 100, shortest wavelength / 200), with
+    the same closing error. The profile is sampled 2 R + a spacing beyond each end, so the closing over
+    the travel sees every sample it needs.
     """
     import numpy as np
     from . import surface as surf
@@ -229,25 +287,91 @@ def run_profile(d):
     travel = float(d["platform"]["velocity"]) * float(d["duration"])
     pad = 2.0 * radius
     if sf.kind == surf.TABULATED:
-        dx = sf.tab_du
-        while (travel + 2.0 * pad) / dx > MAX_PROFILE_SAMPLES:
-            dx += sf.tab_du
-        # start on a table node, so a table's own samples come back unchanged
-        start = sf.tab_u0 + math.floor((-travel - pad - sf.tab_u0) / sf.tab_du) * sf.tab_du
+        k = max(1, int(math.floor(radius / 100.0 / sf.tab_du * (1.0 + 1e-12))))
+        while (travel + 2.0 * pad) / (k * sf.tab_du) > MAX_PROFILE_SAMPLES:
+            k += 1
+        dx = k * sf.tab_du
+        # on table nodes, the one nearest u = 0 among them, so a table's own samples come back unchanged
+        near0 = round((0.0 - sf.tab_u0) / sf.tab_du)
+        steps = np.arange(-int(math.ceil((travel + pad) / dx)), int(math.ceil(pad / dx)) + 1)
+        u = sf.tab_u0 + (near0 + k * steps) * sf.tab_du
+        h = surf.heights(sf, u)
+        centre, _ = surf.table_locus(sf, u)
+        low = _crease_arcs(sf, u, dx, radius)
     else:
         dx = min(radius / 100.0, min(sf.wavelengths) / 200.0)
         dx = max(dx, (travel + 2.0 * pad) / MAX_PROFILE_SAMPLES)
         start = -travel - pad
-    count = int(math.ceil((pad - start) / dx)) + 1  # up to u = +pad
-    u = start + dx * np.arange(count)
-    h = surf.heights(sf, u)
-    centre, _ = dilate(h, dx, radius, False)
-    env = closing(h, dx, radius, False, centre=centre)
+        count = int(math.ceil((pad - start) / dx)) + 1  # up to u = +pad
+        u = start + dx * np.arange(count)
+        h = surf.heights(sf, u)
+        centre, _ = dilate(h, dx, radius, False)
+        low = None
+    value = erosion(centre, dx, radius, False)
+    if low is not None:  # the creases of L between the samples: the tip's arcs from them (_crease_arcs)
+        value = np.minimum(value, low)
+    env = np.maximum(value, h)  # as closing(): C >= h
+    moved = float(np.max(h - value, initial=0.0))
     x = 0.0 - u[::-1]  # 0.0 -: no -0.0
     keep = (x >= -0.5 * dx) & (x <= travel + 0.5 * dx)
     return {"x": x[keep], "height": h[::-1][keep], "envelope": env[::-1][keep],
             "locus_minus_radius": centre[::-1][keep] - radius, "tip_radius": np.float64(radius),
-            "lookup_error": np.float64(sf.lookup_error), "spacing": np.float64(dx)}
+            "lookup_error": np.float64(sf.lookup_error), "spacing": np.float64(dx),
+            "envelope_clamp": np.float64(moved)}
+
+
+def _crease_arcs(sf, u, dx: float, radius: float):
+    """min over the locus's creases s_c near the grid u (spacing dx) of L(s_c) - sqrt(R^2 - (u - s_c)^2).
+
+    The erosion's f = L - disc is kinked where L creases (the tip bridging two contacts), and a grid of
+    spacing dx misses the kink's minimum by up to |f'| dx / 2 (1e-6 m at dx = 5 um over a grating's edge).
+    Adding the creases' own arcs closes that: a creased table's crease points exactly, else both nodes of
+    every table cell whose slope jump exceeds twice what the tip's own disc bends over it
+    (2 (1 + L'^2)^(3/2) du / R): there the residue is |Delta L'| du / 2 at most (du the table's spacing).
+    Returns an array like u (+inf away from every crease)."""
+    import numpy as np
+    from . import surface as surf
+    t = sf.table
+    n = len(t) // 4
+    lp = np.asarray(t[3::4])
+    periodic = sf.tab_period > 0.0
+    nxt = np.roll(lp, -1) if periodic else np.append(lp[1:], lp[-1])
+    bend = 2.0 * (1.0 + np.maximum(lp * lp, nxt * nxt)) ** 1.5 * sf.tab_du / radius
+    cells = np.nonzero(np.abs(nxt - lp) > bend)[0]
+    pos = [cells * sf.tab_du, (cells + 1) * sf.tab_du]  # offsets from u0 (m)
+    if len(sf.tab_cells):
+        cmap = np.asarray(sf.tab_cells[:n])
+        where = np.nonzero(cmap >= 0.0)[0]
+        tc = np.asarray(sf.tab_cells)[cmap[where].astype(np.int64) - 4 * n]
+        c = tc < 1.0
+        pos.append((where[c] + tc[c]) * sf.tab_du)
+    base = np.unique(np.concatenate(pos)) + sf.tab_u0
+    out = np.full(len(u), np.inf)
+    if len(base) == 0:
+        return out
+    if periodic:  # every copy of the period over the grid
+        first = math.floor((u[0] - radius - sf.tab_u0) / sf.tab_period)
+        last = math.ceil((u[-1] + radius - sf.tab_u0) / sf.tab_period)
+        base = (base[None, :] + sf.tab_period * np.arange(first, last + 1)[:, None]).ravel()
+    base = base[(base > u[0] - radius) & (base < u[-1] + radius)]
+    # the locus just left and right of each (a crease may be a step of L where the tip drops off an edge)
+    eps = 1e-9 * sf.tab_du
+    w = int(math.ceil(radius / dx)) + 1
+    o = np.arange(-w, w + 1)
+    for side in (-eps, 0.0):
+        s = base + side
+        ls, _ = surf.table_locus(sf, s)
+        for a in range(0, len(s), 4096):
+            sa, la = s[a:a + 4096], ls[a:a + 4096]
+            i0 = np.rint((sa - u[0]) / dx).astype(np.int64)
+            idx = i0[:, None] + o[None, :]
+            ok = (idx >= 0) & (idx < len(u))
+            idx = np.clip(idx, 0, len(u) - 1)
+            d = u[idx] - sa[:, None]
+            ok &= np.abs(d) < radius
+            val = np.where(ok, la[:, None] - np.sqrt(np.where(ok, radius * radius - d * d, 1.0)), np.inf)
+            np.minimum.at(out, idx.ravel(), val.ravel())
+    return out
 
 
 def write_run_profile(path, d) -> None:
@@ -255,3 +379,124 @@ def write_run_profile(path, d) -> None:
     import numpy as np
     with open(path, "wb") as fh:
         np.savez(fh, **run_profile(d))
+
+
+def node_error(slopes, du: float, radius: float, refined=None):
+    """Bound (m) of a sampled node value's own error against the maximum over the continuous profile.
+
+    Unrefined (a corner or crease, or refined=None): the sample maximum of f = h + disc lies below the
+    continuous one by at most |f''| du^2 / 8, the disc's |f''| = (1 + L'^2)^(3/2) / R (3e-8 m at L' = 5,
+    du = 1 um, R = 0.5 mm). Refined (refined[i] true: the parabola through three samples): its error
+    f''' (x + du) x (x - du) / 6 is at most 0.385 du^3 |f'''| / 6 within a sample of the vertex, with
+    the disc's |f'''| = 3 |L'| (1 + L'^2)^2 / R^2 (1.6e-13 m on surface 1 at 1 um).
+    The profile's own h'', h''' are taken as resolved by its sampling (surface_kinds' rule)."""
+    import numpy as np
+    s = np.asarray(slopes, dtype=np.float64)
+    q = 1.0 + s * s
+    coarse = q ** 1.5 * du * du / (8.0 * radius)
+    if refined is None:
+        return coarse
+    fine = (0.385 / 6.0) * 3.0 * np.abs(s) * q * q * du ** 3 / (radius * radius)
+    return np.where(refined, fine, coarse)
+
+
+def _sample_max(h, du: float, radius: float, periodic: bool, cells, frac):
+    """Unrefined sample maximum of h_k + sqrt(R^2 - ((k - i - f) du)^2) at u = (i + f) du, for each cell i
+    and its own fraction f: (k: the maximising sample, unwrapped; value (m); slope L' (-))."""
+    import numpy as np
+    h = np.asarray(h, dtype=np.float64)
+    n = len(h)
+    w = _half_width(radius, du, 1.0)
+    o = np.arange(-w, w + 2)
+    cells = np.asarray(cells, dtype=np.int64)
+    frac = np.broadcast_to(np.asarray(frac, dtype=np.float64), cells.shape)
+    k = cells[:, None] + o[None, :]
+    d = (o[None, :] - frac[:, None]) * du
+    inside = np.abs(d) < radius
+    if periodic:
+        g = h[k % n]
+    else:
+        g = np.where((k >= 0) & (k < n), h[np.clip(k, 0, n - 1)], -np.inf)
+    v = np.where(inside, g + np.sqrt(np.where(inside, radius * radius - d * d, 1.0)), -np.inf)
+    j = np.argmax(v, axis=1)
+    r = np.arange(len(cells))
+    dd = d[r, j]
+    return k[r, j], v[r, j], -dd / np.sqrt(radius * radius - dd * dd)
+
+
+#: bisection steps locating a crease inside a cell (2^-50 of a cell)
+CREASE_STEPS = 50
+
+
+def crease_cells(h, values, slopes, du: float, radius: float, periodic: bool, cells):
+    """Records for cells whose locus is not one smooth cubic (tabulated's creased table; docs/envelope.md).
+
+    For each cell i (from node i to node i + 1), the maximising sample k(f) of the sampled locus is
+    followed across the cell: where it jumps (a crease: two arcs meet, where the tip bridges a trough or
+    lands after a fall) the crease fraction t_c is found by bisection; each side of it is either the
+    circle of one sample (the maximiser fixed on that side and the node value that circle's: exact) or a
+    Hermite cubic between the node and the crease (bound KINK_CONSTANT w |Delta L'| + w^2 / (8R) +
+    node_error over its width w). A cell with no jump whose maximiser is one sample is that sample's
+    circle over the whole cell (t_c = 1). Returns (records (c, 7): t_c, kind_L, a_L, b_L, kind_R, a_R,
+    b_R; kind 1: circle of the sample at offset a (m, from node i) and height b; kind 0: Hermite to
+    (value a, slope b) at the crease), the cells they belong to, their bounds (m)).
+    """
+    import numpy as np
+    h = np.asarray(h, dtype=np.float64)
+    lo = np.asarray(values, dtype=np.float64)
+    lp = np.asarray(slopes, dtype=np.float64)
+    n = len(h)
+    cells = np.asarray(cells, dtype=np.int64)
+    if len(cells) == 0:
+        return np.zeros((0, 7)), cells, np.zeros(0)
+    nxt = (cells + 1) % n
+    k0, _, _ = _sample_max(h, du, radius, periodic, cells, 0.0)
+    k1, _, _ = _sample_max(h, du, radius, periodic, cells, 1.0)
+    fl = np.zeros(len(cells))
+    fr = np.ones(len(cells))
+    kl, kr = k0.copy(), k1.copy()
+    for _ in range(CREASE_STEPS):
+        fm = 0.5 * (fl + fr)
+        km, _, _ = _sample_max(h, du, radius, periodic, cells, fm)
+        right = np.abs(kr - km) >= np.abs(km - kl)  # the larger jump of the maximiser lies right of fm
+        fl = np.where(right, fm, fl)
+        kl = np.where(right, km, kl)
+        fr = np.where(right, fr, fm)
+        kr = np.where(right, kr, km)
+    crease = np.abs(kr - kl) > 2  # a contact point that jumps by more than the cell moves it
+    _, vl, sl = _sample_max(h, du, radius, periodic, cells, fl)
+    _, vr, sr = _sample_max(h, du, radius, periodic, cells, fr)
+
+    def circle_value(k, f):
+        d = (f - (k - cells)) * du
+        return h[k % n] + np.sqrt(np.maximum(radius * radius - d * d, 0.0))
+
+    def fixed(ka, fa, fb):  # the maximiser is sample ka at fa, fb and between
+        kmid, _, _ = _sample_max(h, du, radius, periodic, cells, 0.5 * (fa + fb))
+        return kmid == ka
+
+    tol = 1e-13
+    rec = np.zeros((len(cells), 7))
+    bound = np.zeros(len(cells))
+    # left side: node i .. t_c (t_c = 1 without a crease)
+    tc = np.where(crease, fl, 1.0)
+    left_circle = (k0 == kl) & fixed(k0, 0.0, tc) & (np.abs(circle_value(k0, 0.0) - lo[cells]) <= tol)
+    right_circle = crease & (k1 == kr) & fixed(k1, fr, 1.0) & (np.abs(circle_value(k1, 1.0) - lo[nxt]) <= tol)
+    whole = ~crease & left_circle & (k1 == k0) & (np.abs(circle_value(k0, 1.0) - lo[nxt]) <= tol)
+    left_circle &= crease | whole
+    keep = crease | whole
+    rec[:, 0] = np.clip(tc, 1e-9, 1.0)
+    rec[:, 1] = left_circle
+    rec[:, 2] = np.where(left_circle, (k0 - cells) * du, vl)
+    rec[:, 3] = np.where(left_circle, h[k0 % n], sl)
+    rec[:, 4] = right_circle
+    rec[:, 5] = np.where(right_circle, (k1 - cells) * du, vr)
+    rec[:, 6] = np.where(right_circle, h[k1 % n], sr)
+    wl, wr = tc * du, (1.0 - tc) * du
+    bl = np.where(left_circle, 0.0, KINK_CONSTANT * wl * np.abs(sl - lp[cells]) + wl * wl / (8.0 * radius)
+                  + np.maximum(node_error(sl, du, radius), node_error(lp[cells], du, radius)))
+    br = np.where(right_circle | ~crease, 0.0,
+                  KINK_CONSTANT * wr * np.abs(lp[nxt] - sr) + wr * wr / (8.0 * radius)
+                  + np.maximum(node_error(sr, du, radius), node_error(lp[nxt], du, radius)))
+    bound = np.maximum(bl, br)
+    return rec[keep], cells[keep], bound[keep]
