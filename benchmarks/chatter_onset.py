@@ -12,6 +12,15 @@ Linear: the lowest value where hapamp_sim.linear.analyse calls the loop unstable
 first value whose run does not hold (diverged, or the contact chatters and the platform never starts:
 hapamp_sim.linear.stability.outcome), bracketed by the last one that holds. Prints both and their ratio
 (issue 12's target: within a factor of 1.5). Not a test: it simulates ~20 runs (a few minutes on 2 cores).
+
+The unstable mode is the approach loop's (tip in the air, ~90 Hz); the contact loop stays stable. A 7 s paper
+run spends only ~0.17 s in the air before it touches, so "held / not held" is not the linear onset: the run
+loses contact only once the airborne mode grows fast enough for the tip to bounce off (a nonlinear threshold).
+The onset a finite run can see is the sign of the mode's growth rate: airborne runs (replica.initial_gap 1 cm,
+the tip never touches: hapamp_sim.linear.onset.AIRBORNE) at values around the linear onset, the growth rate of
+the envelope of i_r_ref near the mode's frequency (hapamp_sim.linear.onset.envelope_growth), the simulated onset
+where it crosses zero (linear interpolation between the two values either side). Printed beside the linear
+rates, with the ratio of the two onsets, and the linear growth rate at the held / not-held bracket.
 """
 from __future__ import annotations
 
@@ -49,6 +58,41 @@ def linear_onset(sc, keys, lo, hi) -> float:
         mid = math.sqrt(lo * hi)
         lo, hi = (mid, hi) if stable(mid) else (lo, mid)
     return hi
+
+
+GROWTH_FACTORS = (0.8, 0.9, 1.1, 1.25)
+
+
+def growth_onset(sc, keys, v_lin):
+    """Airborne runs at v_lin * GROWTH_FACTORS: [(value, linear rate, simulated rate, linear f, simulated f)]
+    and the simulated onset (the measured rate's zero crossing, NaN if it does not change sign)."""
+    import hapamp_sim.linear as lin
+    from hapamp_sim.api import simulate_scenario
+    from hapamp_sim.linear.onset import AIRBORNE, CHATTER_MIN_HZ, envelope_growth, least_stable_mode, saturation_free_window
+    rows = []
+    for f in GROWTH_FACTORS:
+        v = v_lin * f
+        p = sc.with_overrides(dict(AIRBORNE, **{k: v for k in keys}))
+        mode = least_stable_mode(lin.build(p, operating_point="approach"), CHATTER_MIN_HZ)
+        sig, _ = simulate_scenario(p)
+        if (sig["f_contact"] > 0).any():
+            raise RuntimeError(f"the airborne run at {v:.4g} touched the surface")
+        w = saturation_free_window(sig.t, sig["i_r_ref"], mode["frequency_hz"])
+        rate, freq = envelope_growth(sig.t, sig["i_r_ref"], mode["frequency_hz"], w)
+        rows.append((v, mode["growth_rate_per_s"], rate, mode["frequency_hz"], freq))
+    onset = math.nan
+    for (v0, _, r0, _, _), (v1, _, r1, _, _) in zip(rows, rows[1:]):
+        if r0 < 0.0 <= r1:
+            onset = v0 + (v1 - v0) * (-r0) / (r1 - r0)
+            break
+    return rows, onset
+
+
+def linear_rate(sc, keys, v):
+    import hapamp_sim.linear as lin
+    from hapamp_sim.linear.onset import CHATTER_MIN_HZ, least_stable_mode
+    p = sc.with_overrides({k: v for k in keys})
+    return least_stable_mode(lin.build(p, operating_point="approach"), CHATTER_MIN_HZ)["growth_rate_per_s"]
 
 
 def main(argv=None) -> int:
@@ -92,6 +136,21 @@ def main(argv=None) -> int:
         print(f"{name}: linear onset {v_lin:.4g} ({t_lin:.2f} s); simulation holds up to {last_held:.4g}, "
               f"does not hold from {first_lost:.4g}; ratio sim/linear {ratio:.3g}", flush=True)
         print("   " + ", ".join(f"{v:.4g}: {by_value.get(v)}" for v in values), flush=True)
+        rows, g_onset = growth_onset(sc, keys, v_lin)
+        g_ratio = g_onset / v_lin
+        rate_bracket = [linear_rate(sc, keys, v) if math.isfinite(v) else math.nan for v in (last_held, first_lost)]
+        report[name].update({
+            "growth": [{"value": v, "linear_rate_per_s": rl, "simulated_rate_per_s": rs, "linear_hz": fl,
+                        "simulated_hz": fs} for v, rl, rs, fl, fs in rows],
+            "growth_onset": g_onset, "growth_ratio_sim_over_linear": g_ratio,
+            "growth_within_1.5": bool(math.isfinite(g_ratio) and 1 / 1.5 <= g_ratio <= 1.5),
+            "linear_rate_at_last_held_per_s": rate_bracket[0], "linear_rate_at_first_not_held_per_s": rate_bracket[1]})
+        print(f"   growth rate (airborne runs): " + ", ".join(
+            f"{v:.4g}: linear {rl:+.2f} sim {rs:+.2f} /s ({fl:.1f}/{fs:.1f} Hz)" for v, rl, rs, fl, fs in rows),
+            flush=True)
+        print(f"   simulated onset (growth rate = 0) {g_onset:.4g}; ratio sim/linear {g_ratio:.3g}; "
+              f"linear growth rate at last held {rate_bracket[0]:.2f} /s, at first not held {rate_bracket[1]:.2f} /s",
+              flush=True)
     (root / "chatter_onset.json").write_text(json.dumps(report, indent=2) + "\n")
     print(f"wrote {root / 'chatter_onset.json'}")
     return 0

@@ -18,7 +18,7 @@ import pytest
 from hapamp_sim.config.scenario import load_scenario
 from hapamp_sim.api import simulate_scenario
 import hapamp_sim.linear as lin
-from hapamp_sim.linear.onset import AIRBORNE, envelope_growth, least_stable_mode, saturation_free_window
+from hapamp_sim.linear.onset import AIRBORNE, CHATTER_MIN_HZ, envelope_growth, least_stable_mode, saturation_free_window
 
 BASE = "scenarios/paper/sbc_surface1.yaml"
 LAG = ("master.amplifier_time_constant", "replica.amplifier_time_constant")
@@ -26,7 +26,7 @@ LAG = ("master.amplifier_time_constant", "replica.amplifier_time_constant")
 
 def _case(tau):
     sc = load_scenario(BASE, overrides=dict(AIRBORNE, **{k: tau for k in LAG}))
-    mode = least_stable_mode(lin.build(sc, operating_point="approach"))
+    mode = least_stable_mode(lin.build(sc, operating_point="approach"), CHATTER_MIN_HZ)
     sig, _ = simulate_scenario(sc)
     assert not np.any(sig["f_contact"] > 0), "the tip must stay in the air"
     w = saturation_free_window(sig.t, sig["i_r_ref"], mode["frequency_hz"])
@@ -51,3 +51,17 @@ def test_contact_loop_stable_where_approach_loop_is_not():
     sc = load_scenario(BASE, overrides={k: 1.14e-4 for k in LAG})
     assert least_stable_mode(lin.build(sc, operating_point="contact"))["growth_rate_per_s"] < 0
     assert least_stable_mode(lin.build(sc, operating_point="approach"))["growth_rate_per_s"] > 5
+
+
+@pytest.mark.parametrize("sigma", [-3.0, 0.0, 6.0])
+def test_envelope_growth_recovers_a_synthetic_mode(sigma):
+    """x = e^{sigma t} sin(2 pi 90 t) + a slow ramp and a 2 Hz swing (the approach's mean motion), sampled at the
+    log's 350 us: the band-pass removes the slow terms (4th order, 60 Hz edge: > 80 dB down at 2 Hz); an LTI
+    filter maps e^{(sigma + j w) t} to itself times a constant, so the half-cycle peaks lie on e^{sigma t} away
+    from the filter's end transients (excluded: 0.2 s from each end, 18 cycles); the parabolic peak estimate
+    errs by O((w dt)^2 sigma dt) ~ 1e-4 relative: 0.05 /s and 0.05 Hz are generous."""
+    t = np.arange(0, 3.0, 350e-6)
+    x = np.exp(sigma * t) * np.sin(2 * np.pi * 90.0 * t) + 1e-2 * t + 0.5 * np.sin(2 * np.pi * 2.0 * t)
+    rate, freq = envelope_growth(t, x, 90.0, (0.2, 2.8))
+    assert abs(rate - sigma) < 0.05
+    assert abs(freq - 90.0) < 0.05
