@@ -20,7 +20,8 @@ The onset a finite run can see is the sign of the mode's growth rate: airborne r
 the tip never touches: hapamp_sim.linear.onset.AIRBORNE) at values around the linear onset, the growth rate of
 the envelope of i_r_ref near the mode's frequency (hapamp_sim.linear.onset.envelope_growth), the simulated onset
 where it crosses zero (linear interpolation between the two values either side). Printed beside the linear
-rates, with the ratio of the two onsets, and the linear growth rate at the held / not-held bracket.
+rates, with the ratio of the two onsets, and the linear growth rate at the held / not-held bracket. And the
+held / not-held sweep again with a longer approach (LONG_APPROACH: the tip starts 4 mm up, ~2.5 s in the air).
 """
 from __future__ import annotations
 
@@ -61,6 +62,9 @@ def linear_onset(sc, keys, lo, hi) -> float:
 
 
 GROWTH_FACTORS = (0.8, 0.9, 1.1, 1.25)
+#: a longer approach (the tip ~2.5 s in the air before it touches; the SBC pulls it down slowly from 4 mm):
+#: an airborne mode growing at a few /s reaches its limit cycle before the contact, and the run loses contact
+LONG_APPROACH = {"replica.initial_gap": 0.004, "duration": 12.0}  # start ~2.7 s + settle + 2 periods
 
 
 def growth_onset(sc, keys, v_lin):
@@ -88,6 +92,23 @@ def growth_onset(sc, keys, v_lin):
     return rows, onset
 
 
+def held_sweep(root, keys, values, set_, tag, workers):
+    """A batch over values (keys together) with set_: ({value: outcome}, last held, first not held)."""
+    from hapamp_sim.batch import run_batch
+    from hapamp_sim.linear.stability import outcome
+    sweep = {"name": "chatter_onset_" + keys[0].split(".")[0] + tag, "base": str(BASE), "set": set_,
+             "cases": [{k: v for k in keys} for v in values]}
+    path = root / f"{sweep['name']}.yaml"
+    path.write_text(json.dumps(sweep, indent=1) + "\n")
+    res = run_batch(str(path), root / sweep["name"], workers=workers, progress="none", replace=True)
+    by_value = {float(r[keys[0]]): outcome(r) for r in res.rows}
+    held = [v for v in values if by_value.get(v) == "held"]
+    lost = [v for v in values if by_value.get(v) in ("diverged", "contact lost")]
+    first_lost = min(lost) if lost else math.nan
+    last_held = max([v for v in held if not lost or v < first_lost], default=math.nan)
+    return by_value, last_held, first_lost
+
+
 def linear_rate(sc, keys, v):
     import hapamp_sim.linear as lin
     from hapamp_sim.linear.onset import CHATTER_MIN_HZ, least_stable_mode
@@ -100,9 +121,7 @@ def main(argv=None) -> int:
     p.add_argument("--out", help="batch folders here (default: a temporary folder)")
     p.add_argument("--workers", type=int, default=None)
     args = p.parse_args(argv)
-    from hapamp_sim.batch import run_batch
     from hapamp_sim.config.scenario import load_scenario
-    from hapamp_sim.linear.stability import outcome
 
     sc = load_scenario(BASE)
     root = Path(args.out) if args.out else Path(tempfile.mkdtemp(prefix="chatter_onset-"))
@@ -113,18 +132,7 @@ def main(argv=None) -> int:
         v_lin = linear_onset(sc, keys, lo, hi)
         t_lin = time.perf_counter() - t0
         values = [float(f"{v_lin * f:.4g}") for f in factors]
-        sweep = {"name": "chatter_onset_" + keys[0].split(".")[0], "base": str(BASE), "set": {"duration": DURATION},
-                 "cases": [{k: v for k in keys} for v in values]}
-        path = root / f"{sweep['name']}.yaml"
-        path.write_text(json.dumps(sweep, indent=1) + "\n")
-        res = run_batch(str(path), root / sweep["name"], workers=args.workers, progress="none", replace=True)
-        by_value = {}
-        for r in res.rows:
-            by_value[float(r[keys[0]])] = outcome(r)
-        held = [v for v in values if by_value.get(v) == "held"]
-        lost = [v for v in values if by_value.get(v) in ("diverged", "contact lost")]
-        first_lost = min(lost) if lost else math.nan
-        last_held = max([v for v in held if not lost or v < first_lost], default=math.nan)
+        by_value, last_held, first_lost = held_sweep(root, keys, values, {"duration": DURATION}, "", args.workers)
         v_sim = first_lost
         ratio = v_sim / v_lin if math.isfinite(v_sim) else math.nan
         report[name] = {"keys": keys, "linear_onset": v_lin, "linear_seconds": t_lin,
@@ -151,6 +159,13 @@ def main(argv=None) -> int:
         print(f"   simulated onset (growth rate = 0) {g_onset:.4g}; ratio sim/linear {g_ratio:.3g}; "
               f"linear growth rate at last held {rate_bracket[0]:.2f} /s, at first not held {rate_bracket[1]:.2f} /s",
               flush=True)
+        by_long, lh, fl = held_sweep(root, keys, values, LONG_APPROACH, "_long", args.workers)
+        report[name].update({"long_approach": LONG_APPROACH, "long_simulated": {str(v): by_long.get(v) for v in values},
+                             "long_last_held": lh, "long_first_not_held": fl,
+                             "long_ratio_sim_over_linear": [lh / v_lin, fl / v_lin]})
+        print(f"   long approach {LONG_APPROACH}: holds up to {lh:.4g}, does not hold from {fl:.4g}; "
+              f"ratios {lh / v_lin:.3g} - {fl / v_lin:.3g}", flush=True)
+        print("   " + ", ".join(f"{v:.4g}: {by_long.get(v)}" for v in values), flush=True)
     (root / "chatter_onset.json").write_text(json.dumps(report, indent=2) + "\n")
     print(f"wrote {root / 'chatter_onset.json'}")
     return 0
