@@ -92,6 +92,16 @@ def growth_onset(sc, keys, v_lin):
     return rows, onset
 
 
+def _outcome(row, outcome):
+    """outcome(row), and "late start" (not held) where the platform started so late that the steady window is
+    too short: the contact hold (the RFOB force above threshold for platform.contact_hold_time) kept failing
+    for seconds after the first touch, the chatter."""
+    o = outcome(row)
+    if o == "failed" and "steady window" in str(row.get("error") or ""):
+        return "late start"
+    return o
+
+
 def held_sweep(root, keys, values, set_, tag, workers):
     """A batch over values (keys together) with set_: ({value: outcome}, last held, first not held)."""
     from hapamp_sim.batch import run_batch
@@ -101,9 +111,9 @@ def held_sweep(root, keys, values, set_, tag, workers):
     path = root / f"{sweep['name']}.yaml"
     path.write_text(json.dumps(sweep, indent=1) + "\n")
     res = run_batch(str(path), root / sweep["name"], workers=workers, progress="none", replace=True)
-    by_value = {float(r[keys[0]]): outcome(r) for r in res.rows}
+    by_value = {float(r[keys[0]]): _outcome(r, outcome) for r in res.rows}
     held = [v for v in values if by_value.get(v) == "held"]
-    lost = [v for v in values if by_value.get(v) in ("diverged", "contact lost")]
+    lost = [v for v in values if by_value.get(v) in ("diverged", "contact lost", "late start")]
     first_lost = min(lost) if lost else math.nan
     last_held = max([v for v in held if not lost or v < first_lost], default=math.nan)
     return by_value, last_held, first_lost
