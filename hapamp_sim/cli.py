@@ -312,8 +312,8 @@ def _cmd_stability(args) -> int:
             out_dir, doc = stab.write_stability(out, sc, args.scenario, axes, metric=args.metric, check=args.check,
                                                 check_steps=args.check_steps, overrides=args.set,
                                                 overlays=args.overlay, workers=args.workers, engine=args.engine,
-                                                overwrite=(state == "run"))
-        except FileExistsError as e:
+                                                overwrite=(state == "run"), loop=args.loop)
+        except (FileExistsError, stab.GridError) as e:
             raise _UsageError(str(e)) from None
         finally:
             if state == "empty" and not out.exists():
@@ -427,8 +427,12 @@ def _parser() -> argparse.ArgumentParser:
                     help="an axis: KEY=START:STOP:N or KEY=log:START:STOP:N; KEY may be several keys joined by "
                          "commas (set together); give two")
     sp.add_argument("--metric", default="min_damping_ratio",
-                    choices=("min_damping_ratio", "spectral_radius", "slowest_decay_rate_per_s"),
-                    help="drawn in the map (all three are in stability.csv); default min_damping_ratio")
+                    choices=("min_damping_ratio", "spectral_radius", "slowest_decay_rate_per_s",
+                             "largest_other_modulus"),
+                    help="drawn in the map (all are in stability.csv; spectral_radius is drawn without the neutral "
+                         "modes, as largest_other_modulus); default min_damping_ratio")
+    sp.add_argument("--loop", choices=("contact", "approach"), default="contact",
+                    help="whose metric the map colours (default contact); the boundary is always both loops'")
     sp.add_argument("--check", type=int, default=0, metavar="N",
                     help="simulate N points in all, half on each side of the predicted boundary (batch runner)")
     sp.add_argument("--check-steps", type=int, default=1, metavar="K",

@@ -31,15 +31,15 @@ def read_csv(path):
 
 # --------------------------------------------------------------------------- a toy loop, closed form
 class Toy:
-    """x[k+1] = (1 - g_d C_f dt) x[k]."""
+    """x[k+1] = (1 - g_d C_f dt) x[k], the same loop at both operating points (contact and approach)."""
 
     @staticmethod
-    def build_batch(points):
+    def build_batch(points, operating_point="contact"):
         a = np.array([1.0 - p["observer.dob_cutoff"] * p["controller.cf"] * p["control_period"] for p in points])
         return SimpleNamespace(A=a[:, None, None], dt=points[0]["control_period"], state_names=("x",), neutral=[])
 
     @staticmethod
-    def build(p):
+    def build(p, operating_point="contact"):
         one = Toy.build_batch([p])
         return SimpleNamespace(A=one.A[0], dt=one.dt, state_names=("x",), neutral=[])
 
@@ -106,7 +106,7 @@ def test_boundary_distance_by_hand():
 # --------------------------------------------------------------------------- the real loop, vectorised
 def test_map_equals_analyse_point_by_point():
     """The batched map (build_batch, eigenvalues over the stack) and analyse() one point at a time agree:
-    stable the same (contact and approach loops both), the metrics (the worse of the two loops) to 1e-7 relative (two LAPACK calls on the same matrices; the slowest modes
+    stable the same (contact and approach loops both), each loop's metrics (``*_contact``, ``*_approach``) to 1e-7 relative (two LAPACK calls on the same matrices; the slowest modes
     are near z = 1 where ln z loses ~|1 - z|^-1 ~ 1e5 of the 1e-16 round-off)."""
     import hapamp_sim.linear as lin
     sc = load_scenario(SBC1)
@@ -125,9 +125,10 @@ def test_map_equals_analyse_point_by_point():
         assert r["stable"] == a["stable"]
         assert r["stable_contact"] == a["stable_in_contact"] and r["stable_approach"] == a["approach"]["stable"]
         seen.add(a["stable"])
-        for k in stability.METRICS:  # over both loops: the worse of the two
-            want = (max if k == "spectral_radius" else min)(a[k], a["approach"][k])
-            assert r[k] == pytest.approx(want, rel=1e-7, abs=1e-12), k
+        for k in stability.METRICS:  # per loop; the plain column is the contact loop's
+            assert r[f"{k}_contact"] == pytest.approx(a[k], rel=1e-7, abs=1e-12), k
+            assert r[f"{k}_approach"] == pytest.approx(a["approach"][k], rel=1e-7, abs=1e-12), k
+            assert r[k] == r[f"{k}_contact"], k
     assert seen == {True, False}  # the grid crosses the boundary (lag 2 ms is unstable, 10 us stable)
 
 

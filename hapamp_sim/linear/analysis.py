@@ -1,16 +1,22 @@
 """The linear loop's numbers (spec section 9, linear.json): modes, stability, scales and bandwidths.
 
-Modes: the eigenvalues lambda of A; each mode's continuous equivalent s = ln(lambda) / dt. Neutral modes: within
-NEUTRAL_TOL of the unit circle, or belonging to the operator's slow mean xbar_m (its largest participation
-factor |v_i w_i| is in the xbar state). Their origin: the state with the largest participation. `stable`:
-every other mode strictly inside the unit circle. `min_damping_ratio`: min over the other modes of
-zeta = -Re(s) / |s| (a mode at lambda = 0, a pure shift, counts as zeta = 1); `slowest_decay_rate_per_s`: min of
--Re(s) over them (1/s; negative when unstable).
+Modes: the eigenvalues z of A; each mode's continuous equivalent s = ln(z) / dt. Neutral modes: within
+NEUTRAL_TOL of the unit circle, or the operator's slow mean xbar_m: a mode whose largest participation factor
+|v_i w_i| is in the xbar state, real (|Im z| <= NEUTRAL_TOL) and not outside the circle (|z| <= 1 + NEUTRAL_TOL;
+its uncoupled value is exp(-dt / tau_h), just inside), so an unstable mode is never hidden by its
+participation. Their origin: the state with the largest participation. `stable`: every other mode strictly
+inside the unit circle. `spectral_radius`: max |z| over all modes (spec 9); `largest_other_modulus`: over the
+other (non-neutral) modes. `min_damping_ratio`: min over the other modes of zeta = -Re(s) / |s| (a mode at
+z = 0, a pure shift, counts as zeta = 1); `slowest_decay_rate_per_s`: min of -Re(s) over them (1/s; negative
+when unstable).
 At the surface frequency f_s = v / lambda_s: position_scale = |X_m / X_r|, force_scale = |F_m / F_r| (RFOB
 estimates), force_phase_deg = arg(F_m / F_r) in [0, 360), all for the surface height under the tip as the
 input (the ratios do not depend on the amplitude). Bandwidths: the lowest frequency above F_LOW (0.1 Hz) where
 |X_m / X_r| leaves s_x by 3 dB (either way), and where |F_m / F_r| leaves beta by 3 dB or its phase leaves
-180 +- 20 deg; 0 when already outside at F_LOW; the Nyquist frequency's value when never (up to it).
+180 +- 20 deg; 0 when already outside at F_LOW; the Nyquist frequency 1 / (2 dt) itself when never (up to
+and including it). The search: a log grid of N_GRID points from F_LOW to Nyquist, the first grid point
+outside refined by bisection, and every local maximum of the deviation between grid points (a resonance
+narrower than the grid step) refined by golden-section search, so a peak between grid points is not missed.
 """
 from __future__ import annotations
 
@@ -57,10 +63,10 @@ def neutral_and_other(loop):
     names = loop.state_names
     by_origin = {n["state"]: n["origin"] for n in loop.neutral}
     neutral, other = [], []
+    is_neutral = neutral_modes_mask(loop, lam, P.T)
     for i, l in enumerate(lam):
         top = int(np.argmax(P[i]))
-        on_circle = abs(abs(l) - 1.0) <= NEUTRAL_TOL
-        if on_circle or names[top] in by_origin:
+        if is_neutral[i]:
             if names[top] in by_origin:
                 origin = by_origin[names[top]]
             else:
@@ -84,66 +90,122 @@ def damping(lam, dt):
     return zeta, decay
 
 
+def phase_deg(h):
+    """arg(h) in degrees, in [0, 360) (a round-off -1e-15 deg maps to 0, not to 360.0)."""
+    ph = np.degrees(np.angle(h)) % 360.0
+    return np.where(ph >= 360.0, 0.0, ph)
+
+
 def scales(loop, f_hz):
     """(position_scale, force_scale, force_phase_deg) at f_hz for the surface input (arrays over a batch)."""
     H = loop.surface_response([f_hz], ("x_m", "x_r", "f_m_hat", "f_r_hat"))[..., 0, :]
     pos = np.abs(H[..., 0] / H[..., 1])
     rf = H[..., 2] / H[..., 3]
-    return pos, np.abs(rf), np.degrees(np.angle(rf)) % 360.0
+    return pos, np.abs(rf), phase_deg(rf)
 
 
-def _crossing(f, bad):
-    """Lowest frequency where `bad` (callable on an array of f) becomes true, refined by bisection."""
-    b = bad(f)
-    if b[0]:
-        return 0.0
-    idx = np.flatnonzero(b)
-    if idx.size == 0:
-        return float(f[-1])
-    lo, hi = f[idx[0] - 1], f[idx[0]]
-    for _ in range(40):
+N_GRID = 400
+_GOLD = (math.sqrt(5.0) - 1.0) / 2.0
+
+
+def _bisect(dev, lo, hi, n=50):
+    """The frequency (Hz) where dev goes from <= 0 (at lo) to > 0 (at hi), by bisection in log f."""
+    for _ in range(n):
         mid = math.sqrt(lo * hi)
-        if bad(np.array([mid]))[0]:
+        if dev(np.array([mid]))[0] > 0.0:
             hi = mid
         else:
             lo = mid
-    return float(0.5 * (lo + hi))
+    return float(math.sqrt(lo * hi))
 
 
-def bandwidths(loop, sx, beta, n=400):
-    """(bandwidth_hz, force_bandwidth_hz) of one point (spec section 9)."""
+def _peak(dev, a, b, n=40):
+    """(f, dev(f)) at the largest dev in [a, b] (golden-section search in log f; one local maximum)."""
+    la, lb = math.log(a), math.log(b)
+    c, d = lb - _GOLD * (lb - la), la + _GOLD * (lb - la)
+    fc, fd = dev(np.exp([c]))[0], dev(np.exp([d]))[0]
+    for _ in range(n):
+        if fc > fd:
+            lb, d, fd = d, c, fc
+            c = lb - _GOLD * (lb - la)
+            fc = dev(np.exp([c]))[0]
+        else:
+            la, c, fc = c, d, fd
+            d = la + _GOLD * (lb - la)
+            fd = dev(np.exp([d]))[0]
+    x = c if fc > fd else d
+    return float(math.exp(x)), float(max(fc, fd))
+
+
+def _crossing(f, dev):
+    """Lowest frequency of the grid f's span where dev (callable on an array of f; > 0 outside the band) turns
+    positive: 0 when positive at f[0], f[-1] when never; refined by bisection, and local maxima of dev between
+    grid points searched (a narrow resonance)."""
+    d = dev(f)
+    if d[0] > 0.0:
+        return 0.0
+    idx = np.flatnonzero(d > 0.0)
+    first = int(idx[0]) if idx.size else len(f)
+    # interior local maxima before the first grid point outside: the peak may exceed 0 between grid points
+    for k in range(1, min(first, len(f) - 1)):
+        if d[k] > d[k - 1] and d[k] > d[k + 1]:  # strict: a flat response has none to search
+            fp, dp = _peak(dev, f[k - 1], f[k + 1])
+            if dp > 0.0:
+                return _bisect(dev, f[k - 1], fp)
+    if first == len(f):
+        return float(f[-1])
+    return _bisect(dev, f[first - 1], f[first])
+
+
+def _log_dev(r, target):
+    """How far r is outside target within 3 dB (> 0 outside), in log units."""
+    return np.abs(np.log(r / target)) - math.log(DB3)
+
+
+def bandwidths(loop, sx, beta, n=N_GRID):
+    """(bandwidth_hz, force_bandwidth_hz) of one point (spec section 9; the module docstring's search)."""
     nyq = 0.5 / loop.dt
-    f = np.geomspace(F_LOW, nyq * 0.999, n)
+    f = np.geomspace(F_LOW, nyq, n)
 
-    def pos_bad(ff):
+    def pos_dev(ff):
         H = loop.surface_response(ff, ("x_m", "x_r"))
-        r = np.abs(H[..., 0] / H[..., 1])
-        return (r > sx * DB3) | (r < sx / DB3)
+        return _log_dev(np.abs(H[..., 0] / H[..., 1]), sx)
 
-    def force_bad(ff):
+    def force_dev(ff):
         H = loop.surface_response(ff, ("f_m_hat", "f_r_hat"))
         rf = H[..., 0] / H[..., 1]
-        mag = np.abs(rf)
-        ph = np.degrees(np.angle(rf)) % 360.0
-        return (mag > beta * DB3) | (mag < beta / DB3) | (np.abs(ph - 180.0) > PHASE_TOL_DEG)
+        # the phase's excess in the same log units: 20 deg out counts as 3 dB out
+        ph = np.abs(phase_deg(rf) - 180.0) / PHASE_TOL_DEG * math.log(DB3) - math.log(DB3)
+        return np.maximum(_log_dev(np.abs(rf), beta), ph)
 
-    return _crossing(f, pos_bad), _crossing(f, force_bad)
+    return _crossing(f, pos_dev), _crossing(f, force_dev)
+
+
+def neutral_modes_mask(loop, lam, P):
+    """Boolean (..., mode): which modes are neutral (module docstring): on the unit circle within NEUTRAL_TOL,
+    or led (largest participation P[..., state, mode]) by a state of loop.neutral while real and not outside
+    the circle (|z| <= 1 + NEUTRAL_TOL)."""
+    by_origin = np.zeros(len(loop.state_names), dtype=bool)
+    for n in loop.neutral or ():
+        by_origin[list(loop.state_names).index(n["state"])] = True
+    r = np.abs(lam)
+    led = by_origin[np.argmax(P, axis=-2)] & (np.abs(lam.imag) <= NEUTRAL_TOL) & (r <= 1.0 + NEUTRAL_TOL)
+    return (np.abs(r - 1.0) <= NEUTRAL_TOL) | led
+
+
+def _participation(A):
+    """(eigenvalues (..., mode), participation P[..., state, mode] = |v w|)."""
+    lam, V = np.linalg.eig(A)
+    W = np.linalg.inv(V)  # rows: left eigenvectors
+    return lam.astype(complex), np.abs(V * np.swapaxes(W, -1, -2))  # complex: ln of a negative real mode
 
 
 def mode_metrics(loop) -> dict:
-    """Vectorised over a batch: {stable, spectral_radius, min_damping_ratio, slowest_decay_rate_per_s,
-    n_neutral} as arrays of the batch shape (floats / bools), neutral modes excluded as in neutral_and_other
-    (on the unit circle within NEUTRAL_TOL, or led by a state of loop.neutral)."""
-    lam, V = np.linalg.eig(loop.A)
-    W = np.linalg.inv(V)
-    P = np.abs(V * np.swapaxes(W, -1, -2))  # [..., state, mode]
-    top = np.argmax(P, axis=-2)  # [..., mode]
-    by_origin = np.zeros(len(loop.state_names), dtype=bool)
-    for n in loop.neutral:
-        by_origin[loop.state_names.index(n["state"])] = True
-    neutral = (np.abs(np.abs(lam) - 1.0) <= NEUTRAL_TOL) | by_origin[top]
-    zeta = np.ones(lam.shape)
-    decay = np.full(lam.shape, np.inf)
+    """Vectorised over a batch (loop: A (..., n, n), dt, state_names, neutral): {stable, spectral_radius,
+    largest_other_modulus, min_damping_ratio, slowest_decay_rate_per_s, n_neutral} as arrays of the batch
+    shape (floats / bools), with the module docstring's definitions (the one rule for linear.json and maps)."""
+    lam, P = _participation(np.asarray(loop.A, float))
+    neutral = neutral_modes_mask(loop, lam, P)
     nz = np.abs(lam) > 0.0
     s = np.log(np.where(nz, lam, 1.0)) / loop.dt
     absS = np.abs(s)
@@ -154,6 +216,7 @@ def mode_metrics(loop) -> dict:
     return {
         "stable": np.all(np.where(other, np.abs(lam) < 1.0, True), axis=-1),
         "spectral_radius": np.max(np.abs(lam), axis=-1),
+        "largest_other_modulus": np.max(np.where(other, np.abs(lam), 0.0), axis=-1),
         "min_damping_ratio": np.min(np.where(other, zeta, np.inf), axis=-1),
         "slowest_decay_rate_per_s": np.min(np.where(other, decay, np.inf), axis=-1),
         "n_neutral": np.sum(neutral, axis=-1),
@@ -166,6 +229,7 @@ def _mode_numbers(loop) -> dict:
     return {
         "stable": bool(np.all(np.abs(other) < 1.0)),
         "spectral_radius": float(np.max(np.abs(np.linalg.eigvals(loop.A)))),
+        "largest_other_modulus": float(np.max(np.abs(other))) if other.size else 0.0,
         "neutral_modes": neutral,
         "min_damping_ratio": float(np.min(zeta)) if zeta.size else 1.0,
         "slowest_decay_rate_per_s": float(np.min(decay)) if decay.size else math.inf,

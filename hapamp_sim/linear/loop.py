@@ -177,6 +177,12 @@ def _structure(d, operating_point="contact"):
             "n_sub": int(round(d["control_period"] / d["timestep"]))}
 
 
+def structure_key(values, operating_point: str = "contact") -> tuple:
+    """A hashable key: points with equal keys build in one build_batch (its structure and control period)."""
+    d = _nested(values)
+    return tuple(sorted(_structure(d, operating_point).items())) + (("control_period", d["control_period"]),)
+
+
 def build(values, operating_point: str = "contact") -> LinearLoop:
     """The LinearLoop of one resolved scenario (a Scenario, its `flat` dict or its nested `data`).
 

@@ -10,11 +10,13 @@ resolve is recorded as invalid (its reason in stability.csv), the others go on. 
 in groups of one structure (hapamp_sim.linear.build_batch) and their modes computed at once
 (numpy.linalg.eigvals over the stack).
 
-The metrics of a discrete mode z (dt the control period, s): s = ln(z) / dt (1/s), damping ratio
-zeta = -Re(s) / |s|, decay rate -Re(s) (1/s); ``stable``: every mode except the neutral ones inside the unit
-circle; ``spectral_radius``: max |z| over all modes; ``min_damping_ratio`` and ``slowest_decay_rate_per_s``:
-min over the modes that are not neutral (neutral: within 1e-6 of the unit circle, or the mode of one of the
-loop's ``neutral`` states, the operator's slow mean, by its eigenvector's largest share).
+The metrics are hapamp_sim.linear.analysis.mode_metrics's (the one definition, also linear.json's), computed
+for two loops per point: the steady contact and the approach (the tip in the air, the loop the experiment runs
+first). ``stable`` is true when both loops are (docs/linear-model.md: an extension of spec 9); each metric has
+a ``_contact`` and an ``_approach`` column, and the plain column is the contact loop's (the map colours the
+contact loop's metric unless ``loop="approach"``, and draws the ``stable`` boundary of both loops).
+``spectral_radius`` is over all modes (spec 9), so a neutral integrator shows as 1 (or round-off above it);
+``largest_other_modulus`` leaves the neutral modes out, and the map of ``spectral_radius`` shows it.
 
 Outputs (DIR, written whole or not at all; only a complete folder of this kind is ever replaced):
 ``stability.csv`` (one row per point: both axes' keys, valid, stable, the three metrics, why invalid),
@@ -37,13 +39,18 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 from ..errors import HapampError
 from ..results.runfolder import FIGURES, MARKER, Layout
 
-METRICS = ("min_damping_ratio", "spectral_radius", "slowest_decay_rate_per_s")
+METRICS = ("min_damping_ratio", "spectral_radius", "slowest_decay_rate_per_s", "largest_other_modulus")
+#: The two loops of every point (hapamp_sim.linear.build's operating points).
+LOOPS = ("contact", "approach")
 #: Most grid points one map may have (N1 * N2): 40,000 points take about 4 min on 2 cores.
 MAX_POINTS = 40_000
-#: A mode this close to the unit circle is neutral (spec 9).
-NEUTRAL_TOL = 1e-6
 #: A map point that counts as a simulated failure (`--check`): these outcomes mean "not held".
 NOT_HELD = ("diverged", "contact lost")
+#: `--check`: a run whose contact_lost_fraction is above this counts as "contact lost". The four paper runs
+#: hold contact throughout (0 exactly, tests/test_paper.py); an unstable loop chatters and loses it for a large
+#: share of the window (tens of percent); 1 % keeps a brief lift-off (one crest) from counting as a failure.
+#: stability.json reports the agreement under both this threshold and "any loss" (> 0).
+CONTACT_LOST_MAX = 0.01
 
 
 class GridError(HapampError):
@@ -162,58 +169,10 @@ def overrides_at(axes: Sequence[Axis], i: int, j: int) -> Dict[str, Any]:
 
 
 # --------------------------------------------------------------------------- modes and metrics
-def neutral_mask(loop) -> Optional[Any]:
-    """Boolean (n,) of the loop's neutral states (its ``neutral`` names), or None."""
-    import numpy as np
-    neutral = getattr(loop, "neutral", None) or ()
-    names = {n["state"] if isinstance(n, Mapping) else n for n in neutral}
-    if not names:
-        return None
-    return np.array([s in names for s in loop.state_names], bool)
-
-
-def eig_metrics(A, dt: float, neutral_states=None) -> Dict[str, Any]:
-    """Metrics of each system of a stack A (N, n, n) at period dt (s): stable, spectral_radius,
-    min_damping_ratio, slowest_decay_rate_per_s (arrays of N; module docstring's definitions)."""
-    import numpy as np
-
-    A = np.asarray(A, float)
-    if neutral_states is not None and np.any(neutral_states):
-        # hapamp_sim.linear.analysis's rule, over the stack: a mode whose largest participation factor
-        # |v_i w_i| (right times left eigenvector) is in a neutral state is that state's neutral mode
-        z, V = np.linalg.eig(A)
-        P = np.abs(V * np.swapaxes(np.linalg.inv(V), -1, -2))  # (N, state, mode)
-        owned = np.asarray(neutral_states, bool)[np.argmax(P, axis=1)]  # (N, mode)
-    else:
-        z = np.linalg.eigvals(A)
-        owned = np.zeros(z.shape, bool)
-    r = np.abs(z)
-    neutral = owned | (np.abs(r - 1.0) <= NEUTRAL_TOL)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        s = np.log(z.astype(complex)) / dt
-        zeta = np.where(r > 0, -s.real / np.abs(s), 1.0)
-        decay = np.where(r > 0, -s.real, np.inf)
-    rest = ~neutral
-    big = np.where(rest, r, 0.0)
-    return {
-        "stable": np.all(np.where(rest, r < 1.0, True), axis=1),
-        "spectral_radius": r.max(axis=1),
-        "min_damping_ratio": np.where(rest.any(axis=1), np.where(rest, zeta, np.inf).min(axis=1), np.nan),
-        "slowest_decay_rate_per_s": np.where(rest.any(axis=1), np.where(rest, decay, np.inf).min(axis=1), np.nan),
-        "largest_other_modulus": big.max(axis=1),
-    }
-
-
 def structure_key(values: Mapping[str, Any]) -> tuple:
-    """Points of one key build in one batch (same controller kind, inverse, delay, lag on/off, contact)."""
-    c = _core()
-    if hasattr(c, "structure_key"):
-        return c.structure_key(values)
-    return (values.get("control_period"), values.get("timestep"), values.get("controller.kind"), values.get("controller.sbc_inverse"),
-            values.get("controller.computation_delay"), values.get("contact.model"),
-            float(values.get("master.amplifier_time_constant") or 0) > 0,
-            float(values.get("replica.amplifier_time_constant") or 0) > 0,
-            values.get("operator.model"), values.get("physics.integrator"))
+    """Points of one key build in one batch (hapamp_sim.linear.loop.structure_key: one definition)."""
+    from .loop import structure_key as key
+    return key(values)
 
 
 def _core():
@@ -247,37 +206,26 @@ def compute_map(scenario, axes: Sequence[Axis]) -> List[Dict[str, Any]]:
     c = _core()
     for idx in groups.values():
         pts = [flats[k] for k in idx]
-        per_op = []  # the metrics of each operating point the model has (contact; approach: the tip in the air)
+        per_op = []  # the metrics of both loops (contact; approach: the tip in the air)
         ok = np.ones(len(idx), bool)
-        for op in _operating_points(c):
+        for op in LOOPS:
             m, good = _group_metrics(c, pts, op, rows, idx)
             ok &= good
-            per_op.append((op, m, good))
+            per_op.append((op, m))
         for n, k in enumerate(idx):
             if not ok[n]:
                 continue
             r = rows[k]
             r["valid"] = True
-            stables = {op: bool(m["stable"][n]) for op, m, _ in per_op}
-            r["stable"] = all(stables.values())  # the experiment must survive both (hapamp_sim.linear.analyse)
-            for op, v in stables.items():
-                r[f"stable_{op}"] = v
+            for op, m in per_op:
+                r[f"stable_{op}"] = bool(m["stable"][n])
+                for key in METRICS:
+                    v = float(m[key][n])
+                    r[f"{key}_{op}"] = v if math.isfinite(v) else None
+            r["stable"] = r["stable_contact"] and r["stable_approach"]  # the experiment must survive both
             for key in METRICS:
-                vals = [float(m[key][n]) for _, m, _ in per_op]
-                v = max(vals) if key == "spectral_radius" else min(vals)
-                r[key] = v if math.isfinite(v) else None
+                r[key] = r[f"{key}_contact"]
     return rows
-
-
-def _operating_points(c) -> Tuple[str, ...]:
-    """The operating points whose loops decide `stable`: the steady contact and, where the model has it, the
-    approach (hapamp_sim.linear.analyse: stable only when both are)."""
-    import inspect
-    try:
-        has = "operating_point" in inspect.signature(c.build_batch).parameters
-    except (TypeError, ValueError):
-        has = False
-    return ("contact", "approach") if has else ("contact",)
 
 
 def _group_metrics(c, pts, op: str, rows, idx):
@@ -285,7 +233,8 @@ def _group_metrics(c, pts, op: str, rows, idx):
     point when the batch is refused (the refusal recorded on the point's row)."""
     import numpy as np
 
-    kw = {} if op == "contact" and _operating_points(c) == ("contact",) else {"operating_point": op}
+    from .analysis import mode_metrics
+    kw = {"operating_point": op}
     good = np.ones(len(pts), bool)
     try:
         loop = c.build_batch(pts, **kw)
@@ -303,12 +252,8 @@ def _group_metrics(c, pts, op: str, rows, idx):
         if loop is None:
             return {k: np.full(len(pts), np.nan) for k in ("stable", *METRICS)}, good
         A = np.stack(mats)
-    mode_metrics = getattr(getattr(c, "analysis", None), "mode_metrics", None)
-    if mode_metrics is not None:  # the model's own definitions (hapamp_sim.linear.analysis), vectorised
-        m = mode_metrics(SimpleNamespace(A=A, dt=loop.dt, state_names=tuple(loop.state_names),
-                                         neutral=list(getattr(loop, "neutral", []) or [])))
-    else:
-        m = eig_metrics(A, float(loop.dt), neutral_mask(loop))
+    m = mode_metrics(SimpleNamespace(A=A, dt=loop.dt, state_names=tuple(loop.state_names),
+                                     neutral=list(loop.neutral or [])))
     if not good.all():  # re-spread over the group's points, NaN where a point did not build
         full = {k: np.full(len(pts), np.nan) for k in ("stable", *METRICS)}
         for k in full:
@@ -373,12 +318,13 @@ def pick_checks(rows, n1: int, n2: int, n: int, steps: int = 1) -> List[Dict[str
     return out
 
 
-def outcome(rec: Mapping[str, Any]) -> str:
-    """A batch row's simulated outcome: held, diverged, contact lost, invalid, or failed (another error)."""
+def outcome(rec: Mapping[str, Any], lost_max: float = CONTACT_LOST_MAX) -> str:
+    """A batch row's simulated outcome: held, diverged, contact lost (contact_lost_fraction above lost_max, or
+    the platform never started), invalid, or failed (another error)."""
     status = rec.get("status")
     if status == "ok":
         lost = rec.get("contact_lost_fraction")
-        return "contact lost" if isinstance(lost, (int, float)) and lost > 0 else "held"
+        return "contact lost" if isinstance(lost, (int, float)) and lost > lost_max else "held"
     kind = rec.get("error_kind")
     if kind == "diverged":
         return "diverged"
@@ -391,8 +337,11 @@ def outcome(rec: Mapping[str, Any]) -> str:
 
 
 def run_checks(scenario_path: str, overrides: Sequence[str], overlays: Sequence[str], axes: Sequence[Axis],
-               picks: Sequence[Mapping[str, Any]], out: Path, workers: Optional[int], engine: str = "auto"):
-    """Simulate the picked points through the batch runner into out (a batch folder); one checks.csv row each."""
+               picks: Sequence[Mapping[str, Any]], out: Path, workers: Optional[int], engine: str = "auto",
+               staging: Optional[Path] = None):
+    """Simulate the picked points through the batch runner into out (a batch folder); one checks.csv row each.
+    The batch's sweep file is written to `staging` (write_stability: its own staging folder, removed whole on
+    failure) and deleted after the batch; never beside a folder we did not create."""
     from ..batch import run_batch
     from ..config.yamlio import parse_overrides
 
@@ -403,7 +352,9 @@ def run_checks(scenario_path: str, overrides: Sequence[str], overlays: Sequence[
              "predicted boundary", "base": str(Path(scenario_path).absolute()), "cases": cases}
     if base_set:
         sweep["set"] = base_set
-    sweep_path = out.parent / f".{out.name}.sweep.yaml"
+    if staging is None:
+        raise ValueError("run_checks: staging (the folder being written) is required")
+    sweep_path = Path(staging) / "checks.sweep.yaml"
     sweep_path.write_text(json.dumps(sweep, indent=1) + "\n")
     try:
         res = run_batch(str(sweep_path), out, workers=workers, engine=engine, progress="lines",
@@ -419,8 +370,11 @@ def run_checks(scenario_path: str, overrides: Sequence[str], overlays: Sequence[
         sim = outcome(rec)
         pred = bool(p["stable"])
         agree = None if sim in ("invalid", "failed") else (pred == (sim == "held"))
+        strict = outcome(rec, 0.0)
+        agree_any = None if strict in ("invalid", "failed") else (pred == (strict == "held"))
         checks.append({**{k: p[k] for k in keys}, "predicted_stable": pred,
                        **{m: p.get(m) for m in METRICS}, "simulated": sim, "agree": agree,
+                       "simulated_any_loss": strict, "agree_any_loss": agree_any,
                        "contact_lost_fraction": get(rec, "contact_lost_fraction"),
                        "case": rec.get("case"), "error": rec.get("error")})
     return checks
@@ -454,23 +408,28 @@ def _cell(v):
 
 
 def map_columns(axes: Sequence[Axis]) -> List[str]:
+    per_loop = [f"{m}_{op}" for op in LOOPS for m in METRICS]
     return [k for ax in axes for k in ax.keys] + ["valid", "stable", "stable_contact", "stable_approach", *METRICS,
-                                                  "error"]
+                                                  *per_loop, "error"]
 
 
-def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks=()) -> None:
-    """figures/map.png: the metric over the grid, the stable/unstable boundary (black), invalid points grey,
-    the checks marked (circle held, x diverged, triangle contact lost; green agrees, red does not)."""
+def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks=(), loop: str = "contact") -> None:
+    """figures/map.png: one loop's metric over the grid (the contact loop's by default; spectral_radius drawn
+    as largest_other_modulus, the neutral modes left out), the `stable` boundary of both loops (black),
+    invalid points grey, the checks marked (circle held, x diverged, triangle contact lost; green agrees, red
+    does not)."""
     import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
     n1, n2 = len(axes[0].values), len(axes[1].values)
     x, y = np.array(axes[0].values), np.array(axes[1].values)
+    shown_key = "largest_other_modulus" if metric == "spectral_radius" else metric
+    col = f"{shown_key}_{loop}"
     val = np.full((n1, n2), np.nan)
     for r in rows:
-        if r["valid"] and r.get(metric) is not None:
-            val[r["i"], r["j"]] = r[metric]
+        if r["valid"] and r.get(col) is not None:
+            val[r["i"], r["j"]] = r[col]
     g = stable_grid(rows, n1, n2)
     fig = Figure(figsize=(7.5, 5.8))
     FigureCanvasAgg(fig)
@@ -492,7 +451,9 @@ def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks
         from matplotlib.colors import TwoSlopeNorm
         norm = TwoSlopeNorm(vcenter=1.0, vmin=float(np.nanmin(shown)), vmax=float(np.nanmax(shown)))
     mesh = ax.pcolormesh(x, y, shown.T, shading="nearest", cmap=cmap, norm=norm)
-    fig.colorbar(mesh, ax=ax, label=metric + (" (clipped to [-0.2, 0.5])" if metric == "min_damping_ratio" else ""))
+    label = (f"{shown_key} ({loop} loop; spectral radius without the neutral modes)" if shown_key != metric
+             else f"{metric} ({loop} loop)")
+    fig.colorbar(mesh, ax=ax, label=label + (" (clipped to [-0.2, 0.5])" if metric == "min_damping_ratio" else ""))
     if (g == -1).any():
         inv = np.where(g == -1, 1.0, np.nan)
         ax.pcolormesh(x, y, inv.T, shading="nearest", cmap="Greys", vmin=0, vmax=2)
@@ -516,7 +477,7 @@ def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks
         ax.set_yscale("log")
     ax.set_xlabel(axes[0].label)
     ax.set_ylabel(axes[1].label)
-    ax.set_title(title + "\nblack: predicted stability boundary" + (
+    ax.set_title(title + f" ({loop} loop)\nblack: predicted stability boundary (both loops stable)" + (
         " (dashed: the contact loop alone)" if contact_line else "") + (
         "; checks: o held, x diverged, ^ contact lost (green agrees)" if checks else ""), fontsize=9)
     fig.subplots_adjust(left=0.12, right=0.98, bottom=0.1, top=0.88)
@@ -526,8 +487,9 @@ def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks
 def write_stability(out: Path, scenario, scenario_path: str, axes: Sequence[Axis], metric: str = METRICS[0],
                     check: int = 0, check_steps: int = 1, overrides: Sequence[str] = (),
                     overlays: Sequence[str] = (), workers: Optional[int] = None, engine: str = "auto",
-                    overwrite: bool = False, stream=None) -> Tuple[Path, Dict[str, Any]]:
-    """Compute the map (and the checks) and publish DIR; return (its path, stability.json's content)."""
+                    overwrite: bool = False, stream=None, loop: str = "contact") -> Tuple[Path, Dict[str, Any]]:
+    """Compute the map (and the checks) and publish DIR; return (its path, stability.json's content).
+    loop: whose metric the map colours ("contact" or "approach"). GridError (exit 2) when no point is valid."""
     import sys
     import time
     from ..results import runfolder
@@ -542,8 +504,12 @@ def write_stability(out: Path, scenario, scenario_path: str, axes: Sequence[Axis
     t_map = time.perf_counter() - t0
     n1, n2 = len(axes[0].values), len(axes[1].values)
     valid = [r for r in rows if r["valid"]]
+    if not valid:
+        first = rows[0]
+        at = ", ".join(f"{k}={first[k]!r}" for ax in axes for k in ax.keys)
+        raise GridError(f"--grid: no valid point in the map; the first ({at}): {first['error']}")
     doc: Dict[str, Any] = {
-        "scenario": scenario.name, "metric": metric,
+        "scenario": scenario.name, "metric": metric, "loop": loop,
         "grid": [{"keys": list(ax.keys), "start": ax.values[0], "stop": ax.values[-1], "n": len(ax.values),
                   "log": ax.log, "given": ax.text} for ax in axes],
         "points": len(rows), "valid": len(valid), "stable": sum(bool(r["stable"]) for r in valid),
@@ -564,18 +530,22 @@ def write_stability(out: Path, scenario, scenario_path: str, axes: Sequence[Axis
                       f"({sum(bool(p['stable']) for p in picks)} stable)", file=stream, flush=True)
             if picks:
                 checks = run_checks(scenario_path, overrides, overlays, axes, picks, tmp / "checks", workers,
-                                    engine)
+                                    engine, staging=tmp)
                 cols = [k for ax in axes for k in ax.keys] + ["predicted_stable", *METRICS, "simulated", "agree",
-                                                              "contact_lost_fraction", "case", "error"]
+                                                              "contact_lost_fraction", "simulated_any_loss",
+                                                              "agree_any_loss", "case", "error"]
                 (tmp / "checks.csv").write_text(csv_text(checks, cols))
             doc["checks"] = {"requested": check, "run": len(checks), "steps_from_boundary": check_steps,
                              "agree": sum(c["agree"] is True for c in checks),
                              "disagree": sum(c["agree"] is False for c in checks),
                              "undecided": sum(c["agree"] is None for c in checks),
+                             "contact_lost_threshold": CONTACT_LOST_MAX,
+                             "agree_any_loss": sum(c["agree_any_loss"] is True for c in checks),
+                             "disagree_any_loss": sum(c["agree_any_loss"] is False for c in checks),
                              "stable_side": sum(c["predicted_stable"] for c in checks),
                              "unstable_side": sum(not c["predicted_stable"] for c in checks)}
         (tmp / FIGURES).mkdir()
-        map_figure(rows, axes, metric, f"{scenario.name}: {metric}", tmp / FIGURES / "map.png", checks)
+        map_figure(rows, axes, metric, f"{scenario.name}: {metric}", tmp / FIGURES / "map.png", checks, loop)
         (tmp / "stability.json").write_text(json.dumps(to_jsonable(doc), indent=2, allow_nan=False) + "\n")
 
     return runfolder.publish(out, fill, overwrite, STABILITY), doc
