@@ -373,6 +373,10 @@ metric("amplification.force_bandwidth_hz", label="force amplification bandwidth 
        doc="lowest frequency above 0.1 Hz where the linear loop's abs(F_m/F_r) (RFOB estimates) leaves beta by "
            "3 dB or its phase leaves 180 +- 20 deg (0: already at 0.1 Hz; null where the model cannot be built)",
        report=_BW_ROW)(lambda run: _linear_bandwidths(run)[1])
+metric("amplification.reason", label="why the linear model's bandwidths are null", unit="",
+       doc="null when the two bandwidth keys are computed; else why the linear model could not be built for "
+           "this scenario (the model's own error, one line; report.md says it too)",
+       )(lambda run: _linear_bandwidths(run)[2])
 
 
 @metric("versions", label="versions", unit="", doc="`package`, `mujoco`, `numpy`, `scipy`, `matplotlib`, "
