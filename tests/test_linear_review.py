@@ -200,3 +200,41 @@ def test_check_outcome_threshold():
     assert stability.outcome({"status": "ok", "contact_lost_fraction": lim}) == "held"
     assert stability.outcome({"status": "ok", "contact_lost_fraction": 2 * lim}) == "contact lost"
     assert stability.outcome({"status": "ok", "contact_lost_fraction": lim / 2}, 0.0) == "contact lost"
+
+
+def test_a_map_with_no_valid_point_exits_2(capsys, tmp_path):
+    """Every DOB cutoff above its Nyquist rate pi / dt (9e4 rad/s at 35 us): exit 2, one line naming the key
+    and the first point's error; nothing written."""
+    from hapamp_sim import cli
+    out = tmp_path / "m"
+    argv = ["stability", str(SBC1), "--grid", "observer.dob_cutoff=2e5:3e5:2", "--grid",
+            "contact.stiffness=1e6:3e6:2", "--out", str(out)]
+    assert cli.main(argv) == 2
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and len(err.strip().splitlines()) == 1, err
+    assert "no valid point" in err and "observer.dob_cutoff" in err and "Nyquist" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_check_sweep_file_is_written_in_the_staging_folder(monkeypatch, tmp_path):
+    """run_checks writes its sweep file in the folder being written (staging), never beside `out`, and removes
+    it; the checks rows carry both the thresholded outcome and the any-loss one."""
+    import hapamp_sim.batch as batch
+    seen = {}
+
+    def fake_run_batch(sweep, out, **kw):
+        seen["sweep"] = Path(sweep)
+        seen["existed"] = Path(sweep).is_file()
+        return type("R", (), {"rows": [{"observer.dob_cutoff": 300.0, "contact.stiffness": 1e6, "status": "ok",
+                                        "contact_lost_fraction": 0.005, "case": "c0"}]})()
+
+    monkeypatch.setattr(batch, "run_batch", fake_run_batch)
+    axes = [stability.parse_grid("observer.dob_cutoff=300:400:2"), stability.parse_grid("contact.stiffness=1e6:2e6:2")]
+    staging = tmp_path / ".stage"
+    staging.mkdir()
+    picks = [{"observer.dob_cutoff": 300.0, "contact.stiffness": 1e6, "stable": True}]
+    rows = stability.run_checks(str(SBC1), (), (), axes, picks, staging / "checks", 1, staging=staging)
+    assert seen["existed"] and seen["sweep"].parent == staging
+    assert list(staging.iterdir()) == [] and sorted(p.name for p in tmp_path.iterdir()) == [".stage"]
+    assert rows[0]["simulated"] == "held" and rows[0]["agree"] is True
+    assert rows[0]["simulated_any_loss"] == "contact lost" and rows[0]["agree_any_loss"] is False
