@@ -164,9 +164,10 @@ def linear_form(stiffness, damping, radius, cos0, sin0, f0):
       pen = s + r cos0 theta (+ const),  pen_rate = s_dot + r cos0 theta_dot   (tip height r sin theta down),
       fn = k pen + c pen_rate,  tau = -r cos(theta) fn ~ -r cos0 fn + r sin0 f0 theta,
       f_r_true = cos(theta) fn ~ cos0 fn - sin0 f0 theta.
-    Left out: the slope's tilt of the normal (nz^2 = 1 / (1 + h'^2): up to (A k)^2 = 3.5 % of k at the
-    steepest point of the paper's surfaces, 1.8 % on average, varying at twice the surface frequency) and the
-    loss of contact (fn >= 0).
+    Left out: the slope's tilt of the normal (nz^2 = 1 / (1 + h'^2): up to (A k)^2 of k at the steepest point,
+    (A k)^2 / 2 on average, varying at twice the surface frequency; the paper's surface 1 (A = 0.3 mm,
+    lambda = 10 mm): 3.5 % and 1.8 %, surface 2 (lambda = 5 mm): 14 % and 7.1 %) and the loss of contact
+    (fn >= 0).
     """
     from .linear_form import static
     k, c, r = stiffness, damping, radius
