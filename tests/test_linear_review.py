@@ -238,3 +238,19 @@ def test_check_sweep_file_is_written_in_the_staging_folder(monkeypatch, tmp_path
     assert list(staging.iterdir()) == [] and sorted(p.name for p in tmp_path.iterdir()) == [".stage"]
     assert rows[0]["simulated"] == "held" and rows[0]["agree"] is True
     assert rows[0]["simulated_any_loss"] == "contact lost" and rows[0]["agree_any_loss"] is False
+
+
+def test_linear_json_has_both_moduli_per_loop():
+    """analyse (linear.json): spectral_radius over all modes, largest_other_modulus over the non-neutral ones
+    (<= it; < 1 on the stable paper SBC loop), for the contact loop and under `approach`; the mode numbers
+    are mode_metrics's (one definition, two routes: one point's eig against the batch's)."""
+    import hapamp_sim.linear as lin
+    sc = load_scenario(SBC1)
+    loop = lin.build(sc)
+    a = lin.analyse(loop, sc)
+    for d in (a, a["approach"]):
+        assert d["largest_other_modulus"] <= d["spectral_radius"]
+    assert a["stable"] and a["largest_other_modulus"] < 1.0
+    m = an.mode_metrics(loop)
+    for k in ("spectral_radius", "largest_other_modulus", "min_damping_ratio", "slowest_decay_rate_per_s"):
+        assert float(m[k]) == pytest.approx(a[k], rel=1e-7), k

@@ -278,7 +278,8 @@ def summary_lines(doc: Mapping[str, Any]) -> Sequence[str]:
     """The short summary `hapamp linear` prints."""
     from ..results.metrics import fmt, get
 
-    keys = (("stable", ""), ("stable_in_contact", ""), ("approach.stable", ""), ("spectral_radius", ""), ("min_damping_ratio", ""), ("slowest_decay_rate_per_s", "1/s"),
+    keys = (("stable", ""), ("stable_in_contact", ""), ("approach.stable", ""), ("spectral_radius", ""),
+            ("largest_other_modulus", ""), ("min_damping_ratio", ""), ("slowest_decay_rate_per_s", "1/s"),
             ("at_surface_frequency.position_scale", ""), ("at_surface_frequency.force_scale", ""),
             ("at_surface_frequency.force_phase_deg", "deg"), ("amplification.bandwidth_hz", "Hz"),
             ("amplification.force_bandwidth_hz", "Hz"))
