@@ -166,8 +166,8 @@ def test_map_over_contact_stiffness_is_per_loop():
 
 
 def test_summary_says_why_the_bandwidths_are_null(monkeypatch, tmp_path):
-    """A model that refuses the scenario: both bandwidth keys null, amplification.reason its error, and
-    report.md's note says it."""
+    """A model that refuses the scenario: both bandwidth keys null and amplification.reason its error (the
+    summary says why; report.md stays as it was, tests/test_metrics_outputs.py)."""
     from hapamp_sim.results import metrics, report
 
     class Refuses:
@@ -187,9 +187,7 @@ def test_summary_says_why_the_bandwidths_are_null(monkeypatch, tmp_path):
         metrics.put(summary, k, m[k].compute(run))
     assert summary["amplification"]["bandwidth_hz"] is None
     assert "not in contact" in summary["amplification"]["reason"]
-    assert any("not in contact" in w for w in report.bandwidth_warnings(summary))
-    ok = {"amplification": {"bandwidth_hz": 41.0, "force_bandwidth_hz": 1.0, "reason": None}}
-    assert report.bandwidth_warnings(ok) == []
+    assert report.bandwidth_warnings(summary) == []  # report.md as before (no bandwidth, no warning)
 
 
 def test_check_outcome_threshold():
@@ -254,3 +252,21 @@ def test_linear_json_has_both_moduli_per_loop():
     m = an.mode_metrics(loop)
     for k in ("spectral_radius", "largest_other_modulus", "min_damping_ratio", "slowest_decay_rate_per_s"):
         assert float(m[k]) == pytest.approx(a[k], rel=1e-7), k
+
+
+@pytest.mark.parametrize("metric, loop", [("spectral_radius", "contact"), ("min_damping_ratio", "approach")])
+def test_map_cli_loop_and_metric(tmp_path, metric, loop):
+    """`hapamp stability --metric M --loop L`: the folder written, stability.json records the loop, the csv
+    has every metric per loop."""
+    import csv
+    import json
+    from hapamp_sim import cli
+    out = tmp_path / "m"
+    argv = ["stability", str(SBC1), "--grid", "contact.stiffness=log:1e6:1e7:3", "--grid",
+            "observer.dob_cutoff=200:400:3", "--metric", metric, "--loop", loop, "--out", str(out)]
+    assert cli.main(argv) == 0
+    doc = json.loads((out / "stability.json").read_text())
+    assert doc["loop"] == loop and doc["metric"] == metric and (out / "figures" / "map.png").is_file()
+    with open(out / "stability.csv", newline="") as f:
+        head = next(csv.reader(f))
+    assert all(f"{m}_{op}" in head for m in stability.METRICS for op in stability.LOOPS)

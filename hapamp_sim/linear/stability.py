@@ -438,16 +438,16 @@ def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks
     if metric == "min_damping_ratio":
         shown = np.clip(shown, -0.2, 0.5)
         cmap = "RdYlGn"
-    elif metric == "spectral_radius":
+    elif shown_key == "largest_other_modulus":
         cmap = "RdYlGn_r"
     else:
         shown = np.clip(shown, None, np.nanpercentile(shown, 95) if np.isfinite(shown).any() else None)
         cmap = "RdYlGn"
     norm = None
-    if metric != "spectral_radius" and np.isfinite(shown).any() and np.nanmin(shown) < 0 < np.nanmax(shown):
+    if shown_key != "largest_other_modulus" and np.isfinite(shown).any() and np.nanmin(shown) < 0 < np.nanmax(shown):
         from matplotlib.colors import TwoSlopeNorm
         norm = TwoSlopeNorm(vcenter=0.0, vmin=float(np.nanmin(shown)), vmax=float(np.nanmax(shown)))  # 0: white
-    elif metric == "spectral_radius" and np.isfinite(shown).any() and np.nanmin(shown) < 1 < np.nanmax(shown):
+    elif shown_key == "largest_other_modulus" and np.isfinite(shown).any() and np.nanmin(shown) < 1 < np.nanmax(shown):
         from matplotlib.colors import TwoSlopeNorm
         norm = TwoSlopeNorm(vcenter=1.0, vmin=float(np.nanmin(shown)), vmax=float(np.nanmax(shown)))
     mesh = ax.pcolormesh(x, y, shown.T, shading="nearest", cmap=cmap, norm=norm)

@@ -375,7 +375,7 @@ metric("amplification.force_bandwidth_hz", label="force amplification bandwidth 
        report=_BW_ROW)(lambda run: _linear_bandwidths(run)[1])
 metric("amplification.reason", label="why the linear model's bandwidths are null", unit="",
        doc="null when the two bandwidth keys are computed; else why the linear model could not be built for "
-           "this scenario (the model's own error, one line; report.md says it too)",
+           "this scenario (the model's own error, one line)",
        )(lambda run: _linear_bandwidths(run)[2])
 
 

@@ -359,9 +359,6 @@ def bandwidth_warnings(summary: Mapping) -> list:
     amplification.*): there the realised scales are the loop's, not the targets."""
     g = lambda k: metrics.get(summary, k)  # noqa: E731
     f_s, out = g("surface_frequency_hz"), []
-    why = g("amplification.reason")
-    if why:  # the bandwidth keys are null: say why, once
-        out.append(f"**Note**: no linear-model bandwidths for this run (`amplification.*` null): {why}")
     if not _finite(f_s):
         return out
     for key, what, target in (("amplification.force_bandwidth_hz", "force scale is not beta", "force_scale_target"),
