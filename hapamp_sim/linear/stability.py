@@ -19,7 +19,7 @@ contact loop's metric unless ``loop="approach"``, and draws the ``stable`` bound
 ``largest_other_modulus`` leaves the neutral modes out, and the map of ``spectral_radius`` shows it.
 
 Outputs (DIR, written whole or not at all; only a complete folder of this kind is ever replaced):
-``stability.csv`` (one row per point: both axes' keys, valid, stable, the three metrics, why invalid),
+``stability.csv`` (one row per point: both axes' keys, valid, stable, the metrics, each per loop, why invalid),
 ``stability.json`` (the grid, counts, check agreement), ``figures/map.png`` (the metric, the boundary
 stable/unstable drawn, invalid points grey, the checks marked), with ``--check N``: ``checks/`` (a batch
 folder: the N simulations, hapamp_sim.batch) and ``checks.csv`` (keys, predicted stable, simulated outcome:
