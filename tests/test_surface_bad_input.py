@@ -88,11 +88,16 @@ def test_profile_shorter_than_the_run(tmp_path):
 
 
 def test_square_edge_the_tip_cannot_ride():
-    """2A - r_e >= R jams (R = 0.5 mm): 2A = 0.6 mm with r_e = 0.05 mm jams, with r_e = 0.15 mm rides."""
+    """2A - r_e >= R jams (R = 0.5 mm): 2A = 0.6 mm with r_e = 0.05 mm jams. Below that the tip meets the top
+    arc first, at a normal of upward component c = (R - (2A - r_e)) / (R + r_e), where its centre climbs
+    sqrt(1 - c^2) / c per m travelled: 2A = 0.2 mm gives c = 0.636, a rise of 1.21 > 1 (refused, though
+    2A - r_e < R); 2A = 0.14 mm gives c = 0.745, 0.894 (rides)."""
     g = {"kind": "grating", "shape": "square", "amplitude": 3e-4, "wavelength": 1e-2, "edge_radius": 5e-5}
     key, msg = refused(scen(g))
     assert key == "surface.amplitude" and "jams" in msg
-    sk.check_surface(scen(dict(g, edge_radius=1.5e-4)))
+    key, msg = refused(scen(dict(g, amplitude=1e-4)))
+    assert key == "surface.amplitude" and "jams" in msg
+    sk.check_surface(scen(dict(g, amplitude=7e-5)))
     # triangle and sawtooth have no wall facing the tip
     sk.check_surface(scen(dict(g, shape="triangle", edge_radius=0.0)))
     sk.check_surface(scen(dict(g, shape="sawtooth", edge_radius=0.0)))
@@ -102,8 +107,12 @@ def test_step_higher_than_the_tip_can_ride():
     base = {"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2}
     step = {"kind": "step", "position": 5e-3, "width": 1e-4, "height": 6e-4}
     key, msg = refused(scen(dict(base, defects=[step])))
-    assert key == "surface.defects[0].height" and "ride" in msg
-    sk.check_surface(scen(dict(base, defects=[dict(step, height=4e-4)])))  # below the tip radius
+    assert key == "surface.defects[0].height" and "jams" in msg
+    # a near-vertical step (w = 10 um) of H: the sphere meets its top at c = (R - H) / R, its centre climbs
+    # sqrt(1 - c^2) / c: H = 0.2 R gives 0.75 (rides), H = 0.4 R 1.33 (refused, though below the tip radius)
+    sk.check_surface(scen(dict(base, defects=[dict(step, width=1e-5, height=1e-4)])))
+    key, msg = refused(scen(dict(base, defects=[dict(step, width=1e-5, height=2e-4)])))
+    assert key == "surface.defects[0].height" and "jams" in msg
     sk.check_surface(scen(dict(base, defects=[dict(step, width=1e-3)])))  # pi H / (2 w) = 0.94 <= 1
 
 
@@ -135,7 +144,10 @@ def test_roughness_on_the_mujoco_route():
     s = {"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2, "roughness": {"rms_height": 1e-6}}
     key, msg = refused(scen(s, model="mujoco", resolution=2e-4))  # default short cutoff 0.1 mm
     assert key == "surface.roughness.short_cutoff" and "hfield" in msg
-    sk.check_surface(scen(s, model="mujoco", resolution=1e-4))
+    # lambda / 8, as the harmonic kinds: 0.1 mm / 8 = 12.5 um
+    key, msg = refused(scen(s, model="mujoco", resolution=1e-4))
+    assert key == "surface.roughness.short_cutoff" and "1.25e-05" in msg
+    sk.check_surface(scen(s, model="mujoco", resolution=1.25e-5))
 
 
 def test_grating_arcs_that_do_not_fit():

@@ -322,7 +322,6 @@ def test_rounded_corners_have_curvature_one_over_r(shape, r):
     assert np.max(np.abs(np.diff(zp[1:-1][gentle]))) < 1e-2  # no kink: the slope is continuous
 
 
-@pytest.mark.skipif("multisine" not in surface.KINDS, reason="the multisine kind (branch i11-schema)")
 def test_multisine_with_roughness_keeps_its_dominant_period():
     """A multisine with an overlay lowers to TABULATED at the dominant component's period; its table's
     heights are the sum of sines A_i sin(k_i u + phi_i) plus the roughness (to rounding)."""

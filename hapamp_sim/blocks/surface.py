@@ -518,6 +518,12 @@ def _lowered(f: Mapping) -> Surface:
     return params(_nested(f))
 
 
+def _base(f: Mapping) -> Surface:
+    """The kind's own lowering before any roughness or defects overlay (flat values f): a sinusoid or
+    multisine stays HARMONICS here, so its lambda / 8 and trough checks hold under an overlay too."""
+    return KINDS[f["surface.kind"]].lower(_nested(f))
+
+
 def _term_key(f: Mapping, leaf: str, i: Optional[int] = None) -> str:
     """The dotted key of term i's `leaf` (amplitude, wavelength, phase) for an error message: surface.<leaf>,
     or for a multisine surface.components[i].<leaf> (surface.components when no one term is to blame)."""
@@ -528,7 +534,6 @@ def _term_key(f: Mapping, leaf: str, i: Optional[int] = None) -> str:
 
 def check_extent(f: Mapping, err: Callable[[str, str], Exception], max_columns: float) -> None:
     """The mujoco route's hfield sample count over the travel plus the margins (flat values f)."""
-    surface_kinds.check(f, err)  # the new kinds' and overlays' input, before anything below lowers them
     if f["contact.model"] != "mujoco":
         return
     sp = _lowered(f)
@@ -563,7 +568,9 @@ def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     sp = _lowered(f)
     radius = f["replica.tip_radius"]
     textured = is_textured(sp)
-    if textured and sp.kind == HARMONICS:  # a tabulated profile's locus bridges what the tip cannot enter
+    base = _base(f) if sp.kind == TABULATED else sp
+    if is_textured(base) and base.kind == HARMONICS:  # a tabulated profile's locus bridges what the tip cannot enter
+        sp_own, sp = sp, base  # the harmonic base, under any overlay
         # The sphere stays in the troughs only if its radius is below the trough
         # radius of curvature 1/(A k^2); otherwise it bridges them and the profile is lost.
         if len(sp.amplitudes) == 1:
@@ -580,6 +587,7 @@ def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
                 raise err(_term_key(f, "wavelength"),
                           f"the tip (radius {radius:g} m) may not follow the troughs: tip_radius * sum of "
                           f"amplitude * wavenumber^2 over the components = {radius * curv:.4g} >= 1")
+        sp = sp_own
     start = f["platform.start_time"]
     settle = f["analysis.settle_time"]
     v = f["platform.velocity"]
@@ -601,8 +609,9 @@ def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     sine arguments stay finite."""
     sp = _lowered(f)
     textured = is_textured(sp)
-    if f["contact.model"] == "mujoco" and textured and sp.kind == HARMONICS:
-        lam = min(sp.wavelengths)
+    base = _base(f) if sp.kind == TABULATED else sp  # the harmonic base, under any overlay
+    if f["contact.model"] == "mujoco" and is_textured(base) and base.kind == HARMONICS:
+        lam = min(base.wavelengths)
         if f["contact.hfield_resolution"] > lam / 8.0:
             raise err("contact.hfield_resolution",
                       f"{f['contact.hfield_resolution']!r} m is too coarse for the profile: it must be "
@@ -643,11 +652,21 @@ def check_lookup(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     pen = lookup_penetration(f)
     allowed = LOOKUP_FRACTION * pen if pen > 0.0 else LOOKUP_TARGET
     if not sp.lookup_error <= allowed:
-        raise err("surface.kind",
-                  f"{f['surface.kind']!r}: the tip-centre locus table's lookup error bound "
-                  f"{sp.lookup_error:.3g} m exceeds {LOOKUP_FRACTION:g} of the contact's penetration F / k = "
-                  f"{pen:.3g} m (sharp creases where the tip bridges troughs, "
-                  f"too many to refine the table; a rounder profile or a larger contact force fixes it)")
+        import numpy as np
+        from . import envelope as env
+        periodic = sp.tab_period > 0.0
+        lo, lp = np.asarray(sp.table[2::4]), np.asarray(sp.table[3::4])
+        cells = env.lookup_bound(lo, lp, sp.tab_du, periodic, sp.tab_radius)
+        i = int(np.argmax(cells))
+        p = -(sp.tab_u0 + (i + 0.5) * sp.tab_du)  # the worst cell's middle, along the travel
+        if periodic:
+            p %= sp.tab_period
+        raise err(surface_kinds._feature_at(_nested(f), p),
+                  f"the tip-centre locus table's lookup error bound {sp.lookup_error:.3g} m, worst at "
+                  f"{p:.6g} m along the travel, exceeds {LOOKUP_FRACTION:g} of the contact's penetration "
+                  f"F / k = {pen:.3g} m: the locus has too sharp a crease there (where the tip leaves one "
+                  f"feature for the next) for the table to refine; a rounder or wider feature there, or a "
+                  f"larger contact force, fixes it")
 
 
 # --------------------------------------------------------------------------- built-in kinds

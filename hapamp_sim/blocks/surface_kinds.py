@@ -93,8 +93,9 @@ SAMPLES_PER_FEATURE = 64
 EDGE_SPACING = 1e-6
 #: samples of one table at most (4 float64 each in the lowered table: 64 MB).
 MAX_TABLE_SAMPLES = 2_000_000
-#: a profile file larger than this is refused (bytes).
-MAX_FILE_BYTES = 256 * 2**20
+#: a profile file larger than this is refused (bytes): a profilometer trace of 10^6 points is ~40 MB of
+#: CSV. The one owner of the limit: config/scenario.py's SHA-256 read uses it too.
+MAX_FILE_BYTES = 64 * 2**20
 #: m: a profile height above this is taken for a unit mistake.
 MAX_PROFILE_HEIGHT = 1e-2
 #: m: a profile's peak-to-valley below this is taken for a unit mistake.
@@ -218,7 +219,7 @@ def _fillets(vertices, radius: float, key: str = "surface.edge_radius"):
     for i in range(n - 1):
         seg = math.hypot(pts[i + 1][0] - pts[i][0], pts[i + 1][1] - pts[i][1])
         if cut[i] + cut[i + 1] > seg * (1.0 + 1e-12):
-            raise SurfaceInputError(key, f"{radius!r} m is too large for the shape: the arcs of two corners "
+            raise SurfaceInputError(key, f"{radius:.6g} m is too large for the shape: the arcs of two corners "
                                          f"would overlap (they need {cut[i] + cut[i + 1]:.6g} m of a side "
                                          f"{seg:.6g} m long)")
     pieces = []
@@ -392,12 +393,12 @@ def read_profile(path: str, key: str = "surface.file"):
     bad = ~np.isfinite(a).all(axis=1)
     if bad.any():
         i = int(np.argmax(bad))
-        raise SurfaceInputError(key, f"{p}: point {i} ({a[i, 0]!r}, {a[i, 1]!r}) is not finite (NaN or inf)")
+        raise SurfaceInputError(key, f"{p}: point {i} ({a[i, 0]:.6g}, {a[i, 1]:.6g}) is not finite (NaN or inf)")
     dx = np.diff(x)
     if not (dx > 0.0).all():
         i = int(np.argmax(~(dx > 0.0)))
         raise SurfaceInputError(key, f"{p}: x_m is not strictly increasing at point {i + 1} "
-                                     f"({x[i]!r} then {x[i + 1]!r})")
+                                     f"({x[i]:.6g} then {x[i + 1]:.6g})")
     zmax = float(np.abs(z).max())
     if zmax > MAX_PROFILE_HEIGHT:
         raise SurfaceInputError(key, f"{p}: a height of {zmax:.6g} is above {MAX_PROFILE_HEIGHT:g} m: heights "
@@ -444,7 +445,45 @@ def _count(length: float, du: float, key: str, what: str) -> int:
 def _check_features(features) -> None:
     for length, key in features:
         if not (math.isfinite(length) and length >= MIN_FEATURE):
-            raise SurfaceInputError(key, f"a feature length of {length!r} m is below {MIN_FEATURE:g} m: metres?")
+            raise SurfaceInputError(key, f"a feature length of {length:.6g} m is below {MIN_FEATURE:g} m: metres?")
+
+
+def _wavelength_key(kind: str, i: int) -> str:
+    return f"surface.components[{i}].wavelength" if kind == "multisine" else "surface.wavelength"
+
+
+def feature_list(d: Mapping) -> List[Tuple[float, str]]:
+    """The profile's features (length in m, the dotted key driving it), as samples() resolves them: the
+    base's wavelengths (a square's plateau and trough, an edge radius), the random and roughness short
+    cutoffs, every defect's width; a profile file stands for a feature SAMPLES_PER_FEATURE times its median
+    spacing (samples() takes the file's spacing as it is)."""
+    import numpy as np
+    s = d["surface"]
+    kind = s["kind"]
+    out: List[Tuple[float, str]] = []
+    if kind == "grating":
+        lam, duty, r_e = float(s["wavelength"]), float(_opt(s, "duty", 0.5)), float(_opt(s, "edge_radius", 0.0))
+        out.append((lam, "surface.wavelength"))
+        if _opt(s, "shape", "square") == "square":
+            out.append((min(duty, 1.0 - duty) * lam, "surface.duty"))
+        if r_e > 0.0:
+            out.append((r_e, "surface.edge_radius"))
+    elif kind == "random":
+        out.append((float(s["short_cutoff"]), "surface.short_cutoff"))
+    elif kind != "profile":
+        sp = surface.KINDS[kind].lower(d)
+        for a_i, lam_i in zip(sp.amplitudes, sp.wavelengths):
+            if a_i != 0.0:
+                out.append((lam_i, _wavelength_key(kind, len(out))))
+    rough = roughness_of(d)
+    if rough is not None:
+        out.append((rough["short_cutoff"], "surface.roughness.short_cutoff"))
+    for i, df in enumerate(defects_of(d)):
+        out.append((float(df["width"]), f"surface.defects[{i}].width"))
+    if kind == "profile":
+        x, _ = _profile_points(s)
+        out.append((SAMPLES_PER_FEATURE * float(np.median(np.diff(x))), "surface.file"))
+    return out
 
 
 def samples(d: Mapping) -> Samples:
@@ -511,7 +550,7 @@ def samples(d: Mapping) -> Samples:
         period = sp.period
         for a_i, lam_i in zip(sp.amplitudes, sp.wavelengths):
             if a_i != 0.0:
-                features.append((lam_i, "surface.wavelength"))
+                features.append((lam_i, _wavelength_key(kind, len(features))))
 
         def base(p):
             return surface.heights(sp, -np.asarray(p, dtype=float))
@@ -527,6 +566,9 @@ def samples(d: Mapping) -> Samples:
         features.append((float(df["width"]), f"surface.defects[{i}].width"))
         edges = edges or df["kind"] == "scratch"
     _check_features(features)
+    if own_spacing is not None:
+        features.append((SAMPLES_PER_FEATURE * own_spacing, "surface.file"))
+    assert features == feature_list(d), "samples() and feature_list() must agree"
     du_max = math.inf
     key = "surface.kind"
     for length, k in features:
@@ -579,29 +621,29 @@ def _check_random(rk: Mapping, prefix: str) -> None:
     rms, hurst, ls, ll, length = (rk["rms_height"], rk["hurst"], rk["short_cutoff"], rk["long_cutoff"], rk["length"])
     for name, v in (("rms_height", rms), ("short_cutoff", ls), ("long_cutoff", ll), ("length", length)):
         if not (math.isfinite(v) and v > 0.0):
-            raise SurfaceInputError(f"{prefix}.{name}", f"{v!r} m: must be a positive number")
+            raise SurfaceInputError(f"{prefix}.{name}", f"{v:.6g} m: must be a positive number")
     if not 0.0 < hurst <= 1.0:
-        raise SurfaceInputError(f"{prefix}.hurst", f"{hurst!r}: must satisfy 0 < hurst <= 1")
+        raise SurfaceInputError(f"{prefix}.hurst", f"{hurst:.6g}: must satisfy 0 < hurst <= 1")
     if not ls < ll:
-        raise SurfaceInputError(f"{prefix}.short_cutoff", f"{ls!r} m must be below {prefix}.long_cutoff = {ll!r} m")
+        raise SurfaceInputError(f"{prefix}.short_cutoff", f"{ls:.6g} m must be below {prefix}.long_cutoff = {ll:.6g} m")
     if not ll <= length * (1.0 + 1e-12):
-        raise SurfaceInputError(f"{prefix}.long_cutoff", f"{ll!r} m is longer than the profile it repeats "
-                                                         f"({prefix}.length = {length!r} m)")
+        raise SurfaceInputError(f"{prefix}.long_cutoff", f"{ll:.6g} m is longer than the profile it repeats "
+                                                         f"({prefix}.length = {length:.6g} m)")
     _check_features([(ls, f"{prefix}.short_cutoff")])
     _check_extent_cap(length / ls * SAMPLES_PER_FEATURE, f"{prefix}.short_cutoff",
-                      f"a {length!r} m profile at {SAMPLES_PER_FEATURE} samples per short cutoff")
+                      f"a {length:.6g} m profile at {SAMPLES_PER_FEATURE} samples per short cutoff")
     modes = math.floor(length / ls * (1 + 1e-9)) - math.ceil(length / ll * (1 - 1e-9)) + 1
     if modes < 2:
-        raise SurfaceInputError(f"{prefix}.short_cutoff", f"the band [{ls!r}, {ll!r}] m holds {modes} Fourier "
-                                                          f"mode(s) of a {length!r} m profile; it needs at least 2")
+        raise SurfaceInputError(f"{prefix}.short_cutoff", f"the band [{ls:.6g}, {ll:.6g}] m holds {modes} Fourier "
+                                                          f"mode(s) of a {length:.6g} m profile; it needs at least 2")
     if rms > MAX_PROFILE_HEIGHT:
-        raise SurfaceInputError(f"{prefix}.rms_height", f"{rms!r} is above {MAX_PROFILE_HEIGHT:g} m: metres?")
+        raise SurfaceInputError(f"{prefix}.rms_height", f"{rms:.6g} is above {MAX_PROFILE_HEIGHT:g} m: metres?")
     n, _ = random_spacing(ls, length)
-    _check_extent_cap(n, f"{prefix}.short_cutoff", f"a {length!r} m profile at {SAMPLES_PER_FEATURE} samples "
+    _check_extent_cap(n, f"{prefix}.short_cutoff", f"a {length:.6g} m profile at {SAMPLES_PER_FEATURE} samples "
                                                    f"per short cutoff")
 
 
-def _check_defect(df: Mapping, i: int, travel: float) -> None:
+def _check_defect(df: Mapping, i: int, travel: float, how: str = "platform.velocity * duration") -> None:
     """A defect's keys, and that it lies on the travelled surface [0, v duration]."""
     key = f"surface.defects[{i}]"
     if df.get("kind") not in DEFECT_KINDS:
@@ -612,16 +654,16 @@ def _check_defect(df: Mapping, i: int, travel: float) -> None:
             raise SurfaceInputError(f"{key}.{name}", f"{v!r}: must be a finite number (m)")
     c, w, hgt = float(df["position"]), float(df["width"]), float(df["height"])
     if not w > 0.0:
-        raise SurfaceInputError(f"{key}.width", f"{w!r} m: must be > 0")
+        raise SurfaceInputError(f"{key}.width", f"{w:.6g} m: must be > 0")
     if not hgt > 0.0:
-        raise SurfaceInputError(f"{key}.height", f"{hgt!r} m: must be > 0 (a pit or scratch is given by its depth)")
+        raise SurfaceInputError(f"{key}.height", f"{hgt:.6g} m: must be > 0 (a pit or scratch is given by its depth)")
     if hgt > MAX_PROFILE_HEIGHT:
-        raise SurfaceInputError(f"{key}.height", f"{hgt!r} is above {MAX_PROFILE_HEIGHT:g} m: metres?")
+        raise SurfaceInputError(f"{key}.height", f"{hgt:.6g} is above {MAX_PROFILE_HEIGHT:g} m: metres?")
     lo, hi = (c, c + w) if df["kind"] == "step" else (c - 0.5 * w, c + 0.5 * w)
     if not (lo >= 0.0 and hi <= travel):
         raise SurfaceInputError(f"{key}.position",
                                 f"the {df['kind']} over [{lo:.6g}, {hi:.6g}] m is not on the "
-                                f"travelled surface [0, {travel:.6g}] m (platform.velocity * duration)")
+                                f"travelled surface [0, {travel:.6g}] m ({how})")
 
 
 def _freeze(v):
@@ -643,26 +685,11 @@ def _thaw(v):
 
 def _key(d: Mapping):
     """The lowering's cache key: the surface section, the tip radius, the travel, the top-level seed."""
-    tip = d.get("replica", {}).get("tip_radius", 0.5e-3)
+    from ..config import schema  # light; imported here (schema imports the surface registry)
+    tip = d.get("replica", {}).get("tip_radius")
+    if tip is None:  # a partial scenario (the analysis): the schema's default
+        tip = schema.KEY_BY_PATH["replica.tip_radius"].default
     return (_freeze(d["surface"]), float(tip), _travel(d), int(d.get("seed") or 0))
-
-
-def _standin_tabulated(u0, du, h, *, periodic, tip_radius, period=math.nan, margin=surface.SURFACE_MARGIN):
-    """STAND-IN for surface.tabulated until branch i11-tab lands (the lead takes tab's): the table holds
-    the true heights and slopes, and the 'envelope' columns repeat them (NOT the tip-centre locus)."""
-    import numpy as np
-    h = np.asarray(h, dtype=float)
-    hp = np.gradient(h, du) if len(h) > 1 else np.zeros_like(h)
-    table = np.empty(4 * len(h))
-    table[0::4], table[1::4], table[2::4], table[3::4] = h, hp, h, hp
-    return surface.Surface(kind=surface.TABULATED, amplitudes=(), wavelengths=(), wavenumbers=(), phases=(),
-                           table=tuple(table.tolist()), tab_u0=float(u0), tab_du=float(du),
-                           tab_period=float(len(h) * du) if periodic else 0.0, crest=float(h.max()),
-                           trough=float(h.min()), period=float(period), margin=float(margin))
-
-
-def _tabulated():
-    return getattr(surface, "tabulated", None) or _standin_tabulated
 
 
 @lru_cache(maxsize=4)  # a table can be large (up to MAX_TABLE_SAMPLES samples): a few at a time
@@ -670,7 +697,7 @@ def _lower_cached(key) -> surface.Surface:
     section, tip, travel, seed = key
     d = {"surface": _thaw(section), "replica": {"tip_radius": tip}, "travel": travel, "seed": seed}
     sm = samples(d)
-    return _tabulated()(sm.u0, sm.du, sm.h, periodic=sm.periodic, tip_radius=tip, period=sm.period,
+    return surface.tabulated(sm.u0, sm.du, sm.h, periodic=sm.periodic, tip_radius=tip, period=sm.period,
                         margin=sm.margin)
 
 
@@ -688,17 +715,69 @@ def overlaid(d: Mapping, sp: surface.Surface) -> surface.Surface:
 
 # --------------------------------------------------------------------------- validation
 
-def _smooth_rise_jams(height: float, width: float, tip_radius: float) -> bool:
-    """A half-cosine rise of `height` over `width` (m) that the tip cannot ride (module docstring)."""
-    return height >= tip_radius and math.pi * height / (2.0 * width) > 1.0
+#: the steepest rise of the tip-centre locus the tip rides, dL/dp (m / m): 45 degrees (module docstring).
+MAX_RISE_SLOPE = 1.0
 
 
 def square_edge_jams(amplitude: float, wavelength: float, duty: float, edge_radius: float,
                      tip_radius: float) -> bool:
-    """The square grating's rising wall (2 amplitude high) jams a tip of tip_radius (module docstring)."""
+    """The square grating's rising wall (2 amplitude high) jams a tip of tip_radius by the vertical-edge
+    rule alone (H - r_e >= R, unless the trough is bridged); the validation uses the locus rule
+    (check_locus), which refuses these and more."""
     if edge_radius <= tip_radius and (1.0 - duty) * wavelength <= 2.0 * tip_radius:
         return False  # the tip bridges the trough: it never reaches the wall's foot
     return 2.0 * amplitude - edge_radius >= max(tip_radius, edge_radius)
+
+
+def _feature_at(d: Mapping, p: float) -> str:
+    """The dotted key of the feature at position p (m along the travel): a defect that covers p (or lies
+    within a tip radius of it), else the base kind's height key (roughness: its rms_height)."""
+    s = d["surface"]
+    tip = float(d["replica"]["tip_radius"])
+    for i, df in enumerate(defects_of(d)):
+        c, w = float(df["position"]), float(df["width"])
+        lo, hi = (c, c + w) if df["kind"] == "step" else (c - 0.5 * w, c + 0.5 * w)
+        if lo - tip <= p <= hi + tip:
+            return f"surface.defects[{i}].height"
+    kind = s["kind"]
+    if kind == "profile":
+        return "surface.file"
+    if kind == "random":
+        return "surface.rms_height"
+    if kind == "grating":
+        return "surface.amplitude"
+    if roughness_of(d) is not None:
+        return "surface.roughness.rms_height"
+    return "surface.components" if kind == "multisine" else "surface.amplitude"
+
+
+def check_locus(d: Mapping, sp: surface.Surface) -> None:
+    """The tip rides the lowered locus: its rise dL/dp (m / m) in the travel direction is at most
+    MAX_RISE_SLOPE everywhere on the table (any kind, any overlay: walls, flanks, a pit's far wall).
+    Raises SurfaceInputError naming the feature at the steepest rise."""
+    import numpy as np
+    lp = np.asarray(sp.table[3::4], dtype=float)
+    if not len(lp):
+        return
+    rise = -lp  # u = -p: dL/dp = -dL/du
+    # The table's locus is that of the sampled profile: its contact point is within a spacing du of the
+    # true one, so its normal turns by up to du / R more and its slope s by up to (1 + s^2) du / R
+    # (ds = (1 + s^2) d theta). Refused only beyond that sampling error (tab_du: at most the profile's
+    # spacing, so the allowance is never larger than the error).
+    excess = rise - (1.0 + rise * rise) * sp.tab_du / float(d["replica"]["tip_radius"])
+    i = int(np.argmax(excess))
+    if not excess[i] > MAX_RISE_SLOPE:
+        return
+    p = -(sp.tab_u0 + i * sp.tab_du)
+    if sp.tab_period > 0.0:
+        p = p % sp.tab_period
+    tip = float(d["replica"]["tip_radius"])
+    raise SurfaceInputError(_feature_at(d, p),
+                            f"the rise at {p:.6g} m along the travel jams the tip (radius {tip:.6g} m): its "
+                            f"centre would climb {rise[i]:.6g} m per m travelled, more than "
+                            f"{MAX_RISE_SLOPE:g} (45 degrees: the contact force would push the platform back "
+                            f"harder than it lifts the arm, which moves only normal to the surface); lower "
+                            f"or widen the feature, or round its edge")
 
 
 def check_surface(d: Mapping) -> None:
@@ -715,55 +794,44 @@ def check_surface(d: Mapping) -> None:
         a, lam = float(s["amplitude"]), float(s["wavelength"])
         duty, r_e = float(_opt(s, "duty", 0.5)), float(_opt(s, "edge_radius", 0.0))
         if not 0.0 < duty < 1.0:
-            raise SurfaceInputError("surface.duty", f"{duty!r}: must satisfy 0 < duty < 1")
+            raise SurfaceInputError("surface.duty", f"{duty:.6g}: must satisfy 0 < duty < 1")
         if not a > 0.0:
-            raise SurfaceInputError("surface.amplitude", f"{a!r} m: a grating needs amplitude > 0")
+            raise SurfaceInputError("surface.amplitude", f"{a:.6g} m: a grating needs amplitude > 0")
         if a > MAX_PROFILE_HEIGHT:
-            raise SurfaceInputError("surface.amplitude", f"{a!r} is above {MAX_PROFILE_HEIGHT:g} m: metres?")
+            raise SurfaceInputError("surface.amplitude", f"{a:.6g} is above {MAX_PROFILE_HEIGHT:g} m: metres?")
         if not r_e >= 0.0:
-            raise SurfaceInputError("surface.edge_radius", f"{r_e!r} m: must be >= 0")
-        if shape == "square" and square_edge_jams(a, lam, duty, r_e, tip):
-            raise SurfaceInputError("surface.amplitude",
-                                    f"the square grating's rising edge, 2 amplitude = {2 * a:.6g} m high with "
-                                    f"edge_radius {r_e:.6g} m, jams the tip (radius {tip:.6g} m): it rides a "
-                                    f"vertical edge only if height - edge_radius < tip_radius (and edge_radius "
-                                    f"<= tip_radius); the highest it rides is {tip + r_e:.6g} m")
-        if mujoco and res is not None and res > lam / 8.0:
-            raise SurfaceInputError("contact.hfield_resolution", f"{res!r} m is too coarse for the grating: it "
-                                                                 f"must be <= wavelength / 8 = {lam / 8:.4g} m")
+            raise SurfaceInputError("surface.edge_radius", f"{r_e:.6g} m: must be >= 0")
     if kind == "random":
         rk = _random_keys(d)
         _check_random(rk, "surface")
-        if mujoco and res is not None and rk["short_cutoff"] < res:
-            raise SurfaceInputError("surface.short_cutoff", f"{rk['short_cutoff']!r} m is below the hfield spacing "
-                                                            f"(contact.hfield_resolution = {res!r} m) of the "
-                                                            f"mujoco route")
     rough = roughness_of(d)
     if rough is not None:
         _check_random(rough, "surface.roughness")
-        if mujoco and res is not None and rough["short_cutoff"] < res:
-            raise SurfaceInputError("surface.roughness.short_cutoff",
-                                    f"{rough['short_cutoff']!r} m is below the hfield spacing "
-                                    f"(contact.hfield_resolution = {res!r} m) of the mujoco route")
-    travel = _travel(d)
+    # The platform moves from platform.start_time on (start: time) or no earlier (start: contact, whose
+    # start_time is the earliest start): it travels at most v (duration - start_time).
+    plat = d.get("platform", {})
+    start = float(plat.get("start_time") or 0.0)
+    travelled = float(plat["velocity"]) * max(float(d["duration"]) - start, 0.0) if "duration" in d else _travel(d)
+    how = (f"platform.velocity * (duration - platform.start_time), the most the platform travels "
+           f"(start: {plat.get('start', 'contact')})")
     for i, df in enumerate(defects_of(d)):
-        _check_defect(df, i, travel)
-        k, w, hgt = df["kind"], float(df["width"]), float(df["height"])
-        rise = w if k == "step" else (0.5 * w if k == "bump" else None)
-        if rise is not None and _smooth_rise_jams(hgt, rise, tip):
-            raise SurfaceInputError(f"surface.defects[{i}].height",
-                                    f"the {k}'s rise, {hgt:.6g} m over {rise:.6g} m (steepest slope "
-                                    f"{math.pi * hgt / (2 * rise):.3g}), is higher than the tip (radius "
-                                    f"{tip:.6g} m) can ride as an edge: keep it below the tip radius or its "
-                                    f"steepest slope pi height / (2 rise) at most 1 (rise >= "
-                                    f"{math.pi * hgt / 2:.6g} m)")
+        _check_defect(df, i, travelled, how)
+    if mujoco and res is not None and (kind in ("grating", "random", "profile") or has_overlays(d)):
+        # the hfield resolves every feature of the true profile by 8 samples (the harmonic kinds' lambda / 8)
+        length, key = min(feature_list(d))
+        if res > length / 8.0:
+            raise SurfaceInputError(key, f"{length:.6g} m is too short for the mujoco route's hfield: "
+                                         f"contact.hfield_resolution = {res:.6g} m must be <= this / 8 = "
+                                         f"{length / 8.0:.6g} m (set a finer contact.hfield_resolution)")
+
     if kind in ("grating", "random", "profile") or has_overlays(d):
         try:
-            lower(d)  # files, arcs, extents and sample counts; cached, so the model build reuses it
+            sp = lower(d)  # files, arcs, extents and sample counts; cached, so the model build reuses it
         except SurfaceInputError:
             raise
         except (ValueError, OverflowError, ZeroDivisionError) as e:  # the table refused absurd numbers: exit 2
             raise SurfaceInputError("surface.kind", f"{kind}: the profile cannot be tabulated: {e}") from None
+        check_locus(d, sp)
 
 
 def check(f: Mapping, err: Callable[[str, str], Exception]) -> None:

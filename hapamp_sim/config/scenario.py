@@ -35,7 +35,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Tuple
 import yaml
 
 from ..errors import ScenarioError
-from ..blocks import surface
+from ..blocks import surface, surface_kinds
 from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
@@ -73,9 +73,8 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
 
 AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required and k.auto)
 
-#: Bytes of a surface.file read for its SHA-256 (and by the profile kind): a profilometer trace of
-#: 10^6 points is ~40 MB of CSV.
-MAX_SURFACE_FILE_BYTES = 64 << 20
+#: Bytes of a surface.file read for its SHA-256: the profile kind's own limit (surface_kinds owns it).
+MAX_SURFACE_FILE_BYTES = surface_kinds.MAX_FILE_BYTES
 
 
 def _abs_file(path: str, source: Optional[str]) -> str:
@@ -298,6 +297,7 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
 def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
     """Raise err(key, message) for the first combination of values that cannot run."""
     surface.check_multisine(f, err)  # before anything lowers the surface: at least one component
+    surface_kinds.check(f, err)  # the new kinds' and overlays' input, before anything lowers them
     dt = f["control_period"]
     h = f["timestep"]
     ratio = dt / h
