@@ -227,7 +227,9 @@ def test_cli_exit_2_one_line(tmp_path):
     text = (PAPER / "sbc_surface1.yaml").read_text()
     bad = tmp_path / "bad.yaml"
     (tmp_path / "p.csv").write_text("x_m,z_m\n0,0\n0.002,1e-6\n0.001,0\n")
-    bad.write_text(text.replace("kind: sinusoid", "kind: profile\n  file: p.csv"))
+    # the sinusoid's amplitude and wavelength go too: a profile would ignore them (refused as such)
+    bad.write_text(text.replace("kind: sinusoid", "kind: profile\n  file: p.csv")
+                   .replace("  amplitude: 0.3e-3\n", "").replace("  wavelength: 10.0e-3\n", ""))
     r = subprocess.run([sys.executable, "-m", "hapamp_sim.cli", "validate", str(bad)], capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 2, r.stderr

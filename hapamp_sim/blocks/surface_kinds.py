@@ -834,6 +834,42 @@ def check_surface(d: Mapping) -> None:
         check_locus(d, sp)
 
 
+#: The surface.* keys each kind reads (the others' keys are foreign to it; roughness, defects and width
+#: apply to every kind). surface.seed and surface.file_sha256 are derived, never refused.
+KIND_KEYS = {
+    "flat": ("amplitude", "wavelength", "phase"),
+    "sinusoid": ("amplitude", "wavelength", "phase"),
+    "multisine": ("components",),
+    "grating": ("amplitude", "wavelength", "phase", "shape", "duty", "edge_radius"),
+    "random": ("rms_height", "hurst", "short_cutoff", "long_cutoff", "length", "seed"),
+    "profile": ("file", "file_sha256", "periodic"),
+}
+_DERIVED = ("seed", "file_sha256")
+
+
+def foreign_key(kind: str, given: Mapping, defaults: Mapping, inherited=()) -> Optional[Tuple[str, str]]:
+    """(key, message) for the first key of another kind the user gave for `kind` (dotted `given` values),
+    or None. A value equal to the schema default (a resolved scenario.yaml records them all) and a key in
+    `inherited` (from a base whose surface.kind a sweep case or override switched) are not refused."""
+    own = KIND_KEYS.get(kind)
+    if own is None:  # a kind registered elsewhere: it declares no keys here
+        return None
+    for leaf in sorted({k for keys in KIND_KEYS.values() for k in keys} - set(own) - set(_DERIVED)):
+        path = f"surface.{leaf}"
+        if path not in given or path in inherited:
+            continue
+        v = given[path]
+        if v == defaults.get(path) or (isinstance(v, (list, tuple)) and not v):  # the default: changes nothing
+            continue
+        kinds = [k for k, keys in KIND_KEYS.items() if leaf in keys]
+        hint = ""
+        if leaf in ("rms_height", "hurst", "short_cutoff", "long_cutoff", "length"):
+            hint = f"; for roughness on a {kind} use surface.roughness.{leaf}"
+        return path, (f"is a key of kind {' or '.join(kinds)}, not of surface.kind {kind}, which would ignore "
+                      f"it{hint} (or delete it; in a sweep case that switches the kind, set it to null)")
+    return None
+
+
 def check(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     """The new kinds' and overlays' input checks on flat scenario values f; raise err(key, message)."""
     try:

@@ -391,8 +391,10 @@ def _apply_item_fields(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -
     return out
 
 
-def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Tuple[Dict[str, Any], Dict[str, Any]]:
-    """Validate user entries and resolve every key.
+def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
+             inherited: Iterable[str] = ()) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+    """Validate user entries and resolve every key (inherited: keys of a base whose surface.kind was
+    overridden, not refused as keys of another kind).
 
     Returns (values, given): values holds every key in schema order; given holds
     the user's entries after type conversion (auto keys given as null are absent).
@@ -425,6 +427,10 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str]) -> Tuple[Di
     if missing:
         more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
         raise ScenarioError(file, missing[0], f"required key missing for surface.kind {given['surface.kind']}{more}")
+    foreign = surface_kinds.foreign_key(given["surface.kind"], given, {k.path: k.default for k in KEYS},
+                                        frozenset(inherited))
+    if foreign:  # a key the kind would silently ignore (a sinusoid with rms_height, meant as roughness)
+        raise ScenarioError(file, *foreign)
 
     values: Dict[str, Any] = {}
     for k in KEYS:
@@ -495,8 +501,9 @@ class Scenario:
     _derived: frozenset = field(default=frozenset())
 
     @classmethod
-    def _build(cls, items: Dict[str, Tuple[Any, str]], source: Optional[str]) -> "Scenario":
-        values, given = _resolve(items, source)
+    def _build(cls, items: Dict[str, Tuple[Any, str]], source: Optional[str],
+               inherited: Iterable[str] = ()) -> "Scenario":
+        values, given = _resolve(items, source, inherited)
         derived = frozenset(p for p in AUTO_KEYS if p not in given)
         return cls(MappingProxyType(values), MappingProxyType(given), source, derived)
 
@@ -692,5 +699,8 @@ def load_scenario(path: Union[str, Path], overrides: Overrides = None, overlays:
     items = read_file(path)
     for overlay in overlays or ():
         items.update(read_overlay(overlay))
-    items.update(parse_overrides(overrides, str(path)))
-    return Scenario._build(items, str(path))
+    over = parse_overrides(overrides, str(path))
+    # overriding surface.kind leaves the file's keys of the old kind behind: not the user's mistake here
+    inherited = frozenset(items) - frozenset(over) if "surface.kind" in over else frozenset()
+    items.update(over)
+    return Scenario._build(items, str(path), inherited)

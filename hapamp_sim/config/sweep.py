@@ -398,9 +398,11 @@ def _invalid_id(base: Path, overrides: Mapping[str, Any]) -> str:
 
 def _resolve(sweep: Sweep, overrides: Overrides) -> Scenario:
     items = dict(sweep._base_items) if sweep._base_items else read_file(sweep.base)
+    # a case that switches surface.kind inherits the base's keys of the old kind: not refused
+    inherited = frozenset(items) - frozenset(overrides) if "surface.kind" in overrides else frozenset()
     for k, v in overrides.items():
         items[k] = (v, "")
-    return Scenario._build(items, str(sweep.base))
+    return Scenario._build(items, str(sweep.base), inherited)
 
 
 def iter_cases(sweep: Sweep) -> Iterator[Case]:

@@ -17,6 +17,8 @@ platform:
   velocity: 5.0e-3
 contact:
   model: analytic
+  # mujoco route: the hfield resolves every feature by 8 samples (the short cutoff 0.1 mm / 8)
+  hfield_resolution: 12.5e-6
 surface:
   kind: random
   rms_height: 2.0e-6

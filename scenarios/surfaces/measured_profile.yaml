@@ -18,6 +18,8 @@ platform:
   velocity: 5.0e-3
 contact:
   model: analytic
+  # mujoco route: the hfield resolves every feature by 8 samples (8 samples per feature: the file's 5 um spacing stands for a 64 x 5 um feature, / 8)
+  hfield_resolution: 40.0e-6
 surface:
   kind: profile
   file: measured_trace.csv

@@ -18,6 +18,8 @@ platform:
   velocity: 5.0e-3
 contact:
   model: analytic
+  # mujoco route: the hfield resolves every feature by 8 samples (the edge radius 25 um / 8)
+  hfield_resolution: 3.125e-6
 surface:
   kind: grating
   shape: square
