@@ -37,8 +37,7 @@ Overlays, added to any kind's true heights (a sinusoid or multisine then lowers 
 kind's characteristic period is kept):
 - roughness: the random kind's generator with the surface.roughness.* keys (rms_height 0: none);
 - defects, each at position c (its centre; a step's start), width w, height H > 0 (a pit's or
-  scratch's depth); each must lie on the travelled surface [0, v duration] (the full travel: with
-  platform.start: contact the platform may start at once):
+  scratch's depth); each must lie on the travelled surface [0, v (duration - platform.start_time)]:
   bump / pit  z = +-H (1 + cos(2 pi (p - c) / w)) / 2 for |p - c| < w / 2 (raised cosine, full width w,
               peak H, area H w / 2);
   scratch     z = -H (1 - 2 |p - c| / w) for |p - c| < w / 2 (a V-groove: depth H, area H w / 2);
@@ -54,26 +53,20 @@ instead of a feature / 64. A periodic table (a grating, a random surface, a peri
 overlays) is one period: du = period / ceil(period / du_max). Any overlay makes it one table over the whole
 travel [-M, v duration + M] (M = SURFACE_MARGIN). More than MAX_TABLE_SAMPLES samples is an exit-2 error.
 
-Edges the tip cannot ride (the arm moves only normal to the surface, so the tip rises only if the contact
-normal has an upward component). A sphere of radius R resting on the lower level (centre at height R) meets
-a vertical wall of height H whose top corner is rounded with radius r_e (centre of that arc at height
-H - r_e): for r_e <= R its front point, at the height R of its centre, touches the wall's vertical part
-[r_e, H - r_e] when H - r_e >= R and the contact normal is then horizontal (no lift: the arm jams);
-otherwise it first touches the top arc, at a normal of upward component (R - (H - r_e)) / (R + r_e) > 0,
-and it climbs. So the tip rides a vertical edge iff
+Rises the tip cannot ride: one rule on the lowered locus (check_locus). The arm moves only normal to the
+surface and the contact force acts along the normal (-L', 1) of the tip-centre locus L(p), so where the
+locus rises the force pushes the platform back L' = dL/dp times as hard as it lifts the arm; the tip is
+taken to ride while L' <= MAX_RISE_SLOPE = 1 (45 degrees), less the locus's sampling error
+(1 + L'^2) du / R. It covers every wall, flank, a pit's or scratch's far wall, a triangle and a profile
+file alike. A vertical wall of height H rounded by r_e <= R meets the sphere first at its top arc with an
+upward normal component c = (R - (H - r_e)) / (R + r_e) (L' = sqrt(1 - c^2) / c): it rides iff
+c >= 1 / sqrt 2, stricter than the old vertical-edge rule H - r_e < R (square_edge_jams, kept for
+reference), under which L' approached infinity. Bridging narrow troughs, pits and scratches is physics
+(the tip traces the envelope), not an error.
 
-        H - r_e < R          (r_e <= R; for r_e > R it slides up the concave foot arc to a horizontal
-                              normal: it jams whenever the wall has a vertical part, conservatively).
-
-A square grating's rising wall (H = 2A) is checked so, unless its trough is narrower than the tip,
-(1 - d) lam <= 2 R: then the sphere bridges the trough (the locus of its centre stays continuous: it is
-held up by the previous plateau's corner until the next one takes over) and cannot meet the wall's foot.
-Smooth rises (a step, a bump's flank: a half-cosine of height H over a width w_r, steepest slope
-s = pi H / (2 w_r)) never give a strictly horizontal normal, and the tip-centre locus is no steeper than
-the profile (a dilation keeps the Lipschitz bound); such a rise is refused only when it would jam as a
-vertical edge (H >= R) AND it is steeper than 45 degrees (s > 1: the platform would push the arm up faster
-than it travels, with a horizontal contact force above the vertical one). Bridging narrow troughs, pits
-and scratches is physics (the tip traces the envelope), not an error.
+Validation also refuses, on the mujoco route, an hfield coarser than (shortest feature) / 8 over
+feature_list (the features of the sampling rule; a profile file stands for 64 times its spacing), and
+defects outside [0, v (duration - platform.start_time)], the most the platform travels.
 
 Light: numpy and rfgen are imported inside the functions.
 """
