@@ -812,7 +812,7 @@ def check_surface(d: Mapping) -> None:
     if mujoco and res is not None and (kind in ("grating", "random", "profile") or has_overlays(d)):
         # the hfield resolves every feature of the true profile by 8 samples (the harmonic kinds' lambda / 8)
         length, key = min(feature_list(d))
-        if res > length / 8.0:
+        if res > length / 8.0 * (1.0 + 1e-9):  # a file's median spacing carries its decimal rounding
             raise SurfaceInputError(key, f"{length:.6g} m is too short for the mujoco route's hfield: "
                                          f"contact.hfield_resolution = {res:.6g} m must be <= this / 8 = "
                                          f"{length / 8.0:.6g} m (set a finer contact.hfield_resolution)")
