@@ -465,9 +465,9 @@ def feature_list(d: Mapping) -> List[Tuple[float, str]]:
         out.append((float(s["short_cutoff"]), "surface.short_cutoff"))
     elif kind != "profile":
         sp = surface.KINDS[kind].lower(d)
-        for a_i, lam_i in zip(sp.amplitudes, sp.wavelengths):
+        for i, (a_i, lam_i) in enumerate(zip(sp.amplitudes, sp.wavelengths)):
             if a_i != 0.0:
-                out.append((lam_i, _wavelength_key(kind, len(out))))
+                out.append((lam_i, _wavelength_key(kind, i)))
     rough = roughness_of(d)
     if rough is not None:
         out.append((rough["short_cutoff"], "surface.roughness.short_cutoff"))
@@ -541,9 +541,9 @@ def samples(d: Mapping) -> Samples:
         if sp.kind != surface.HARMONICS:
             raise ValueError(f"surface kind {kind!r} lowers to a table itself")
         period = sp.period
-        for a_i, lam_i in zip(sp.amplitudes, sp.wavelengths):
+        for i, (a_i, lam_i) in enumerate(zip(sp.amplitudes, sp.wavelengths)):
             if a_i != 0.0:
-                features.append((lam_i, _wavelength_key(kind, len(features))))
+                features.append((lam_i, _wavelength_key(kind, i)))
 
         def base(p):
             return surface.heights(sp, -np.asarray(p, dtype=float))

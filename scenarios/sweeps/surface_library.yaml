@@ -1,6 +1,7 @@
 # The surface library (scenarios/surfaces/) under the paper's SBC, one case per surface, 14 s each.
 # Each case gives the whole surface section's keys it needs; keys of other kinds stay at their values
-# from the base and are unused.
+# from the base and are unused (a case that switches surface.kind inherits them: not refused as keys
+# of another kind, docs/surfaces.md).
 name: surface_library
 description: "SBC over the surface library"
 base: ../surfaces/surface1.yaml
