@@ -741,7 +741,9 @@ def _feature_at(d: Mapping, p: float) -> str:
         return "surface.amplitude"
     if roughness_of(d) is not None:
         return "surface.roughness.rms_height"
-    return "surface.components" if kind == "multisine" else "surface.amplitude"
+    if kind in ("sinusoid", "flat"):
+        return "surface.amplitude"
+    return "surface.components" if kind == "multisine" else "surface.kind"  # a kind registered elsewhere
 
 
 def check_locus(d: Mapping, sp: surface.Surface) -> None:

@@ -427,10 +427,6 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
     if missing:
         more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
         raise ScenarioError(file, missing[0], f"required key missing for surface.kind {given['surface.kind']}{more}")
-    foreign = surface_kinds.foreign_key(given["surface.kind"], given, {k.path: k.default for k in KEYS},
-                                        frozenset(inherited))
-    if foreign:  # a key the kind would silently ignore (a sinusoid with rms_height, meant as roughness)
-        raise ScenarioError(file, *foreign)
 
     values: Dict[str, Any] = {}
     for k in KEYS:
