@@ -243,15 +243,14 @@ def _cmd_view(args) -> int:
     return 0
 
 
-def _cmd_linear(args) -> int:
-    """`hapamp linear`: the linearised loop's folder (hapamp_sim.linear.outputs), as `run` writes its own."""
+def _write_folder(out: Path, layout, write, errors=(FileExistsError,)):
+    """Publish a linear or stability folder as `run` does: classify `out` (only a complete folder of this
+    layout is replaced), hold its staging lock, call write(overwrite) and return its result; a folder we
+    found empty is left as it was on failure. Bad folders and `errors` are usage errors (exit 2)."""
     from .results.runfolder import RunFolderError, Staging
 
-    sc = _load(args)
-    lin_out = importlib.import_module("hapamp_sim.linear.outputs")
-    out = Path(os.path.abspath(args.out)) if args.out else _default_out(f"{_safe_name(sc.name)}-linear")
     try:
-        state = importlib.import_module("hapamp_sim.results.runfolder").classify(out, lin_out.LINEAR)
+        state = importlib.import_module("hapamp_sim.results.runfolder").classify(out, layout)
     except RunFolderError as e:
         raise _UsageError(str(e)) from None
     staging = None
@@ -263,8 +262,8 @@ def _cmd_linear(args) -> int:
         try:
             if state == "empty":
                 out.rmdir()
-            out_dir, doc = lin_out.write_linear(out, sc, overwrite=(state == "run"))
-        except FileExistsError as e:
+            return write(state == "run")
+        except errors as e:
             raise _UsageError(str(e)) from None
         finally:
             if state == "empty" and not out.exists():
@@ -272,6 +271,14 @@ def _cmd_linear(args) -> int:
     finally:
         if staging is not None:
             staging.release()
+
+
+def _cmd_linear(args) -> int:
+    """`hapamp linear`: the linearised loop's folder (hapamp_sim.linear.outputs), as `run` writes its own."""
+    sc = _load(args)
+    lin_out = importlib.import_module("hapamp_sim.linear.outputs")
+    out = Path(os.path.abspath(args.out)) if args.out else _default_out(f"{_safe_name(sc.name)}-linear")
+    out_dir, doc = _write_folder(out, lin_out.LINEAR, lambda overwrite: lin_out.write_linear(out, sc, overwrite=overwrite))
     print(f"wrote {out_dir}")
     for line in lin_out.summary_lines(doc):
         print(line)
@@ -280,8 +287,6 @@ def _cmd_linear(args) -> int:
 
 def _cmd_stability(args) -> int:
     """`hapamp stability`: a metric of the linear loop over a 2-D grid (hapamp_sim.linear.stability)."""
-    from .results.runfolder import RunFolderError, Staging
-
     stab = importlib.import_module("hapamp_sim.linear.stability")
     try:
         axes = [stab.parse_grid(g) for g in args.grid]
@@ -296,31 +301,10 @@ def _cmd_stability(args) -> int:
         raise _UsageError(str(e)) from None
     sc = _load(args)
     out = Path(os.path.abspath(args.out))
-    try:
-        state = importlib.import_module("hapamp_sim.results.runfolder").classify(out, stab.STABILITY)
-    except RunFolderError as e:
-        raise _UsageError(str(e)) from None
-    staging = None
-    try:
-        try:
-            staging = Staging(out)
-        except RunFolderError as e:
-            raise _UsageError(str(e)) from None
-        try:
-            if state == "empty":
-                out.rmdir()
-            out_dir, doc = stab.write_stability(out, sc, args.scenario, axes, metric=args.metric, check=args.check,
-                                                check_steps=args.check_steps, overrides=args.set,
-                                                overlays=args.overlay, workers=args.workers, engine=args.engine,
-                                                overwrite=(state == "run"), loop=args.loop)
-        except (FileExistsError, stab.GridError) as e:
-            raise _UsageError(str(e)) from None
-        finally:
-            if state == "empty" and not out.exists():
-                out.mkdir()
-    finally:
-        if staging is not None:
-            staging.release()
+    out_dir, doc = _write_folder(out, stab.STABILITY, lambda overwrite: stab.write_stability(
+        out, sc, args.scenario, axes, metric=args.metric, check=args.check, check_steps=args.check_steps,
+        overrides=args.set, overlays=args.overlay, workers=args.workers, engine=args.engine, overwrite=overwrite,
+        loop=args.loop), errors=(FileExistsError, stab.GridError))
     print(f"wrote {out_dir}")
     print(f"  points {doc['points']}, valid {doc['valid']}, predicted stable {doc['stable']}")
     chk = doc.get("checks")

@@ -92,6 +92,19 @@ def closest_point(cu, cz, sp, u_start, radius):
 
 
 @jitable
+def _normal_force(nu, nz, pen, u, vu, vz, stiffness, damping):
+    """The compliant law both contact branches share: (fn, nu, nz, pen, u) with fn = k pen + c d(pen)/dt,
+    never adhesive (N), and 0 when apart (pen <= 0)."""
+    if pen <= 0.0:
+        return 0.0, nu, nz, pen, u
+    pen_rate = -(vu * nu + vz * nz)
+    fn = stiffness * pen + damping * pen_rate
+    if fn < 0.0:
+        fn = 0.0
+    return fn, nu, nz, pen, u
+
+
+@jitable
 def _tabulated_contact(cu, cz, vu, vz, radius, sp, stiffness, damping):
     """sphere_contact on a TABULATED profile: the locus lookup (module docstring); same returns.
     The closest point is the centre less the distance R - pen along the normal."""
@@ -101,13 +114,7 @@ def _tabulated_contact(cu, cz, vu, vz, radius, sp, stiffness, damping):
     nz = inv
     pen = (lo - cz) * inv
     u = cu + (radius - pen) * lp * inv
-    if pen <= 0.0:
-        return 0.0, nu, nz, pen, u
-    pen_rate = -(vu * nu + vz * nz)
-    fn = stiffness * pen + damping * pen_rate
-    if fn < 0.0:
-        fn = 0.0
-    return fn, nu, nz, pen, u
+    return _normal_force(nu, nz, pen, u, vu, vz, stiffness, damping)
 
 
 @jitable
@@ -146,13 +153,7 @@ def sphere_contact(cu, cz, vu, vz, radius, sp, stiffness, damping, u_start):
         nz = -nz
     else:
         pen = radius - d
-    if pen <= 0.0:
-        return 0.0, nu, nz, pen, u
-    pen_rate = -(vu * nu + vz * nz)
-    fn = stiffness * pen + damping * pen_rate
-    if fn < 0.0:
-        fn = 0.0
-    return fn, nu, nz, pen, u
+    return _normal_force(nu, nz, pen, u, vu, vz, stiffness, damping)
 
 
 def linear_form(stiffness, damping, radius, cos0, sin0, f0):
