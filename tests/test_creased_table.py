@@ -18,7 +18,7 @@ R = 0.5e-3
 K_C, C_C = 3e6, 0.0
 SAWTOOTH = dict(surface__kind="grating", surface__shape="sawtooth", surface__amplitude=0.3e-3,
                 surface__wavelength=10e-3)
-SQUARE = dict(surface__kind="grating", surface__shape="square", surface__amplitude=0.1e-3,
+SQUARE = dict(surface__kind="grating", surface__shape="square", surface__amplitude=0.07e-3,
               surface__wavelength=4e-3)
 
 
@@ -40,18 +40,20 @@ def _brute_locus(h, du, u0, u, periodic=True):
     return np.max(np.where(inside, g + np.sqrt(np.where(inside, R * R - d * d, 0.0)), -np.inf), axis=1)
 
 
-@pytest.mark.parametrize("kw", [SAWTOOTH, SQUARE], ids=["sawtooth", "square_0p2mm"])
-def test_grating_with_a_fall_validates_on_the_analytic_route(kw):
-    """The default sawtooth (0.6 mm fall) and a 0.2 mm square grating: no uniform refinement within
+@pytest.mark.parametrize("kw, creased", [(SAWTOOTH, True), (SQUARE, False)], ids=["sawtooth", "square_0p14mm"])
+def test_grating_with_a_fall_validates_on_the_analytic_route(kw, creased):
+    """The default sawtooth (0.6 mm fall) and a 0.14 mm square grating (about the highest wall the 45-degree rise rule lets a sharp-cornered square have: H <= R (1 - 1/sqrt 2) = 0.146 mm): no uniform refinement within
     MAX_REFINE reaches the target, so their creases are split; the bound then meets check_lookup's
     LOOKUP_FRACTION of F / k = 2.7e-8 m."""
     sc = make_scenario(**kw)  # validation raises on a bound above the allowed one
     sf = surface.params(sc.data)
-    assert sf.kind == surface.TABULATED and len(sf.tab_cells) > 0
+    # the square's wall is low enough for the rise rule, and a uniform refinement reaches the target there
+    assert sf.kind == surface.TABULATED and (len(sf.tab_cells) > 0) == creased
     assert sf.lookup_error <= surface.LOOKUP_FRACTION * 0.8 / 3e6
 
 
-@pytest.mark.parametrize("kw", [SAWTOOTH, SQUARE], ids=["sawtooth", "square_0p2mm"])
+# the sawtooth only: under the 45-degree rise rule a square grating low enough to ride needs no creases
+@pytest.mark.parametrize("kw", [SAWTOOTH], ids=["sawtooth"])
 def test_creased_locus_matches_the_brute_force_sphere_on_samples(kw):
     """The kernel's locus (plain Python tip_locus) at 20 points in every cell near each crease, and 4000
     points over the period, against the brute-force sampled locus: within lookup_error, which holds
@@ -73,7 +75,8 @@ def test_creased_locus_matches_the_brute_force_sphere_on_samples(kw):
     assert np.max(err) <= sf.lookup_error, (np.max(err), sf.lookup_error)
 
 
-@pytest.mark.parametrize("kw", [SAWTOOTH, SQUARE], ids=["sawtooth", "square_0p2mm"])
+# the sawtooth only: under the 45-degree rise rule a square grating low enough to ride needs no creases
+@pytest.mark.parametrize("kw", [SAWTOOTH], ids=["sawtooth"])
 def test_creased_contact_matches_the_brute_force_distance_near_the_creases(kw):
     """Centres a depth e = 0.27 um (F / k at the defaults) below the brute-force locus, at the creases
     and around them. Exact penetration p = R - min_k |c - P_k|. With c' = (c_u, L) at distance R from
@@ -132,7 +135,7 @@ def test_creased_table_compiled_matches_reference_bit_exact():
         np.testing.assert_array_equal(fast[i], np.array(ref), err_msg=f"u = {x!r}")
 
 
-@pytest.mark.parametrize("kw", [SAWTOOTH, SQUARE], ids=["sawtooth", "square_0p2mm"])
+@pytest.mark.parametrize("kw", [SAWTOOTH, SQUARE], ids=["sawtooth", "square_0p14mm"])
 def test_grating_with_a_fall_runs_briefly_on_the_analytic_route(kw):
     """A compiled run past the first fall: finite, in contact, the contact force bounded."""
     from hapamp_sim.loop import fastloop, simulate

@@ -49,24 +49,25 @@ KIND_SCENARIOS = [
     KindCase("multisine", {"surface.kind": "multisine",
                            "surface.components": [{"amplitude": 0.2e-3, "wavelength": 10e-3},
                                                   {"amplitude": 0.2e-3 / 3, "wavelength": 2.5e-3, "phase": 0.5}]}),
-    # square and sawtooth: 50 um vertical edges rounded to 20 um; the hfield cannot hold a vertical edge (its
-    # chord across one is dx wide), so dx must be well below the edge radius: 5 um (46 contacts, ~20 s: slow).
+    # square and sawtooth: 100 um vertical edges rounded to 40 um; the hfield cannot hold a vertical edge (its
+    # chord across one is dx wide), so dx must be well below the edge radius: 5 um, the validation's
+    # edge_radius / 8 (46 contacts, ~20 s: slow).
     # At 1 mm/s: at 5 mm/s the tip lands on the foot of each edge (a crease of the locus, slope jump ~0.5)
     # hard enough to bounce off for a step on both routes, and the bound holds only while both ride.
     pytest.param(KindCase("grating_square", {"surface.kind": "grating", "surface.shape": "square",
-                                             "surface.amplitude": 25e-6, "surface.wavelength": 1e-3,
-                                             "surface.edge_radius": 20e-6, "platform.velocity": 1e-3,
+                                             "surface.amplitude": 50e-6, "surface.wavelength": 1e-3,
+                                             "surface.edge_radius": 40e-6, "platform.velocity": 1e-3,
                                              "contact.hfield_resolution": 5e-6}), marks=pytest.mark.slow),
     KindCase("grating_triangle", {"surface.kind": "grating", "surface.shape": "triangle",
                                   "surface.amplitude": 0.1e-3, "surface.wavelength": 4e-3,
                                   "surface.edge_radius": 0.5e-3, "contact.hfield_resolution": 20e-6}),
     pytest.param(KindCase("grating_sawtooth", {"surface.kind": "grating", "surface.shape": "sawtooth",
-                                               "surface.amplitude": 25e-6, "surface.wavelength": 1e-3,
-                                               "surface.edge_radius": 20e-6, "platform.velocity": 1e-3,
+                                               "surface.amplitude": 50e-6, "surface.wavelength": 1e-3,
+                                               "surface.edge_radius": 40e-6, "platform.velocity": 1e-3,
                                                "contact.hfield_resolution": 5e-6}), marks=pytest.mark.slow),
     KindCase("random", {"surface.kind": "random", "surface.rms_height": 2e-6, "surface.hurst": 0.8,
                         "surface.short_cutoff": 0.1e-3, "surface.long_cutoff": 10e-3, "surface.seed": 7,
-                        "contact.hfield_resolution": 20e-6}),
+                        "contact.hfield_resolution": 12.5e-6}),  # the validation's short_cutoff / 8
     KindCase("profile", {"surface.kind": "profile", "surface.file": MEASURED_TRACE,
                          "contact.hfield_resolution": 20e-6}),
     KindCase("sinusoid_overlays", {"surface.roughness.rms_height": 2e-6, "surface.roughness.short_cutoff": 0.1e-3,
@@ -74,7 +75,7 @@ KIND_SCENARIOS = [
                                                         "height": 20e-6},
                                                        {"kind": "scratch", "position": 11e-3, "width": 0.2e-3,
                                                         "height": 5e-6}],
-                                   "contact.hfield_resolution": 20e-6}),
+                                   "contact.hfield_resolution": 12.5e-6}),  # roughness short_cutoff / 8
 ]
 
 

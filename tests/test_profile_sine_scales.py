@@ -95,7 +95,8 @@ def test_profile_of_the_paper_sine_gives_the_sinusoids_position_scale_on_the_muj
     path = _write_sine(tmp_path / "surface1.csv", travel)
     runs, fields = {}, {}
     for name, over in (("sinusoid", {}), ("profile", {"surface__kind": "profile", "surface__file": path})):
-        sc = make_scenario(duration=DURATION, contact__model="mujoco", **over)
+        # 16 um: the validation's hfield rule for a file (64 of its 2 um samples, / 8), for both runs
+        sc = make_scenario(duration=DURATION, contact__model="mujoco", contact__hfield_resolution=16e-6, **over)
         runs[name], _ = api.simulate_scenario(sc)
         _, m, info = model_mod.build(sc)
         fields[name] = hfield_profile(m, info)
