@@ -182,11 +182,8 @@ def test_check_wraps_in_the_scenario_error():
 
 from conftest import PAPER  # noqa: E402
 from hapamp_sim import load_scenario  # noqa: E402
-from hapamp_sim.config import schema  # noqa: E402
 from hapamp_sim.errors import ScenarioError  # noqa: E402
 
-needs_keys = pytest.mark.skipif("surface.defects" not in schema.KEY_BY_PATH,
-                                reason="the schema's keys of spec section 8 (branch i11-schema)")
 SHORT = ["duration=2.0", "platform.start_time=0.1", "analysis.settle_time=0.0"]
 
 
@@ -196,7 +193,6 @@ def load_refused(overrides):
     return e.value.key, e.value.message
 
 
-@needs_keys
 def test_through_load_scenario(tmp_path):
     path = csv(tmp_path, "x_m,z_m\n0,0\n0.001,nan\n0.2,1e-6\n")
     key, msg = load_refused(["surface.kind=profile", f"surface.file={path}"])
@@ -220,7 +216,6 @@ def test_through_load_scenario(tmp_path):
     assert sp.kind == surface.TABULATED and sp.period == sc["surface.wavelength"]
 
 
-@needs_keys
 def test_cli_exit_2_one_line(tmp_path):
     import subprocess
     import sys

@@ -40,7 +40,7 @@ from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
 # parse_overrides are also this module's public API (__all__).
-from .yamlio import (Flat, Overrides, YamlDumper, YamlLoader, check_bounds, coerce, describe_value,
+from .yamlio import (Flat, Overrides, YamlDumper, YamlLoader, coerce_checked, describe_value,
                      did_you_mean, flatten_obj, keyed, parse_overrides, read_file, split_indexed, yaml_load)
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
@@ -410,9 +410,7 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
                                       f" (delete the line to use the default {key.default!r})")
             raise ScenarioError(file, path, msg + (f" ({where})" if where else ""))
         try:
-            v = coerce(key, value)
-            if key.type in ("float", "int"):
-                check_bounds(key, v)
+            v = coerce_checked(key, value)
         except ValueError as e:
             raise ScenarioError(file, keyed(path, e), str(e) + (f" ({where})" if where else "")) from None
         given[path] = v
@@ -677,7 +675,7 @@ def read_overlay(path: Union[str, Path]) -> Dict[str, Tuple[Any, str]]:
         try:  # each value checked here, so the message names the overlay file
             if value is None:
                 raise ValueError("no value given")
-            check_bounds(KEY_BY_PATH[key], coerce(KEY_BY_PATH[key], value))
+            coerce_checked(KEY_BY_PATH[key], value)
         except ValueError as e:
             raise ScenarioError(str(path), key, str(e) + (f" ({where})" if where else "")) from None
     return {k: (v, f"{where} of overlay {path}" if where else f"overlay {path}") for k, (v, where) in items.items()}

@@ -50,7 +50,7 @@ import yaml
 
 from ..errors import ScenarioError
 from .scenario import Scenario
-from .yamlio import (check_bounds, coerce, describe_value, did_you_mean, item_field, keyed, read_file,
+from .yamlio import (coerce_checked, describe_value, did_you_mean, item_field, keyed, read_file,
                      read_mapping_node, split_indexed, yaml_problem)
 from .schema import KEY_BY_PATH, SECTIONS
 
@@ -200,9 +200,7 @@ def _check_value(file: str, label: str, path: str, value: Any) -> None:
         raise ScenarioError(file, label, "no value (null)" + ("" if key.required else
                                                                f"; leave it out for the default {key.default!r}"))
     try:
-        v = coerce(key, value)
-        if key.type in ("float", "int"):
-            check_bounds(key, v)
+        coerce_checked(key, value)
     except ValueError as e:
         raise ScenarioError(file, keyed(label, e), str(e)) from None
 

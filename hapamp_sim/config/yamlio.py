@@ -543,9 +543,7 @@ def _coerce_items(key: Key, value: Any) -> tuple:
                 raise FieldError(f"[{i}].{name}", "no value given" + (" (required)" if field.required else
                                  f" (delete it to use the default {field.default!r})"))
             try:
-                v = coerce(field, v)
-                if field.type in ("float", "int"):
-                    check_bounds(field, v)
+                v = coerce_checked(field, v)
             except ValueError as e:
                 raise FieldError(f"[{i}].{name}", str(e)) from None
             row[name] = v
@@ -636,3 +634,12 @@ def check_bounds(key: Key, v: Any) -> None:
         raise ValueError(f"must be < {key.lt:g}, got {v!r}")
     if key.le is not None and not v <= key.le:
         raise ValueError(f"must be <= {key.le:g}, got {v!r}")
+
+
+def coerce_checked(key: Key, value: Any) -> Any:
+    """coerce(key, value), then check_bounds for a number: the value a key or list field holds (ValueError)."""
+    v = coerce(key, value)
+    if key.type in ("float", "int"):
+        check_bounds(key, v)
+    return v
+
