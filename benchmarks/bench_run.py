@@ -42,7 +42,7 @@ T_START = time.perf_counter()
 
 
 # --------------------------------------------------------------------------- child: the stage table
-def _stages_child(scenario: str, sets, batch_figures: str) -> dict:
+def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int) -> dict:
     T: dict = {}
     order: list = []
 
@@ -59,6 +59,7 @@ def _stages_child(scenario: str, sets, batch_figures: str) -> dict:
         return r
 
     import importlib
+    import inspect
     clock("import config (yaml, schema)", lambda: importlib.import_module("hapamp_sim.config.scenario"))
     clock("import api (mujoco, numpy)", lambda: importlib.import_module("hapamp_sim.api"))
     clock("import kernel module (numba)", lambda: importlib.import_module("hapamp_sim.loop.fastloop"))
@@ -98,28 +99,33 @@ def _stages_child(scenario: str, sets, batch_figures: str) -> dict:
     sc = clock("scenario load", lambda: load_scenario(REPO / scenario if not Path(scenario).is_absolute()
                                                       else scenario, overrides=dict(sets)))
     wrap(simulate, "prepare", "model build (simulate.prepare)")
-    real_run_loop = simulate.run_loop
-    loaded = {}
+    if hasattr(fastloop, "load"):  # api.run loads the kernel before the loop's clock starts
+        wrap(fastloop, "load", "kernel load (numba: CPU target, disk cache)")
+    else:  # older trees: the kernel loads on its first call; load it here, timed apart from the loop
+        real_run_loop = simulate.run_loop
+        loaded = {}
 
-    def run_loop(setup, engine):
-        if engine == "compiled" and not loaded:
-            loaded[1] = True
-            import mujoco
-            import numba
+        def run_loop(setup, engine):
+            if engine == "compiled" and not loaded:
+                loaded[1] = True
+                import mujoco
+                import numba
+                t0 = time.perf_counter()
+                data = mujoco.MjData(setup.model)
+                state, out = simulate.new_buffers(setup)
+                args = (setup.model._address, data._address, simulate.mj_views(data), setup.params, state,
+                        setup.noise, out)
+                fastloop._kernel.compile(tuple(numba.typeof(a) for a in args))
+                from hapamp_sim.loop import mjlog
+                mjlog.end()
+                add("kernel load (numba: CPU target, disk cache)", time.perf_counter() - t0)
             t0 = time.perf_counter()
-            data = mujoco.MjData(setup.model)
-            state, out = simulate.new_buffers(setup)
-            args = (setup.model._address, data._address, simulate.mj_views(data), setup.params, state,
-                    setup.noise, out)
-            fastloop._kernel.compile(tuple(numba.typeof(a) for a in args))
-            from hapamp_sim.loop import mjlog
-            mjlog.end()
-            add("kernel load (numba dispatcher, cache)", time.perf_counter() - t0)
-        t0 = time.perf_counter()
-        r = real_run_loop(setup, engine)
-        add("simulation (run_loop)", time.perf_counter() - t0)
-        return r
-    simulate.run_loop = run_loop
+            r = real_run_loop(setup, engine)
+            add("simulation (run_loop)", time.perf_counter() - t0)
+            return r
+        simulate.run_loop = run_loop
+    if hasattr(fastloop, "load"):
+        wrap(simulate, "run_loop", "simulation (run_loop)")
     wrap(api, "signals_from_loop", "signals wrap")
     summarize = analysis.summarize
     wrap(lin_out, "run_bandwidths", "analysis: linear bandwidths (run_bandwidths)")
@@ -138,7 +144,9 @@ def _stages_child(scenario: str, sets, batch_figures: str) -> dict:
     from hapamp_sim.results import report
     add("import report stack (matplotlib)", 0.0)  # api.run imports it on a thread during the simulation
     figs = getattr(report, "RUN_FIGURES", None)
-    if figs is not None:
+    if figure_processes > 1:  # the figures are shared with a forked child: one stage, their wall time
+        wrap(report, "draw_figures", f"figures, all (on {figure_processes} processes)")
+    elif figs is not None:
         for i, f in enumerate(figs):
             fn = f.draw
 
@@ -167,7 +175,8 @@ def _stages_child(scenario: str, sets, batch_figures: str) -> dict:
 
     tmp = Path(tempfile.mkdtemp(prefix="bench_run-"))
     t0 = time.perf_counter()
-    res = api.run(sc, out=tmp / "run")
+    kw = {"figure_processes": figure_processes} if "figure_processes" in inspect.signature(api.run).parameters else {}
+    res = api.run(sc, out=tmp / "run", **kw)
     t_api = time.perf_counter() - t0
     run_table = {n: T[n] for n in order}
     run_table["(api.run total)"] = t_api
@@ -176,7 +185,6 @@ def _stages_child(scenario: str, sets, batch_figures: str) -> dict:
     T.clear()
     order.clear()
     from hapamp_sim.batch.case import CaseTask, run_case
-    import inspect
     kw = {"figures": batch_figures} if "figures" in inspect.signature(CaseTask).parameters else {}
     t0 = time.perf_counter()
     rec = run_case(CaseTask("c1", sc, str(tmp / "batch"), **kw))
@@ -193,7 +201,8 @@ def _stages_child(scenario: str, sets, batch_figures: str) -> dict:
 
 # --------------------------------------------------------------------------- parent
 def _child(args) -> dict:
-    cmd = [sys.executable, __file__, "--child", "--scenario", args.scenario, "--batch-figures", args.batch_figures]
+    cmd = [sys.executable, __file__, "--child", "--scenario", args.scenario, "--batch-figures", args.batch_figures,
+           "--figure-processes", str(args.figure_processes)]
     for s in args.set:
         cmd += ["--set", s]
     out = subprocess.run(cmd, check=True, capture_output=True, text=True, cwd=REPO)
@@ -238,12 +247,21 @@ def main() -> int:
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--batch-figures", default="none", choices=("none", "failed", "all"),
                     help="figures of the batch case (if this tree's batch has --figures)")
+    ap.add_argument("--figure-processes", type=int, default=None,
+                    help="the stage child's api.run figure_processes (default: what `hapamp run` uses here; "
+                         "1 times each figure apart)")
     ap.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args()
+    if args.figure_processes is None:
+        try:
+            from hapamp_sim.results.forked import default_processes
+            args.figure_processes = default_processes()
+        except ImportError:  # older trees draw on one process
+            args.figure_processes = 1
     if args.child:
         import yaml
         sets = [(k, yaml.safe_load(v)) for k, v in (s.split("=", 1) for s in args.set)]
-        print(json.dumps(_stages_child(args.scenario, sets, args.batch_figures)))
+        print(json.dumps(_stages_child(args.scenario, sets, args.batch_figures, args.figure_processes)))
         return 0
     root = Path(tempfile.mkdtemp(prefix="bench_run-"))
     print(f"scenario {args.scenario} {' '.join(args.set)}; load: {os.getloadavg()}")

@@ -1,6 +1,4 @@
 """`python -m hapamp_sim ...` is the `hapamp` command."""
-import sys
+from .cli import entry
 
-from .cli import main
-
-sys.exit(main())
+entry()

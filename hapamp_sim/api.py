@@ -71,13 +71,20 @@ def resolve_engine(engine: str = "auto") -> str:
     return engine
 
 
-def simulate_scenario(scenario, engine: str = "auto") -> tuple[Signals, float]:
-    """Run the closed loop of a scenario; returns (signals, wall time in s).
+def simulate_scenario(scenario, engine: str = "auto", before_loop=None) -> tuple[Signals, float]:
+    """Run the closed loop of a scenario; returns (signals, wall time of the loop in s).
 
-    engine: 'compiled', 'reference' or 'auto'; both paths give the same signals to the last bit.
+    engine: 'compiled', 'reference' or 'auto'; both paths give the same signals to the last bit. The compiled
+    kernel is loaded before the clock starts (fastloop.load: numba's one-off load is not simulation).
+    before_loop: called with no arguments just before the loop starts (the model built, the kernel loaded).
     """
     engine = resolve_engine(engine)
     setup = simulate.prepare(scenario)
+    if engine == "compiled":
+        from .loop import fastloop
+        fastloop.load(setup)
+    if before_loop is not None:
+        before_loop()
     t0 = time.perf_counter()
     res = simulate.run_loop(setup, engine)
     wall = time.perf_counter() - t0
@@ -115,13 +122,15 @@ def _scenario_only(scenario, cache: dict, profile: bool) -> None:
         cache.update(got)
 
 
-def run(scenario, out=None, overwrite=False, engine: str = "auto", figures: bool = True) -> RunResult:
+def run(scenario, out=None, overwrite=False, engine: str = "auto", figures: bool = True,
+        figure_processes: int = 1) -> RunResult:
     """Simulate a scenario, analyse it and (if `out` is given) write the run folder atomically.
 
     scenario: a Scenario (see load_scenario); out: run folder path or None;
     engine: 'auto' (compiled when numba is installed), 'compiled' or 'reference';
     figures: draw the run folder's figures (False: none, matplotlib not imported; `hapamp report` draws
-    them later).
+    them later); figure_processes: 2 draws them on this process and a forked child (Linux, two CPUs:
+    results.forked; `hapamp run` does), 1 all here (the default: a notebook's kernel has threads of its own).
     Raises SimulationError (e.g. SimulationDiverged) for a run that cannot complete;
     nothing is written in that case. An existing `out` that may not be replaced (it exists and
     `overwrite` is false, or it is not a complete run folder: hapamp_sim.results.runfolder) raises
@@ -143,12 +152,13 @@ def run(scenario, out=None, overwrite=False, engine: str = "auto", figures: bool
             importlib.import_module("hapamp_sim.results.report")
             importlib.import_module("matplotlib.figure")
             importlib.import_module("matplotlib.backends.backend_agg")
+    # started once the kernel is loaded: numba's load holds the GIL, the loop does not
     prefetch = threading.Thread(target=ahead, daemon=True)
-    prefetch.start()
     try:
-        signals, wall = simulate_scenario(scenario, engine)
+        signals, wall = simulate_scenario(scenario, engine, before_loop=prefetch.start)
     finally:
-        prefetch.join()
+        if prefetch.ident is not None:
+            prefetch.join()
     from .results import analysis
     summary = analysis.summarize(signals, scenario.data, cache=cache)
     # run metadata, declared in the metrics registry (results/metrics.py run_metadata), filled here
@@ -160,7 +170,8 @@ def run(scenario, out=None, overwrite=False, engine: str = "auto", figures: bool
         out_dir = Path(report.write_run(Path(out), scenario.to_yaml(), signals, summary,
                                         write_mat=bool(scenario.data["log"]["mat"]), overwrite=overwrite,
                                         figures=figures, profile=cache.get(("profile",)),
-                                        spatial_result=cache.get(("spatial",))))
+                                        spatial_result=cache.get(("spatial",)),
+                                        figure_processes=figure_processes))
     return RunResult(scenario=scenario, signals=signals, summary=summary, out_dir=out_dir, wall_time_s=wall)
 
 

@@ -108,8 +108,9 @@ def _cmd_run(args) -> int:
         try:
             if state == "empty":
                 out.rmdir()  # the writer renames a complete temporary folder into place; put back on failure
+            from .results.forked import default_processes
             result = api.run(sc, out=str(out), overwrite=(state == "run"), engine=args.engine,
-                             figures=args.figures == "all")
+                             figures=args.figures == "all", figure_processes=default_processes())
         except FileExistsError as e:  # someone else wrote there meanwhile
             raise _UsageError(str(e)) from None
         except OSError as e:  # simulated, then the disk is full, a quota ... (write_run removed its staging)
@@ -212,7 +213,8 @@ def _cmd_report(args) -> int:
     """`hapamp report RUN_DIR`: draw a run folder's figures and rewrite its report.md from its files
     (results.report.redraw: nothing else in the folder is touched; a bad folder is exit 2)."""
     report = importlib.import_module("hapamp_sim.results.report")
-    for p in report.redraw(Path(args.run_dir)):
+    from .results.forked import default_processes
+    for p in report.redraw(Path(args.run_dir), processes=default_processes()):
         print(f"wrote {p}")
     return 0
 
@@ -589,9 +591,14 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """Entry point of `hapamp` and `python -m hapamp_sim`; returns the exit status (hapamp_sim.exits)."""
+    """`hapamp`'s commands, in process; returns the exit status (hapamp_sim.exits)."""
     return exits.main(_parser(), argv)
 
 
+def entry() -> None:
+    """The `hapamp` console script and `python -m hapamp_sim`: main(), then exits.leave (no teardown)."""
+    exits.leave(main())
+
+
 if __name__ == "__main__":  # pragma: no cover
-    sys.exit(main())
+    entry()

@@ -6,6 +6,7 @@ Exit status: 0 ok; 2 bad input (ScenarioError, UsageError, argparse's usage erro
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import warnings
 from typing import Optional, Sequence
@@ -58,3 +59,24 @@ def main(parser: argparse.ArgumentParser, argv: Optional[Sequence[str]] = None) 
         return getattr(e, "exit_code", 130)
     finally:
         warnings.formatwarning = formatwarning
+
+
+def leave(code: int):
+    """End the process with exit status `code` (the console scripts' last call), without the interpreter's
+    teardown where nothing needs it: freeing ~1000 modules (numba's, matplotlib's, MuJoCo's) costs a warm
+    `hapamp run` ~0.3 s after its work is done. The atexit handlers still run (logging, multiprocessing) and
+    stdout and stderr are flushed (a failed flush: 120, as Python gives); with any other thread alive, the
+    normal exit (sys.exit), which waits for it."""
+    import threading
+
+    run_exitfuncs = getattr(__import__("atexit"), "_run_exitfuncs", None)
+    if threading.active_count() > 1 or run_exitfuncs is None:
+        sys.exit(code)
+    run_exitfuncs()
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            if stream is not None:
+                stream.flush()
+        except (OSError, ValueError):  # a closed pipe (`hapamp run ... | head`)
+            code = code or 120
+    os._exit(code)

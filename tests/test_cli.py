@@ -51,7 +51,7 @@ def fake_api(monkeypatch):
     """A stand-in hapamp_sim.api whose run() writes a tiny run folder and records its call."""
     calls = []
 
-    def run(scenario, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         calls.append((scenario, out, engine, overwrite))
         if out is not None:
             # like report.write_run: refuses an existing folder unless overwriting a run folder
@@ -260,7 +260,7 @@ def test_run_may_replace_previous_run_folder_and_empty_folder(scen, tmp_path, fa
 def test_run_failure_keeps_empty_out_folder(scen, tmp_path, monkeypatch, capsys):
     mod = types.ModuleType("hapamp_sim.api")
 
-    def run(scenario, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         raise SimulationDiverged(0.5, "theta", 1.0, 0.3)
 
     mod.run = run
@@ -274,7 +274,7 @@ def test_run_failure_keeps_empty_out_folder(scen, tmp_path, monkeypatch, capsys)
 def test_run_race_file_exists_exit_2(scen, tmp_path, monkeypatch, capsys):
     mod = types.ModuleType("hapamp_sim.api")
 
-    def run(scenario, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         raise FileExistsError(f"{out}: already exists")
 
     mod.run = run
@@ -296,7 +296,7 @@ def test_run_default_out_dir(scen, tmp_path, monkeypatch, fake_api, capsys):
 def test_run_simulation_error_exit_1(scen, tmp_path, capsys, monkeypatch):
     mod = types.ModuleType("hapamp_sim.api")
 
-    def run(scenario, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         raise SimulationDiverged(1.25, "x_m", float("nan"))
 
     mod.run = run

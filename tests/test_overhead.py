@@ -206,7 +206,7 @@ def test_batch_figures_failed_draws_the_cases_that_warned(tmp_path, monkeypatch,
     from hapamp_sim.results import analysis
     from test_report import scenario, synthetic_run
 
-    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         s = scenario()
         sig = synthetic_run(s)
         summary = analysis.summarize(sig, s)
@@ -316,3 +316,125 @@ def test_nested_single_threaded_blas_restores_only_when_the_outer_one_ends():
                 assert _blas_threads() == [1]
             assert _blas_threads() == [1]
         assert _blas_threads() == [2]
+
+
+# --------------------------------------------------------------------------- figures on two processes (forked)
+from hapamp_sim.results import forked  # noqa: E402
+
+needs_fork = pytest.mark.skipif(not forked.available(), reason="figures share a forked child on Linux, 2+ CPUs")
+
+
+@pytest.mark.parametrize("costs", [[0.25, 0.2, 0.33, 0.2, 0.5], [1.0], [], [3.0, 1.0, 1.0, 1.0], [1.0] * 7])
+def test_split_gives_each_job_once_and_balances_within_the_largest(costs):
+    mine, theirs = forked.split(costs)
+    assert sorted(mine + theirs) == list(range(len(costs)))
+    assert mine == sorted(mine) and theirs == sorted(theirs)
+    load = [sum(costs[i] for i in mine), sum(costs[i] for i in theirs)]
+    # LPT: the two loads differ by at most one job's cost (the last one placed)
+    assert abs(load[0] - load[1]) <= max(costs, default=0.0) + 1e-12
+
+
+def _read(folder):
+    return runfolder.read_run(folder)
+
+
+def _pngs(folder: Path) -> dict:
+    return {p.name: p.read_bytes() for p in sorted((folder / runfolder.FIGURES).glob("*.png"))}
+
+
+@needs_fork
+def test_figures_on_two_processes_are_the_files_one_process_draws(two_runs, tmp_path):
+    """`hapamp run` (two_runs: cli.main) shares the figures with a forked child; one process draws the same bytes."""
+    with_f = two_runs[0]
+    signals, data, summary = _read(with_f)
+    report.draw_figures(tmp_path, signals, data, summary, processes=1)
+    assert _pngs(tmp_path) == _pngs(with_f) and len(_pngs(tmp_path)) == len(report.RUN_FIGURES)
+
+
+@needs_fork
+def test_a_child_that_fails_leaves_its_share_to_the_parent(two_runs, tmp_path, monkeypatch):
+    import os
+
+    signals, data, summary = _read(two_runs[0])
+    parent = os.getpid()
+    real = report.figure_fft  # fft is the child's (forked.split of RUN_FIGURES' costs)
+    assert "fft.png" in [report.RUN_FIGURES[i].file for i in forked.split([f.cost for f in report.RUN_FIGURES])[1]]
+
+    def fft_fails_in_the_child(*a, **k):
+        if os.getpid() != parent:
+            raise RuntimeError("child fails")
+        return real(*a, **k)
+
+    monkeypatch.setattr(report, "figure_fft", fft_fails_in_the_child)
+    report.draw_figures(tmp_path, signals, data, summary, processes=2)
+    assert _pngs(tmp_path) == _pngs(two_runs[0])
+
+
+@needs_fork
+def test_a_parent_failure_kills_the_child_and_raises(two_runs, tmp_path, monkeypatch):
+    import os
+    import time
+
+    signals, data, summary = _read(two_runs[0])
+    parent, pid_file = os.getpid(), tmp_path / "child.pid"
+
+    def position_in_the_child_hangs(*a, **k):  # position is the child's, psd the parent's
+        if os.getpid() != parent:
+            pid_file.write_text(str(os.getpid()))
+            time.sleep(60)
+        raise AssertionError("position drawn in the parent")
+
+    def psd_fails(*a, **k):
+        deadline = time.monotonic() + 30
+        while not pid_file.exists() and time.monotonic() < deadline:  # the child is in its share
+            time.sleep(0.01)
+        raise RuntimeError("parent fails")
+
+    monkeypatch.setattr(report, "figure_position", position_in_the_child_hangs)
+    monkeypatch.setattr(report, "figure_psd", psd_fails)
+    t0 = time.monotonic()
+    with pytest.raises(RuntimeError, match="parent fails"):
+        report.draw_figures(tmp_path, signals, data, summary, processes=2)
+    assert time.monotonic() - t0 < 30  # not the child's 60 s: it was killed, not waited for
+    child = int(pid_file.read_text())
+    with pytest.raises(ProcessLookupError):  # killed and reaped: no such process (no zombie either)
+        os.kill(child, 0)
+
+
+def test_api_run_loads_the_kernel_before_the_loop_and_its_thread(monkeypatch):
+    """The kernel load (numba, GIL held) comes first, then the work beside the loop, then the loop; the loop's
+    wall time is the loop's."""
+    from hapamp_sim import api
+    from hapamp_sim.loop import fastloop, simulate
+
+    if not fastloop.available():
+        pytest.skip("the compiled engine is not available")
+    calls = []
+    real_load, real_loop = fastloop.load, simulate.run_loop
+    monkeypatch.setattr(fastloop, "load", lambda setup: (calls.append("load"), real_load(setup))[1])
+    monkeypatch.setattr(simulate, "run_loop", lambda setup, engine: (calls.append("loop"), real_loop(setup, engine))[1])
+    from hapamp_sim.config.scenario import load_scenario
+
+    sc = load_scenario(SBC, overrides={"duration": 3, "analysis.settle_time": 0.5, "surface.wavelength": 2.5e-3})
+    _, wall = api.simulate_scenario(sc, "compiled", before_loop=lambda: calls.append("before"))
+    assert calls == ["load", "before", "loop"] and wall > 0
+
+
+@pytest.mark.parametrize("thread", [False, True])
+def test_leave_runs_atexit_flushes_and_exits_with_the_code(thread):
+    """exits.leave: the console scripts' exit without the interpreter's teardown; atexit handlers run and
+    buffered output comes out; with another thread alive it is the normal exit (which waits for it)."""
+    code = textwrap.dedent(f"""
+        import atexit, sys, threading, time
+        from hapamp_sim.exits import leave
+        atexit.register(lambda: print("atexit ran"))
+        if {thread}:
+            threading.Thread(target=lambda: (time.sleep(0.2), print("thread done"))).start()
+        sys.stdout.write("buffered ")
+        leave(3)
+    """)
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60,
+                       env={**__import__("os").environ, "PYTHONUNBUFFERED": ""})
+    assert r.returncode == 3, r.stderr
+    assert r.stdout.startswith("buffered ") and "atexit ran" in r.stdout
+    assert ("thread done" in r.stdout) == thread

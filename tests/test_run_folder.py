@@ -33,7 +33,7 @@ def api_calls(monkeypatch):
     """A stand-in hapamp_sim.api: records its calls, checks the staging folder is there, writes via write_run."""
     calls = []
 
-    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         calls.append((out, overwrite))
         assert runfolder.staging_path(Path(out)).is_dir()  # made before "simulating"
         scen_ = scenario()
@@ -144,7 +144,7 @@ def test_an_out_that_cannot_be_written_fails_before_simulating(scen, tmp_path, c
 def test_a_failed_run_leaves_no_staging_and_no_parents_it_made(scen, tmp_path, capsys, monkeypatch):
     seen = []
 
-    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         seen.append(runfolder.staging_path(Path(out)).is_dir())
         raise SimulationDiverged(0.5, "x_m", 1.0, 0.05)
 

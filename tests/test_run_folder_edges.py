@@ -184,7 +184,7 @@ def fake_api_raising(monkeypatch, before_write: bool):
     from hapamp_sim.results import analysis, report
     from test_report import scenario, synthetic_run
 
-    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         if before_write:
             signal.raise_signal(signal.SIGINT)
         s = scenario()
@@ -353,7 +353,7 @@ def test_a_batch_case_with_a_mujoco_warning_records_it_and_prints_nothing(tmp_pa
     from hapamp_sim.loop import mjlog
     from test_report import scenario, synthetic_run
 
-    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True):
+    def run(scenario_, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
         s = scenario()
         sig = synthetic_run(s)
         summary = analysis.summarize(sig, s)

@@ -94,15 +94,42 @@ if jit.enable():
     key_cache_on_sources(_kernel)
 
 
+def _arguments(setup: simulate.LoopSetup):
+    """(MjData, the kernel's arguments) for one run of a prepared setup."""
+    data = mujoco.MjData(setup.model)
+    state, out = simulate.new_buffers(setup)
+    return data, (setup.model._address, data._address, simulate.mj_views(data), setup.params, state, setup.noise,
+                  out)
+
+
+def load(setup: simulate.LoopSetup) -> None:
+    """Load (or compile) the kernel for this setup's argument types now, so that run_compiled only runs it.
+
+    numba does this on the kernel's first call anyway (~0.45 s warm: its CPU target's initialisation and the
+    disk cache); doing it first lets api.run start the work it overlaps with the simulation only once the GIL
+    is free, and keeps the load out of the simulation's wall time. A no-op once loaded (numba's dispatcher
+    keeps the overload for the process)."""
+    if not available():
+        return
+    from numba import typeof
+
+    from . import mjlog
+    try:
+        _, args = _arguments(setup)
+        _kernel.compile(tuple(typeof(a) for a in args))
+    finally:
+        mjlog.end()  # new_buffers began collecting MuJoCo's warnings for a run: this is none
+
+
 def run_compiled(setup: simulate.LoopSetup) -> simulate.LoopResult:
     """The compiled closed loop; same inputs and outputs as simulate.run_reference."""
     if not available():
         raise RuntimeError("the compiled loop needs numba with JIT enabled and libmujoco "
                            "(see hapamp_sim.loop.jit); use engine='reference'")
-    data = mujoco.MjData(setup.model)
-    state, out = simulate.new_buffers(setup)
+    data, args = _arguments(setup)
+    state, out = args[4], args[6]
     try:
-        _kernel(setup.model._address, data._address, simulate.mj_views(data), setup.params, state, setup.noise, out)
+        _kernel(*args)
     except BaseException:  # as in simulate.run_reference: stop collecting MuJoCo's warnings on this thread
         from . import mjlog
         mjlog.end()

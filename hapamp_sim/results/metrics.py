@@ -507,5 +507,6 @@ def _versions(run):
 
 # Run metadata: declared here for the docs table; api.run fills the values after summarize (this order is
 # summary.json's: they follow every computed key).
-run_metadata("wall_time_s", label="wall time", unit="s", doc="wall-clock time of the simulation (`hapamp run`)")
+run_metadata("wall_time_s", label="wall time", unit="s",
+             doc="wall-clock time of the closed loop (`hapamp run`; numba's one-off kernel load is not in it)")
 run_metadata("engine", label="engine", unit="", doc="the engine that ran it: `compiled` or `reference`")

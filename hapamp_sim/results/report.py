@@ -613,6 +613,7 @@ class RunFigure(NamedTuple):
     alt: str         #: the image's alt text in report.md
     draw: Callable   #: draw(signals, scenario_data, path, summary=None, **context): writes the PNG at path
     context: Tuple[str, ...] = ()  #: what it reuses of the run's analysis when given (profile, spatial_result)
+    cost: float = 1.0  #: its drawing time relative to the others (to share them between processes: forked)
 
 
 #: The run figures, in report.md's order: write_run, `hapamp report RUN_DIR` (redraw) and report.md's links
@@ -626,14 +627,16 @@ def _module_function(name: str) -> Callable:
     return draw
 
 
+# cost: seconds to draw each for the paper run, warm, on a 2-core VM (benchmarks/bench_run.py's figure stages)
 RUN_FIGURES = [
-    RunFigure("position.png", "(a) Position response", "position response", _module_function("figure_position")),
-    RunFigure("force.png", "(b) Force response", "force response", _module_function("figure_force")),
-    RunFigure("fft.png", "(c) Master-side FFT", "master-side FFT", _module_function("figure_fft")),
+    RunFigure("position.png", "(a) Position response", "position response", _module_function("figure_position"),
+              cost=0.25),
+    RunFigure("force.png", "(b) Force response", "force response", _module_function("figure_force"), cost=0.2),
+    RunFigure("fft.png", "(c) Master-side FFT", "master-side FFT", _module_function("figure_fft"), cost=0.33),
     RunFigure("profile.png", "(d) Felt profile", "felt profile", _module_function("figure_profile"),
-              ("profile", "spatial_result")),
+              ("profile", "spatial_result"), cost=0.2),
     RunFigure("psd.png", "(e) Spatial PSD and reproduction", "PSD", _module_function("figure_psd"),
-              ("profile", "spatial_result")),
+              ("profile", "spatial_result"), cost=0.5),
 ]
 
 #: report.md's line where a run folder holds no figures (e.g. a batch case run with --figures none).
@@ -642,9 +645,12 @@ NO_FIGURES_NOTE = ("No figures were drawn for this run (e.g. a batch case with `
 
 
 def draw_figures(out_dir, signals: Signals, scenario_data: Mapping, summary: Optional[Mapping] = None,
-                 **context) -> list:
+                 processes: int = 1, **context) -> list:
     """Draw every RUN_FIGURES entry into out_dir/figures/ (made); returns the paths written. context: the run's
-    analysis results a figure may reuse instead of recomputing them (profile, spatial_result; None: computed)."""
+    analysis results a figure may reuse instead of recomputing them (profile, spatial_result; None: computed).
+    processes: 2 shares the figures with a forked child where results.forked.available() (the same files:
+    the child is this process); 1 draws them all here."""
+    from . import forked
     from .analysis import single_threaded_blas
     fig_dir = Path(out_dir) / runfolder.FIGURES
     fig_dir.mkdir(exist_ok=True)
@@ -660,8 +666,14 @@ def draw_figures(out_dir, signals: Signals, scenario_data: Mapping, summary: Opt
                 if context.get("profile") is None:
                     context["profile"] = envelope.run_profile(scenario_data)
                 context["spatial_result"] = _spatial_of(signals, scenario_data, context["profile"])
-        return [f.draw(signals, scenario_data, fig_dir / f.file, summary,
-                       **{k: context[k] for k in f.context if context.get(k) is not None}) for f in RUN_FIGURES]
+
+        def draw(f: RunFigure):
+            return f.draw(signals, scenario_data, fig_dir / f.file, summary,
+                          **{k: context[k] for k in f.context if context.get(k) is not None})
+
+        forked.run(RUN_FIGURES, draw, [f.cost for f in RUN_FIGURES], lambda f: (fig_dir / f.file).is_file(),
+                   processes)
+    return [fig_dir / f.file for f in RUN_FIGURES]
 
 
 def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
@@ -715,7 +727,8 @@ def _dump_json(obj, path: Path) -> None:
 
 def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mapping,
               write_mat: bool = False, overwrite: bool = False, figures: bool = True,
-              profile: Optional[Mapping] = None, spatial_result: Optional[Mapping] = None) -> Path:
+              profile: Optional[Mapping] = None, spatial_result: Optional[Mapping] = None,
+              figure_processes: int = 1) -> Path:
     """Write a complete run folder at ``out_dir``, atomically; return its path.
 
     The files are drawn and formatted here and written into the staging folder that
@@ -732,7 +745,8 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     report.md then says how to draw them later: `hapamp report`, :func:`redraw`). profile: the run's
     realised profile (blocks.envelope.run_profile of this scenario) when the caller has it already (the
     analysis' Run.profile), so surface.npz does not compute it a second time; spatial_result: the
-    analysis' results/spatial.analyse of this run, so the felt-profile figures reuse it.
+    analysis' results/spatial.analyse of this run, so the felt-profile figures reuse it. figure_processes: as
+    draw_figures' processes (2: the figures shared with a forked child, `hapamp run`'s choice).
 
     Figures are drawn from ``runfolder.load_yaml_text(scenario_yaml_text)``, i.e. from
     the same resolved scenario that is stored.
@@ -751,20 +765,21 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
         if write_mat:
             signals.to_mat(tmp / "signals.mat")
         if figures:
-            draw_figures(tmp, signals, scenario_data, summary, profile=profile, spatial_result=spatial_result)
+            draw_figures(tmp, signals, scenario_data, summary, processes=figure_processes, profile=profile,
+                         spatial_result=spatial_result)
         write_report_md(tmp, summary, scenario_data)
 
     return runfolder.publish(out, fill, overwrite)
 
 
-def redraw(run_dir) -> list:
+def redraw(run_dir, processes: int = 1) -> list:
     """`hapamp report RUN_DIR`: draw a complete run folder's figures and rewrite its report.md from its
     signals.npz, scenario.yaml and summary.json; returns the files written.
 
     Nothing else in the folder is touched: they are drawn into a temporary folder inside RUN_DIR that
     runfolder.replace_figures swaps into place, so on any failure or interrupt the folder keeps its old
     figures and report. ScenarioError (exit 2) for a folder that is not a complete run folder
-    (runfolder.not_a_run) or whose files cannot be read.
+    (runfolder.not_a_run) or whose files cannot be read. processes: as draw_figures'.
     """
     from ..batch.folder import CASE_META  # (light) a batch's case folder: a run folder + batch_case.json
 
@@ -776,7 +791,7 @@ def redraw(run_dir) -> list:
     paths = []
 
     def fill(tmp: Path) -> None:
-        paths.extend(draw_figures(tmp, signals, scenario_data, summary))
+        paths.extend(draw_figures(tmp, signals, scenario_data, summary, processes=processes))
         write_report_md(tmp, summary, scenario_data)  # links what tmp/figures holds: the same files
 
     runfolder.replace_figures(run_dir, fill)
