@@ -291,6 +291,17 @@ def test_failing_cases_are_isolated_and_recorded(failing_batch):
     assert "[1/4]" in log and "ETA" in log and "diverged" in log
 
 
+def test_run_batch_returns_once_its_workers_have_exited(failing_batch):
+    """The pool is closed on a thread while results.csv and sweep.png are written (its workers' teardown
+    overlaps them); run_batch joins it: no worker process and no closing thread outlive the call."""
+    import multiprocessing
+    import threading
+
+    assert failing_batch[2].counts["ok"] == 2  # the module's batch ran on the pool
+    assert multiprocessing.active_children() == []
+    assert not [t for t in threading.enumerate() if t.name == "hapamp-close-pool"]
+
+
 def test_results_table_columns_and_figure(failing_batch):
     p, out, res, _ = failing_batch
     rows = read_csv(out / "results.csv")

@@ -25,7 +25,7 @@ def test_an_interrupted_lazy_batch_writes_the_counts_it_reports(tmp_path, monkey
     monkeypatch.setattr(run, "PRESCAN", 4)
     taken = []
 
-    def run_some(tasks, workers, runner, done):
+    def run_some(tasks, workers, runner, done, closing=None):
         """Fail 6 cases without running them, then a Ctrl-C."""
         for task in tasks:
             taken.append(task.case_id)

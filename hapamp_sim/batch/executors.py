@@ -115,8 +115,13 @@ class _LocalPool:
                 pass
 
 
-def run_local(tasks: Iterable[CaseTask], workers: int, runner: Runner, done: DoneCallback) -> None:
-    """Run tasks on a local process pool, at most `workers` in flight; isolate cases that kill a worker."""
+def run_local(tasks: Iterable[CaseTask], workers: int, runner: Runner, done: DoneCallback,
+              closing: Optional[list] = None) -> None:
+    """Run tasks on a local process pool, at most `workers` in flight; isolate cases that kill a worker.
+
+    closing: a list to receive the thread that closes the last pool once every case is done (its workers
+    exit, ~0.2-0.3 s of interpreter teardown each) so the caller writes its results meanwhile and joins it;
+    None: closed before returning. A failure or interrupt closes the pool here, hard, as always."""
     from concurrent.futures import FIRST_COMPLETED, wait
     from concurrent.futures.process import BrokenProcessPool
 
@@ -198,7 +203,13 @@ def run_local(tasks: Iterable[CaseTask], workers: int, runner: Runner, done: Don
             else:
                 hard = False
         finally:
-            pool.close(hard=hard)
+            if closing is not None and not hard and not suspects:  # the last pool: every case is done
+                import threading
+                closer = threading.Thread(target=pool.close, args=(False,), name="hapamp-close-pool")
+                closer.start()
+                closing.append(closer)
+            else:
+                pool.close(hard=hard)
 
 
 def dask_client(address: str):

@@ -33,6 +33,21 @@ CASE_WARN = 10_000
 PRESCAN = 64
 
 
+def _import_figure_stack() -> None:
+    """Import what sweep.png needs (matplotlib, ~0.3-0.5 s) on a daemon thread: the parent only waits on its
+    workers meanwhile, so the figure at the end costs its drawing only."""
+    import importlib
+    import threading
+
+    def load():
+        try:
+            importlib.import_module("matplotlib.figure")
+            importlib.import_module("matplotlib.backends.backend_agg")
+        except Exception:  # noqa: BLE001 - sweep_figure imports them again and reports what is wrong
+            pass
+    threading.Thread(target=load, name="hapamp-import-matplotlib", daemon=True).start()
+
+
 def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], workers: Optional[int] = None,
               scheduler: Optional[str] = None, engine: str = "auto", progress: str = "auto",
               dry_run: bool = False, runner: Runner = run_case, stream=None, replace: bool = False,
@@ -282,6 +297,7 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
                 done(c, record(c.id, "failed", error_kind="invalid", error=c.error, host=None, pid=None))
 
     interrupted: Optional[BaseException] = None
+    closing: list = []  # the pool's closing thread: its workers exit while the results are written
     try:
         for c in ucases:  # invalid after expansion: recorded first, no worker needed
             if not c.valid:
@@ -289,11 +305,12 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
         for c, rec in unreadable:  # in cases/ with an unreadable summary.json: failed, one line, not rerun
             done(c, rec)
         if todo or lazy:
+            _import_figure_stack()  # beside the workers: sweep.png's matplotlib is ready when they are done
             if scheduler:
                 run_dask(tasks(), client if client is not None else dask_client(scheduler), scheduler, runner,
                           done, prog.note)
             else:
-                run_local(tasks(), workers or default_workers(), runner, done)
+                run_local(tasks(), workers or default_workers(), runner, done, closing=closing)
         if lazy and rest.dupes:
             notes.append(rest.dupes_note())
             prog.note(f"note: {rest.dupes_note()}")
@@ -321,4 +338,6 @@ def _execute(sw: Sweep, ucases: List[Case], rest: "_Distinct", out: Path, worker
                 print(f"interrupted{how}: {counts['ok']} ok, {counts['failed']} failed, {left}; "
                       f"rerun the same command to resume", file=stream)
                 interrupted.reported = True
+            for closer in closing:  # the pool's workers have exited when run_batch returns
+                closer.join()
     return BatchResult(out, table.as_rows(), counts, keys, figure=figure, notes=notes)
