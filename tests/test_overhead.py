@@ -438,3 +438,51 @@ def test_leave_runs_atexit_flushes_and_exits_with_the_code(thread):
     assert r.returncode == 3, r.stderr
     assert r.stdout.startswith("buffered ") and "atexit ran" in r.stdout
     assert ("thread done" in r.stdout) == thread
+
+
+@needs_fork
+def test_the_child_dies_with_a_killed_parent(tmp_path):
+    """A command killed outright (SIGKILL: no handler runs) takes its figure child with it (PR_SET_PDEATHSIG)."""
+    import os
+    import signal
+    import time
+
+    pid_file = tmp_path / "child.pid"
+    script = textwrap.dedent(f"""
+        import os, time
+        from hapamp_sim.results import forked
+        parent = os.getpid()
+        def do(job):
+            if os.getpid() != parent:
+                open({str(pid_file)!r}, "w").write(str(os.getpid()))
+            time.sleep(120)
+        forked.run([0, 1], do, [1.0, 1.0], lambda job: False, processes=2)
+    """)
+    proc = subprocess.Popen([sys.executable, "-c", script])
+    try:
+        deadline = time.monotonic() + 60
+        while not pid_file.exists() or not pid_file.read_text():
+            assert proc.poll() is None and time.monotonic() < deadline
+            time.sleep(0.01)
+        child = int(pid_file.read_text())
+        proc.kill()
+        proc.wait()
+
+        def gone() -> bool:  # no such process, or a zombie waiting for init to reap it
+            try:
+                return Path(f"/proc/{child}/stat").read_text().split(")")[-1].split()[0] in ("Z", "X")
+            except FileNotFoundError:
+                return True
+        deadline = time.monotonic() + 10
+        while not gone():
+            assert time.monotonic() < deadline, "the child outlived its killed parent"
+            time.sleep(0.01)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+            proc.wait()
+        if pid_file.exists() and pid_file.read_text():
+            try:
+                os.kill(int(pid_file.read_text()), signal.SIGKILL)
+            except ProcessLookupError:
+                pass

@@ -51,6 +51,18 @@ def split(costs: Sequence[float]) -> Tuple[List[int], List[int]]:
     return sorted(share[0]), sorted(share[1])
 
 
+def _die_with(parent: int) -> None:
+    """In the child: SIGKILL when the parent dies, even by SIGKILL (Linux prctl PR_SET_PDEATHSIG), so no
+    child outlives a killed command; leave now if the parent is gone already."""
+    try:
+        import ctypes
+        ctypes.CDLL(None, use_errno=True).prctl(1, signal.SIGKILL)
+    except Exception:  # noqa: BLE001 - without it the child still ends with its share
+        pass
+    if os.getppid() != parent:
+        os._exit(1)
+
+
 def _end(pid: int, kill: bool) -> int:
     """Reap the child (killed first if `kill`); its exit status (0 ok; anything else: redo its share)."""
     if kill:
@@ -77,6 +89,7 @@ def run(jobs: Sequence, do: Callable, costs: Sequence[float], done: Callable, pr
             do(job)
         return
     mine, theirs = split(costs)
+    parent = os.getpid()
     with warnings.catch_warnings():
         # Python >= 3.12 warns on fork() in a process with threads (BLAS keeps idle ones): the child runs only
         # `do` (figure code, one BLAS thread: analysis.single_threaded_blas) and leaves with os._exit
@@ -85,6 +98,7 @@ def run(jobs: Sequence, do: Callable, costs: Sequence[float], done: Callable, pr
     if pid == 0:  # the child: its share, then out, whatever happens (never back into the parent's code)
         code = 1
         try:
+            _die_with(parent)
             for i in theirs:
                 do(jobs[i])
             code = 0
