@@ -360,10 +360,11 @@ def test_a_child_that_fails_leaves_its_share_to_the_parent(two_runs, tmp_path, m
     real = report.figure_fft  # fft is the child's (forked.split of RUN_FIGURES' costs)
     assert "fft.png" in [report.RUN_FIGURES[i].file for i in forked.split([f.cost for f in report.RUN_FIGURES])[1]]
 
-    def fft_fails_in_the_child(*a, **k):
-        if os.getpid() != parent:
+    def fft_fails_in_the_child(signals_, data_, path, *a, **k):
+        if os.getpid() != parent:  # half-written, then a failure: the file is there but not whole
+            Path(path).write_bytes(b"partial")
             raise RuntimeError("child fails")
-        return real(*a, **k)
+        return real(signals_, data_, path, *a, **k)
 
     monkeypatch.setattr(report, "figure_fft", fft_fails_in_the_child)
     report.draw_figures(tmp_path, signals, data, summary, processes=2)
