@@ -450,20 +450,35 @@ def crease_cells(h, values, slopes, du: float, radius: float, periodic: bool, ce
     cells = np.asarray(cells, dtype=np.int64)
     if len(cells) == 0:
         return np.zeros((0, 7)), cells, np.zeros(0)
-    nxt = (cells + 1) % n
     k0, _, _ = _sample_max(h, du, radius, periodic, cells, 0.0)
     k1, _, _ = _sample_max(h, du, radius, periodic, cells, 1.0)
+    # The maximiser k(f) never decreases along a cell (two equal circles, the later one's centre to the
+    # right, differ by a decreasing function: once the later wins it keeps winning), so a cell holds a
+    # crease only where |k1 - k0| > 2, and is whole only where k1 == k0; any other cell's record is
+    # dropped (below), so it is not computed. The bisection runs on the |k1 - k0| > 2 cells alone; on a
+    # k1 == k0 cell it would move fl only (right always true: fl -> 1 - 2^-50, fr = 1), given directly.
+    # (A very rough profile flags tens of thousands of cells, each step a cells x 2R/du evaluation.)
+    some = (k1 == k0) | (np.abs(k1 - k0) > 2)
+    cells, k0, k1 = cells[some], k0[some], k1[some]
+    nxt = (cells + 1) % n
     fl = np.zeros(len(cells))
     fr = np.ones(len(cells))
     kl, kr = k0.copy(), k1.copy()
+    bis = np.nonzero(k1 != k0)[0]
+    cb, flb, frb, klb, krb = cells[bis], fl[bis], fr[bis], kl[bis], kr[bis]
+    f_same = 0.0
     for _ in range(CREASE_STEPS):
-        fm = 0.5 * (fl + fr)
-        km, _, _ = _sample_max(h, du, radius, periodic, cells, fm)
-        right = np.abs(kr - km) >= np.abs(km - kl)  # the larger jump of the maximiser lies right of fm
-        fl = np.where(right, fm, fl)
-        kl = np.where(right, km, kl)
-        fr = np.where(right, fr, fm)
-        kr = np.where(right, kr, km)
+        f_same = 0.5 * (f_same + 1.0)
+        if len(bis):
+            fm = 0.5 * (flb + frb)
+            km, _, _ = _sample_max(h, du, radius, periodic, cb, fm)
+            right = np.abs(krb - km) >= np.abs(km - klb)  # the larger jump of the maximiser lies right of fm
+            flb = np.where(right, fm, flb)
+            klb = np.where(right, km, klb)
+            frb = np.where(right, frb, fm)
+            krb = np.where(right, krb, km)
+    fl[:] = f_same
+    fl[bis], fr[bis], kl[bis], kr[bis] = flb, frb, klb, krb
     crease = np.abs(kr - kl) > 2  # a contact point that jumps by more than the cell moves it
     _, vl, sl = _sample_max(h, du, radius, periodic, cells, fl)
     _, vr, sr = _sample_max(h, du, radius, periodic, cells, fr)

@@ -74,7 +74,9 @@ from __future__ import annotations
 
 import math
 import os
+import threading
 import warnings
+from collections import OrderedDict
 from functools import lru_cache
 from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple
 
@@ -685,13 +687,39 @@ def _key(d: Mapping):
     return (_freeze(d["surface"]), float(tip), _travel(d), int(d.get("seed") or 0))
 
 
-@lru_cache(maxsize=4)  # a table can be large (up to MAX_TABLE_SAMPLES samples): a few at a time
+#: The lowering cache's budget (bytes of tables and crease records, the most recently used kept; the newest
+#: always). A sweep revisits each of its surfaces once per value of its other keys (the classify sweeps: 24
+#: rough or defected (class, seed) tables of ~1 MB, each wanted 8 times, cycled in an order that an LRU of
+#: 4 entries missed every time: every case re-lowered). A table can be large (up to MAX_TABLE_SAMPLES
+#: samples, 128 MB), so the bound is on bytes, not entries.
+LOWER_CACHE_BYTES = 256 * 2**20
+_LOWERED: "OrderedDict[tuple, surface.Surface]" = OrderedDict()
+_LOWERED_LOCK = threading.Lock()
+
+
+def _table_bytes(sf: surface.Surface) -> int:
+    return int(getattr(sf.table, "nbytes", 0)) + int(getattr(sf.tab_cells, "nbytes", 0))
+
+
 def _lower_cached(key) -> surface.Surface:
+    with _LOWERED_LOCK:
+        hit = _LOWERED.get(key)
+        if hit is not None:
+            _LOWERED.move_to_end(key)
+            return hit
     section, tip, travel, seed = key
     d = {"surface": _thaw(section), "replica": {"tip_radius": tip}, "travel": travel, "seed": seed}
     sm = samples(d)
-    return surface.tabulated(sm.u0, sm.du, sm.h, periodic=sm.periodic, tip_radius=tip, period=sm.period,
-                        margin=sm.margin)
+    sf = surface.tabulated(sm.u0, sm.du, sm.h, periodic=sm.periodic, tip_radius=tip, period=sm.period,
+                           margin=sm.margin)
+    with _LOWERED_LOCK:
+        _LOWERED[key] = sf
+        _LOWERED.move_to_end(key)
+        total = sum(_table_bytes(v) for v in _LOWERED.values())
+        while total > LOWER_CACHE_BYTES and len(_LOWERED) > 1:
+            _, old = _LOWERED.popitem(last=False)
+            total -= _table_bytes(old)
+    return sf
 
 
 def lower(d: Mapping) -> surface.Surface:

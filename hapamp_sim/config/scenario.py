@@ -28,6 +28,7 @@ import os
 import re
 import stat
 from dataclasses import dataclass, field
+from functools import lru_cache
 from pathlib import Path
 from types import MappingProxyType
 from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Tuple, Union
@@ -731,6 +732,13 @@ def _flow_item(item: Mapping[str, Any]) -> str:
     return "{" + ", ".join(parts) + "}"
 
 
+@lru_cache(maxsize=4096)
+def _read_float_text(text: str) -> Any:
+    """yaml_load of a float's repr, remembered: to_yaml guards every float it writes, and a sweep writes the
+    same few hundred texts once per case (case_id: a YAML parse per float, ~15 ms a case)."""
+    return yaml_load(text)
+
+
 def _scalar(value: Any) -> str:
     """One scalar as a single YAML line that YamlLoader reads back to the same value."""
     if isinstance(value, bool):
@@ -739,7 +747,7 @@ def _scalar(value: Any) -> str:
         return str(value)
     if isinstance(value, float):
         text = repr(value)  # shortest repr round-trips exactly; YamlLoader reads 1e-07 as a float
-        if yaml_load(text) != value:  # pragma: no cover - guards the resolver
+        if _read_float_text(text) != value:  # pragma: no cover - guards the resolver
             raise AssertionError(f"float {value!r} does not round-trip through YAML")
         return text
     text = yaml.dump(value, Dumper=YamlDumper, width=float("inf"), allow_unicode=True)
