@@ -119,7 +119,10 @@ def test_disk_cache_never_serves_a_kernel_built_from_other_sources(tmp_path):
     pkg = tmp_path / "pkg"
     shutil.copytree(REPO / "hapamp_sim", pkg / "hapamp_sim", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copytree(REPO / "models", pkg / "hapamp_sim" / "models", ignore=shutil.ignore_patterns("__pycache__"))
-    scen = json.dumps(dict(MINIMAL, duration=1.7, platform={"velocity": 5e-3, "start": "time", "start_time": 0.4},
+    # The shortest run the scenario checks accept (start + 2 surface periods: 0.05 + 2 * 3 mm / 20 mm/s =
+    # 0.35 s): each probe compares only the first 50 logged encoder samples, which the edit below shifts by
+    # one count from the first step on, so a longer run only added plain-Python reference time (~2 s a probe).
+    scen = json.dumps(dict(MINIMAL, duration=0.4, platform={"velocity": 20e-3, "start": "time", "start_time": 0.05},
                            analysis={"settle_time": 0.0},
                            surface={"kind": "sinusoid", "amplitude": 0.3e-3, "wavelength": 3e-3}))
 
@@ -138,7 +141,7 @@ def test_disk_cache_never_serves_a_kernel_built_from_other_sources(tmp_path):
     while not (tmp_path / "go.ready").exists():
         assert old.poll() is None
         time.sleep(0.05)
-    assert first["file"].startswith(str(pkg)) and first["fast"] == first["ref"]
+    assert first["file"].startswith(str(pkg)) and first["fast"] == first["ref"] and len(first["ref"]) == 50
     sensors = pkg / "hapamp_sim" / "blocks" / "sensors.py"
     text = sensors.read_text()
     assert "return math.floor((x + noise) / resolution)" in text

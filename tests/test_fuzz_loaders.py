@@ -9,6 +9,7 @@ HAPAMP_FUZZ_EXAMPLES=N HAPAMP_FUZZ_RANDOM=1 searches further (random seeds).
 from __future__ import annotations
 
 import os
+import re
 import signal
 from contextlib import contextmanager
 from pathlib import Path
@@ -29,7 +30,29 @@ SETTINGS = settings(max_examples=N, deadline=None, database=None,
 HANG_S = 30  # no input may take this long (the loaders answer in well under a second)
 
 SCENARIOS = [p.read_text() for p in sorted(PAPER.glob("*.yaml"))]
-SWEEPS = [p.read_text().replace("base: ../paper/", f"base: {PAPER}/")
+
+
+def _two_cases_per_name(text: str) -> str:
+    """A generated sweep (tools/make_classify_sweeps.py: 64 to 256 cases, one block per case that differs
+    from its class's others in values only) cut to the first two cases of each name, comments, header and
+    layout kept: every construct of the file is still there (each class's surface mapping, a name shared
+    by cases), and a dry run no longer spends ~0.5 s of pure-Python YAML scanning on 3000 near-identical
+    lines per example (that was most of this test's time). The loader's size limits have their own tests
+    (test_hostile_input.py)."""
+    head, sep, body = text.partition("\ncases:\n")
+    if not sep:
+        return text
+    seen: dict = {}
+    kept = []
+    for block in re.split(r"(?m)^(?=- )", body):
+        name = block.split("\n", 1)[0]
+        seen[name] = seen.get(name, 0) + 1
+        if seen[name] <= 2:
+            kept.append(block)
+    return head + sep + "".join(kept)
+
+
+SWEEPS = [_two_cases_per_name(p.read_text().replace("base: ../paper/", f"base: {PAPER}/"))
           for p in sorted((REPO / "scenarios" / "sweeps").glob("*.yaml"))]
 KEY_PATHS = [k.path for k in KEYS] + list(SECTIONS)
 
