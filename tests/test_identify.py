@@ -31,9 +31,18 @@ def true_value(sc, key):
     return sc[f"{side}.{leaf[len('model_'):]}"]
 
 
-def test_identify_recovers_friction_and_gravity_in_nominal_force_constant_terms():
+@pytest.fixture(scope="module")
+def recorded():
     sc = make_scenario(**TRUTH)
-    res = identify.identify(sc)
+    setup, prog, arrays = identify.record(sc)
+    return sc, setup, prog, arrays
+
+
+def test_identify_recovers_friction_and_gravity_in_nominal_force_constant_terms(recorded):
+    # identify.identify(sc) is exactly analyse(*record(sc)): the TRUTH rig's recording (a 2 s simulation on a
+    # quiet machine) is shared with the tests below instead of simulated twice; identify() itself runs further on.
+    sc, setup, prog, arrays = recorded
+    res = identify.analyse(setup.cp, setup.period, prog, *arrays)
     assert set(res) == set(scenario.OVERLAY_KEYS)
     for key, (value, sigma) in res.items():
         side = key.split(".")[0]
@@ -45,13 +54,6 @@ def test_identify_recovers_friction_and_gravity_in_nominal_force_constant_terms(
     # the force-constant error is visible as such: the replica gravity reads 1/1.05 of the true one
     fg, sg = res["replica.model_gravity_force"]
     assert abs(fg - true_value(sc, "replica.model_gravity_force")) > 0.03 * fg
-
-
-@pytest.fixture(scope="module")
-def recorded():
-    sc = make_scenario(**TRUTH)
-    setup, prog, arrays = identify.record(sc)
-    return sc, setup, prog, arrays
 
 
 def test_identify_analysis_sees_counts_currents_and_the_controllers_parameters_only(recorded, tmp_path):

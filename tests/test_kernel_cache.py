@@ -7,6 +7,7 @@ its own kernel) does not move the closed loop's key (no recompilation depending 
 """
 from __future__ import annotations
 
+import functools
 import json
 import subprocess
 import sys
@@ -26,6 +27,7 @@ print(json.dumps({"kernel": list(simulate.KERNEL_MODULES), "fast": list(fastloop
 """
 
 
+@functools.lru_cache(maxsize=None)  # a fresh interpreter's answer, the same each time: 4 calls below ask with no args
 def _probe(*first):
     out = subprocess.run([sys.executable, "-c", PROBE, *first], capture_output=True, text=True, check=True)
     return json.loads(out.stdout.strip().splitlines()[-1])
