@@ -78,9 +78,15 @@ def test_a_signal_during_run_removes_the_staging_folder(tmp_path, sig, stage):
     scen.write_text(MINIMAL_YAML)
     mark = tmp_path.parent / f"{tmp_path.name}.mark"
     out = tmp_path / "out"
+    # The writing stage comes after the whole closed loop: there the shortest run the checks accept (0.4 s:
+    # start + 2 surface periods at 20 mm/s; ~0.5 s of reference engine instead of ~10 s of it). The simulation
+    # stage keeps the full 10 s run, so the signal lands while the loop still runs.
+    short = [] if stage == "simulation" else [
+        "--set", "duration=0.4", "--set", "platform.velocity=0.02", "--set", "platform.start=time",
+        "--set", "platform.start_time=0.05", "--set", "analysis.settle_time=0", "--set", "surface.wavelength=3e-3"]
     proc = subprocess.Popen([sys.executable, "-c", _STAGED, str(mark), stage, "run", str(scen), "--out", str(out),
-                             "--engine", "reference"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            cwd=tmp_path)
+                             "--engine", "reference", *short], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                            text=True, cwd=tmp_path)
     try:
         deadline = time.monotonic() + 120
         while not mark.is_file():  # the stage has begun: the closed loop runs, or write_run draws
