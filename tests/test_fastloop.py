@@ -60,9 +60,14 @@ def test_compiled_matches_reference_with_noise_delay_lag_friction_and_errors(rou
 
 
 def test_contact_start_and_full_rate_logging_match():
-    sc = make_scenario(duration=6.5, log__decimation=1, platform__start_time=0.0, analysis__settle_time=0.5)
+    # The platform starts on contact (~0.52 s), then rides 2 periods of a 3 mm surface: 1.8 s, just above the
+    # shortest run the checks accept (settle 0.5 + 2 * 0.6 s), instead of 6.5 s on surface 1 (~8 s of
+    # plain-Python reference loop for the same start and the same full-rate log).
+    sc = make_scenario(duration=1.8, log__decimation=1, platform__start_time=0.0, analysis__settle_time=0.5,
+                       surface__wavelength=3e-3)
     ref, fast = _both(sc)
     assert np.isfinite(ref.t_platform_start) and fast.t_platform_start == ref.t_platform_start
+    assert sc["platform.start"] == "contact" and ref.t_platform_start < 1.0  # started well inside the run
     np.testing.assert_array_equal(fast.log, ref.log)
 
 
