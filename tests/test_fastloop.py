@@ -60,9 +60,14 @@ def test_compiled_matches_reference_with_noise_delay_lag_friction_and_errors(rou
 
 
 def test_contact_start_and_full_rate_logging_match():
-    sc = make_scenario(duration=6.5, log__decimation=1, platform__start_time=0.0, analysis__settle_time=0.5)
+    # The platform starts on contact (~0.52 s), then rides 2 periods of a 3 mm surface: 1.8 s, just above the
+    # shortest run the checks accept (settle 0.5 + 2 * 0.6 s), instead of 6.5 s on surface 1 (~8 s of
+    # plain-Python reference loop for the same start and the same full-rate log).
+    sc = make_scenario(duration=1.8, log__decimation=1, platform__start_time=0.0, analysis__settle_time=0.5,
+                       surface__wavelength=3e-3)
     ref, fast = _both(sc)
     assert np.isfinite(ref.t_platform_start) and fast.t_platform_start == ref.t_platform_start
+    assert sc["platform.start"] == "contact" and ref.t_platform_start < 1.0  # started well inside the run
     np.testing.assert_array_equal(fast.log, ref.log)
 
 
@@ -119,7 +124,10 @@ def test_disk_cache_never_serves_a_kernel_built_from_other_sources(tmp_path):
     pkg = tmp_path / "pkg"
     shutil.copytree(REPO / "hapamp_sim", pkg / "hapamp_sim", ignore=shutil.ignore_patterns("__pycache__"))
     shutil.copytree(REPO / "models", pkg / "hapamp_sim" / "models", ignore=shutil.ignore_patterns("__pycache__"))
-    scen = json.dumps(dict(MINIMAL, duration=1.7, platform={"velocity": 5e-3, "start": "time", "start_time": 0.4},
+    # The shortest run the scenario checks accept (start + 2 surface periods: 0.05 + 2 * 3 mm / 20 mm/s =
+    # 0.35 s): each probe compares only the first 50 logged encoder samples, which the edit below shifts by
+    # one count from the first step on, so a longer run only added plain-Python reference time (~2 s a probe).
+    scen = json.dumps(dict(MINIMAL, duration=0.4, platform={"velocity": 20e-3, "start": "time", "start_time": 0.05},
                            analysis={"settle_time": 0.0},
                            surface={"kind": "sinusoid", "amplitude": 0.3e-3, "wavelength": 3e-3}))
 
@@ -138,7 +146,7 @@ def test_disk_cache_never_serves_a_kernel_built_from_other_sources(tmp_path):
     while not (tmp_path / "go.ready").exists():
         assert old.poll() is None
         time.sleep(0.05)
-    assert first["file"].startswith(str(pkg)) and first["fast"] == first["ref"]
+    assert first["file"].startswith(str(pkg)) and first["fast"] == first["ref"] and len(first["ref"]) == 50
     sensors = pkg / "hapamp_sim" / "blocks" / "sensors.py"
     text = sensors.read_text()
     assert "return math.floor((x + noise) / resolution)" in text
