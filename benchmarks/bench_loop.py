@@ -14,7 +14,10 @@ Prints, for the composed model of the scenario (default: the 20 s SBC paper scen
   the compile cache warm, and the peak memory of the same run logged at the full 35 us rate.
 Bare and compiled runs alternate for `--rounds` rounds; the figure of merit is the median of
 the per-round ratios (each round's two runs see the same machine state; this 2-core VM's
-timing noise is large). The fastest of each is shown too.
+timing noise is large). The fastest of each is shown too. Both run as `simulate.run_loop` runs
+the loop: MuJoCo's profiling timers off (loop/mjtimer.py); each round also times both with the
+mujoco bindings' timer clock on (how a plain `mujoco.mj_step` caller runs, and this project
+before), printed on its own line.
 Timings are ratios measured here, never asserted by the tests.
 """
 from __future__ import annotations
@@ -56,19 +59,34 @@ def main(argv=None) -> int:
     fastloop.run_compiled(warm)
     t_first = time.perf_counter() - t0
 
-    bare, comp = [], []
+    from hapamp_sim.loop import mjtimer
+
+    def one_round(timers_on: bool):
+        """(bare, compiled) seconds per control step, MuJoCo's timers as run_loop runs them (off) or on (the
+        bindings' clock, loop/mjtimer.py)."""
+        import contextlib
+        with (contextlib.nullcontext() if timers_on else mjtimer.off()):
+            data = mujoco.MjData(setup.model)
+            t0 = time.perf_counter()
+            mujoco.mj_step(setup.model, data, nstep=n * setup.n_sub)
+            b_ = (time.perf_counter() - t0) / n
+            t0 = time.perf_counter()
+            fastloop.run_compiled(setup)
+            return b_, (time.perf_counter() - t0) / n
+
+    bare, comp, bare_on, comp_on = [], [], [], []
     for _ in range(args.rounds):
-        data = mujoco.MjData(setup.model)
-        t0 = time.perf_counter()
-        mujoco.mj_step(setup.model, data, nstep=n * setup.n_sub)
-        bare.append((time.perf_counter() - t0) / n)
-        t0 = time.perf_counter()
-        fastloop.run_compiled(setup)
-        comp.append((time.perf_counter() - t0) / n)
+        b_, c_ = one_round(False)
+        bare.append(b_)
+        comp.append(c_)
+        b_, c_ = one_round(True)
+        bare_on.append(b_)
+        comp_on.append(c_)
 
     ref_setup = simulate.prepare(_short(sc, args.reference_seconds))
     t0 = time.perf_counter()
-    simulate.run_reference(ref_setup)
+    with mjtimer.off():
+        simulate.run_reference(ref_setup)
     ref = (time.perf_counter() - t0) / ref_setup.n_steps
 
     b, c = min(bare), min(comp)
@@ -85,6 +103,9 @@ def main(argv=None) -> int:
     print(f"compiled / bare        {statistics.median(ratios):8.3f}  (median of per-round ratios; "
           f"fastest/fastest {c / b:.3f})")
     print(f"reference / compiled   {ref / c:8.1f}")
+    print(f"with MuJoCo's timers   bare {min(bare_on) * 1e6:.3f} us, compiled {min(comp_on) * 1e6:.3f} us per control "
+          f"step (the bindings' clock on, as before loop/mjtimer.py: compiled {min(comp_on) / c:.2f}x slower, "
+          f"compiled / bare {statistics.median(ci / bi for ci, bi in zip(comp_on, bare_on)):.3f})")
     print(f"real-time factor       {setup.period / c:8.1f}x  ({sim_time:g} s simulated in {c * n:.2f} s)")
     print(f"peak memory (RSS)      {peak_mb:8.1f} MB (this process)")
     if not args.no_cli:

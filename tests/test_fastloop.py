@@ -49,6 +49,34 @@ def test_compiled_matches_reference_bit_exact(kind, route):
 
 
 @pytest.mark.parametrize("route", ["analytic", "mujoco"])
+def test_mujoco_timers_off_change_nothing_but_are_off_only_during_the_loop(route, monkeypatch):
+    """run_loop clears libmujoco's mjcb_time (the bindings' clock, ~30 % of the loop) for the loop alone and
+    puts it back; the log is the very one a loop with the timers on gives (they only record durations)."""
+    from hapamp_sim.loop import mjtimer
+
+    before = mjtimer.callback()
+    assert before is not None  # the bindings install their clock at import (MuJoCo issue #2354)
+    sc = make_scenario(contact__model=route, **NONIDEAL, **SHORT)
+    setup = simulate.prepare(sc)
+    timed = fastloop.run_compiled(setup)  # called directly: the bindings' timers on
+    seen = []
+    real = fastloop.run_compiled
+    monkeypatch.setattr(fastloop, "run_compiled", lambda s: (seen.append(mjtimer.callback()), real(s))[1])
+    untimed = simulate.run_loop(setup, "compiled")
+    assert seen == [None] and mjtimer.callback() == before
+    for i, (name, _, _) in enumerate(simulate.SIGNALS):
+        np.testing.assert_array_equal(untimed.log[i], timed.log[i], err_msg=name)
+    with mjtimer.off():  # nested: off until the outermost block ends
+        with mjtimer.off():
+            assert mjtimer.callback() is None
+        assert mjtimer.callback() is None
+    assert mjtimer.callback() == before
+    with pytest.raises(ValueError, match="engine must be one of"):  # checked before the timers are touched
+        simulate.run_loop(setup, "gpu")
+    assert mjtimer.callback() == before
+
+
+@pytest.mark.parametrize("route", ["analytic", "mujoco"])
 def test_compiled_matches_reference_with_noise_delay_lag_friction_and_errors(route):
     sc = make_scenario(contact__model=route, **NONIDEAL, **SHORT)
     ref, fast = _both(sc)

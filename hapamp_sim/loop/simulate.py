@@ -409,13 +409,16 @@ LOOP_ENGINES = tuple(e for e in ENGINES if e != "auto")
 
 def run_loop(setup: LoopSetup, engine: str) -> LoopResult:
     """Run a prepared setup on `engine`: 'compiled' (fastloop, numba) or 'reference' (plain Python); the
-    one entry point of api, render, view and batch. Both give the same log to the last bit."""
-    if engine == "compiled":
-        from . import fastloop
-        return fastloop.run_compiled(setup)
-    if engine == "reference":
+    one entry point of api, render, view and batch. Both give the same log to the last bit. MuJoCo's profiling
+    timers are off meanwhile (mjtimer: the bindings' clock cost ~30 % of the loop; nothing here reads them)."""
+    if engine not in LOOP_ENGINES:
+        raise ValueError(f"engine must be one of {LOOP_ENGINES}, got {engine!r}")
+    from . import mjtimer
+    with mjtimer.off():
+        if engine == "compiled":
+            from . import fastloop
+            return fastloop.run_compiled(setup)
         return run_reference(setup)
-    raise ValueError(f"engine must be one of {LOOP_ENGINES}, got {engine!r}")
 
 
 #: The modules compiled into the closed loop: every module with a `jitable` function that this module's imports
