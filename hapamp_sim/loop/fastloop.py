@@ -107,8 +107,8 @@ def load(setup: simulate.LoopSetup) -> None:
 
     numba does this on the kernel's first call anyway (~0.45 s warm: its CPU target's initialisation and the
     disk cache); doing it first lets api.run start the work it overlaps with the simulation only once the GIL
-    is free, and keeps the load out of the simulation's wall time. A no-op once loaded (numba's dispatcher
-    keeps the overload for the process)."""
+    is free, and keeps the load out of the simulation's wall time. Once loaded it only checks the argument
+    types (~7 ms: numba's dispatcher keeps the overload for the process)."""
     if not available():
         return
     from numba import typeof
