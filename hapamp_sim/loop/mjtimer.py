@@ -15,23 +15,22 @@ durations only: the physics is the same to the bit (tests/test_fastloop.py). Whe
 from __future__ import annotations
 
 import ctypes
-import threading
-from contextlib import contextmanager
 
-_LOCK = threading.Lock()
-_STATE = {"depth": 0, "saved": None, "slot": None, "looked": False}
+from ..shared import Held
+
+_LIB = {"slot": None, "looked": False}
 
 
 def _slot():
     """libmujoco's `mjcb_time` (a ctypes c_void_p living in the library), or None."""
-    if not _STATE["looked"]:
-        _STATE["looked"] = True
+    if not _LIB["looked"]:
+        _LIB["looked"] = True
         try:
             from .jit import libmujoco_path
-            _STATE["slot"] = ctypes.c_void_p.in_dll(ctypes.CDLL(libmujoco_path()), "mjcb_time")
+            _LIB["slot"] = ctypes.c_void_p.in_dll(ctypes.CDLL(libmujoco_path()), "mjcb_time")
         except (RuntimeError, OSError, ValueError):
-            _STATE["slot"] = None
-    return _STATE["slot"]
+            _LIB["slot"] = None
+    return _LIB["slot"]
 
 
 def callback():
@@ -40,23 +39,23 @@ def callback():
     return None if slot is None else slot.value
 
 
-@contextmanager
+def _clear():
+    saved = _slot().value
+    _slot().value = None
+    return saved
+
+
+def _restore(saved) -> None:
+    _slot().value = saved
+
+
+_TIMERS_OFF = Held(_clear, _restore)
+
+
 def off():
-    """MuJoCo's timers off (mjcb_time NULL) inside the block; the callback that was set is back after."""
-    slot = _slot()
-    if slot is None:
-        yield
-        return
-    with _LOCK:
-        if _STATE["depth"] == 0:
-            _STATE["saved"] = slot.value
-            slot.value = None
-        _STATE["depth"] += 1
-    try:
-        yield
-    finally:
-        with _LOCK:
-            _STATE["depth"] -= 1
-            if _STATE["depth"] == 0:
-                slot.value = _STATE["saved"]
-                _STATE["saved"] = None
+    """MuJoCo's timers off (mjcb_time NULL) inside the block; the callback that was set is back after
+    (a no-op context where libmujoco cannot be found)."""
+    if _slot() is None:
+        from contextlib import nullcontext
+        return nullcontext()
+    return _TIMERS_OFF.held()

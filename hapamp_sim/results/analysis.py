@@ -32,18 +32,17 @@ summary into ``{"master.position.peak_frequency_hz": ...}`` for CSV tables.
 """
 from __future__ import annotations
 
-import contextlib
 import functools
 import math
 import platform
 import sys
-import threading
 from typing import Any, Dict, Mapping, Optional, Tuple
 
 import numpy as np
 
 from ..blocks import surface
 from ..errors import ScenarioError, SimulationError
+from ..shared import Held
 
 __all__ = [
     "amplitude_spectrum", "dtft", "find_peak", "relative_response", "wrap180", "rms",
@@ -413,8 +412,7 @@ class Run:
 # machine's core count). So the analysis runs with BLAS on one thread, always: threadpoolctl's limit, process
 # wide (OpenBLAS's setting is global), reference-counted so that overlapping analyses (api.run's ahead thread,
 # a batch worker's threads) restore the caller's setting only when the last one ends.
-_BLAS_LOCK = threading.Lock()
-_BLAS_STATE: Dict[str, Any] = {"depth": 0, "limiter": None, "controllers": {}}
+_BLAS_STATE: Dict[str, Any] = {"controllers": {}}
 
 
 def _blas_controller():
@@ -428,22 +426,14 @@ def _blas_controller():
     return ctl
 
 
-@contextlib.contextmanager
+_ONE_BLAS_THREAD = Held(lambda: _blas_controller().limit(limits=1, user_api="blas"),
+                        lambda limiter: limiter.restore_original_limits())
+
+
 def single_threaded_blas():
     """Run the body with every loaded BLAS library on one thread (then restore the caller's setting):
     the analysis's results do not depend on the machine's core count, and are faster for it."""
-    with _BLAS_LOCK:
-        if _BLAS_STATE["depth"] == 0:
-            _BLAS_STATE["limiter"] = _blas_controller().limit(limits=1, user_api="blas")
-        _BLAS_STATE["depth"] += 1
-    try:
-        yield
-    finally:
-        with _BLAS_LOCK:
-            _BLAS_STATE["depth"] -= 1
-            if _BLAS_STATE["depth"] == 0:
-                _BLAS_STATE["limiter"].restore_original_limits()
-                _BLAS_STATE["limiter"] = None
+    return _ONE_BLAS_THREAD.held()
 
 
 def summarize(signals, scenario_data: Mapping, cache: Optional[Dict[tuple, Any]] = None) -> Dict[str, Any]:
