@@ -332,12 +332,28 @@ def parting(results: List[Dict[str, Any]], by: Sequence[str], folds: int) -> Opt
 
 # --- figures -----------------------------------------------------------------
 
-def confusion_figure(result: Mapping[str, Any], path=None, title: str = ""):
-    """The confusion matrix, each row normalised to the true class's count (counts written in the cells)."""
+def _pyplot(path):
+    """matplotlib.pyplot, on Agg when the figure goes to a file (a notebook keeps its own backend)."""
     import matplotlib
     if path is not None:
         matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
+    return plt
+
+
+def _finish(plt, fig, path):
+    """Lay fig out; return it (path None: a notebook shows it) or write it at path (110 dpi) and close it."""
+    fig.tight_layout()
+    if path is None:
+        return fig
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return None
+
+
+def confusion_figure(result: Mapping[str, Any], path=None, title: str = ""):
+    """The confusion matrix, each row normalised to the true class's count (counts written in the cells)."""
+    plt = _pyplot(path)
 
     labels = result["labels"]
     conf = np.asarray(result["confusion"], dtype=float)
@@ -357,21 +373,13 @@ def confusion_figure(result: Mapping[str, Any], path=None, title: str = ""):
     ax.set_title(title or f"accuracy {result['accuracy']:.3f} +- {result['accuracy_std']:.3f} "
                           f"(chance {result['chance_level']:.3f}, p = {result['p_value']:.3g})", fontsize=9)
     fig.colorbar(im, ax=ax, fraction=0.046, label="fraction of the true class")
-    fig.tight_layout()
-    if path is None:
-        return fig
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return None
+    return _finish(plt, fig, path)
 
 
 def accuracy_figure(results: List[Dict[str, Any]], by: Sequence[str], path=None):
     """Accuracy (with the per-fold spread) against the first `by` key's values, one line per value of the
     second; the chance level dashed. The x axis is categorical (the values in order)."""
-    import matplotlib
-    if path is not None:
-        matplotlib.use("Agg", force=False)
-    import matplotlib.pyplot as plt
+    plt = _pyplot(path)
 
     xs = sorted({r["by"][by[0]] for r in results}, key=lambda v: (isinstance(v, str), v))
     lines = sorted({r["by"].get(by[1]) if len(by) > 1 else None for r in results},
@@ -392,12 +400,7 @@ def accuracy_figure(results: List[Dict[str, Any]], by: Sequence[str], path=None)
     ax.set_ylim(0.0, 1.05)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
-    fig.tight_layout()
-    if path is None:
-        return fig
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return None
+    return _finish(plt, fig, path)
 
 
 # --- the folder -----------------------------------------------------------------

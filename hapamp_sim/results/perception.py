@@ -350,6 +350,15 @@ def hand_force_gain(scenario: Mapping, f: float) -> float:
 NOISE_FACTOR = 3.0
 
 
+def _no_component(rows: Sequence[Row], channel: str, mean_force: float, reason: str) -> Dict[str, Any]:
+    """The channel's verdict when it has no component to judge: channel_verdict's own, whose reason is
+    `reason` unless the rows themselves say the channel has no data ("has no ...", which says more)."""
+    v = channel_verdict(rows, channel, math.nan, 0.0, mean_force)
+    if v["reason"] is not None and "has no" not in v["reason"]:
+        v["reason"] = reason
+    return v
+
+
 def _band_of(rows, channel: str, fmin: float, f: float) -> Tuple[float, float]:
     """The merged row range (_bands) that holds f."""
     for lo, hi in _bands(rows, channel, fmin):
@@ -408,11 +417,9 @@ def texture_verdicts(rows, z, fs, fmin, scenario, mean_force, felt=None, comps=N
     out = {}
     for ch, (f, a) in comps.items():
         if not (math.isfinite(f) and a > TEXTURE_FLOOR * ref and ref > 0.0):
-            v = channel_verdict(rows, ch, math.nan, 0.0, mean_force)
-            if v["reason"] is not None and "has no" not in v["reason"]:
-                v["reason"] = (f"no texture component inside the {ch} rows' ranges (the surface's largest there is "
-                               f"{a:.3g} m, below {TEXTURE_FLOOR:g} of its largest component)")
-            out[ch] = v
+            out[ch] = _no_component(rows, ch, mean_force,
+                                    f"no texture component inside the {ch} rows' ranges (the surface's largest "
+                                    f"there is {a:.3g} m, below {TEXTURE_FLOOR:g} of its largest component)")
             continue
         if at is not None:
             # the felt line must stand out of the felt signal's own (loop) noise in the channel's band
@@ -424,11 +431,10 @@ def texture_verdicts(rows, z, fs, fmin, scenario, mean_force, felt=None, comps=N
             noise = noise_floor(prep_s, fs, _band_of(rows, ch, fmin, f), f, spectrum=spectra[k])
             probe = channel_verdict(rows, ch, f, 1.0, mean_force)  # a row holds there? ("no data" says more)
             if probe["margin_db"] is not None and not level > NOISE_FACTOR * noise:
-                v = channel_verdict(rows, ch, math.nan, 0.0, mean_force)
-                if v["reason"] is not None and "has no" not in v["reason"]:
-                    v["reason"] = (f"the felt {ch} component at {f:.4g} Hz ({level:.3g}) does not stand out of the "
-                                   f"loop's noise there (median {noise:.3g}; needs {NOISE_FACTOR:g} times)")
-                out[ch] = v
+                out[ch] = _no_component(rows, ch, mean_force,
+                                        f"the felt {ch} component at {f:.4g} Hz ({level:.3g}) does not stand out "
+                                        f"of the loop's noise there (median {noise:.3g}; needs {NOISE_FACTOR:g} "
+                                        "times)")
                 continue
         if ch == "force":
             if at is None:
