@@ -107,9 +107,10 @@ def load(setup: simulate.LoopSetup) -> None:
 
     numba does this on the kernel's first call anyway (~0.45 s warm: its CPU target's initialisation and the
     disk cache); doing it first lets api.run start the work it overlaps with the simulation only once the GIL
-    is free, and keeps the load out of the simulation's wall time. Once loaded it only checks the argument
-    types (~7 ms: numba's dispatcher keeps the overload for the process)."""
-    if not available():
+    is free, and keeps the load out of the simulation's wall time. Once the process has an overload it returns
+    at once (a batch worker's next case): the loop's arguments have the same types for every scenario, and a
+    setup whose types differed would have numba load its overload on the kernel's first call, as before."""
+    if not available() or _kernel.signatures:
         return
     from numba import typeof
 
