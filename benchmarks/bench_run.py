@@ -127,18 +127,21 @@ def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int
     if hasattr(fastloop, "load"):
         wrap(simulate, "run_loop", "simulation (run_loop)")
     wrap(api, "signals_from_loop", "signals wrap")
-    summarize = analysis.summarize
-    wrap(lin_out, "run_bandwidths", "analysis: linear bandwidths (run_bandwidths)")
+    def residual(mod, attr, name):
+        """Time mod.attr as the stage `name`, less the stages timed inside it."""
+        fn = getattr(mod, attr)
 
-    def summarize_timed(*a, **k):
-        before = {n: T.get(n, 0.0) for n in T}
-        t0 = time.perf_counter()
-        r = summarize(*a, **k)
-        total = time.perf_counter() - t0
-        inner = sum(T[n] - before.get(n, 0.0) for n in T)
-        add("analysis: spectra and other metrics", total - inner)
-        return r
-    analysis.summarize = summarize_timed
+        def timed(*a, **k):
+            before = dict(T)
+            t0 = time.perf_counter()
+            r = fn(*a, **k)
+            total = time.perf_counter() - t0
+            add(name, total - sum(T[n] - before.get(n, 0.0) for n in T))
+            return r
+        setattr(mod, attr, timed)
+
+    wrap(lin_out, "run_bandwidths", "analysis: linear bandwidths (run_bandwidths)")
+    residual(analysis, "summarize", "analysis: spectra and other metrics")
     wrap(envelope, "run_profile", "surface profile / closing (run_profile)")
     wrap(sigmod.Signals, "to_npz", "signals.npz write")
     from hapamp_sim.results import report
@@ -161,17 +164,7 @@ def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int
         for name in ("figure_position", "figure_force", "figure_fft"):
             wrap(report, name, f"figure {name[7:]}.png")
     wrap(report, "write_report_md", "report.md")
-    write_run = report.write_run
-
-    def write_run_timed(*a, **k):
-        before = dict(T)
-        t0 = time.perf_counter()
-        r = write_run(*a, **k)
-        total = time.perf_counter() - t0
-        inner = sum(T[n] - before.get(n, 0.0) for n in T)
-        add("run folder: yaml, json, publish", total - inner)
-        return r
-    report.write_run = write_run_timed
+    residual(report, "write_run", "run folder: yaml, json, publish")
 
     tmp = Path(tempfile.mkdtemp(prefix="bench_run-"))
     t0 = time.perf_counter()
