@@ -101,17 +101,17 @@ def surfaces_sweep():
     return _dump(header, doc)
 
 
-def noise_sweep():
+def _scaled_cases(key, levels, seeds):
+    """NOISE_CLASSES x seeds at every value of `key` and both SCALES (s_x = beta), level-major (a partial
+    batch holds both scales of its first levels); the same (class, seed) has the same hand throughout."""
     cl = classes()
     hands = _hands(cl)
-    cases = []
-    for lev in NOISE_LEVELS:  # level-major: a partial batch has both scales of its first levels
-        for sx in SCALES:
-            for n in NOISE_CLASSES:
-                for s in SEEDS:
-                    cases.append(_case(n, cl[n], s, hands[n, s], {
-                        "controller.position_scale": sx, "controller.force_scale": sx,
-                        "master.position_noise": lev}))
+    return [_case(n, cl[n], s, hands[n, s], {"controller.position_scale": sx, "controller.force_scale": sx, key: lev})
+            for lev in levels for sx in SCALES for n in NOISE_CLASSES for s in seeds]
+
+
+def noise_sweep():
+    cases = _scaled_cases("master.position_noise", NOISE_LEVELS, SEEDS)
     header = ("# Issue 17: s_x = beta = 1 against 3 with noise after the amplification (the master's encoder noise),\n"
               "# 4 classes that differ only in roughness or the bump x 8 seeds x 4 noise levels x 2 scales.\n"
               "# Written by tools/make_classify_sweeps.py (do not edit by hand). The same (class, seed) has the same\n"
@@ -130,16 +130,7 @@ FORCE_NOISE_BAND = (0.5, 50.0)  # Hz: the texture band of the features (surface 
 
 
 def force_noise_sweep():
-    cl = classes()
-    hands = _hands(cl)
-    cases = []
-    for lev in FORCE_NOISE_LEVELS:
-        for sx in SCALES:
-            for n in NOISE_CLASSES:
-                for s in FORCE_NOISE_SEEDS:
-                    cases.append(_case(n, cl[n], s, hands[n, s], {
-                        "controller.position_scale": sx, "controller.force_scale": sx,
-                        "operator.excitation.rms": lev}))
+    cases = _scaled_cases("operator.excitation.rms", FORCE_NOISE_LEVELS, FORCE_NOISE_SEEDS)
     header = ("# Issue 17: s_x = beta = 1 against 3 with the hand's force noise (operator.excitation.kind noise: band-\n"
               "# limited Gaussian noise added to F_op, after the amplification), 4 classes x 6 seeds x 4 levels x 2\n"
               "# scales, no encoder noise. Written by tools/make_classify_sweeps.py (do not edit by hand). The same\n"
