@@ -329,9 +329,9 @@ def test_frf_command_writes_the_folder(tmp_path):
 
 
 # ----------------------------------------------------------------------------- property: the excitation keys
-from hypothesis import HealthCheck, given, settings, strategies as st  # noqa: E402
+from hypothesis import given, strategies as st  # noqa: E402
 
-from test_run_bounds import SHORT, in_range, validates_then_runs  # noqa: E402
+from test_run_bounds import SHORT, in_range, property_settings, validates_then_runs  # noqa: E402
 from hapamp_sim.config.schema import KEY_BY_PATH  # noqa: E402
 
 EXC_NUMERIC = [KEY_BY_PATH[f"operator.excitation.{n}"] for n in
@@ -348,8 +348,7 @@ def excitation_overrides(draw):
     return "sbc_surface1.yaml", out
 
 
-@settings(max_examples=int(os.environ.get("HAPAMP_PROPERTY_EXAMPLES", "40")), deadline=None, database=None,
-          derandomize=not os.environ.get("HAPAMP_FUZZ_RANDOM"), suppress_health_check=[HealthCheck.too_slow])
+@property_settings(40)
 @given(case=excitation_overrides())
 def test_an_excitation_that_validates_runs_or_stops_with_a_simulation_error(case):
     """Any operator.excitation.* values over their whole ranges: refused with exit 2 naming a key, or prepared

@@ -108,11 +108,15 @@ def overrides(draw):
     return draw(st.sampled_from(["force_surface1.yaml", "sbc_surface1.yaml", "position_surface1.yaml"])), out
 
 
-PROP_N = int(os.environ.get("HAPAMP_PROPERTY_EXAMPLES", "150"))
+def property_settings(examples: int):
+    """The validates-then-runs property tests' hypothesis settings: `examples` (HAPAMP_PROPERTY_EXAMPLES
+    overrides it), seeded unless HAPAMP_FUZZ_RANDOM, no example database, no deadline (each runs a loop)."""
+    return settings(max_examples=int(os.environ.get("HAPAMP_PROPERTY_EXAMPLES", str(examples))), deadline=None,
+                    database=None, derandomize=not os.environ.get("HAPAMP_FUZZ_RANDOM"),
+                    suppress_health_check=[HealthCheck.too_slow])
 
 
-@settings(max_examples=PROP_N, deadline=None, database=None, derandomize=not os.environ.get("HAPAMP_FUZZ_RANDOM"),
-          suppress_health_check=[HealthCheck.too_slow])
+@property_settings(150)
 @given(case=overrides())
 def test_a_scenario_that_validates_runs_or_stops_with_a_simulation_error(case):
     """Validation passes => prepare and the first 10 reference control periods end OK or in SimulationError."""
