@@ -17,6 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
+from .blocks import controllers as ctl
 from .loop import ENGINES, simulate
 from .results.signals import Signals
 
@@ -42,11 +43,13 @@ class RunResult:
 
 def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult, engine: str = "reference") -> Signals:
     """Wrap a loop's raw log as a self-describing Signals object."""
-    d, cp = setup.d, setup.cp
-    data = {name: res.log[i] for i, (name, _, _) in enumerate(simulate.SIGNALS)}  # rows: no copy
-    units = {name: unit for name, unit, _ in simulate.SIGNALS}
+    d = setup.d
+    law = ctl.law_of(d)
+    rows = setup.signals
+    data = {name: res.log[i] for i, (name, _, _) in enumerate(rows)}  # rows: no copy
+    units = {name: unit for name, unit, _ in rows}
     units["t"] = "s"
-    desc = {name: text for name, _, text in simulate.SIGNALS}
+    desc = {name: text for name, _, text in rows}
     t0 = res.t_platform_start
     meta = {
         "scenario": d["name"], "controller": d["controller"]["kind"],
@@ -54,7 +57,7 @@ def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult, engin
         "t_platform_start": float(t0),
         "t_steady_start": float(t0 + d["analysis"]["settle_time"]),
         "control_period": setup.period, "log_period": setup.period * setup.decimation,
-        "alpha": cp.law.alpha, "beta": cp.law.beta, "gamma": cp.law.gamma,
+        **(law.scales(d) if law.scales is not None else {}),
         "position_scale": d["controller"]["position_scale"],
         "engine": engine,
     }

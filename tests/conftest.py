@@ -12,7 +12,7 @@ PAPER = REPO / "scenarios" / "paper"
 MINIMAL = {
     "name": "minimal", "duration": 10.0, "timestep": 35e-6, "seed": 0,
     "controller": {"kind": "sbc", "position_scale": 3.0, "force_scale": 3.0, "kp": 1500.0, "kd": 1000.0,
-                   "cf": 1.0, "replica_force_reference": 0.8},
+                   "cf": 1.0},
     "surface": {"kind": "sinusoid", "amplitude": 0.3e-3, "wavelength": 10e-3},
     "platform": {"velocity": 5e-3},
     "master": {"mass": 0.643}, "replica": {"mass": 0.106},
@@ -26,8 +26,7 @@ name: minimal
 duration: 10
 timestep: 35e-6
 seed: 0
-controller: {kind: sbc, position_scale: 3, force_scale: 3, kp: 1500, kd: 1000, cf: 1,
-             replica_force_reference: 0.8}
+controller: {kind: sbc, position_scale: 3, force_scale: 3, kp: 1500, kd: 1000, cf: 1}
 surface: {kind: sinusoid, amplitude: 0.3e-3, wavelength: 10e-3}
 platform: {velocity: 5e-3}
 master: {mass: 0.643}
@@ -36,11 +35,19 @@ contact: {model: analytic}
 """
 
 
+#: F_r^ref of the paper (section V-A) for a MINIMAL switched to the force or position law (SBC has none)
+FORCE_REFERENCE = 0.8
+
+
 def make_scenario(**overrides) -> Scenario:
-    """MINIMAL with dotted-key overrides given as keyword arguments (dots written as '__')."""
+    """MINIMAL with dotted-key overrides given as keyword arguments (dots written as '__'); switched to the
+    force or position law it gets the paper's F_r^ref unless the overrides give one."""
     sc = Scenario.from_dict(MINIMAL)
     if overrides:
-        sc = sc.with_overrides({k.replace("__", "."): v for k, v in overrides.items()})
+        over = {k.replace("__", "."): v for k, v in overrides.items()}
+        if over.get("controller.kind") in ("force", "position"):
+            over.setdefault("controller.replica_force_reference", FORCE_REFERENCE)
+        sc = sc.with_overrides(over)
     return sc
 
 

@@ -15,6 +15,7 @@ import pytest
 from conftest import make_scenario
 from hapamp_sim.blocks import actuators, axis, channel, laws, operator, plant
 from hapamp_sim.blocks import controllers as ctl
+from hapamp_sim.blocks import declare as dcl
 from hapamp_sim.loop import layout, simulate
 
 #: The log's rows as every run folder has had them (signals.npz, the docs' table): must never move.
@@ -26,77 +27,172 @@ ROWS = ("x_m", "x_r", "x_m_enc", "x_r_enc", "v_m", "v_r", "f_m", "f_r", "f_dis_m
 def test_the_layout_is_the_declared_signals_in_family_order():
     assert tuple(name for name, _, _ in layout.SIGNALS) == ROWS
     declared = (plant.TRUTH_SIGNALS + axis.SIGNALS + plant.CONTACT_SIGNALS + operator.SIGNALS + axis.CURRENT_SIGNALS
-                + actuators.SIGNALS + plant.PLATFORM_SIGNALS + laws.SIGNALS + channel.SIGNALS)
+                + actuators.SIGNALS + plant.PLATFORM_SIGNALS + ctl.SIGNALS + channel.SIGNALS)
     assert layout.SIGNALS == declared
     assert all(len(s) == 3 and all(isinstance(x, str) and x for x in s) for s in layout.SIGNALS)
     assert simulate.SIGNALS is layout.SIGNALS and simulate.SIGNAL_INDEX == {n: i for i, n in enumerate(ROWS)}
-    # The kernel's row constants are the layout's rows, by name.
-    consts = {name: getattr(simulate, name) for name in dir(simulate) if name.startswith("R_")}
-    assert sorted(consts.values()) == list(range(len(ROWS)))
-    assert consts["R_X_M"] == ROWS.index("x_m") and consts["R_XDD_R_REF"] == ROWS.index("xdd_r_ref")
+    for name in ("position", "force", "sbc"):  # the built-in laws log nothing of their own
+        assert layout.signals(dcl.LAWS[name]) == layout.SIGNALS
 
 
-def test_every_row_constant_is_the_row_of_the_signal_its_name_says():
-    """R_<NAME> is SIGNAL_INDEX["<name>"] for every constant (a swap of two names cannot pass), and closed_loop
-    writes each row exactly once."""
+def test_every_row_is_filled_from_the_declared_output_of_its_name():
+    """The log's rows come from the controller's outputs and the sampled truth, each row from one output of
+    the same name (a swap of two names cannot pass); closed_loop writes every sampled slot (the contact pair
+    again after the step on MuJoCo's route, from its contact sensor)."""
     import inspect
     import re
-    consts = {name: getattr(simulate, name) for name in dir(simulate) if name.startswith("R_")}
-    assert set(consts) == {"R_" + n.upper() for n in ROWS}
-    for name, row in consts.items():
-        assert ROWS[row].upper() == name[2:], name
-    written = re.findall(r"log\[(R_\w+), row\] = ", inspect.getsource(simulate.closed_loop))
-    assert sorted(written) == sorted(consts)
+    lg = simulate.log_params(dcl.LAWS["sbc"])
+    assert [ROWS[r] for r in lg.outputs] == list(ctl.OUTPUT_NAMES)
+    assert [ROWS[r] for r in lg.sampled] == list(simulate.SAMPLED)
+    assert sorted(list(lg.outputs) + list(lg.sampled)) == list(range(len(ROWS)))
+    assert lg.law_m.shape == lg.law_r.shape == (0,)
+    consts = {name: getattr(simulate, name) for name in dir(simulate) if name.startswith("S_") and name != "S_SIZE"}
+    assert {simulate.SAMPLED[i].upper(): "S_" + simulate.SAMPLED[i].upper() for i in consts.values()} \
+        == {n[2:]: n for n in consts}
+    src = inspect.getsource(simulate.closed_loop)
+    written = re.findall(r"smp\[(S_\w+)\](?:, smp\[\w+\])? = ", src) + re.findall(r"smp\[\w+\], smp\[(S_\w+)\] = ", src)
+    assert set(written) == set(consts)
+    assert "write_rows(log, lg.outputs, co, row)" in src and "write_rows(log, lg.sampled, smp, row)" in src
 
 
-def test_the_module_holding_the_row_order_keys_the_kernel_cache():
-    """Changing the order of the families (layout.py) or a block's declarations must not load a stale kernel."""
+def test_the_blocks_compiled_into_the_kernel_key_its_cache():
+    """A block's edit (a law, the channel, the controller's wiring...) must not load a stale kernel."""
     from hapamp_sim.loop import fastloop
-    for mod in ("hapamp_sim.loop.layout", "hapamp_sim.blocks.axis", "hapamp_sim.blocks.laws",
+    for mod in ("hapamp_sim.blocks.axis", "hapamp_sim.blocks.laws", "hapamp_sim.blocks.declare",
                 "hapamp_sim.blocks.channel", "hapamp_sim.blocks.controllers", "hapamp_sim.blocks.plant",
                 "hapamp_sim.blocks.operator", "hapamp_sim.blocks.actuators", "hapamp_sim.loop.sequencer"):
         assert mod in fastloop.KERNEL_MODULES, mod
 
 
+def _delays(mr, rm):
+    return channel.ChannelParams(mr=(channel.Delay(mr),), rm=(channel.Delay(rm),))
+
+
 def test_each_block_state_has_its_declared_size():
     d = make_scenario().data
-    p = ctl.make_params(d, channel.make_params(d, delay_mr=3, delay_rm=1))
+    p = ctl.make_params(d, _delays(3, 1))
     cs = ctl.initial_state(p)
     assert len(cs) == ctl.CS_SIZE
     assert cs[ctl.CS_AXIS_M].shape == cs[ctl.CS_AXIS_R].shape == (axis.AX_SIZE,)
-    assert cs[ctl.CS_LAW_M].shape == cs[ctl.CS_LAW_R].shape == (laws.KINDS[d["controller"]["kind"]].state_size,)
-    assert cs[ctl.CS_CHAN_MR].shape == (4 * channel.PAYLOAD_SIZE,) and cs[ctl.CS_CHAN_RM].shape == (2 * channel.PAYLOAD_SIZE,)
-    assert channel.PAYLOAD == ("x", "v", "f")
-    assert all(not a.any() for a in cs)
-    assert set(laws.KINDS) == {"position", "force", "sbc"} and len({k.code for k in laws.KINDS.values()}) == 3
-    # The scenario's channel is ideal (no scenario key yet).
-    assert ctl.make_params(d).channel == channel.ChannelParams(0, 0)
-    for bad in (-1, 1.5, float("nan"), True, "2"):
-        with pytest.raises(ValueError, match="delay_rm"):
-            channel.make_params(d, delay_rm=bad)
-    assert channel.make_params(d, delay_mr=np.int64(2), delay_rm=3.0) == channel.ChannelParams(2, 3)
+    law = dcl.LAWS[d["controller"]["kind"]]
+    assert cs[ctl.CS_LAW_M].shape == (law.master.state_size,) and cs[ctl.CS_LAW_R].shape == (law.replica.state_size,)
+    assert cs[ctl.CS_PAY_M].shape == cs[ctl.CS_PAY_R].shape == (3,)
+    assert [a.shape for a in cs[ctl.CS_CHAN_MR]] == [(4 * 3,)] and [a.shape for a in cs[ctl.CS_CHAN_RM]] == [(2 * 3,)]
+    assert law.master.payload == law.replica.payload == ("x", "v", "f")
+    assert all(not a.any() for a in cs[:6]) and all(not a.any() for c in cs[6:] for a in c)
+    assert {"position", "force", "sbc"} <= set(dcl.LAWS)
+    # The scenario's channel is ideal by default: two empty chains.
+    assert ctl.make_params(d).channel == channel.ChannelParams((), ())
 
 
-def test_a_law_state_size_from_the_registry_sizes_its_state(monkeypatch):
-    """Room for a law with state: the kind's declared size flows to LawParams and the controller's state."""
-    monkeypatch.setitem(laws.KINDS, "sbc", laws.LawKind(laws.KIND_SBC, 3))
-    p = ctl.make_params(make_scenario(controller__kind="sbc").data)
-    assert laws.state_size(p.law) == 3
+@pytest.mark.parametrize("delay, period, want", [(0.007, 35e-6, 200), (0.0, 35e-6, 0), (35e-6 * 3, 35e-6, 3),
+                                                 (0.007 * (1 + 5e-10), 35e-6, 200)])
+def test_a_delay_within_1e9_of_whole_periods_counts_as_them(delay, period, want):
+    assert channel.whole_periods(delay, period) == want
+
+
+def test_a_delay_of_no_whole_number_of_periods_is_refused_naming_the_two_nearest():
+    with pytest.raises(ValueError, match=r"8.75e-05 s is not .* nearest are 7e-05 s \(2 periods\) and 0.000105 s \(3 periods\)"):
+        channel.whole_periods(2.5 * 35e-6, 35e-6)
+    for bad in (-1e-3, float("nan"), float("inf"), True, "2"):
+        with pytest.raises(ValueError, match="seconds >= 0"):
+            channel.whole_periods(bad, 35e-6)
+
+
+def _toy_law(name, state_size):
+    """A law declared from outside the package whose master counts its periods in s[0] (its logged signal)."""
+    from typing import NamedTuple
+
+    class ToyM(NamedTuple):
+        g: float
+
+    class ToyR(NamedTuple):
+        g: float
+
+    def enc(p, s, local, payload):
+        payload[0] = local[0]
+
+    def dec_m(p, s, local, remote):
+        s[0] += 1.0
+        return p.g * (remote[0] - local[0])
+
+    def dec_r(p, s, local, remote):
+        return p.g * (remote[0] - local[0])
+
+    return dcl.Law(name=name, doc="toy", master=dcl.Side(ToyM, lambda d: ToyM(2.0), enc, dec_m, payload=("x",),
+                                                          state_size=state_size, signals=(("toy_count", "", "periods"),)),
+                   replica=dcl.Side(ToyR, lambda d: ToyR(3.0), enc, dec_r, payload=("x",), state_size=1))
+
+
+@pytest.fixture
+def toy():
+    law = dcl.law(_toy_law("toy_count_law", 3))
+    yield law
+    dcl.unregister(law.name)
+
+
+def test_a_law_state_size_and_payload_from_its_declaration_size_its_state(toy):
+    """A declared law with state and a one-float payload: its sizes flow to the controller's state, its state
+    persists across periods, and its logged slot gets a row of its own after every other row."""
+    d = dict(make_scenario().data)
+    d["controller"] = dict(d["controller"], kind=toy.name)
+    p = ctl.make_params(d, _delays(2, 0))
     cs = ctl.initial_state(p)
-    assert cs[ctl.CS_LAW_M].shape == cs[ctl.CS_LAW_R].shape == (3,)
+    assert cs[ctl.CS_LAW_M].shape == (3,) and cs[ctl.CS_LAW_R].shape == (1,)
+    assert cs[ctl.CS_PAY_M].shape == cs[ctl.CS_PAY_R].shape == (1,) and cs[ctl.CS_CHAN_MR][0].shape == (3,)
     out = np.zeros(ctl.CO_SIZE)
-    ctl.controller_step(p, cs, 0, 10.0, -4.0, out)
-    assert np.all(np.isfinite(out))
+    for k in range(5):
+        ctl.controller_step(p, cs, k, 10.0 + k, -4.0, out)
+    assert cs[ctl.CS_LAW_M][0] == 5.0 and np.all(np.isfinite(out))
+    assert layout.signals(toy)[len(ROWS):] == (("toy_count", "", "periods"),)
+    lg = simulate.log_params(toy)
+    assert list(lg.law_m) == [len(ROWS)] and list(lg.law_r) == []
+
+
+def test_a_law_that_logs_more_slots_than_it_has_is_refused():
+    with pytest.raises(dcl.DeclarationError, match="logs 1 state slots of 0"):
+        dcl.law(_toy_law("toy_bad", 0))
+    assert "toy_bad" not in dcl.LAWS
+
+
+def test_a_law_name_or_parameter_class_taken_is_refused(toy):
+    with pytest.raises(dcl.DeclarationError, match="already registered"):
+        dcl.law(toy)
+    with pytest.raises(dcl.DeclarationError, match="another block's"):
+        dcl.law(toy._replace(name="toy_again", master=toy.master._replace(encode=lambda p, s, l, q: None)))
+    with pytest.raises(dcl.DeclarationError, match="declared differently"):
+        dcl.law(toy._replace(name="toy_kp", master=_toy_law("x", 3).master, replica=_toy_law("y", 1).replica,
+                             keys=(laws.KP._replace(default=1.0),)))
 
 
 @pytest.mark.parametrize("delay", [0, 1, 5])
 def test_the_channel_delivers_each_payload_exactly_delay_periods_late(delay):
     rng = np.random.default_rng(delay)
     sent = rng.normal(size=(40, 3))
-    buf = np.zeros((delay + 1) * channel.PAYLOAD_SIZE)
-    got = np.array([channel.transmit(buf, delay, k, tuple(sent[k])) for k in range(len(sent))])
+    e = channel.Delay(delay)
+    s = np.zeros(channel.DELAY.state_size(e, 3))
+    got = []
+    for k in range(len(sent)):
+        buf = sent[k].copy()
+        channel.delay_transmit(e, s, k, buf)
+        got.append(buf)
+    got = np.array(got)
     np.testing.assert_array_equal(got[delay:], sent[:len(sent) - delay])
     assert not got[:delay].any()  # nothing arrived yet
+
+
+def test_a_chain_applies_its_effects_in_order():
+    """Two delays in a chain add; the chain is the one transmit_chain of the controller."""
+    rng = np.random.default_rng(9)
+    sent = rng.normal(size=(30, 3))
+    chain = (channel.Delay(2), channel.Delay(3))
+    st = channel.initial_state(chain, 3)
+    got = []
+    for k in range(len(sent)):
+        buf = sent[k].copy()
+        dcl.transmit_chain(chain, st, k, buf)
+        got.append(buf)
+    np.testing.assert_array_equal(np.array(got)[5:], sent[:-5])
 
 
 def _run_controller(p, counts_m, counts_r):
@@ -122,47 +218,57 @@ def test_each_side_reads_the_other_through_the_channel(kind):
     counts_m = (np.cumsum(rng.integers(-3, 4, n)) + 40).astype(float)
     counts_r = (np.cumsum(rng.integers(-1, 2, n)) + 5).astype(float)
     dmr, drm = 4, 2
-    p = ctl.make_params(d, channel.make_params(d, delay_mr=dmr, delay_rm=drm))
+    p = ctl.make_params(d, _delays(dmr, drm))
     got = _run_controller(p, counts_m, counts_r)
     side_m = got[:, [ctl.CO_X_M, ctl.CO_V_M, ctl.CO_F_M]]
     side_r = got[:, [ctl.CO_X_R, ctl.CO_V_R, ctl.CO_F_R]]
     none = np.zeros(0)
     for k in range(n):
-        at_m = tuple(side_r[k - drm]) if k >= drm else (0.0, 0.0, 0.0)
-        at_r = tuple(side_m[k - dmr]) if k >= dmr else (0.0, 0.0, 0.0)
-        assert got[k, ctl.CO_A_M] == laws.master_law(p.law, none, tuple(side_m[k]), at_m), k
-        assert got[k, ctl.CO_A_R] == laws.replica_law(p.law, none, tuple(side_r[k]), at_r), k
+        at_m = side_r[k - drm] if k >= drm else np.zeros(3)
+        at_r = side_m[k - dmr] if k >= dmr else np.zeros(3)
+        assert got[k, ctl.CO_A_M] == dcl.decode(p.law_m, none, tuple(side_m[k]), at_m), k
+        assert got[k, ctl.CO_A_R] == dcl.decode(p.law_r, none, tuple(side_r[k]), at_r), k
     assert np.any(got[:, ctl.CO_A_M] != _run_controller(ctl.make_params(d), counts_m, counts_r)[:, ctl.CO_A_M])
-    ideal = ctl.make_params(d, channel.make_params(d, 0, 0))
+    ideal = ctl.make_params(d, _delays(0, 0))
     np.testing.assert_array_equal(_run_controller(ideal, counts_m, counts_r),
                                   _run_controller(ctl.make_params(d), counts_m, counts_r))
 
 
-def _central(lp, x_m, x_r, v_m, v_r, f_m, f_r):
-    """The central law as it stood before the per-side split (one function, both sides at one instant)."""
-    if lp.kind == laws.KIND_SBC:
-        a_c = -lp.cf * (f_m + lp.beta * f_r)
-        a_d = -(lp.kp * (lp.gamma * x_m - lp.alpha * x_r) + lp.kd * (lp.gamma * v_m - lp.alpha * v_r))
-        return lp.sm_c * a_c + lp.sm_d * a_d, lp.sr_c * a_c + lp.sr_d * a_d
-    a_r = lp.cf * (lp.f_ref - f_r)
-    if lp.kind == laws.KIND_FORCE:
-        a_m = lp.cf * (-lp.beta * f_r - f_m)
+def _central(d, x_m, x_r, v_m, v_r, f_m, f_r):
+    """The central law as it stood before the per-side split (one function, both sides at one instant), from
+    the scenario's own numbers."""
+    c = d["controller"]
+    gamma = d["replica"]["nominal_mass"] / d["master"]["nominal_mass"]
+    beta, sx = c["force_scale"], c["position_scale"]
+    if c["kind"] == "sbc":
+        alpha = sx * gamma
+        inv = laws.sbc_matrices(alpha, beta, gamma, c["sbc_inverse"])
+        a_c = -c["cf"] * (f_m + beta * f_r)
+        a_d = -(c["kp"] * (gamma * x_m - alpha * x_r) + c["kd"] * (gamma * v_m - alpha * v_r))
+        return float(inv[0, 0]) * a_c + float(inv[0, 1]) * a_d, float(inv[1, 0]) * a_c + float(inv[1, 1]) * a_d
+    a_r = c["cf"] * (c["replica_force_reference"] - f_r)
+    if c["kind"] == "force":
+        a_m = c["cf"] * (-beta * f_r - f_m)
     else:
-        a_m = lp.kp * (lp.alpha * x_r - x_m) + lp.kd * (lp.alpha * v_r - v_m)
+        a_m = c["kp"] * (sx * x_r - x_m) + c["kd"] * (sx * v_r - v_m)
     return a_m, a_r
 
 
 @pytest.mark.parametrize("kind", ["sbc", "force", "position"])
 @pytest.mark.parametrize("inverse", ["exact", "as_printed"])
 def test_the_per_side_laws_equal_the_central_law_bit_for_bit(kind, inverse):
-    lp = laws.make_params(make_scenario(controller__kind=kind, controller__sbc_inverse=inverse,
-                                        controller__kp=1210.0, controller__kd=900.0).data)
+    d = make_scenario(controller__kind=kind, controller__sbc_inverse=inverse, controller__kp=1210.0,
+                      controller__kd=900.0, controller__cf=1.3, controller__replica_force_reference=0.7,
+                      controller__force_scale=2.5).data
+    if kind != "sbc":
+        d = dict(d, controller=dict(d["controller"], sbc_inverse=inverse))
+    p = ctl.make_params(d)
     rng = np.random.default_rng(11)
     none = np.zeros(0)
     for x_m, x_r, v_m, v_r, f_m, f_r in rng.normal(size=(500, 6)) * [3e-3, 1e-3, 1e-2, 3e-3, 2.0, 0.8]:
-        a_m = laws.master_law(lp, none, (x_m, v_m, f_m), (x_r, v_r, f_r))
-        a_r = laws.replica_law(lp, none, (x_r, v_r, f_r), (x_m, v_m, f_m))
-        assert (a_m, a_r) == _central(lp, x_m, x_r, v_m, v_r, f_m, f_r)
+        a_m = dcl.decode(p.law_m, none, (x_m, v_m, f_m), np.array([x_r, v_r, f_r]))
+        a_r = dcl.decode(p.law_r, none, (x_r, v_r, f_r), np.array([x_m, v_m, f_m]))
+        assert (a_m, a_r) == _central(d, x_m, x_r, v_m, v_r, f_m, f_r)
 
 
 def test_the_axis_block_is_the_same_for_both_sides_but_the_geometry():
@@ -194,7 +300,7 @@ def test_a_delayed_channel_runs_the_same_on_both_engines():
     if not fastloop.available():
         pytest.skip("numba not available")
     setup = simulate.prepare(make_scenario(replica__initial_gap=0.0)).with_loop(n_steps=3000)
-    cp = setup.cp._replace(channel=channel.ChannelParams(delay_mr=7, delay_rm=3))
+    cp = setup.cp._replace(channel=_delays(7, 3))
     delayed = setup.replace(controller=cp)
     ref = simulate.run_loop(delayed, "reference")
     np.testing.assert_array_equal(simulate.run_loop(delayed, "compiled").log, ref.log)

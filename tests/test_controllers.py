@@ -6,6 +6,7 @@ import pytest
 
 from conftest import make_scenario
 from hapamp_sim.blocks import controllers as ctl
+from hapamp_sim.blocks import declare as dcl
 from hapamp_sim.blocks import laws
 
 GAMMA = 0.106 / 0.643
@@ -38,11 +39,11 @@ def test_as_printed_leaks_common_mode_into_differential_mode_unless_gamma_is_one
 
 
 def _laws(p, x_m, x_r, v_m, v_r, f_m, f_r):
-    """(xdd_m_ref, xdd_r_ref) of both sides' laws (laws.master_law / replica_law) at one instant, as over the
-    ideal channel (stateless kinds: an empty state array)."""
+    """(xdd_m_ref, xdd_r_ref) of both sides' laws (their declared decode steps) at one instant, as over the
+    ideal channel (stateless laws: an empty state array)."""
     none = np.zeros(0)
-    return (laws.master_law(p.law, none, (x_m, v_m, f_m), (x_r, v_r, f_r)),
-            laws.replica_law(p.law, none, (x_r, v_r, f_r), (x_m, v_m, f_m)))
+    return (dcl.decode(p.law_m, none, (x_m, v_m, f_m), np.array([x_r, v_r, f_r])),
+            dcl.decode(p.law_r, none, (x_r, v_r, f_r), np.array([x_m, v_m, f_m])))
 
 
 def _params(kind, **kw):
@@ -52,7 +53,7 @@ def _params(kind, **kw):
 def test_sbc_is_at_rest_when_both_laws_hold():
     """x_m = s_x x_r and f_m = -beta f_r give zero acceleration references (eqs. 7, 12)."""
     p = _params("sbc")
-    assert p.law.alpha == pytest.approx(3.0 * GAMMA)
+    assert p.law_m.alpha == p.law_r.alpha == pytest.approx(3.0 * GAMMA)
     a_m, a_r = _laws(p, 3.0e-3, 1.0e-3, 6e-3, 2e-3, -2.4, 0.8)
     assert a_m == pytest.approx(0.0, abs=1e-12) and a_r == pytest.approx(0.0, abs=1e-12)
 
@@ -63,7 +64,7 @@ def test_sbc_signs_follow_the_spec_conventions():
     p = _params("sbc")
     a_m, a_r = _laws(p, 0.0, 0.0, 0.0, 0.0, -1.0, 0.0)
     assert a_m > 0 and a_r > 0
-    assert a_m / a_r == pytest.approx(p.law.alpha / p.law.gamma, rel=1e-12)
+    assert a_m / a_r == pytest.approx(p.law_m.alpha / p.law_m.gamma, rel=1e-12)
     # Surface reaction (f_r > 0) with no hand force pushes both back.
     a_m, a_r = _laws(p, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)
     assert a_m < 0 and a_r < 0
@@ -83,7 +84,7 @@ def test_force_controller_mirrors_replica_force_with_action_reaction_sign():
 
 def test_position_controller_tracks_scaled_replica_position():
     p = _params("position", controller__kp=1210.0, controller__kd=900.0)
-    assert p.law.alpha == 3.0
+    assert p.law_m.alpha == 3.0
     a_m, _ = _laws(p, 2.0e-3, 1.0e-3, 0.0, 1e-3, 0.0, 0.8)
     assert a_m == pytest.approx(1210.0 * (3e-3 - 2e-3) + 900.0 * 3e-3)
 
@@ -101,3 +102,32 @@ def test_current_reference_is_robust_acceleration_control():
     ctl.controller_step(p2, cs, 0, 0, 0, out)
     assert abs(out[ctl.CO_I_R]) == pytest.approx(1e-6)
     assert math.isfinite(out[ctl.CO_F_R])
+
+
+def test_controller_step_calls_the_blocks_in_the_wiring_order(monkeypatch):
+    """controller_step (reference path) calls observe, encode, channel, decode and current per side in WIRING's
+    order, the very order linear_steps composes: a swap of two calls fails here."""
+    from hapamp_sim.blocks import axis
+    p = _params("sbc")
+    calls = []
+
+    def spy(stage, fn, who):
+        def wrapped(*a):
+            calls.append((stage, who(a)))
+            return fn(*a)
+        return wrapped
+    cs = ctl.initial_state(p)
+    side = {id(p.master): "m", id(p.replica): "r", id(p.law_m): "m", id(p.law_r): "r",
+            id(cs[ctl.CS_PAY_M]): "mr", id(cs[ctl.CS_PAY_R]): "rm"}  # a direction by the payload it carries
+    monkeypatch.setattr(axis, "axis_observe", spy("observe", axis.axis_observe, lambda a: side[id(a[0])]))
+    monkeypatch.setattr(axis, "axis_current", spy("current", axis.axis_current, lambda a: side[id(a[0])]))
+    monkeypatch.setattr(dcl, "encode", spy("encode", dcl.encode, lambda a: side[id(a[0])]))
+    monkeypatch.setattr(dcl, "decode", spy("decode", dcl.decode, lambda a: side[id(a[0])]))
+    monkeypatch.setattr(dcl, "transmit_chain", spy("channel", dcl.transmit_chain, lambda a: side[id(a[3])]))
+    ctl.controller_step(p, cs, 0, 3.0, -2.0, np.zeros(ctl.CO_SIZE))
+    assert tuple(calls) == ctl.WIRING
+    stages = [s.prefix for s in ctl.linear_steps(p)]
+    # the linear steps in the same order: observers, channels, laws, currents (the built-ins encode by identity)
+    assert [x for x in stages if x.startswith(("ch_", "law_"))] == ["ch_mr.", "ch_rm.", "law_m.", "law_r."]
+    first_cur = stages.index("m.cur.")
+    assert all(x.startswith(("m.", "r.")) for x in stages[:stages.index("ch_mr.")]) and first_cur > stages.index("law_r.")

@@ -1,89 +1,146 @@
-"""The master <-> replica channel: what a networked bilateral rig sends each control period.
+"""The master <-> replica channel: an ordered chain of declared effects per direction (blocks/declare.py).
 
-Payload each way (`PAYLOAD`): the sending side's encoder position x (m, tip-equivalent on the replica),
-pseudo-derivative velocity v (m/s) and RFOB force estimate f (N). Each direction is a ring buffer of
-delay + 1 payloads, sized at prepare: at period k the sender's payload goes into slot k mod n and the
-receiver reads slot (k + 1) mod n = (k - delay) mod n, the payload sent `delay` periods earlier
-(zeros before anything arrived: the rest payload, as the joints start at qpos = 0). delay = 0 (today, no
-scenario key) is the ideal channel: this period's payload, unchanged. Delay or packet loss are later parameters of this block, not a new loop.
+Each control period each side's law encodes its payload into a float64 array (the law declares its names;
+the built-ins send x, v, f); the direction's chain transmits it through each effect in order, in place: the
+array then holds the payload delivered to the other side, which its law decodes. The scenario gives the
+chains as `channel.master_to_replica` and `channel.replica_to_master`, lists of items `{kind: ..., <the
+effect's keys>}`; an empty chain (the default) is the ideal channel: this period's payload, unchanged.
 
-State: one float64 array per direction, (delay + 1) * PAYLOAD_SIZE. Logs no signals.
-Linear form: `linear_form(delay)` (a pure delay z^-d of the payload, d shift states per entry) beside `transmit`.
+Effects here:
+- `delay`: a constant delay of `delay` seconds, a whole number d of control periods (a value within 1e-9
+  relative of one counts as it; any other is refused naming the two nearest). A ring buffer of d + 1
+  payloads: at period k the sent payload goes into slot k mod (d + 1) and the one sent d periods earlier,
+  slot (k + 1) mod (d + 1), is delivered (zeros before anything arrived: the rest payload, as every joint
+  starts at qpos = 0 and at rest). delay 0 is the ideal channel. State (d + 1) n floats for n payload entries.
+  Linear form: a pure delay z^-d of each entry, d shift states per entry.
+
+Params: `ChannelParams(mr, rm)`, each direction's tuple of effect parameter tuples; state: a tuple of one
+array per effect. Logs no signals.
 """
 from __future__ import annotations
 
+import math
 import numbers
 from typing import NamedTuple
 
-from ..loop.jit import jitable
+from .declare import EFFECTS, Effect, Param, effect
 
-PAYLOAD = ("x", "v", "f")
-PAYLOAD_SIZE = len(PAYLOAD)
 SIGNALS = ()
+#: scenario keys of the two directions' chains, as (direction, key)
+DIRECTIONS = (("mr", "channel.master_to_replica"), ("rm", "channel.replica_to_master"))
+#: a delay within this relative distance of a whole number of control periods counts as that number
+PERIOD_RTOL = 1e-9
 
 
 class ChannelParams(NamedTuple):
-    """delay_mr, delay_rm: control periods from master to replica and back (0 = ideal)."""
+    """mr, rm: the master -> replica and replica -> master chains (tuples of effect parameter tuples)."""
 
-    delay_mr: int
-    delay_rm: int
-
-
-def _whole_periods(name, delay) -> int:
-    """delay as an int, or ValueError naming it unless it is a whole number of periods >= 0 (1.5 is refused,
-    never truncated; a bool is not a delay)."""
-    ok = (not isinstance(delay, bool) and isinstance(delay, numbers.Real) and delay == delay
-          and delay >= 0 and float(delay).is_integer())
-    if not ok:
-        raise ValueError(f"channel {name} must be a whole number of control periods >= 0, got {delay!r}")
-    return int(delay)
+    mr: tuple
+    rm: tuple
 
 
-def make_params(d, delay_mr: int = 0, delay_rm: int = 0) -> ChannelParams:
-    """ChannelParams of a resolved scenario: ideal (no scenario keys yet; delays as arguments for tests).
+class Delay(NamedTuple):
+    """periods: the delay in whole control periods (>= 0)."""
 
-    The ring buffers start at zero, so before the first payload arrives a side receives x = v = f = 0: the
-    rest payload, since every joint starts at qpos = 0 and at rest (an encoder at 0, no force estimate yet)."""
-    return ChannelParams(delay_mr=_whole_periods("delay_mr", delay_mr),
-                         delay_rm=_whole_periods("delay_rm", delay_rm))
+    periods: int
 
 
-def initial_state(cp):
-    """(master -> replica, replica -> master) ring buffers, zero."""
-    import numpy as np
-    return np.zeros((cp.delay_mr + 1) * PAYLOAD_SIZE), np.zeros((cp.delay_rm + 1) * PAYLOAD_SIZE)
+def whole_periods(delay, period: float) -> int:
+    """A delay (s) as a whole number of control periods, or ValueError naming the two nearest valid delays."""
+    if isinstance(delay, bool) or not isinstance(delay, numbers.Real) or not math.isfinite(delay) or delay < 0:
+        raise ValueError(f"must be a finite number of seconds >= 0, got {delay!r}")
+    n = delay / period
+    k = round(n)
+    if abs(n - k) <= PERIOD_RTOL * max(1.0, abs(n)):
+        return int(k)
+    lo = math.floor(n)
+    raise ValueError(f"{delay:.9g} s is not a whole number of control periods ({period:.9g} s): the nearest are "
+                     f"{lo * period:.9g} s ({lo} periods) and {(lo + 1) * period:.9g} s ({lo + 1} periods)")
 
 
-@jitable
-def transmit(buf, delay, k, payload):
-    """Send this period's payload (x, v, f) at period k and return the one delivered now (sent delay periods ago)."""
-    if delay == 0:  # the ideal channel: this period's payload (the buffer's one slot would hold just that)
-        return payload
-    n = delay + 1
-    w = (k % n) * PAYLOAD_SIZE
-    x, v, f = payload
-    buf[w] = x
-    buf[w + 1] = v
-    buf[w + 2] = f
-    r = ((k + 1) % n) * PAYLOAD_SIZE
-    return buf[r], buf[r + 1], buf[r + 2]
+def delay_transmit(e, s, k, buf):
+    """Deliver the payload sent e.periods periods ago (ring buffer s of periods + 1 payloads)."""
+    if e.periods == 0:  # the ideal channel: this period's payload, unchanged
+        return
+    m = buf.shape[0]
+    n = e.periods + 1
+    w = (k % n) * m
+    for i in range(m):
+        s[w + i] = buf[i]
+    r = ((k + 1) % n) * m
+    for i in range(m):
+        buf[i] = s[r + i]
 
 
-def linear_form(delay: int):
-    """Linear form of transmit for one direction: y_k = u_{k-d} for each payload entry (x, v, f).
-
-    States `{entry}_{j}` = u_{k-j}, j = 1..d (zero at the start, as the ring buffer); inputs and outputs
-    the payload names. delay 0 is the identity (no state)."""
+def delay_linear(e, payload):
+    """y_k = u_{k-d} for each payload entry: states `{entry}_{j}` = u_{k-j}, j = 1..d (zero at the start, as the
+    ring buffer); inputs the payload names, outputs "out_" + each; d = 0 the identity (no state)."""
     from .linear_form import form
-    d = int(delay)
-    st = tuple(f"{e}_{j}" for e in PAYLOAD for j in range(1, d + 1))
-    outs = tuple("out_" + e for e in PAYLOAD)
+    d = int(e.periods)
+    st = tuple(f"{u}_{j}" for u in payload for j in range(1, d + 1))
+    outs = tuple("out_" + u for u in payload)
     if d == 0:
-        return form((), PAYLOAD, outs, D={("out_" + e, e): 1.0 for e in PAYLOAD})
+        return identity(payload)
     A, B, C = {}, {}, {}
-    for e in PAYLOAD:
-        B[(f"{e}_1", e)] = 1.0
+    for u in payload:
+        B[(f"{u}_1", u)] = 1.0
         for j in range(2, d + 1):
-            A[(f"{e}_{j}", f"{e}_{j - 1}")] = 1.0
-        C[("out_" + e, f"{e}_{d}")] = 1.0
-    return form(st, PAYLOAD, outs, A=A, B=B, C=C)
+            A[(f"{u}_{j}", f"{u}_{j - 1}")] = 1.0
+        C[("out_" + u, f"{u}_{d}")] = 1.0
+    return form(st, payload, outs, A=A, B=B, C=C)
+
+
+DELAY = effect(Effect(
+    name="delay", doc="constant delay (netem `delay`): the payload sent `delay` s earlier, a whole number of "
+                      "control periods",
+    type=Delay, transmit=delay_transmit, linear=delay_linear,
+    make=lambda item, d: Delay(periods=whole_periods(item["delay"], d["control_period"])),
+    state_size=lambda e, n: (e.periods + 1) * n if e.periods else 0,
+    keys=(Param("delay", "float", 0.0, "s", "delay: the constant delay, a whole number of control periods",
+                ge=0.0, le=60.0),)))
+
+
+def identity(payload):
+    """The ideal channel's linear form: out_u = u for each payload entry (no state)."""
+    from .linear_form import form
+    return form((), payload, tuple("out_" + u for u in payload), D={("out_" + u, u): 1.0 for u in payload})
+
+
+def make_chain(items, d) -> tuple:
+    """One direction's chain of effect parameter tuples from its resolved items (mappings with `kind`)."""
+    return tuple(EFFECTS[it["kind"]].make(it, d) for it in items)
+
+
+def make_params(d) -> ChannelParams:
+    """ChannelParams of a resolved nested scenario (its `channel` section; ideal when it has none)."""
+    c = d.get("channel") or {}
+    return ChannelParams(mr=make_chain(c.get("master_to_replica", ()), d),
+                         rm=make_chain(c.get("replica_to_master", ()), d))
+
+
+def effect_of(e) -> Effect:
+    """The declaration of an effect parameter tuple."""
+    for decl in EFFECTS.values():
+        if type(e) is decl.type:
+            return decl
+    raise KeyError(f"no channel effect has the parameter class {type(e).__name__}")
+
+
+def initial_state(chain, n_payload: int) -> tuple:
+    """One array per effect of a chain, zero, sized for a payload of n_payload floats."""
+    import numpy as np
+    return tuple(np.zeros(effect_of(e).state_size(e, n_payload)) for e in chain)
+
+
+def linear_forms(chain, payload):
+    """(name, LinearForm) of each effect of a chain in order, or ValueError naming one without a linear form;
+    an empty chain: the ideal channel's identity."""
+    if not chain:
+        return [("ideal", identity(payload))]
+    out = []
+    for e in chain:
+        decl = effect_of(e)
+        if decl.linear is None:
+            raise ValueError(f"the channel effect {decl.name!r} declares no linear form")
+        out.append((decl.name, decl.linear(e, payload)))
+    return out

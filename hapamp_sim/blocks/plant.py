@@ -181,12 +181,14 @@ MUJOCO_SOLIMP = (0.9, 0.95, 0.001, 0.5, 2.0)
 
 
 def steady_force(d) -> float:
-    """The steady replica contact force (N, tip-equivalent) the controller holds: F_r^ref for the force and
-    position controllers; F_op / beta for the SBC (common mode f_m + beta f_r = 0 with the hand's f_m = -F_op)."""
-    c = d["controller"]
-    if c["kind"] == "sbc":
-        return d["operator"]["force"] / c["force_scale"]
-    return c["replica_force_reference"]
+    """The steady replica contact force (N, tip-equivalent) the controller holds, as its law declares it
+    (blocks/laws.py: F_r^ref for the force and position controllers, F_op / beta for the SBC); ValueError
+    for a law that declares none."""
+    from .declare import LAWS
+    law = LAWS[d["controller"]["kind"]]
+    if law.steady_force is None:
+        raise ValueError(f"the law {law.name!r} declares no steady_force: the linear model has no operating point")
+    return law.steady_force(d)
 
 
 def linear_params(d, contact: bool = True, diag_approx=None) -> PlantLinear:

@@ -36,7 +36,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Tuple
 import yaml
 
 from ..errors import ScenarioError
-from ..blocks import surface, surface_kinds
+from ..blocks import declare, surface, surface_kinds
 from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
@@ -491,13 +491,18 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
     if missing:
         more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
         raise ScenarioError(file, missing[0], f"required key missing{more}")
-    missing = surface.missing_keys(given["surface.kind"], given)  # the keys this kind needs
-    if missing:
-        more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
-        raise ScenarioError(file, missing[0], f"required key missing for surface.kind {given['surface.kind']}{more}")
+    _drop_foreign_keys(given, frozenset(inherited), file)
+    kind = given["controller.kind"]
+    for what, missing in (("surface.kind", surface.missing_keys(given["surface.kind"], given)),
+                          ("controller.kind", law_missing_keys(kind, given))):  # the keys this kind needs
+        if missing:
+            more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
+            raise ScenarioError(file, missing[0], f"required key missing for {what} {given[what]}{more}")
 
     values: Dict[str, Any] = {}
     for k in KEYS:
+        if k.law and kind not in law_owners(k.path):
+            continue  # another law's key: not part of this scenario
         if k.path in given:
             values[k.path] = given[k.path]
         elif k.default is not None:
@@ -510,7 +515,7 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
                 raise AssertionError(f"schema key {path} has an auto default that scenario.py cannot derive")
             v = _AUTO[path](values)
             values[path] = float(v) if KEY_BY_PATH[path].type == "float" else v
-    values = {k.path: values[k.path] for k in KEYS}  # schema order
+    values = {k.path: values[k.path] for k in KEYS if k.path in values}  # schema order
 
     def err(key, msg):
         return ScenarioError(file, key, msg)
@@ -529,6 +534,54 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
 
     _cross_checks(values, err)
     return values, given
+
+
+class KeyOfAnotherKind(UserWarning):
+    """A scenario or sweep gives a key that belongs to another surface or law kind (dropped, one line)."""
+
+
+def law_owners(path: str) -> tuple:
+    """The registered laws that own a `controller.` key (blocks/declare.py)."""
+    return declare.owners(path.split(".", 1)[1])
+
+
+def law_missing_keys(kind: str, given) -> Tuple[str, ...]:
+    """The keys without a default the law `kind` owns that `given` lacks."""
+    return tuple(k.path for k in KEYS if k.law and k.default is None and kind in law_owners(k.path)
+                 and k.path not in given)
+
+
+def inherited_keys(items, overrides) -> frozenset:
+    """Keys of a base whose surface.kind or controller.kind the overrides switch: its keys of the old kind
+    are not the user's mistake there (not warned about)."""
+    return frozenset(items) - frozenset(overrides) if {"surface.kind", "controller.kind"} & set(overrides) \
+        else frozenset()
+
+
+def _drop_foreign_keys(given: Dict[str, Any], inherited: frozenset, file: Optional[str]) -> None:
+    """Warn (one line each) about the keys `given` holds for another surface kind or law and drop them. A
+    value equal to the schema default and an inherited key are not warned about: another law's is dropped
+    all the same (a scenario holds its own law's keys only), another surface kind's is kept as given."""
+    import warnings
+    where = f"{file}: " if file else ""
+    kind = given["controller.kind"]
+    for k in KEYS:
+        if not k.law or k.path not in given or kind in law_owners(k.path):
+            continue
+        v = given.pop(k.path)
+        if k.path in inherited or v == k.default:
+            continue
+        warnings.warn(f"{where}{k.path}: is a key of controller.kind {' or '.join(law_owners(k.path))}, not of "
+                      f"{kind}, which ignores it (dropped from the resolved scenario; delete it)", KeyOfAnotherKind,
+                      stacklevel=2)
+    defaults = {k.path: k.default for k in KEYS}
+    while True:
+        found = surface_kinds.foreign_key(given["surface.kind"], given, defaults, inherited)
+        if found is None:
+            break
+        path, msg = found
+        given.pop(path)
+        warnings.warn(f"{where}{path}: {msg} (dropped from the resolved scenario)", KeyOfAnotherKind, stacklevel=2)
 
 
 def _thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
@@ -674,8 +727,10 @@ class Scenario:
         an auto key to derived.
         """
         items = {p: (v, "") for p, v in self._given.items()}
-        items.update(parse_overrides(overrides, self.source))
-        return Scenario._build(items, self.source)
+        over = parse_overrides(overrides, self.source)
+        inherited = inherited_keys(items, over)
+        items.update(over)
+        return Scenario._build(items, self.source, inherited)
 
     def to_yaml(self) -> str:
         """The fully resolved scenario as YAML: every key written, floats exact.
@@ -795,7 +850,6 @@ def load_scenario(path: Union[str, Path], overrides: Overrides = None, overlays:
     for overlay in overlays or ():
         items.update(read_overlay(overlay))
     over = parse_overrides(overrides, str(path))
-    # overriding surface.kind leaves the file's keys of the old kind behind: not the user's mistake here
-    inherited = frozenset(items) - frozenset(over) if "surface.kind" in over else frozenset()
+    inherited = inherited_keys(items, over)
     items.update(over)
     return Scenario._build(items, str(path), inherited)

@@ -33,7 +33,9 @@ from ..blocks import contact as _contact
 from ..blocks import operator as _operator
 from ..blocks import surface as _surface
 
-from ..blocks.laws import KINDS as LAW_KINDS, SBC_INVERSES
+from ..blocks import channel as _channel  # noqa: F401  (registers the built-in channel effects)
+from ..blocks import declare as _declare
+from ..blocks import laws as _laws  # noqa: F401  (registers the built-in laws before the keys are read)
 
 
 @dataclass(frozen=True)
@@ -53,6 +55,8 @@ class Key:
         without it: optional, None when absent.
     items: the fields of each item of a ``list`` key (Keys whose path is the field name).
     max_items: the most items a ``list`` key takes.
+    law: a key a control law owns (blocks/declare.py): given only for the laws that own it (another
+        kind's is warned about and dropped), required (no default) only when its owner is the chosen kind.
     """
 
     path: str
@@ -69,6 +73,7 @@ class Key:
     lt: Optional[float] = None
     items: Tuple["Key", ...] = ()
     max_items: int = 0
+    law: bool = False
 
 
 #: The most items a list-valued key takes (surface.components, surface.defects).
@@ -77,6 +82,49 @@ MAX_ITEMS = 1000
 
 def _k(path, type_, default, unit, doc, **kw):
     return Key(path, type_, default, unit, doc, **kw)
+
+
+def from_param(path: str, p: _declare.Param, **kw) -> Key:
+    """The Key of a block's declared Param (blocks/declare.py) at `path`."""
+    return Key(path, p.type, p.default, p.unit, p.doc, choices=p.choices, gt=p.gt, ge=p.ge, lt=p.lt, le=p.le,
+               **kw)
+
+
+class _Names(Sequence):
+    """The names of a registry (name -> declaration), read live: a choice key's choices."""
+
+    def __init__(self, registry):
+        self._registry = registry
+
+    def __getitem__(self, i):
+        return tuple(self._registry)[i]
+
+    def __len__(self):
+        return len(self._registry)
+
+    def __repr__(self):
+        return repr(tuple(self._registry))
+
+
+#: `controller.kind`'s choices: the registered laws (blocks/laws.py, and any declared since)
+LAW_NAMES = _Names(_declare.LAWS)
+#: a chain item's `kind` choices: the registered channel effects (blocks/channel.py)
+EFFECT_NAMES = _Names(_declare.EFFECTS)
+
+
+def _law_keys() -> Tuple[Key, ...]:
+    """Every registered law's keys under `controller.`, in first-declaration order."""
+    return tuple(from_param(f"controller.{p.name}", p, law=True) for p in _declare.law_keys().values())
+
+
+def _chain(direction: str, what: str) -> Key:
+    """A channel direction's chain: a list of effect items ({kind, each effect's fields})."""
+    fields = (_k("kind", "choice", None, "", "the effect (" + ", ".join(
+        f"{n}: {e.doc}" for n, e in _declare.EFFECTS.items()) + ")", required=True, choices=EFFECT_NAMES),)
+    fields += tuple(from_param(p.name, p) for p in _declare.effect_keys().values())
+    return _k(direction, "list", (), "", f"the {what} chain of channel effects, applied in order to the payload "
+              "each side sends (empty: the ideal channel, this period's payload unchanged)", max_items=16,
+              items=fields)
 
 
 KEYS: Tuple[Key, ...] = (
@@ -90,20 +138,17 @@ KEYS: Tuple[Key, ...] = (
     _k("seed", "int", None, "", "seed of every random stream (sensor noise)", required=True, ge=0),
     # --- controller --------------------------------------------------------
     _k("controller.kind", "choice", None, "", "position (5), force (3)(4) or sbc (8)-(17)", required=True,
-       choices=tuple(LAW_KINDS)),  # the laws the kernel has (blocks/laws.py)
+       choices=LAW_NAMES),  # the registered laws (blocks/laws.py, blocks/declare.py)
     _k("controller.position_scale", "float", None, "", "s_x, the intended x_m / x_r "
        "(alpha = s_x for position, alpha = s_x*gamma for sbc)", required=True, gt=0.0),
     _k("controller.force_scale", "float", None, "", "beta, the intended -f_m / f_r", required=True, gt=0.0),
-    _k("controller.kp", "float", None, "1/s^2", "PD position gain K_p of C_p(s)", required=True, ge=0.0),
-    _k("controller.kd", "float", None, "1/s", "PD velocity gain K_d of C_p(s)", required=True, ge=0.0),
-    _k("controller.cf", "float", None, "m/(s^2 N)", "force gain C_f", required=True, ge=0.0),
-    _k("controller.replica_force_reference", "float", None, "N",
-       "F_r^ref of (3), used by the force and position controllers", required=True, ge=0.0),
-    _k("controller.sbc_inverse", "choice", "exact", "",
-       "exact: inverse of S_2 computed in code; as_printed: eqs. (15)(16) as printed (1/mu replica force term)",
-       choices=SBC_INVERSES),  # blocks/laws.py
+    # the laws' own keys (blocks/laws.py: kp, kd, cf, replica_force_reference, sbc_inverse)
+    *_law_keys(),
     _k("controller.computation_delay", "bool", False, "",
        "apply each current reference one control period late (one-sample computation delay)"),
+    # --- channel (blocks/channel.py) ---------------------------------------
+    _chain("channel.master_to_replica", "master -> replica"),
+    _chain("channel.replica_to_master", "replica -> master"),
     # --- observers ---------------------------------------------------------
     _k("observer.dob_cutoff", "float", 300.0, "rad/s", "g_d of the disturbance observer (1)", gt=0.0),
     _k("observer.rfob_cutoff", "float", 300.0, "rad/s", "g_r of the reaction force observer (2)", gt=0.0),
@@ -278,7 +323,7 @@ KEYS: Tuple[Key, ...] = (
 )
 
 KEY_BY_PATH = {k.path: k for k in KEYS}
-SECTIONS = ("controller", "observer", "master", "replica", "operator", "surface", "platform", "contact",
+SECTIONS = ("controller", "channel", "observer", "master", "replica", "operator", "surface", "platform", "contact",
             "physics", "analysis", "perception", "log", "surface.roughness",
             "operator.excitation")  # sub-sections after the sections
 
@@ -287,6 +332,8 @@ def _row(k: Key, path: str) -> str:
     """One row of the key table."""
     if k.required:
         default = "**required**"
+    elif k.law and k.default is None:
+        default = f"**required** for {', '.join(_declare.owners(k.path.split('.', 1)[1]))}"
     elif k.default is None and k.auto:
         default = f"auto: {k.auto}"
     elif k.default is None:

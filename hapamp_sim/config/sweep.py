@@ -49,7 +49,7 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 import yaml
 
 from ..errors import ScenarioError
-from .scenario import Scenario
+from .scenario import Scenario, inherited_keys
 from .yamlio import (coerce_checked, describe_value, did_you_mean, item_field, keyed, read_file,
                      read_mapping_node, split_indexed, yaml_problem)
 from .schema import KEY_BY_PATH, SECTIONS
@@ -404,8 +404,7 @@ def _invalid_id(base: Path, overrides: Mapping[str, Any]) -> str:
 
 def _resolve(sweep: Sweep, overrides: Overrides) -> Scenario:
     items = dict(sweep._base_items) if sweep._base_items else read_file(sweep.base)
-    # a case that switches surface.kind inherits the base's keys of the old kind: not refused
-    inherited = frozenset(items) - frozenset(overrides) if "surface.kind" in overrides else frozenset()
+    inherited = inherited_keys(items, overrides)
     for k, v in overrides.items():
         items[k] = (v, "")
     return Scenario._build(items, str(sweep.base), inherited)

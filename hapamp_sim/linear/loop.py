@@ -3,8 +3,10 @@
 One control period T exactly as `loop/simulate.py: closed_loop` runs it, each block's linear form in the
 kernel's order (blocks/linear_form.compose does the bookkeeping, no second model of the whole):
  1. the plant's joints at the period's start (the encoders read them, the log samples them);
- 2. controller_step (blocks/controllers.linear_steps): both axes (encoder as gain 1, pseudo-derivative, DOB,
-    RFOB), the channel each way, each side's law, both current references;
+ 2. controller_step (blocks/controllers.linear_steps, walking its WIRING): both axes (encoder as gain 1,
+    pseudo-derivative, DOB, RFOB), each side's law encode, the channel's chain each way (the scenario's
+    effects, delay states included), each side's law decode, both current references; a law or effect that
+    declares no linear form makes build refuse (ScenarioError naming it), never another form;
  3. the actuators' computation delay (amplifier_input);
  4. the sequencer: in the steady part the platform runs at constant velocity, so v_ref is a constant and
     drops out of the deviations; the surface's motion enters as the surface height under the tip (input);
@@ -24,6 +26,7 @@ from ..blocks import controllers as ctl
 from ..blocks import channel as chn
 from ..blocks import plant as plt
 from ..blocks.linear_form import Step, compose
+from ..errors import ScenarioError
 
 INPUTS = ("surface_height", "surface_rate", "operator_force")
 #: output name -> the composition's signal
@@ -146,10 +149,14 @@ OPERATING_POINTS = ("contact", "approach")
 
 
 def _params(d, operating_point="contact"):
-    """The blocks' parameter tuples of one resolved scenario (nested dict), from their own builders."""
+    """The blocks' parameter tuples of one resolved scenario (nested dict), from their own builders: the
+    channel's chains as the scenario gives them."""
     if operating_point not in OPERATING_POINTS:
         raise ValueError(f"operating_point must be one of {OPERATING_POINTS}, got {operating_point!r}")
     cp = ctl.make_params(d)
+    if operating_point == "contact" and ctl.law_of(d).steady_force is None:
+        raise ScenarioError(d.get("name"), "controller.kind", f"the law {d['controller']['kind']!r} declares no "
+                            "steady_force: the linear model has no steady contact to linearise about")
     delayed = 1 if d["controller"]["computation_delay"] else 0
     contact = operating_point == "contact"
     diag = None
@@ -161,15 +168,23 @@ def _params(d, operating_point="contact"):
 
 
 def _loop(cp, ap_m, ap_r, pl, dt, structure):
-    f = compose(_steps(cp, ap_m, ap_r, pl), INPUTS, tuple(OUTPUTS.values()))
+    try:
+        steps = _steps(cp, ap_m, ap_r, pl)
+    except ctl.NoLinearForm as e:  # a law or channel effect without a linear form: refuse, never another form
+        raise ScenarioError(None, "controller.kind" if "law" in str(e) else "channel",
+                            f"{e}: the linear model (hapamp linear, stability, frf) cannot be built") from None
+    f = compose(steps, INPUTS, tuple(OUTPUTS.values()))
     neutral = [{"state": s, "origin": o} for s, o in NEUTRAL_STATES.items() if s in f.states]
     return LinearLoop(A=f.A, B=f.B, C=f.C, D=f.D, dt=dt, state_names=f.states, input_names=INPUTS,
                       output_names=tuple(OUTPUTS), neutral=neutral, structure=structure)
 
 
 def _structure(d, operating_point="contact"):
+    """What all points of one build_batch share: the flags that shape the model, the channel's chains whole."""
+    chains = chn.make_params(d)
     return {"operating_point": operating_point, "controller.kind": d["controller"]["kind"],
-            "controller.sbc_inverse": d["controller"]["sbc_inverse"],
+            "controller.sbc_inverse": d["controller"].get("sbc_inverse"),
+            "channel.master_to_replica": chains.mr, "channel.replica_to_master": chains.rm,
             "controller.computation_delay": bool(d["controller"]["computation_delay"]),
             "master.lag": d["master"]["amplifier_time_constant"] > 0,
             "replica.lag": d["replica"]["amplifier_time_constant"] > 0,
@@ -205,8 +220,8 @@ def _stack(tuples):
 
 
 def build_batch(points, operating_point: str = "contact") -> LinearLoop:
-    """The LinearLoop of many resolved scenarios of one structure (same controller kind, SBC inverse, delay,
-    lag on/off, operator model, contact route, substeps): A of shape (N, n, n) and so on."""
+    """The LinearLoop of many resolved scenarios of one structure (same controller kind, SBC inverse, channel
+    chains, computation delay, lag on/off, operator model, contact route, substeps): A of shape (N, n, n)."""
     ds = [_nested(v) for v in points]
     st = _structure(ds[0], operating_point)
     for d in ds[1:]:
@@ -218,6 +233,7 @@ def build_batch(points, operating_point: str = "contact") -> LinearLoop:
     ps = [_params(d, operating_point) for d in ds]
     cps = [p[0] for p in ps]
     cp = ctl.ControllerParams(master=_stack([c.master for c in cps]), replica=_stack([c.replica for c in cps]),
-                              law=_stack([c.law for c in cps]), channel=cps[0].channel)
+                              law_m=_stack([c.law_m for c in cps]), law_r=_stack([c.law_r for c in cps]),
+                              channel=cps[0].channel)  # the chains are part of the structure: one for all
     pl = _stack([p[3] for p in ps])
     return _loop(cp, ps[0][1], ps[0][2], pl, dts.pop(), st)

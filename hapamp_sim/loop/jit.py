@@ -16,6 +16,13 @@ registered as they are marked.
 integer addresses of the C structs (`MjModel._address`, `MjData._address`) and
 it calls `mj_step` in libmujoco directly, resolved by symbol name at load time
 so the compiled code can be cached on disk.
+
+Declared blocks (laws, channel effects: blocks/declare.py) are chosen by the type of their parameter tuple:
+`by_type(name, args)` makes a per-step function that calls the implementation registered for the class of
+its first argument (from Python a dict lookup per call; in compiled code numba picks it when it types the
+caller, so a kernel is compiled per law and chain, with nothing to dispatch per step). `each(name, step,
+args)` makes the function that applies `step` to every item of a tuple of such parameter tuples in order
+(a chain of channel effects), unrolled by numba for the tuple's length.
 """
 from __future__ import annotations
 
@@ -34,11 +41,15 @@ HAVE_NUMBA = importlib.util.find_spec("numba") is not None
 JITABLE_MODULES: list = []
 
 _MARKED: list = []  # every marked function, registered with numba by enable()
+_GENERIC: list = []  # (function, numba overload builder) of by_type and each, registered by enable()
 _ENABLED = False
 
 
 def jitable(fn):
-    """Mark fn as compilable into numba code; fn itself is returned unchanged. Records fn's module."""
+    """Mark fn as compilable into numba code; fn itself is returned unchanged. Records fn's module. Marking a
+    marked function again changes nothing."""
+    if any(f is fn for f in _MARKED):
+        return fn
     if fn.__module__ not in JITABLE_MODULES:
         JITABLE_MODULES.append(fn.__module__)
     _MARKED.append(fn)
@@ -58,6 +69,73 @@ def compiled_in(module_name: str) -> None:
 def _register(fn):
     from numba.extending import register_jitable
     register_jitable(fn)
+
+
+def _source(name: str, args: str, body: str, env: dict):
+    """The function `def name(args): body` made with exec (its globals: env)."""
+    exec(f"def {name}({args}):\n" + body, env)  # noqa: S102  (our own text: names and argument lists)
+    return env[name]
+
+
+def by_type(name: str, args: str, module: str):
+    """A per-step function `name(args)` that calls the implementation registered for the type of its first
+    argument: `fn.register(cls, impl)` (impl jitable, taking the same arguments). module: the caller's
+    `__name__` (recorded as the function's module, so the kernel's cache key covers the caller)."""
+    first = args.split(",")[0].strip()
+    table: dict = {}
+
+    def missing(p):
+        raise TypeError(f"{name}: no implementation registered for {type(p).__name__}")
+
+    fn = _source(name, args, f"    return table.get(type({first}), _missing)({args})\n",
+                 {"table": table, "_missing": lambda *a: missing(a[0])})
+    fn.__module__ = module
+    fn.table = table
+    fn.register = lambda cls, impl: table.__setitem__(cls, jitable(impl))
+
+    def overload_impl(*types_):
+        cls = getattr(types_[0], "instance_class", None)
+        impl = table.get(cls)
+        if impl is None:
+            return None
+        return _source("impl", args, f"    return target({args})\n", {"target": impl})
+
+    _generic(fn, args, overload_impl)
+    return fn
+
+
+def each(name: str, step, args: str, module: str):
+    """`name(items, states, args)`: step(items[i], states[i], args) for each i in order (a tuple of parameter
+    tuples and a tuple of their state arrays, of one length); unrolled in compiled code."""
+    def run(items, states, *rest):
+        for item, state in zip(items, states):
+            step(item, state, *rest)
+
+    full = f"items, states, {args}"
+    fn = _source(name, full, f"    _run(items, states, {args})\n", {"_run": run})
+    fn.__module__ = module
+
+    def overload_impl(items, *_):
+        body = "".join(f"    step(items[{i}], states[{i}], {args})\n" for i in range(len(items))) or "    pass\n"
+        return _source("impl", full, body, {"step": step})
+
+    _generic(fn, full, overload_impl)
+    return fn
+
+
+def _generic(fn, args: str, overload_impl) -> None:
+    """Record fn for numba: its overload calls overload_impl(*argument types) for the implementation."""
+    if fn.__module__ not in JITABLE_MODULES:
+        JITABLE_MODULES.append(fn.__module__)
+    _GENERIC.append((fn, args, overload_impl))
+    if _ENABLED:
+        _overload(fn, args, overload_impl)
+
+
+def _overload(fn, args: str, overload_impl) -> None:
+    from numba.extending import overload
+    # the typing function takes the very argument names (numba checks the implementation against it)
+    overload(fn)(_source("typer", args, f"    return _impl({args})\n", {"_impl": overload_impl}))
 
 
 _mj_step = None
@@ -143,5 +221,7 @@ def enable() -> bool:
 
     for fn in _MARKED:
         _register(fn)
+    for fn, args, overload_impl in _GENERIC:
+        _overload(fn, args, overload_impl)
     _ENABLED = True
     return True

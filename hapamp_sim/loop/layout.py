@@ -1,14 +1,16 @@
 """What the loop logs: the blocks' declared signals in row order, shared by simulate.py and scenario.py's
 checks (light imports only: the blocks' declarations). How far the surface extends is the surface's own
-(blocks/surface.py: margin)."""
+(blocks/surface.py: margin).
+
+`SIGNALS` are the rows every run logs; a law that declares signals of its own (state slots, blocks/declare.py)
+adds its rows after them, master then replica (`signals(law)`). The kernel fills the rows from the blocks'
+declared outputs through the row numbers `rows` gives (simulate.LogParams): nothing here is compiled in."""
 from __future__ import annotations
 
-from ..blocks import actuators, axis, laws, operator, plant
-from .jit import compiled_in
+from ..blocks import actuators, axis, controllers, operator, plant
 
 #: The log's rows by family, in row order: each block declares its signals (name, unit, description), the
-#: layout only orders the families. The kernel writes each row through `R_*` constants taken from
-#: SIGNAL_INDEX at import (simulate.py), so the row order is compiled in: `compiled_in` keys the cache on it.
+#: layout only orders the families.
 FAMILIES = (
     ("plant truth", plant.TRUTH_SIGNALS),
     ("axes", axis.SIGNALS),
@@ -17,7 +19,7 @@ FAMILIES = (
     ("current references", axis.CURRENT_SIGNALS),
     ("actuators", actuators.SIGNALS),
     ("platform and surface", plant.PLATFORM_SIGNALS),
-    ("laws", laws.SIGNALS),
+    ("acceleration references", controllers.SIGNALS),
 )
 
 #: Logged signals: (name, unit, description), in the order of the log's rows (scenario.py sizes the
@@ -29,4 +31,22 @@ if len(SIGNAL_INDEX) != len(SIGNALS):
     raise ImportError("two blocks declare a logged signal of the same name")
 
 
-compiled_in(__name__)  # the kernel reads the rows computed here (no jitable function of its own)
+def law_signals(law) -> tuple:
+    """The rows a declared law adds: its master's signals, then its replica's (name, unit, description)."""
+    return tuple(law.master.signals) + tuple(law.replica.signals)
+
+
+def signals(law) -> tuple:
+    """Every logged row of a run of this law: SIGNALS, then the law's own; ValueError when a law's signal
+    takes the name of another row."""
+    out = SIGNALS + law_signals(law)
+    names = [n for n, _, _ in out]
+    dup = sorted({n for n in names if names.count(n) > 1})
+    if dup:
+        raise ValueError(f"law {law.name!r} logs signals of names already logged: {dup}")
+    return out
+
+
+def rows(names, index) -> tuple:
+    """The log rows (ints) of signal names, by index {name: row}."""
+    return tuple(index[n] for n in names)

@@ -42,40 +42,45 @@ from ..blocks import actuators as act_mod
 from ..blocks.actuators import amplifier_input, applied_current
 from ..errors import SimulationDiverged, SimulationError
 from .jit import JITABLE_MODULES, jitable, physics_step
+from . import layout
 from .layout import SIGNAL_INDEX, SIGNALS  # the logged rows; scenario.py sizes the log from them
 from ..blocks.sensors import encoder_count
 from . import sequencer as seq
 from .sequencer import platform_reference, sequencer_step
 
-# The log's rows, by name (layout.py orders what the blocks declare; no row numbers by hand here): each
-# constant is one line from the signal its name says (tests/test_blocks.py checks name -> signal).
-R_X_M = SIGNAL_INDEX["x_m"]
-R_X_R = SIGNAL_INDEX["x_r"]
-R_X_M_ENC = SIGNAL_INDEX["x_m_enc"]
-R_X_R_ENC = SIGNAL_INDEX["x_r_enc"]
-R_V_M = SIGNAL_INDEX["v_m"]
-R_V_R = SIGNAL_INDEX["v_r"]
-R_F_M = SIGNAL_INDEX["f_m"]
-R_F_R = SIGNAL_INDEX["f_r"]
-R_F_DIS_M = SIGNAL_INDEX["f_dis_m"]
-R_F_DIS_R = SIGNAL_INDEX["f_dis_r"]
-R_F_R_TRUE = SIGNAL_INDEX["f_r_true"]
-R_F_CONTACT = SIGNAL_INDEX["f_contact"]
-R_F_H = SIGNAL_INDEX["f_h"]
-R_F_M_TRUE = SIGNAL_INDEX["f_m_true"]
-R_I_M_REF = SIGNAL_INDEX["i_m_ref"]
-R_I_R_REF = SIGNAL_INDEX["i_r_ref"]
-R_I_M = SIGNAL_INDEX["i_m"]
-R_I_R = SIGNAL_INDEX["i_r"]
-R_X_PLATFORM = SIGNAL_INDEX["x_platform"]
-R_SURFACE_HEIGHT = SIGNAL_INDEX["surface_height"]
-R_XDD_M_REF = SIGNAL_INDEX["xdd_m_ref"]
-R_XDD_R_REF = SIGNAL_INDEX["xdd_r_ref"]
-#: signal name -> its row constant's name: "R_" + the name in capitals (the rule the check below enforces).
-ROW_CONSTANT = {name: "R_" + name.upper() for name in SIGNAL_INDEX}
-_missing = sorted(c for c in ROW_CONSTANT.values() if c not in globals())
-if _missing:
-    raise ImportError(f"declared signals closed_loop has no row constant for: {_missing}")
+#: The plant's truth the loop samples at the start of a logged period (the first physics step's values), each
+#: a logged signal of this name (the blocks declare them: plant, actuators); `S_*` index the sample array.
+SAMPLED = ("x_m", "x_r", "f_r_true", "f_contact", "f_h", "f_m_true", "i_m", "i_r", "x_platform", "surface_height")
+(S_X_M, S_X_R, S_F_R_TRUE, S_F_CONTACT, S_F_H, S_F_M_TRUE, S_I_M, S_I_R, S_X_PLATFORM,
+ S_SURFACE_HEIGHT) = range(len(SAMPLED))
+S_SIZE = len(SAMPLED)
+# Every logged row comes from exactly one declared output: the controller's or the sampled truth.
+_sources = sorted(ctl.OUTPUT_NAMES + SAMPLED)
+if _sources != sorted(SIGNAL_INDEX):
+    raise ImportError(f"the logged signals {sorted(SIGNAL_INDEX)} are not the controller's outputs and the "
+                      f"sampled truth {_sources}")
+
+
+class LogParams(NamedTuple):
+    """The log's row (int64 arrays) of each declared output: controller outputs (CO_* order), sampled truth
+    (S_* order), the master's and the replica's law signals (their state slots)."""
+
+    outputs: object
+    sampled: object
+    law_m: object
+    law_r: object
+
+
+def log_params(law) -> LogParams:
+    """LogParams of a run of this declared law (loop/layout.py's rows)."""
+    index = {name: i for i, (name, _, _) in enumerate(layout.signals(law))}
+    n_m = len(law.master.signals)
+    law_rows = layout.rows([n for n, _, _ in layout.law_signals(law)], index)
+
+    def arr(r):
+        return np.array(r, dtype=np.int64)
+    return LogParams(outputs=arr(layout.rows(ctl.OUTPUT_NAMES, index)), sampled=arr(layout.rows(SAMPLED, index)),
+                     law_m=arr(law_rows[:n_m]), law_r=arr(law_rows[n_m:]))
 
 
 class LoopParams(NamedTuple):
@@ -101,10 +106,12 @@ class LoopParams(NamedTuple):
 
 
 class KernelParams(NamedTuple):
-    """Every parameter of the closed loop, owned by its block: the loop's own, the MuJoCo addresses, the
-    controller (both axes, the law, the channel), the plant, the operator and the two actuators."""
+    """Every parameter of the closed loop, owned by its block: the loop's own, the log's rows, the MuJoCo
+    addresses, the controller (both axes, the law, the channel), the plant, the operator and the two
+    actuators."""
 
     loop: LoopParams
+    log: LogParams
     mj: model_mod.ModelInfo
     controller: ctl.ControllerParams
     plant: plt.PlantParams
@@ -116,11 +123,12 @@ class KernelParams(NamedTuple):
 class LoopState(NamedTuple):
     """Every block's state (float64 arrays, updated in place; `new_buffers`), each of its declared size:
     controller (controllers.initial_state's tuple), controller outputs (CO_SIZE, the period's values),
-    plant forces (PF_SIZE, the step's values), plant (PS_SIZE: contact warm start), actuator_m / actuator_r
+    sampled truth (S_SIZE, a logged period's), plant forces (PF_SIZE, the step's values), plant (PS_SIZE: contact warm start), actuator_m / actuator_r
     (ACT_SIZE), operator (OP_SIZE), sequencer (SQ_SIZE)."""
 
     controller: tuple
     outputs: object
+    sampled: object
     forces: object
     plant: object
     actuator_m: object
@@ -154,6 +162,11 @@ class LoopSetup:
     @property
     def pp(self) -> plt.PlantParams:
         return self.params.plant
+
+    @property
+    def signals(self) -> tuple:
+        """The logged rows (name, unit, description), in the log's order (layout.signals of the law)."""
+        return layout.signals(ctl.law_of(self.d))
 
     @property
     def noise_m(self) -> np.ndarray:
@@ -224,7 +237,7 @@ def prepare(scenario) -> LoopSetup:
         f_thr=plat["contact_force_threshold"],
         hold_steps=_hold_steps(plat["contact_hold_time"], period, n_steps), v_plat=plat["velocity"],
     )
-    params = KernelParams(loop=lp, mj=info, controller=ctl.make_params(d), plant=plt.make_params(d, info),
+    params = KernelParams(loop=lp, log=log_params(ctl.law_of(d)), mj=info, controller=ctl.make_params(d), plant=plt.make_params(d, info),
                           operator=opr.make_params(d),
                           actuator_m=act_mod.make_params(d, "master", model.actuator_actadr[info.act_m]),
                           actuator_r=act_mod.make_params(d, "replica", model.actuator_actadr[info.act_r]))
@@ -258,14 +271,15 @@ def closed_loop(mh, dh, mj, p, state, noise, out):
     Returns the rows logged.
     """
     qpos, qvel, ctrl, qfrc, act, sensordata = mj
-    cs, co, pf, ps, s_am, s_ar, s_op, s_sq = state
+    cs, co, smp, pf, ps, s_am, s_ar, s_op, s_sq = state
     noise_m, noise_r = noise
     log, t_log, status = out
-    lp, a, cp, pp, op, ap_m, ap_r = p.loop, p.mj, p.controller, p.plant, p.operator, p.actuator_m, p.actuator_r
+    lp, lg, a, cp, pp = p.loop, p.log, p.mj, p.controller, p.plant
+    op, ap_m, ap_r = p.operator, p.actuator_m, p.actuator_r
     r = pp.radius
     s_op[opr.OP_XBAR] = qpos[a.qadr_m]  # the hand's mean starts where the master does
     row = 0
-    s_xm = s_th = s_xp = s_fh = s_fn = s_frt = s_surf = s_im = s_ir = 0.0
+    s_th = 0.0
     for k in range(lp.n_steps):
         t = k * lp.period
         x_m = qpos[a.qadr_m]
@@ -298,12 +312,18 @@ def closed_loop(mh, dh, mj, p, state, noise, out):
             th = qpos[a.qadr_r]
             plt.plant_forces(pp, op, ts, x_m, qvel[a.dadr_m], th, qvel[a.dadr_r], x_p,
                              qvel[a.dadr_p], s_op[opr.OP_XBAR], v_ref, ps, pf)
-            if j == 0 and logging:
-                s_xm, s_th, s_xp = x_m, th, x_p
-                s_fh, s_fn, s_frt = pf[plt.PF_F_H], pf[plt.PF_F_CONTACT], pf[plt.PF_F_R_TRUE]
-                s_surf = plt.surface_under_tip(pp, x_p)
-                s_im = applied_current(ap_m, u_m, act)
-                s_ir = applied_current(ap_r, u_r, act)
+            if j == 0 and logging:  # the sampled truth of this logged period
+                s_th = th
+                smp[S_X_M] = x_m
+                smp[S_X_R] = r * th
+                smp[S_X_PLATFORM] = x_p
+                smp[S_F_H] = pf[plt.PF_F_H]
+                smp[S_F_M_TRUE] = -pf[plt.PF_F_H]
+                smp[S_F_CONTACT] = pf[plt.PF_F_CONTACT]
+                smp[S_F_R_TRUE] = pf[plt.PF_F_R_TRUE]
+                smp[S_SURFACE_HEIGHT] = plt.surface_under_tip(pp, x_p)
+                smp[S_I_M] = applied_current(ap_m, u_m, act)
+                smp[S_I_R] = applied_current(ap_r, u_r, act)
             qfrc[a.dadr_m] = pf[plt.PF_F_H]
             qfrc[a.dadr_r] = pf[plt.PF_TAU_R]
             qfrc[a.dadr_p] = pf[plt.PF_Q_P]
@@ -312,35 +332,24 @@ def closed_loop(mh, dh, mj, p, state, noise, out):
             physics_step(mh, dh)
             if j == 0 and logging and a.sens_adr >= 0:
                 # MuJoCo route: the contact sensor holds the step's contact force on the tip.
-                s_fn, s_frt = plt.sensor_contact(sensordata, a.sens_adr, s_th)
-        # 6. log: one row per declared signal (layout.py), written by name (log[R_NAME, row])
+                smp[S_F_CONTACT], smp[S_F_R_TRUE] = plt.sensor_contact(sensordata, a.sens_adr, s_th)
+        # 6. log: each block's declared outputs into their rows (layout.py, LogParams)
         if logging:
-            log[R_X_M, row] = s_xm
-            log[R_X_R, row] = r * s_th
-            log[R_X_M_ENC, row] = co[ctl.CO_X_M]
-            log[R_X_R_ENC, row] = co[ctl.CO_X_R]
-            log[R_V_M, row] = co[ctl.CO_V_M]
-            log[R_V_R, row] = co[ctl.CO_V_R]
-            log[R_F_M, row] = co[ctl.CO_F_M]
-            log[R_F_R, row] = co[ctl.CO_F_R]
-            log[R_F_DIS_M, row] = co[ctl.CO_FDIS_M]
-            log[R_F_DIS_R, row] = co[ctl.CO_FDIS_R]
-            log[R_F_R_TRUE, row] = s_frt
-            log[R_F_CONTACT, row] = s_fn
-            log[R_F_H, row] = s_fh
-            log[R_F_M_TRUE, row] = -s_fh
-            log[R_I_M_REF, row] = i_m
-            log[R_I_R_REF, row] = i_r
-            log[R_I_M, row] = s_im
-            log[R_I_R, row] = s_ir
-            log[R_X_PLATFORM, row] = s_xp
-            log[R_SURFACE_HEIGHT, row] = s_surf
-            log[R_XDD_M_REF, row] = co[ctl.CO_A_M]
-            log[R_XDD_R_REF, row] = co[ctl.CO_A_R]
+            write_rows(log, lg.outputs, co, row)
+            write_rows(log, lg.sampled, smp, row)
+            write_rows(log, lg.law_m, cs[ctl.CS_LAW_M], row)
+            write_rows(log, lg.law_r, cs[ctl.CS_LAW_R], row)
             t_log[row] = t
             row += 1
     status[ST_T_START] = s_sq[seq.SQ_T_START]
     return row
+
+
+@jitable
+def write_rows(log, rows, values, row):
+    """log[rows[j], row] = values[j] for each of rows (values may be longer: a state's first slots)."""
+    for j in range(rows.shape[0]):
+        log[rows[j], row] = values[j]
 
 
 _DIVERGED = {CODE_X_M: "x_m (master position, m)", CODE_THETA: "theta (replica angle, rad)"}
@@ -357,10 +366,10 @@ def new_buffers(setup: LoopSetup):
     are collected from here to finish()."""
     mjlog.begin()
     state = LoopState(controller=ctl.initial_state(setup.cp), outputs=np.zeros(ctl.CO_SIZE),
-                      forces=np.zeros(plt.PF_SIZE), plant=plt.initial_state(), actuator_m=act_mod.initial_state(),
+                      sampled=np.zeros(S_SIZE), forces=np.zeros(plt.PF_SIZE), plant=plt.initial_state(), actuator_m=act_mod.initial_state(),
                       actuator_r=act_mod.initial_state(), operator=opr.initial_state(),
                       sequencer=seq.initial_state())
-    return state, (np.empty((len(SIGNALS), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
+    return state, (np.empty((len(setup.signals), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
 
 
 mjlog.install()  # no MUJOCO_LOG.TXT, no console lines: warnings go into the run's error message

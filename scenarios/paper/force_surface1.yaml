@@ -11,8 +11,6 @@ controller:
   kind: force
   position_scale: 3.0      # alpha (position) or alpha/gamma (sbc) = 3, Table I
   force_scale: 3.0         # beta = 3, Table I
-  kp: 0.0
-  kd: 0.0
   cf: 1.0
   replica_force_reference: 0.8   # F_r^ref, section V-A (used by force and position)
 observer:

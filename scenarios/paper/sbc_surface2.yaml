@@ -14,7 +14,6 @@ controller:
   kp: 1500.0
   kd: 1000.0
   cf: 1.0
-  replica_force_reference: 0.8   # F_r^ref, section V-A (used by force and position)
 observer:
   dob_cutoff: 300.0        # g_d, Table I
   rfob_cutoff: 300.0       # g_r, Table I

@@ -13,7 +13,6 @@ controller:
   kp: 1500.0
   kd: 1000.0
   cf: 1.0
-  replica_force_reference: 0.8
 platform:
   velocity: 5.0e-3
 contact:

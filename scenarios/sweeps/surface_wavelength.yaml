@@ -8,5 +8,7 @@ set: {duration: 14}
 grid:
   surface.wavelength: [3.0e-3, 5.0e-3, 7.5e-3, 10.0e-3, 15.0e-3, 20.0e-3]
 cases:  # the position controller at the paper's two surfaces, for comparison
-  - {controller.kind: position, controller.kp: 1210, controller.kd: 900, surface.wavelength: 10.0e-3}
-  - {controller.kind: position, controller.kp: 1210, controller.kd: 900, surface.wavelength: 5.0e-3}
+  - {controller.kind: position, controller.kp: 1210, controller.kd: 900, controller.replica_force_reference: 0.8,
+     surface.wavelength: 10.0e-3}
+  - {controller.kind: position, controller.kp: 1210, controller.kd: 900, controller.replica_force_reference: 0.8,
+     surface.wavelength: 5.0e-3}

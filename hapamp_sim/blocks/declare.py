@@ -1,0 +1,216 @@
+"""Declared blocks of the controller: control laws and channel effects, and their registries.
+
+A **law** (`Law`, registered with `law(...)`) is one bilateral control scheme: its scenario keys (under
+`controller.`, required only when it is the chosen `controller.kind`), and for each side (`Side`, the master
+and the replica) a parameter tuple, a state size, the payload it sends, and two steps per control period:
+
+    encode(p, s, local, payload)         before the channel: write this side's payload (float64 array)
+    decode(p, s, local, remote) -> a     after it: the acceleration reference a (m/s^2)
+
+local = (x, v, f): this side's encoder position (m), pseudo-derivative velocity (m/s) and RFOB force estimate
+(N); remote: the other side's payload array as the channel delivered it; s: this side's state (float64 array
+of `state_size`, updated in place; its first len(signals) slots are logged). Both steps are plain functions
+in the kernel's numeric subset: they are compiled into the loop by numba like every built-in block (the
+reference path calls them from Python). Each side's parameter tuple is a NamedTuple class of its own: the
+compiled loop picks encode/decode by that class, so a kernel is compiled per law (nothing is dispatched per
+step). Optional: `linear` (p -> (encode form, decode form), blocks/linear_form.py) gives the linear model; a
+law without it makes `hapamp linear`, `stability` and `frf` refuse by name. `scales` (d -> {alpha, beta,
+gamma}) fills the signals' metadata; `steady_force` (d -> N) is the replica contact force it holds in steady
+contact (the linear model's operating point).
+
+A **channel effect** (`Effect`, registered with `effect(...)`) acts on the payload in one direction: its keys
+(fields of an item of `channel.master_to_replica` / `channel.replica_to_master`, an ordered chain per
+direction; an empty chain is the ideal channel), a parameter tuple made from its item, a state sized from
+the payload, and
+
+    transmit(e, s, k, buf)               buf holds the payload sent at period k; leave the delivered one
+
+optionally `linear` (e, payload names) -> LinearForm (inputs the payload, outputs "out_" + each name).
+
+Keys (`Param`): name, type, default, unit, doc and bounds, as config/schema.py's Key (which builds
+`controller.<name>` and the chain's item fields from them). Light at import, like every block module.
+"""
+from __future__ import annotations
+
+from typing import Any, Callable, NamedTuple, Optional, Sequence
+
+from ..loop.jit import by_type, each
+
+
+class Param(NamedTuple):
+    """A scenario key a law or a channel effect owns (the fields of config/schema.py's Key): a default of None
+    makes it required (for a law: when it is the chosen kind)."""
+
+    name: str
+    type: str
+    default: Any
+    unit: str
+    doc: str
+    choices: Sequence[str] = ()
+    gt: Optional[float] = None
+    ge: Optional[float] = None
+    lt: Optional[float] = None
+    le: Optional[float] = None
+
+
+class Side(NamedTuple):
+    """One side of a law. type: its parameter NamedTuple class (its own: it selects encode and decode);
+    make(d): that tuple from the resolved nested scenario; encode, decode: the steps (module docstring);
+    payload: names of the floats it sends; state_size: float64 slots of its state; signals: (name, unit,
+    description) of its logged state slots (the first len(signals)); linear(p): (encode form, decode form)
+    or None."""
+
+    type: type
+    make: Callable
+    encode: Callable
+    decode: Callable
+    payload: tuple = ("x", "v", "f")
+    state_size: int = 0
+    signals: tuple = ()
+    linear: Optional[Callable] = None
+
+
+class Law(NamedTuple):
+    """A control law: name (`controller.kind`), doc (one line), its keys (Param, under `controller.`), the
+    master's and the replica's Side, scales(d) -> {"alpha", "beta", "gamma"} (or None), steady_force(d) -> N
+    (or None)."""
+
+    name: str
+    doc: str
+    master: Side
+    replica: Side
+    keys: tuple = ()
+    scales: Optional[Callable] = None
+    steady_force: Optional[Callable] = None
+
+
+class Effect(NamedTuple):
+    """A channel effect: name (an item's `kind`), doc, its parameter NamedTuple class `type`, make(item, d)
+    -> that tuple (item: the chain item's resolved fields, d: the resolved nested scenario), transmit (the
+    step), state_size(e, n) -> float64 slots for a payload of n floats, keys (Param: the item's fields),
+    linear(e, payload) -> LinearForm or None."""
+
+    name: str
+    doc: str
+    type: type
+    make: Callable
+    transmit: Callable
+    state_size: Callable
+    keys: tuple = ()
+    linear: Optional[Callable] = None
+
+
+#: name -> Law, in registration order (the schema's `controller.kind` choices, read live)
+LAWS: dict = {}
+#: name -> Effect, in registration order
+EFFECTS: dict = {}
+
+#: The steps, chosen by the type of their first argument (loop/jit.by_type).
+encode = by_type("encode", "p, s, local, payload", __name__)
+decode = by_type("decode", "p, s, local, remote", __name__)
+transmit = by_type("transmit", "e, s, k, buf", __name__)
+#: One direction's chain: transmit through each effect in order (unrolled in compiled code).
+transmit_chain = each("transmit_chain", transmit, "k, buf", __name__)
+
+
+class DeclarationError(ValueError):
+    """A law or a channel effect declared inconsistently (raised at registration)."""
+
+
+def _check_params(what: str, keys, declared: dict) -> None:
+    """keys are Params, each name once, and equal to the same name's declaration by another block
+    (declared: name -> (Param, owner))."""
+    seen = set()
+    for k in keys:
+        if not isinstance(k, Param):
+            raise DeclarationError(f"{what}: keys must be Param, got {k!r}")
+        if k.name in seen:
+            raise DeclarationError(f"{what}: key {k.name!r} declared twice")
+        seen.add(k.name)
+        if k.name in declared and declared[k.name][0] != k:
+            raise DeclarationError(f"{what}: key {k.name!r} is declared differently by {declared[k.name][1]}")
+
+
+def law_keys() -> dict:
+    """name -> Param of every registered law's keys, in first-declaration order."""
+    out: dict = {}
+    for lw in LAWS.values():
+        for k in lw.keys:
+            out.setdefault(k.name, k)
+    return out
+
+
+def owners(name: str) -> tuple:
+    """The registered laws that own the key `controller.<name>`."""
+    return tuple(n for n, lw in LAWS.items() if any(k.name == name for k in lw.keys))
+
+
+def law(decl: Law) -> Law:
+    """Register a law (its steps with the compiled loop). Raises DeclarationError when its name is taken, a
+    side's parameter class is another's, or a key it shares with another law is declared differently."""
+    if not isinstance(decl, Law):
+        raise DeclarationError(f"law(...) takes a Law, got {type(decl).__name__}")
+    if decl.name in LAWS:
+        raise DeclarationError(f"a law named {decl.name!r} is already registered")
+    if not decl.name.isidentifier():
+        raise DeclarationError(f"law name {decl.name!r} is not an identifier")
+    _check_params(f"law {decl.name}", decl.keys,
+                  {k.name: (k, f"law {n}") for n, other in LAWS.items() for k in other.keys})
+    if decl.master.type is decl.replica.type and (decl.master.encode is not decl.replica.encode
+                                                  or decl.master.decode is not decl.replica.decode):
+        raise DeclarationError(f"law {decl.name}: both sides share the parameter class "
+                               f"{decl.master.type.__name__} but not their steps (give each side its own class)")
+    for which, side in (("master", decl.master), ("replica", decl.replica)):
+        if not isinstance(side, Side):
+            raise DeclarationError(f"law {decl.name}: {which} must be a Side")
+        if encode.table.get(side.type, side.encode) is not side.encode:
+            raise DeclarationError(f"law {decl.name}: {which} parameter class {side.type.__name__} is another "
+                                   "block's")
+        if len(side.signals) > side.state_size:
+            raise DeclarationError(f"law {decl.name}: {which} logs {len(side.signals)} state slots of "
+                                   f"{side.state_size}")
+        if not side.payload:
+            raise DeclarationError(f"law {decl.name}: {which} sends an empty payload")
+    for side in (decl.master, decl.replica):
+        encode.register(side.type, side.encode)
+        decode.register(side.type, side.decode)
+    LAWS[decl.name] = decl
+    return decl
+
+
+def effect(decl: Effect) -> Effect:
+    """Register a channel effect (its transmit step with the compiled loop)."""
+    if not isinstance(decl, Effect):
+        raise DeclarationError(f"effect(...) takes an Effect, got {type(decl).__name__}")
+    if decl.name in EFFECTS:
+        raise DeclarationError(f"a channel effect named {decl.name!r} is already registered")
+    if any(k.name == "kind" for k in decl.keys):
+        raise DeclarationError(f"effect {decl.name}: 'kind' is the item's own field")
+    _check_params(f"effect {decl.name}", decl.keys,
+                  {k.name: (k, f"effect {n}") for n, other in EFFECTS.items() for k in other.keys})
+    if decl.type in transmit.table:
+        raise DeclarationError(f"effect {decl.name}: parameter class {decl.type.__name__} is another effect's")
+    transmit.register(decl.type, decl.transmit)
+    EFFECTS[decl.name] = decl
+    return decl
+
+
+def unregister(name: str) -> None:
+    """Remove a law or an effect registered under name (tests, notebooks); its compiled kernels stay cached."""
+    decl = LAWS.pop(name, None)
+    if decl is not None:
+        for side in (decl.master, decl.replica):
+            encode.table.pop(side.type, None)
+            decode.table.pop(side.type, None)
+    decl = EFFECTS.pop(name, None)
+    if decl is not None:
+        transmit.table.pop(decl.type, None)
+
+
+def effect_keys() -> dict:
+    """name -> Param of every registered effect's item fields, in first-declaration order."""
+    out: dict = {}
+    for e in EFFECTS.values():
+        for k in e.keys:
+            out.setdefault(k.name, k)
+    return out
