@@ -26,7 +26,8 @@ name: minimal
 duration: 10
 timestep: 35e-6
 seed: 0
-controller: {kind: sbc, position_scale: 3, force_scale: 3, kp: 1500, kd: 1000, cf: 1}
+controller: {kind: sbc, position_scale: 3, force_scale: 3, kp: 1500, kd: 1000,
+             cf: 1}
 surface: {kind: sinusoid, amplitude: 0.3e-3, wavelength: 10e-3}
 platform: {velocity: 5e-3}
 master: {mass: 0.643}

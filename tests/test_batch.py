@@ -61,13 +61,13 @@ grid:
   controller.position_scale: [2, 3]
   surface.wavelength: [10.0e-3, 5e-3]
 cases:
-  - {controller.kind: position, controller.kp: 1210, controller.kd: 900}
+  - {controller.kind: position, controller.kp: 1210, controller.kd: 900, controller.replica_force_reference: 0.8}
   - {seed: 7}
 """)
     sw = load_sweep(p)
     assert sw.n_cases == 6
     assert sw.swept_keys == ["controller.position_scale", "surface.wavelength", "controller.kind", "controller.kp",
-                             "controller.kd", "seed"]
+                             "controller.kd", "controller.replica_force_reference", "seed"]
     cases = expand(sw)
     assert [c.origin for c in cases] == ["grid"] * 4 + ["cases[0]", "cases[1]"]
     # cartesian product in file order, the last key fastest
@@ -107,8 +107,8 @@ def test_paired_section_axis_and_nested_grid(tmp_path):
     p = write_sweep(tmp_path, """\
 grid:
   controller:
-    - {kind: sbc, kp: 1500, kd: 1000}
-    - {kind: position, kp: 1210, kd: 900}
+    - {kind: sbc, kp: 1500, kd: 1000, replica_force_reference: null}
+    - {kind: position, kp: 1210, kd: 900, replica_force_reference: 0.8}
   observer: {rfob_cutoff: [200, 300, 400]}
 """)
     sw = load_sweep(p)
@@ -117,7 +117,8 @@ grid:
     assert len(cases) == 6
     assert {(c.scenario["controller.kind"], c.scenario["controller.kp"]) for c in cases} == \
         {("sbc", 1500.0), ("position", 1210.0)}
-    assert sw.swept_keys == ["controller.kind", "controller.kp", "controller.kd", "observer.rfob_cutoff"]
+    assert sw.swept_keys == ["controller.kind", "controller.kp", "controller.kd", "controller.replica_force_reference",
+                             "observer.rfob_cutoff"]
 
 
 def test_invalid_after_expansion_is_a_case_not_a_file_error(tmp_path):

@@ -94,7 +94,8 @@ def test_validate_ok(scen, capsys):
 
 def test_validate_with_set_numbers(scen, capsys):
     assert cli.main(["validate", str(scen), "--set", "surface.wavelength=7.5e-3",
-                     "--set", "controller.kind=position", "--set", "contact.stiffness=1E6"]) == 0
+                     "--set", "controller.kind=position", "--set", "controller.replica_force_reference=0.8",
+                     "--set", "contact.stiffness=1E6"]) == 0
     assert "ok:" in capsys.readouterr().out
 
 

@@ -181,14 +181,16 @@ def test_controller_state_slots_are_distinct_and_fill_the_state():
         slots += [base, base + 1]
     assert sorted(slots) == list(range(axis.AX_SIZE))
     cs = ctl.initial_state(ctl.make_params(_mismatched_scenario("sbc")))
-    assert len(cs) == ctl.CS_SIZE and len({id(a) for a in cs}) == ctl.CS_SIZE
+    arrays = cs[:ctl.CS_CHAN_MR] + cs[ctl.CS_CHAN_MR] + cs[ctl.CS_CHAN_RM]  # the chains: a tuple of arrays each
+    assert len(cs) == ctl.CS_SIZE and len({id(a) for a in arrays}) == len(arrays)
     assert cs[ctl.CS_AXIS_M].shape == cs[ctl.CS_AXIS_R].shape == (axis.AX_SIZE,)
 
 
 def test_sbc_params_hold_the_exact_inverse_rows():
-    p = ctl.make_params(_mismatched_scenario("sbc")).law
+    cp = ctl.make_params(_mismatched_scenario("sbc"))
+    p = cp.law_m
     mu = p.alpha + p.beta * p.gamma
-    np.testing.assert_allclose([p.sm_c, p.sm_d, p.sr_c, p.sr_d],
+    np.testing.assert_allclose([p.rc, p.rd, cp.law_r.rc, cp.law_r.rd],
                                [p.alpha / mu, p.beta / mu, p.gamma / mu, -1.0 / mu], rtol=1e-14)
 
 

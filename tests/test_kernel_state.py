@@ -17,6 +17,7 @@ import numpy as np
 from conftest import make_scenario
 from hapamp_sim.blocks import actuators, channel, contact, laws, operator, plant
 from hapamp_sim.blocks import controllers as ctl
+from hapamp_sim.blocks import declare as dcl
 from hapamp_sim.config import schema
 from hapamp_sim.loop import sequencer as seq
 from hapamp_sim.loop import simulate
@@ -98,30 +99,39 @@ def test_each_family_declares_its_kinds_and_the_schema_reads_them():
     assert keys["operator.model"].choices is operator.MODELS
     assert keys["contact.model"].choices is contact.ROUTES
     assert keys["controller.sbc_inverse"].choices is laws.SBC_INVERSES
-    assert list(keys["controller.kind"].choices) == list(laws.KINDS)
+    assert list(keys["controller.kind"].choices) == list(dcl.LAWS)
+    assert list(keys["channel.master_to_replica"].items[0].choices) == list(dcl.EFFECTS)
+    # a law's keys are its own: declared once in the law (blocks/laws.py), read by the schema
+    assert keys["controller.kp"] == schema.from_param("controller.kp", laws.KP, law=True)
 
 
 def test_a_law_state_is_handed_to_the_law_and_persists_across_periods(monkeypatch):
-    """With a kind declaring 2 slots, the controller hands each side's law the same array of 2 every period;
-    a count written there by the law is read back next period (both sides)."""
-    monkeypatch.setitem(laws.KINDS, "sbc", laws.LawKind(laws.KIND_SBC, 2))
-    p = ctl.make_params(make_scenario(controller__kind="sbc").data, channel.make_params(None, 1, 0))
+    """With a law declaring 2 slots a side, the controller hands each side's law steps the same array of 2 every
+    period, encode then decode; a count written there by decode is read back next period (both sides)."""
+    sbc = dcl.LAWS["sbc"]
+    twin = sbc._replace(master=sbc.master._replace(state_size=2), replica=sbc.replica._replace(state_size=2))
+    monkeypatch.setitem(dcl.LAWS, "sbc", twin)
+    p = ctl.make_params(make_scenario(controller__kind="sbc").data,
+                        channel.ChannelParams(mr=(channel.Delay(1),), rm=()))
     cs, out = ctl.initial_state(p), np.zeros(ctl.CO_SIZE)
     seen = {"m": [], "r": []}
+    side = {id(p.law_m): "m", id(p.law_r): "r"}
 
-    def counting(side, law):
-        def wrapped(lp, s, local, remote):
-            seen[side].append((id(s), s.shape, s[0]))
-            s[0] += 1.0
-            return law(lp, s, local, remote)
+    def counting(stage, step):
+        def wrapped(lp, s, local, other):
+            seen[side[id(lp)]].append((stage, id(s), s.shape, s[0]))
+            if stage == "decode":
+                s[0] += 1.0
+            return step(lp, s, local, other)
         return wrapped
-    monkeypatch.setattr(laws, "master_law", counting("m", laws.master_law))
-    monkeypatch.setattr(laws, "replica_law", counting("r", laws.replica_law))
+    monkeypatch.setattr(dcl, "encode", counting("encode", dcl.encode))
+    monkeypatch.setattr(dcl, "decode", counting("decode", dcl.decode))
     for k in range(5):
         ctl.controller_step(p, cs, k, 10.0 + k, -4.0, out)
-    for side, arr in (("m", cs[ctl.CS_LAW_M]), ("r", cs[ctl.CS_LAW_R])):
-        assert [x[0] for x in seen[side]] == [id(arr)] * 5 and {x[1] for x in seen[side]} == {(2,)}
-        assert [x[2] for x in seen[side]] == [0.0, 1.0, 2.0, 3.0, 4.0] and arr[0] == 5.0
+    for q, arr in (("m", cs[ctl.CS_LAW_M]), ("r", cs[ctl.CS_LAW_R])):
+        assert [x[0] for x in seen[q]] == ["encode", "decode"] * 5
+        assert {x[1] for x in seen[q]} == {id(arr)} and {x[2] for x in seen[q]} == {(2,)}
+        assert [x[3] for x in seen[q]][1::2] == [0.0, 1.0, 2.0, 3.0, 4.0] and arr[0] == 5.0
 
 
 def test_a_force_exactly_at_the_threshold_does_not_count_as_contact():

@@ -21,6 +21,7 @@ from hapamp_sim.blocks import axis as ax
 from hapamp_sim.blocks import channel as chn
 from hapamp_sim.blocks import contact as cnt
 from hapamp_sim.blocks import controllers as ctl
+from hapamp_sim.blocks import declare as dcl
 from hapamp_sim.blocks import laws
 from hapamp_sim.blocks import observers as obs
 from hapamp_sim.blocks import operator as opr
@@ -132,9 +133,14 @@ def test_axis_form_is_axis_observe_and_axis_current(d, side):
 def test_channel_form_delays_by_whole_periods(delay):
     rng = np.random.default_rng(4)
     U = rng.normal(size=(50, 3))
-    buf = np.zeros((delay + 1) * chn.PAYLOAD_SIZE)
-    ref = [chn.transmit(buf, delay, k, tuple(u)) for k, u in enumerate(U)]
-    np.testing.assert_array_equal(run_form(chn.linear_form(delay), U), np.array(ref))
+    e = chn.Delay(delay)
+    s = np.zeros(chn.DELAY.state_size(e, 3))
+    ref = []
+    for k, u in enumerate(U):
+        buf = u.copy()
+        chn.delay_transmit(e, s, k, buf)
+        ref.append(buf)
+    np.testing.assert_array_equal(run_form(chn.delay_linear(e, ("x", "v", "f")), U), np.array(ref))
 
 
 @pytest.mark.parametrize("delayed", [0, 1])
@@ -149,17 +155,20 @@ def test_amplifier_input_form_is_its_step(delayed):
 @pytest.mark.parametrize("kind,inverse", [("sbc", "exact"), ("sbc", "as_printed"), ("force", "exact"),
                                           ("position", "exact")])
 def test_law_forms_are_the_laws(d, kind, inverse):
+    """Each built-in side's decode form (inputs LAW_INPUTS: local x, v, f, then the remote payload) is its decode
+    step (F_r^ref, a constant, drops out of the form); the built-ins send (x, v, f) as they are (no encode form)."""
     d = dict(d)
-    d["controller"] = dict(d["controller"], kind=kind, sbc_inverse=inverse)
-    lp = laws.make_params(d)
+    d["controller"] = dict(d["controller"], kind=kind, sbc_inverse=inverse, replica_force_reference=0.8)
+    p = ctl.make_params(d)
     rng = np.random.default_rng(6)
-    for _ in range(20):
-        loc, rem = tuple(rng.normal(size=3)), tuple(rng.normal(size=3))
-        a_m = laws.master_law(lp, None, loc, rem)
-        a_r = laws.replica_law(lp, None, loc, rem) - (lp.cf * lp.f_ref if kind != "sbc" else 0.0)
-        u = np.array(loc + rem)
-        close((laws.linear_form(lp, "m").D @ u)[0], a_m, 1e-14)
-        close((laws.linear_form(lp, "r").D @ u)[0], a_r, 1e-14)
+    none = np.zeros(0)
+    for lp, const in ((p.law_m, 0.0), (p.law_r, 0.8 * d["controller"]["cf"] if kind != "sbc" else 0.0)):
+        enc, dec = ctl.side_of(lp).linear(lp)
+        assert enc is None and dec.inputs == laws.LAW_INPUTS and dec.outputs == ("a",) and not dec.states
+        for _ in range(20):
+            loc, rem = tuple(rng.normal(size=3)), rng.normal(size=3)
+            a = dcl.decode(lp, none, loc, rem) - const
+            close((dec.D @ np.concatenate([loc, rem]))[0], a, 1e-14)
 
 
 @pytest.mark.parametrize("model", ["impedance", "constant_force"])
@@ -229,7 +238,7 @@ def test_controller_form_is_controller_step(d, delay):
     steps, from encoder counts (the replica's gravity model off: exactly linear)."""
     d = dict(d)
     d["replica"] = dict(d["replica"], model_gravity_force=0.0)
-    p = ctl.make_params(d, chn.make_params(d, delay, delay))
+    p = ctl.make_params(d, chn.ChannelParams(mr=(chn.Delay(delay),), rm=(chn.Delay(delay),)))
     cs = ctl.initial_state(p)
     rng = np.random.default_rng(8)
     cm = np.round(np.cumsum(rng.normal(0, 30, N)))

@@ -62,8 +62,8 @@ def reference(d):
 VARIANTS = {
     "sbc": (),
     "sbc_printed": ("controller.sbc_inverse=as_printed",),
-    "force": ("controller.kind=force",),
-    "position": ("controller.kind=position",),
+    "force": ("controller.kind=force", "controller.replica_force_reference=0.8"),
+    "position": ("controller.kind=position", "controller.replica_force_reference=0.8"),
     "sbc_lag_delay": ("master.amplifier_time_constant=5e-5", "replica.amplifier_time_constant=5e-5",
                       "controller.computation_delay=true"),
     "sbc_substeps_friction": ("timestep=17.5e-6", "master.viscous_friction=2.0", "replica.viscous_friction=1.0",
@@ -203,7 +203,8 @@ def test_neutral_modes_are_found_with_their_origin():
     assert [n["state"] for n in r["neutral_modes"]] == ["plant.op.xbar"]
     assert "slow mean" in r["neutral_modes"][0]["origin"]
     assert r["neutral_modes"][0]["magnitude"] == pytest.approx(np.exp(-sc["control_period"] / 5.0), abs=1e-7)
-    f = sc.with_overrides(["controller.kind=force", "operator.model=constant_force"])
+    f = sc.with_overrides(["controller.kind=force", "controller.replica_force_reference=0.8",
+                           "operator.model=constant_force"])
     r = linear.analyse(linear.build(f), f)
     origins = [n["origin"] for n in r["neutral_modes"]]
     assert sum("master's position is free" in o for o in origins) == 2
@@ -227,7 +228,8 @@ def test_build_batch_is_build_per_point():
         assert m["min_damping_ratio"][i] == pytest.approx(r["min_damping_ratio"], rel=1e-9)
         assert bool(m["stable"][i]) == r["stable_in_contact"]
     with pytest.raises(ValueError, match="different structure"):
-        linear.build_batch([pts[0], sc.with_overrides(["controller.kind=force"]).flat])
+        linear.build_batch([pts[0], sc.with_overrides(["controller.kind=force",
+                                                       "controller.replica_force_reference=0.8"]).flat])
 
 
 def test_to_control_has_the_names_and_the_same_frequency_response():

@@ -10,6 +10,7 @@ from pathlib import Path
 
 import pytest
 
+from hapamp_sim.blocks import declare
 from hapamp_sim.config import schema
 from hapamp_sim.errors import ScenarioError
 from hapamp_sim.config.scenario import AUTO_KEYS, Scenario, _AUTO, load_scenario, yaml_load
@@ -85,11 +86,13 @@ def test_int_for_float_and_integral_float_for_int(minimal):
 
 def test_defaults_filled(minimal):
     sc = load_scenario(minimal)
-    assert set(sc.flat) == set(schema.KEY_BY_PATH)
-    assert list(sc.flat) == [k.path for k in schema.KEYS]
+    # Every key, but another law's (this sbc has no F_r^ref): a scenario holds its own law's keys only.
+    others = {"controller.replica_force_reference"}
+    assert set(sc.flat) == set(schema.KEY_BY_PATH) - others
+    assert list(sc.flat) == [k.path for k in schema.KEYS if k.path not in others]
     # Every key is filled, except the optional ones (no default, no auto: spec section 8's kind-specific
     # keys this sinusoid does not use), which resolve to None; and the file's SHA-256, None without a file.
-    optional = {k.path for k in schema.KEYS if k.default is None and not k.required and not k.auto}
+    optional = {k.path for k in schema.KEYS if k.default is None and not k.required and not k.auto and not k.law}
     optional.add("surface.file_sha256")
     optional.add("perception.thresholds_sha256")  # issue 16: the table's SHA-256, None without a file
     unused = {"surface.rms_height", "surface.hurst", "surface.short_cutoff", "surface.long_cutoff",
@@ -165,7 +168,7 @@ def test_with_overrides_revalidates(minimal):
 
 
 def test_section_override_merges(minimal):
-    sc = load_scenario(minimal, ["controller={kind: position, kp: 1210}"])
+    sc = load_scenario(minimal, ["controller={kind: position, kp: 1210, replica_force_reference: 0.8}"])
     assert sc["controller.kind"] == "position"
     assert sc["controller.kp"] == 1210.0
     assert sc["controller.kd"] == 1000.0  # kept from the file
@@ -209,7 +212,8 @@ def test_getitem_section_and_unknown(minimal):
 # --- round trip and immutability ------------------------------------------------------
 
 def test_round_trip(minimal, tmp_path):
-    sc = load_scenario(minimal, ["controller.kind=position", "master.force_constant=23.5",
+    sc = load_scenario(minimal, ["controller.kind=position", "controller.replica_force_reference=0.8",
+                                 "master.force_constant=23.5",
                                  "replica.encoder_resolution=1.2345678901234567e-07", "seed=12345",
                                  "controller.computation_delay=true", "contact.stiffness=2.5e6"])
     text = sc.to_yaml()
@@ -217,7 +221,10 @@ def test_round_trip(minimal, tmp_path):
     assert again == sc
     assert again.data == sc.data
     # Fully written out: every key appears, so nothing depends on today's defaults.
-    for k in schema.KEYS:
+    for k in schema.KEYS:  # but another law's keys: not part of a position scenario
+        if k.law and "position" not in declare.owners(k.path.split(".", 1)[1]):
+            assert not re.search(rf"^\s*{re.escape(k.path.rsplit('.', 1)[-1])}:", text, re.M), k.path
+            continue
         assert re.search(rf"^\s*{re.escape(k.path.rsplit('.', 1)[-1])}:", text, re.M), k.path
     # Writing the resolved scenario again gives the same values (only the "auto" comments go:
     # in the reloaded file every value is given).
@@ -367,7 +374,7 @@ def test_error_in_file_has_line_number(tmp_path):
 
 def test_section_not_a_mapping(tmp_path):
     with raises_at("controller", "is a section and needs a mapping of keys, got a list"):
-        load_scenario(write(tmp_path, MINIMAL.replace("controller: {", "controller: [").replace("0.8}", "0.8]")))
+        load_scenario(write(tmp_path, MINIMAL.replace("controller: {", "controller: [").replace("cf: 1}", "cf: 1]")))
     with raises_at("surface", "needs a mapping.*the string 'sinusoid'"):
         load_scenario(write(tmp_path, MINIMAL.replace(
             "surface: {kind: sinusoid, amplitude: 0.3e-3, wavelength: 10e-3}", "surface: sinusoid")))

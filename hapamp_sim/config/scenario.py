@@ -469,8 +469,12 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
     """
     items = _apply_item_fields(items, file)
     given: Dict[str, Any] = {}
+    nulls: Dict[str, str] = {}  # law keys given as null: absent (another kind's), or refused below (its own)
     for path, (value, where) in items.items():
         key = KEY_BY_PATH[path]
+        if value is None and key.law and key.default is None:
+            nulls[path] = where
+            continue
         if value is None and key.default is None and not key.required:
             continue  # null for an auto key: derive it
         if value is None:
@@ -495,6 +499,10 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
     kind = given["controller.kind"]
     for what, missing in (("surface.kind", surface.missing_keys(given["surface.kind"], given)),
                           ("controller.kind", law_missing_keys(kind, given))):  # the keys this kind needs
+        if missing and missing[0] in nulls:
+            where = nulls[missing[0]]
+            raise ScenarioError(file, missing[0], f"no value given (required for {what} {given[what]})"
+                                + (f" ({where})" if where else ""))
         if missing:
             more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
             raise ScenarioError(file, missing[0], f"required key missing for {what} {given[what]}{more}")

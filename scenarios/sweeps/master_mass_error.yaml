@@ -7,5 +7,5 @@ set: {duration: 10}
 grid:
   master.mass: [0.450, 0.514, 0.579, 0.643, 0.707, 0.772, 0.836]
   controller:
-    - {kind: sbc, kp: 1500, kd: 1000}
+    - {kind: sbc, kp: 1500, kd: 1000, replica_force_reference: null}
     - {kind: position, kp: 1210, kd: 900, replica_force_reference: 0.8}  # F_r^ref (the SBC has none)
