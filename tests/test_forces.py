@@ -129,8 +129,10 @@ def test_rfob_mean_and_gain_match_closed_form(case):
         bias, pred, eps, g_meas, g_pred, tol = closed_form(sc, sig, side)
         print(case, side, "bias-pred", bias - pred, "eps", eps, "gain-pred", g_meas - g_pred, "tol", tol)
         assert abs(bias - pred) <= eps, (case, side, bias, pred, eps)
-        # the check resolves an f_error error of 1 % of the 0.8 N pressing force, Coulomb cases included
-        assert abs(bias - pred) + eps < 0.01 * sc["controller.replica_force_reference"], (case, side, eps)
+        # the check resolves an f_error error of 1 % of the 0.8 N pressing force (the SBC's F_op / beta),
+        # Coulomb cases included
+        assert sc["controller.kind"] == "sbc"
+        assert abs(bias - pred) + eps < 0.01 * sc["operator.force"] / sc["controller.force_scale"], (case, side, eps)
         assert abs(g_meas - g_pred) <= tol, (case, side, g_meas, g_pred, tol)
 
 
@@ -158,7 +160,7 @@ def test_controller_knows_only_nominal_and_model_values():
     setup = simulate.prepare(sc)
     cp = setup.cp
     assert (cp.master.mn, cp.replica.mn, cp.master.kn, cp.replica.kn) == (0.643, 0.106, 24.0, 8.87)
-    assert cp.law.gamma == 0.106 / 0.643
+    assert cp.law_m.gamma == cp.law_r.gamma == 0.106 / 0.643
     assert (cp.master.visc, cp.master.coul, cp.replica.visc, cp.replica.coul) == (0.0, 0.0, 0.0, 0.0)
     assert cp.replica.grav == pytest.approx(0.106 * 9.81 * 0.02 / 0.05, rel=1e-15)
     m = setup.model

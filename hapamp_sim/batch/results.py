@@ -80,7 +80,7 @@ class Table:
         row = {"case": c.id, "status": "pending", "error_kind": None, "error": None, "wall_time_s": None,
                "resumed": False, "origin": c.origin, "folder": None, "host": None}
         for k in self.keys:  # an invalid case: the value given, else the base file's (None if neither)
-            row[k] = c.scenario[k] if c.scenario is not None else \
+            row[k] = c.scenario.get(k) if c.scenario is not None else \
                 c.overrides.get(k, self.sweep._base_items.get(k, (None, ""))[0])
         self.rows[c.id] = row
 

@@ -545,7 +545,7 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
 
 
 class KeyOfAnotherKind(UserWarning):
-    """A scenario or sweep gives a key that belongs to another surface or law kind (dropped, one line)."""
+    """A scenario or sweep gives a key that belongs to another law (dropped, one line)."""
 
 
 def law_owners(path: str) -> tuple:
@@ -567,9 +567,8 @@ def inherited_keys(items, overrides) -> frozenset:
 
 
 def _drop_foreign_keys(given: Dict[str, Any], inherited: frozenset, file: Optional[str]) -> None:
-    """Warn (one line each) about the keys `given` holds for another surface kind or law and drop them. A
-    value equal to the schema default and an inherited key are not warned about: another law's is dropped
-    all the same (a scenario holds its own law's keys only), another surface kind's is kept as given."""
+    """Warn (one line each) about the keys `given` holds for another law and drop them (a scenario holds its
+    own law's keys only); a value equal to the schema default and an inherited key go without a word."""
     import warnings
     where = f"{file}: " if file else ""
     kind = given["controller.kind"]
@@ -582,14 +581,6 @@ def _drop_foreign_keys(given: Dict[str, Any], inherited: frozenset, file: Option
         warnings.warn(f"{where}{k.path}: is a key of controller.kind {' or '.join(law_owners(k.path))}, not of "
                       f"{kind}, which ignores it (dropped from the resolved scenario; delete it)", KeyOfAnotherKind,
                       stacklevel=2)
-    defaults = {k.path: k.default for k in KEYS}
-    while True:
-        found = surface_kinds.foreign_key(given["surface.kind"], given, defaults, inherited)
-        if found is None:
-            break
-        path, msg = found
-        given.pop(path)
-        warnings.warn(f"{where}{path}: {msg} (dropped from the resolved scenario)", KeyOfAnotherKind, stacklevel=2)
 
 
 def _thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
@@ -699,6 +690,9 @@ class Scenario:
             for part in key.split("."):
                 node = node[part]
             return node
+        if key in KEY_BY_PATH and KEY_BY_PATH[key].law:
+            raise KeyError(f"{key!r} is a key of controller.kind {' or '.join(law_owners(key))}, not of this "
+                           f"scenario's {self._values['controller.kind']}")
         raise KeyError(f"{key!r} is not a scenario key{did_you_mean(key)}")
 
     def get(self, key: str, default: Any = None) -> Any:

@@ -97,7 +97,7 @@ class Case:
         keys = list(self.swept) if keys is None else keys
         parts = []
         for k in keys:
-            v = self.scenario[k] if self.scenario is not None else self.swept.get(k)
+            v = self.scenario.get(k) if self.scenario is not None else self.swept.get(k)  # None: not its law's key
             parts.append(f"{k}={_short(v)}")
         return " ".join(parts) if parts else "(base)"
 
