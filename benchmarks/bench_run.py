@@ -116,7 +116,7 @@ def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int
                 args = (setup.model._address, data._address, simulate.mj_views(data), setup.params, state,
                         setup.noise, out)
                 fastloop._kernel.compile(tuple(numba.typeof(a) for a in args))
-                from hapamp_sim.loop import mjlog
+                from hapamp_sim import mjlog
                 mjlog.end()
                 add("kernel load (numba: CPU target, disk cache)", time.perf_counter() - t0)
             t0 = time.perf_counter()

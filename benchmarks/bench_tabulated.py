@@ -58,7 +58,7 @@ def main(argv=None) -> int:
           f"{t_close:.3f} s, tabulated() {t_tab:.3f} s (best of {args.rounds})")
 
     import numba
-    from hapamp_sim.loop import jit
+    from hapamp_sim import jit
     jit.enable()
 
     @numba.njit

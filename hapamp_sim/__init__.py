@@ -8,8 +8,7 @@ Python API (the CLI is a thin layer over it)::
     res.summary["position_scale_realized"]
     res.signals["x_m"]
 """
-__version__ = "0.1.0"
-
+from .version import __version__
 from .config.scenario import Scenario, load_scenario  # noqa: E402  (light: PyYAML and the schema only)
 
 __all__ = ["Scenario", "load_scenario", "run", "RunResult", "__version__"]

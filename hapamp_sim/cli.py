@@ -424,7 +424,7 @@ def _cmd_classify(args) -> int:
 # --- parser ----------------------------------------------------------------
 
 def _parser() -> argparse.ArgumentParser:
-    from . import __version__
+    from .version import __version__
 
     p = argparse.ArgumentParser(prog="hapamp", description="Haptic amplification testbed (MuJoCo): "
                                 "DOB/RFOB, force/position/SBC bilateral control.")

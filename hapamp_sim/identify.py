@@ -43,7 +43,7 @@ from .blocks import plant as plt
 from .loop import simulate
 from .blocks import actuators as act_mod
 from .blocks.actuators import amplifier_input
-from .loop.jit import jitable, physics_step
+from .jit import jitable, physics_step
 from .errors import SimulationError
 from .config.schema import KEY_BY_PATH
 from .config.yamlio import check_bounds

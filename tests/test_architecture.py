@@ -31,11 +31,11 @@ def test_blocks_and_config_import_without_numpy_numba_or_mujoco():
     light = [m for m in blocks if m not in NEEDS_MUJOCO]
     assert "hapamp_sim.blocks.controllers" in light and "hapamp_sim.blocks.surface" in light
     assert _loaded_after(*light, "hapamp_sim.config.scenario", "hapamp_sim.config.sweep",
-                         "hapamp_sim.loop.jit", "hapamp_sim.loop.layout", "hapamp_sim.loop.sequencer") == []
+                         "hapamp_sim.jit", "hapamp_sim.loop.layout", "hapamp_sim.loop.sequencer") == []
 
 
 def test_the_compiled_path_registers_what_was_marked_before_and_after_it():
-    code = ("from hapamp_sim.loop import jit\n"
+    code = ("from hapamp_sim import jit\n"
             "from hapamp_sim.blocks import sensors\n"
             "import numba\n"
             "from hapamp_sim.loop import fastloop\n"

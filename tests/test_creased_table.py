@@ -109,7 +109,7 @@ def test_creased_table_compiled_matches_reference_bit_exact():
     """tip_locus and sphere_contact compiled by numba from the same source give the reference's bits on
     the creased sawtooth table, at its special cells, their neighbours and random points."""
     import numba
-    from hapamp_sim.loop import jit
+    from hapamp_sim import jit
     jit.enable()
 
     @numba.njit

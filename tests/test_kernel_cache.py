@@ -18,7 +18,8 @@ PROBE = """
 import json, sys, importlib
 for name in sys.argv[1:]:
     importlib.import_module(name)
-from hapamp_sim.loop import fastloop, jit, simulate
+from hapamp_sim import jit
+from hapamp_sim.loop import fastloop, simulate
 import hapamp_sim
 on_disk = sorted(m for m in sys.modules if m.startswith("hapamp_sim.") and m in jit.JITABLE_MODULES
                  and m != "hapamp_sim.identify")
@@ -38,7 +39,7 @@ def test_every_jitable_module_the_loop_imports_is_keyed():
     assert p["kernel"] == p["jitable_loaded"]  # nothing marked jitable is left out, nothing else is in
     assert {"hapamp_sim.blocks.controllers", "hapamp_sim.blocks.observers", "hapamp_sim.blocks.sensors",
             "hapamp_sim.loop.simulate", "hapamp_sim.blocks.contact", "hapamp_sim.blocks.plant"} <= set(p["kernel"])
-    assert p["fast"] == p["kernel"] + ["hapamp_sim.loop.jit", "hapamp_sim.loop.fastloop"]
+    assert p["fast"] == p["kernel"] + ["hapamp_sim.jit", "hapamp_sim.loop.fastloop"]
 
 
 @pytest.mark.parametrize("first", [["hapamp_sim.identify"], ["hapamp_sim.cli", "hapamp_sim.batch"]])
@@ -49,7 +50,8 @@ def test_the_key_does_not_depend_on_what_was_imported_first(first):
 def test_a_constants_only_module_is_keyed_by_saying_so():
     """layout.py has no jitable function; the kernel reads its row order, so it says `compiled_in(__name__)`
     and is keyed like a module with one (editing the row order cannot load a stale kernel)."""
-    from hapamp_sim.loop import jit, layout, simulate
+    from hapamp_sim import jit
+    from hapamp_sim.loop import layout, simulate
     assert not any(fn.__module__ == layout.__name__ for fn in jit._MARKED)
     assert layout.__name__ in simulate.KERNEL_MODULES and layout.__name__ in _probe()["kernel"]
 

@@ -202,7 +202,7 @@ def test_batch_figures_failed_draws_the_cases_that_warned(tmp_path, monkeypatch,
     import yaml
 
     from hapamp_sim import batch
-    from hapamp_sim.loop import mjlog
+    from hapamp_sim import mjlog
     from hapamp_sim.results import analysis
     from test_report import scenario, synthetic_run
 

@@ -15,42 +15,10 @@ import json
 import pickle
 import subprocess
 import sys
-from pathlib import Path
 
-import hapamp_sim
+from package_scan import imports as _imports, modules as _modules
 
-PKG = Path(hapamp_sim.__file__).parent
 HEAVY = ("numpy", "numba", "mujoco", "scipy", "matplotlib")
-
-
-def _modules():
-    """(dotted module name, path, AST) of every module of the package."""
-    for path in sorted(PKG.rglob("*.py")):
-        rel = path.relative_to(PKG.parent).with_suffix("")
-        parts = list(rel.parts)
-        if parts[-1] == "__init__":
-            parts = parts[:-1]
-        yield ".".join(parts), path, ast.parse(path.read_text(encoding="utf-8"), str(path))
-
-
-def _imports(name: str, path: Path, tree: ast.AST):
-    """(imported module, [names]) for every import statement, relative imports made absolute."""
-    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
-    for node in ast.walk(tree):
-        if isinstance(node, ast.Import):
-            for a in node.names:
-                yield a.name, []
-        elif isinstance(node, ast.ImportFrom):
-            if node.level:
-                base = package.split(".")
-                base = base[:len(base) - (node.level - 1)]
-                mod = ".".join(base + ([node.module] if node.module else []))
-            else:
-                mod = node.module or ""
-            names = [a.name for a in node.names]
-            yield mod, names
-            for n in names:  # `from . import cli` imports the module hapamp_sim.cli
-                yield f"{mod}.{n}", []
 
 
 def test_the_scan_sees_the_package():

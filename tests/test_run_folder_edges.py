@@ -312,7 +312,8 @@ def test_a_run_that_completes_despite_a_mujoco_warning_gives_one_mujoco_warning(
 
     import numpy as np
 
-    from hapamp_sim.loop import mjlog, simulate
+    from hapamp_sim import mjlog
+    from hapamp_sim.loop import simulate
 
     mjlog.begin()
     mjlog._on_warning("Pretend warning.  Time = 0.1000.")  # as MuJoCo calls the handler during a step
@@ -330,7 +331,8 @@ def test_a_run_that_completes_despite_a_mujoco_warning_gives_one_mujoco_warning(
 def test_a_loop_that_raises_stops_collecting_mujoco_warnings(monkeypatch):
     from conftest import make_scenario
 
-    from hapamp_sim.loop import mjlog, simulate
+    from hapamp_sim import mjlog
+    from hapamp_sim.loop import simulate
 
     setup = simulate.prepare(make_scenario())
 
@@ -350,7 +352,7 @@ def test_a_batch_case_with_a_mujoco_warning_records_it_and_prints_nothing(tmp_pa
     import yaml
 
     from hapamp_sim.results import analysis, report
-    from hapamp_sim.loop import mjlog
+    from hapamp_sim import mjlog
     from test_report import scenario, synthetic_run
 
     def run(scenario_, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
@@ -379,7 +381,7 @@ def test_a_batch_case_with_a_mujoco_warning_records_it_and_prints_nothing(tmp_pa
 
 def test_the_model_command_routes_mujoco_warnings():
     import subprocess
-    res = subprocess.run([sys.executable, "-c", "import hapamp_sim.blocks.model, hapamp_sim.loop.mjlog as m; print(m._installed)"],
+    res = subprocess.run([sys.executable, "-c", "import hapamp_sim.blocks.model, hapamp_sim.mjlog as m; print(m._installed)"],
                          capture_output=True, text=True, timeout=60)
     assert res.stdout.strip() == "True", res.stderr
 

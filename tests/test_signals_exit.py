@@ -152,7 +152,8 @@ def test_a_diverging_run_is_one_line_and_writes_no_mujoco_log(tmp_path, engine):
 def test_a_mujoco_warning_outside_a_run_is_a_python_warning(tmp_path, monkeypatch):
     import mujoco
 
-    from hapamp_sim.loop import mjlog, simulate  # noqa: F401  (installs the handler)
+    from hapamp_sim import mjlog
+    from hapamp_sim.loop import simulate  # noqa: F401  (installs the handler)
 
     monkeypatch.chdir(tmp_path)
     m = mujoco.MjModel.from_xml_string("<mujoco><worldbody><body><freejoint/><geom size='.1'/></body>"

@@ -159,7 +159,7 @@ def test_compiled_matches_reference_bit_exact_on_a_tabulated_surface():
     height_derivatives, tip_locus and sphere_contact at many points on a tabulated periodic table and a
     non-periodic one (held ends included)."""
     import numba
-    from hapamp_sim.loop import jit
+    from hapamp_sim import jit
     jit.enable()
 
     @numba.njit

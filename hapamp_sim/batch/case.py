@@ -70,7 +70,7 @@ def record(task_id: str, status: str, **kw) -> Dict[str, Any]:
 
 
 def package_version() -> str:
-    from .. import __version__
+    from ..version import __version__
     return __version__
 
 
@@ -127,7 +127,7 @@ def _run_noting_mujoco(api, task: CaseTask, staged: Path):
     """api.run, with the MujocoWarning of a case that completed despite a MuJoCo warning kept (one line each)
     for batch_case.json and the parent's one-line note, instead of Python's `sys:1: MujocoWarning` in the
     worker's stderr; other warnings are shown as usual."""
-    from ..loop.mjlog import MujocoWarning
+    from ..mjlog import MujocoWarning
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")

@@ -18,7 +18,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from ..loop.jit import jitable
+from ..jit import jitable
 
 #: Logged by the actuators.
 SIGNALS = (

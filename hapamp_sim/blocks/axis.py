@@ -23,7 +23,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from ..loop.jit import jitable
+from ..jit import jitable
 from .observers import f_error_model, lowpass_coeffs, observer_step
 from .sensors import pseudo_derivative, pseudo_derivative_coeffs
 

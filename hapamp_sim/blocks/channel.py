@@ -15,7 +15,7 @@ from __future__ import annotations
 import numbers
 from typing import NamedTuple
 
-from ..loop.jit import jitable
+from ..jit import jitable
 
 PAYLOAD = ("x", "v", "f")
 PAYLOAD_SIZE = len(PAYLOAD)

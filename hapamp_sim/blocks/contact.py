@@ -31,7 +31,7 @@ from __future__ import annotations
 import math
 
 from .surface import TABULATED, height, height_derivatives, tip_locus
-from ..loop.jit import jitable
+from ..jit import jitable
 
 #: The contact routes (scenario `contact.model`): analytic, this module's sphere on the exact profile applied
 #: as generalised forces (plant.py); mujoco, MuJoCo's own collision with the surface's hfield (model.py).

@@ -31,7 +31,7 @@ from . import channel as chn
 from . import laws
 from .axis import AxisParams
 from .channel import ChannelParams
-from ..loop.jit import jitable
+from ..jit import jitable
 
 # Positions of the blocks' state arrays in the controller state tuple.
 CS_AXIS_M, CS_AXIS_R, CS_LAW_M, CS_LAW_R, CS_CHAN_MR, CS_CHAN_RM = range(6)

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import math
 
-from ..loop.jit import HAVE_NUMBA
+from ..jit import HAVE_NUMBA
 
 #: The parabolic refinement applies where |f''| <= REFINE_CURVATURE / R (f smooth on the sample scale: the
 #: disc's own curvature is (1 + f'^2)^(3/2) / R, 2.8 / R at slope 1); elsewhere the sample extremum stands.

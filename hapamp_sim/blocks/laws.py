@@ -26,7 +26,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from ..loop.jit import jitable
+from ..jit import jitable
 
 
 class LawKind(NamedTuple):

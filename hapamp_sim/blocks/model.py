@@ -23,7 +23,7 @@ from importlib import resources
 import mujoco
 import numpy as np
 
-from ..loop import mjlog
+from .. import mjlog
 from . import surface as surf
 
 mjlog.install()  # every model compiled (hapamp model, render, view, run): no MUJOCO_LOG.TXT, no console lines

@@ -25,7 +25,7 @@ State of one observer: (y_{k-1}, u_{k-1}), held by the caller in an array.
 from __future__ import annotations
 
 import math
-from ..loop.jit import jitable
+from ..jit import jitable
 
 COULOMB_VELOCITY = 1e-4  # m/s; smooths sign(v) of the Coulomb model around rest
 

@@ -22,7 +22,7 @@ from __future__ import annotations
 
 import math
 from typing import NamedTuple
-from ..loop.jit import jitable
+from ..jit import jitable
 
 #: The operator models (scenario `operator.model`), in the order the docs list them; make_params decodes them.
 MODELS = ("impedance", "constant_force")

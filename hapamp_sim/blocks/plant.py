@@ -25,7 +25,7 @@ import math
 from typing import NamedTuple
 
 from .contact import sphere_contact
-from ..loop.jit import jitable
+from ..jit import jitable
 from .operator import hand_force
 from . import surface as surf
 from .surface import height

@@ -15,7 +15,7 @@ here, apart from the physics:
 from __future__ import annotations
 
 import math
-from ..loop.jit import jitable
+from ..jit import jitable
 
 
 @jitable

@@ -43,7 +43,7 @@ import math
 from collections.abc import Sequence
 from typing import Any, Callable, Dict, Mapping, NamedTuple, Optional, Tuple
 
-from ..loop.jit import jitable
+from ..jit import jitable
 
 #: kind codes of SurfaceParams.kind
 HARMONICS = 0

@@ -143,7 +143,7 @@ def versions() -> Dict[str, Optional[str]]:
     distributions' metadata: importing MuJoCo and SciPy only to ask would be most of `hapamp linear`'s time."""
     import platform
     from importlib import metadata
-    from .. import __version__
+    from ..version import __version__
 
     out: Dict[str, Optional[str]] = {"package": __version__}
     for mod in ("mujoco", "numpy", "scipy", "matplotlib", "control"):

@@ -27,11 +27,12 @@ from pathlib import Path
 
 import mujoco
 
-from . import jit, simulate
-from .jit import HAVE_NUMBA
+from . import simulate
+from .. import jit
+from ..jit import HAVE_NUMBA
 
 # Every module whose functions are compiled into the kernel (recorded by `jitable`), and the two that build it.
-KERNEL_MODULES = tuple(simulate.KERNEL_MODULES) + (f"{__package__}.jit", __name__)
+KERNEL_MODULES = tuple(simulate.KERNEL_MODULES) + (jit.__name__, __name__)
 
 
 def available() -> bool:
@@ -39,7 +40,7 @@ def available() -> bool:
     if not HAVE_NUMBA:
         return False
     from numba import config
-    from .jit import libmujoco_bound
+    from ..jit import libmujoco_bound
     return not config.DISABLE_JIT and libmujoco_bound()
 
 
@@ -114,7 +115,7 @@ def load(setup: simulate.LoopSetup) -> None:
         return
     from numba import typeof
 
-    from . import mjlog
+    from .. import mjlog
     try:
         _, args = _arguments(setup)
         _kernel.compile(tuple(typeof(a) for a in args))
@@ -126,13 +127,13 @@ def run_compiled(setup: simulate.LoopSetup) -> simulate.LoopResult:
     """The compiled closed loop; same inputs and outputs as simulate.run_reference."""
     if not available():
         raise RuntimeError("the compiled loop needs numba with JIT enabled and libmujoco "
-                           "(see hapamp_sim.loop.jit); use engine='reference'")
+                           "(see hapamp_sim.jit); use engine='reference'")
     data, args = _arguments(setup)
     state, out = args[4], args[6]
     try:
         _kernel(*args)
     except BaseException:  # as in simulate.run_reference: stop collecting MuJoCo's warnings on this thread
-        from . import mjlog
+        from .. import mjlog
         mjlog.end()
         raise
     return simulate.finish(setup, data, *out)

@@ -4,7 +4,7 @@ checks (light imports only: the blocks' declarations). How far the surface exten
 from __future__ import annotations
 
 from ..blocks import actuators, axis, laws, operator, plant
-from .jit import compiled_in
+from ..jit import compiled_in
 
 #: The log's rows by family, in row order: each block declares its signals (name, unit, description), the
 #: layout only orders the families. The kernel writes each row through `R_*` constants taken from

@@ -26,7 +26,7 @@ def _slot():
     if not _LIB["looked"]:
         _LIB["looked"] = True
         try:
-            from .jit import libmujoco_path
+            from ..jit import libmujoco_path
             _LIB["slot"] = ctypes.c_void_p.in_dll(ctypes.CDLL(libmujoco_path()), "mjcb_time")
         except (RuntimeError, OSError, ValueError):
             _LIB["slot"] = None

@@ -15,7 +15,7 @@ number, exact in a double), SQ_T_START (s, NaN until the start). Logs no signals
 """
 from __future__ import annotations
 
-from .jit import jitable
+from ..jit import jitable
 
 SQ_STARTED, SQ_HOLD, SQ_T_START = range(3)
 SQ_SIZE = 3

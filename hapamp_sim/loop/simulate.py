@@ -34,14 +34,15 @@ import mujoco
 import numpy as np
 
 from ..blocks import controllers as ctl
-from . import ENGINES, mjlog
+from . import ENGINES
+from .. import mjlog
 from ..blocks import model as model_mod
 from ..blocks import operator as opr
 from ..blocks import plant as plt
 from ..blocks import actuators as act_mod
 from ..blocks.actuators import amplifier_input, applied_current
 from ..errors import SimulationDiverged, SimulationError
-from .jit import JITABLE_MODULES, jitable, physics_step
+from ..jit import JITABLE_MODULES, jitable, physics_step
 from .layout import SIGNAL_INDEX, SIGNALS  # the logged rows; scenario.py sizes the log from them
 from ..blocks.sensors import encoder_count
 from . import sequencer as seq

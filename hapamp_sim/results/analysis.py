@@ -333,7 +333,7 @@ def _versions() -> Tuple[Tuple[str, Optional[str]], ...]:
     import sys
     from importlib import metadata
 
-    from .. import __version__
+    from ..version import __version__
 
     out: Dict[str, Optional[str]] = {"package": __version__}
     for mod in ("mujoco", "numpy", "scipy", "matplotlib"):

@@ -69,7 +69,7 @@ class RunFolderError(Exception):
 def marker_text(**extra) -> str:
     """A marker's content: package name, version and format (and `extra`, e.g. a batch's sweep), one JSON line.
     The run folder's .hapamp-run and the batch folder's .hapamp-batch follow this one rule (read_marker)."""
-    from .. import __version__
+    from ..version import __version__
     return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT, **extra}) + "\n"
 
 
