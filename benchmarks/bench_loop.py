@@ -14,7 +14,7 @@ Prints, for the composed model of the scenario (default: the 20 s SBC paper scen
   the compile cache warm, and the peak memory of the same run logged at the full 35 us rate.
 Bare and compiled runs alternate for `--rounds` rounds; the figure of merit is the median of
 the per-round ratios (each round's two runs see the same machine state; this 2-core VM's
-timing noise is large). The fastest of each is shown too. Both run as `simulate.run_loop` runs
+timing noise is large). The fastest of each is shown too. Both run as `engines.run_loop` runs
 the loop: MuJoCo's profiling timers off (loop/mjtimer.py); each round also times both with the
 mujoco bindings' timer clock on (how a plain `mujoco.mj_step` caller runs, and this project
 before), printed on its own line.

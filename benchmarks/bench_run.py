@@ -10,7 +10,7 @@ Two measurements, alternating, each repeated --rounds times (median and spread p
 1. stages, in one fresh child process: the imports (config, api = MuJoCo + NumPy, the numba kernel module,
    the report stack = matplotlib), the scenario load, the model build (simulate.prepare), the kernel load
    (numba's dispatcher loading the cached machine code and initialising its CPU target, forced once with
-   `_kernel.compile(signature)` so it is not counted as simulation), the simulation (simulate.run_loop), the
+   `_kernel.compile(signature)` so it is not counted as simulation), the simulation (engines.run_loop), the
    signals wrap, each analysis of `analysis.summarize` (the linear bandwidths, run_bandwidths; the surface
    profile, run_profile, where a metric asks for it; the rest: spectra and the other metrics), and each
    part of the run folder (signals.npz, surface.npz's profile, each figure, report.md, the rest: yaml, json,
@@ -92,6 +92,10 @@ def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int
     from hapamp_sim import api
     from hapamp_sim.config.scenario import load_scenario
     from hapamp_sim.loop import fastloop, simulate
+    try:  # run_loop's module: loop/engines.py, simulate.py in older trees
+        from hapamp_sim.loop import engines as runner
+    except ImportError:
+        runner = simulate
     from hapamp_sim.results import analysis, signals as sigmod
     from hapamp_sim.blocks import envelope
     from hapamp_sim.linear import outputs as lin_out
@@ -102,7 +106,7 @@ def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int
     if hasattr(fastloop, "load"):  # api.run loads the kernel before the loop's clock starts
         wrap(fastloop, "load", "kernel load (numba: CPU target, disk cache)")
     else:  # older trees: the kernel loads on its first call; load it here, timed apart from the loop
-        real_run_loop = simulate.run_loop
+        real_run_loop = runner.run_loop
         loaded = {}
 
         def run_loop(setup, engine):
@@ -116,16 +120,16 @@ def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int
                 args = (setup.model._address, data._address, simulate.mj_views(data), setup.params, state,
                         setup.noise, out)
                 fastloop._kernel.compile(tuple(numba.typeof(a) for a in args))
-                from hapamp_sim import mjlog
+                from hapamp_sim.loop import mjlog  # (older trees)
                 mjlog.end()
                 add("kernel load (numba: CPU target, disk cache)", time.perf_counter() - t0)
             t0 = time.perf_counter()
             r = real_run_loop(setup, engine)
             add("simulation (run_loop)", time.perf_counter() - t0)
             return r
-        simulate.run_loop = run_loop
+        runner.run_loop = run_loop
     if hasattr(fastloop, "load"):
-        wrap(simulate, "run_loop", "simulation (run_loop)")
+        wrap(runner, "run_loop", "simulation (run_loop)")
     wrap(api, "signals_from_loop", "signals wrap")
     def residual(mod, attr, name):
         """Time mod.attr as the stage `name`, less the stages timed inside it."""

@@ -17,7 +17,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Optional
 
-from .loop import ENGINES, simulate
+from .loop import ENGINES, engines, simulate
 from .results.signals import Signals
 
 
@@ -86,7 +86,7 @@ def simulate_scenario(scenario, engine: str = "auto", before_loop=None) -> tuple
     if before_loop is not None:
         before_loop()
     t0 = time.perf_counter()
-    res = simulate.run_loop(setup, engine)
+    res = engines.run_loop(setup, engine)
     wall = time.perf_counter() - t0
     signals = signals_from_loop(setup, res, engine)
     return signals, wall

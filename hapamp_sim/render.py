@@ -51,7 +51,7 @@ import numpy as np  # noqa: E402
 
 from .blocks import model as model_mod  # noqa: E402
 from .blocks import surface  # noqa: E402
-from .loop import simulate  # noqa: E402
+from .loop import engines, simulate  # noqa: E402
 from .errors import HapampError, ScenarioError  # noqa: E402
 from .results.runfolder import write_atomic  # noqa: E402
 
@@ -195,7 +195,7 @@ def simulate_for_render(scenario, t_end: float, frame_period: float, engine: str
     n_steps = min(setup.lp.n_steps, int(math.ceil(t_end / period - 1e-9)) + 1)
     decim = max(1, min(setup.lp.decimation, int(frame_period / period)))
     setup = setup.with_loop(n_steps=n_steps, decimation=decim)
-    res = simulate.run_loop(setup, api.resolve_engine(engine))
+    res = engines.run_loop(setup, api.resolve_engine(engine))
     names = ("x_m", "x_r", "x_platform", "f_m", "f_r", "f_contact", "f_h", "surface_height")
     sig = {n: np.asarray(res.log[simulate.SIGNAL_INDEX[n]]) for n in names}
     return np.asarray(res.t), sig, res.t_platform_start

@@ -15,7 +15,7 @@ import pytest
 from conftest import make_scenario
 from hapamp_sim.blocks import actuators, axis, channel, laws, operator, plant
 from hapamp_sim.blocks import controllers as ctl
-from hapamp_sim.loop import layout, simulate
+from hapamp_sim.loop import engines, layout, simulate
 
 #: The log's rows as every run folder has had them (signals.npz, the docs' table): must never move.
 ROWS = ("x_m", "x_r", "x_m_enc", "x_r_enc", "v_m", "v_r", "f_m", "f_r", "f_dis_m", "f_dis_r", "f_r_true",
@@ -180,11 +180,11 @@ def test_the_axis_block_is_the_same_for_both_sides_but_the_geometry():
 def test_run_loop_runs_either_engine_and_refuses_others():
     from hapamp_sim.loop import fastloop
     setup = simulate.prepare(make_scenario()).with_loop(n_steps=400)
-    ref = simulate.run_loop(setup, "reference")
+    ref = engines.run_loop(setup, "reference")
     if fastloop.available():
-        np.testing.assert_array_equal(simulate.run_loop(setup, "compiled").log, ref.log)
+        np.testing.assert_array_equal(engines.run_loop(setup, "compiled").log, ref.log)
     with pytest.raises(ValueError, match="engine"):
-        simulate.run_loop(setup, "auto")
+        engines.run_loop(setup, "auto")
 
 
 def test_a_delayed_channel_runs_the_same_on_both_engines():
@@ -196,6 +196,6 @@ def test_a_delayed_channel_runs_the_same_on_both_engines():
     setup = simulate.prepare(make_scenario(replica__initial_gap=0.0)).with_loop(n_steps=3000)
     cp = setup.cp._replace(channel=channel.ChannelParams(delay_mr=7, delay_rm=3))
     delayed = setup.replace(controller=cp)
-    ref = simulate.run_loop(delayed, "reference")
-    np.testing.assert_array_equal(simulate.run_loop(delayed, "compiled").log, ref.log)
-    assert np.any(ref.log != simulate.run_loop(setup, "compiled").log)
+    ref = engines.run_loop(delayed, "reference")
+    np.testing.assert_array_equal(engines.run_loop(delayed, "compiled").log, ref.log)
+    assert np.any(ref.log != engines.run_loop(setup, "compiled").log)

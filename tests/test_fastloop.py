@@ -9,7 +9,7 @@ import pytest
 
 from conftest import make_scenario
 from hapamp_sim import api
-from hapamp_sim.loop import fastloop, simulate
+from hapamp_sim.loop import engines, fastloop, simulate
 from hapamp_sim.errors import SimulationDiverged
 
 
@@ -62,7 +62,7 @@ def test_mujoco_timers_off_change_nothing_but_are_off_only_during_the_loop(route
     seen = []
     real = fastloop.run_compiled
     monkeypatch.setattr(fastloop, "run_compiled", lambda s: (seen.append(mjtimer.callback()), real(s))[1])
-    untimed = simulate.run_loop(setup, "compiled")
+    untimed = engines.run_loop(setup, "compiled")
     assert seen == [None] and mjtimer.callback() == before
     for i, (name, _, _) in enumerate(simulate.SIGNALS):
         np.testing.assert_array_equal(untimed.log[i], timed.log[i], err_msg=name)
@@ -72,7 +72,7 @@ def test_mujoco_timers_off_change_nothing_but_are_off_only_during_the_loop(route
         assert mjtimer.callback() is None
     assert mjtimer.callback() == before
     with pytest.raises(ValueError, match="engine must be one of"):  # checked before the timers are touched
-        simulate.run_loop(setup, "gpu")
+        engines.run_loop(setup, "gpu")
     assert mjtimer.callback() == before
 
 

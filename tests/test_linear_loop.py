@@ -23,7 +23,7 @@ from hapamp_sim.blocks import surface as surf
 from hapamp_sim.blocks.operator import pressing_force
 from hapamp_sim.config.scenario import load_scenario
 from hapamp_sim.linear import analysis as an
-from hapamp_sim.loop import simulate
+from hapamp_sim.loop import engines, simulate
 from hapamp_sim.loop.layout import SIGNAL_INDEX
 
 PAPER = "scenarios/paper/{}.yaml"
@@ -55,7 +55,7 @@ def contact_start(name="sbc_surface1", sets=(), duration=0.12):
 
 
 def reference(d):
-    res = simulate.run_loop(simulate.prepare(d), "reference")
+    res = engines.run_loop(simulate.prepare(d), "reference")
     return {n: res.log[i] for n, i in SIGNAL_INDEX.items()}, res.t
 
 

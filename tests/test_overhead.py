@@ -406,14 +406,14 @@ def test_api_run_loads_the_kernel_before_the_loop_and_its_thread(monkeypatch):
     """The kernel load (numba, GIL held) comes first, then the work beside the loop, then the loop; the loop's
     wall time is the loop's."""
     from hapamp_sim import api
-    from hapamp_sim.loop import fastloop, simulate
+    from hapamp_sim.loop import engines, fastloop
 
     if not fastloop.available():
         pytest.skip("the compiled engine is not available")
     calls = []
-    real_load, real_loop = fastloop.load, simulate.run_loop
+    real_load, real_loop = fastloop.load, engines.run_loop
     monkeypatch.setattr(fastloop, "load", lambda setup: (calls.append("load"), real_load(setup))[1])
-    monkeypatch.setattr(simulate, "run_loop", lambda setup, engine: (calls.append("loop"), real_loop(setup, engine))[1])
+    monkeypatch.setattr(engines, "run_loop", lambda setup, engine: (calls.append("loop"), real_loop(setup, engine))[1])
     from hapamp_sim.config.scenario import load_scenario
 
     sc = load_scenario(SBC, overrides={"duration": 3, "analysis.settle_time": 0.5, "surface.wavelength": 2.5e-3})

@@ -19,7 +19,7 @@ Everything per step, the loop included (`closed_loop`), is a plain function over
 explicit numeric state (named tuples of parameters, float arrays), marked
 `jitable`: `run_reference` calls it from Python with MuJoCo's Python bindings,
 `fastloop.run_compiled` runs the very same source compiled by numba, calling
-libmujoco's mj_step directly. Both fill the same preallocated log; `run_loop(setup, engine)`
+libmujoco's mj_step directly. Both fill the same preallocated log; `engines.run_loop(setup, engine)`
 picks one. Parameters: one nested KernelParams (owned by the blocks); state: one LoopState of
 per-block arrays (no block keeps state in a loop local); the log's rows: the blocks' declared signals in layout.py's order.
 """
@@ -34,7 +34,6 @@ import mujoco
 import numpy as np
 
 from ..blocks import controllers as ctl
-from . import ENGINES
 from .. import mjlog
 from ..blocks import model as model_mod
 from ..blocks import operator as opr
@@ -402,24 +401,6 @@ def run_reference(setup: LoopSetup) -> LoopResult:
         mjlog.end()
         raise
     return finish(setup, data, *out)
-
-
-#: The engines run_loop runs (api.resolve_engine turns 'auto' into one of them).
-LOOP_ENGINES = tuple(e for e in ENGINES if e != "auto")
-
-
-def run_loop(setup: LoopSetup, engine: str) -> LoopResult:
-    """Run a prepared setup on `engine`: 'compiled' (fastloop, numba) or 'reference' (plain Python); the
-    one entry point of api, render, view and batch. Both give the same log to the last bit. MuJoCo's profiling
-    timers are off meanwhile (mjtimer: the bindings' clock cost ~30 % of the loop; nothing here reads them)."""
-    if engine not in LOOP_ENGINES:
-        raise ValueError(f"engine must be one of {LOOP_ENGINES}, got {engine!r}")
-    from . import mjtimer
-    with mjtimer.off():
-        if engine == "compiled":
-            from . import fastloop
-            return fastloop.run_compiled(setup)
-        return run_reference(setup)
 
 
 #: The modules compiled into the closed loop: every module with a `jitable` function that this module's imports
