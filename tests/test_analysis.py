@@ -24,8 +24,9 @@ import numpy as np
 import pytest
 
 from hapamp_sim.results import analysis
-from hapamp_sim.results.analysis import (amplitude_spectrum, dtft, find_peak, flatten, relative_response,
-                                 summarize, to_jsonable, wrap180)
+from hapamp_sim.dotted import flatten
+from hapamp_sim.results.analysis import (amplitude_spectrum, dtft, find_peak, relative_response, summarize,
+                                         to_jsonable, wrap180)
 from hapamp_sim.errors import SimulationError
 from hapamp_sim.results.signals import Signals
 

@@ -21,6 +21,7 @@ import pytest
 
 from conftest import PAPER
 from hapamp_sim import batch, cli
+from hapamp_sim.dotted import flatten
 from hapamp_sim.results import analysis, metrics, report, runfolder
 from hapamp_sim.results.analysis import find_peak, relative_response, rms, sample_rate, versions, wrap180
 from hapamp_sim.results.signals import Signals
@@ -235,7 +236,7 @@ def _old_only(summary, prefix=""):
 def _assert_old_summary(summary, expected):
     """summary holds every old key, in the old order among themselves, with the old values to the bit and
     the old JSON formatting (summary.json's bytes once the new keys are left out)."""
-    flat = tuple(analysis.flatten(summary))
+    flat = tuple(flatten(summary))
     assert tuple(k for k in flat if k in _MAIN_KEYS) == _MAIN_KEYS
     assert _json(_old_only(summary)) == _json(expected)
 
@@ -324,7 +325,7 @@ def test_hapamp_run_outputs_as_before(tmp_path, capsys):
     expected = _main_summarize(sig, scen)
     assert text == _json(summary)  # written as ever (to_jsonable, indent 2)
     _assert_old_summary(summary, expected)
-    flat = list(analysis.flatten(summary))
+    flat = list(flatten(summary))
     assert flat[-2:] == ["wall_time_s", "engine"]  # added by api.run, last
     assert isinstance(summary["wall_time_s"], float) and summary["engine"] in ("compiled", "reference")
     assert printed[0] == f"wrote {out}" and _is_subsequence(_main_cli_lines(expected), printed[1:]), printed

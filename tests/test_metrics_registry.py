@@ -14,6 +14,7 @@ import pytest
 
 from conftest import PAPER
 from hapamp_sim import batch, cli
+from hapamp_sim.dotted import flatten
 from hapamp_sim.results import analysis, metrics, report
 from hapamp_sim.results.signals import Signals
 
@@ -64,7 +65,7 @@ def test_toy_in_summary_and_report(tmp_path, toy):
     assert summary["toy"]["mean_contact_force"] == value
     back = json.loads((out / "summary.json").read_text())
     assert list(back)[-1] == "toy" and back["toy"] == {"mean_contact_force": value}
-    assert analysis.flatten(back)[TOY] == value
+    assert flatten(back)[TOY] == value
     md = (out / "report.md").read_text()
     assert f"| toy mean contact force | {value:.4g} N | the replica force reference |" in md
     # the report row sits after the registered rows before it (declaration order): last of the summary table

@@ -53,6 +53,7 @@ def pair(file="sbc_surface1.yaml", short=True, **over):
     import hapamp_sim as hs
     from hapamp_sim import api
     from hapamp_sim.blocks import surface as surf
+    from hapamp_sim.dotted import flatten
     from hapamp_sim.results import analysis
     over = {k.replace("__", "."): v for k, v in over.items()}
     base = {**(SHORT if short else {}), **over}
@@ -64,7 +65,7 @@ def pair(file="sbc_surface1.yaml", short=True, **over):
             runs[route], _ = api.simulate_scenario(sc)
         else:  # whole runs: their summary too
             res = hs.run(sc)
-            runs[route], summ[route] = res.signals, analysis.flatten(res.summary)
+            runs[route], summ[route] = res.signals, flatten(res.summary)
         wall[route] = time.perf_counter() - t0
     a, m = runs["analytic"], runs["mujoco"]
     if short:

@@ -85,7 +85,7 @@ class Table:
         self.rows[c.id] = row
 
     def set(self, case_id: str, rec: Dict[str, Any], resumed: bool = False) -> None:
-        from ..results.analysis import flatten
+        from ..dotted import flatten
         row = self.rows[case_id]
         row.update(status=rec["status"], error_kind=rec.get("error_kind"), error=rec.get("error"),
                    wall_time_s=rec.get("wall_time_s"), resumed=resumed, host=rec.get("host"),

@@ -43,6 +43,7 @@ import math
 from collections.abc import Sequence
 from typing import Any, Callable, Dict, Mapping, NamedTuple, Optional, Tuple
 
+from ..dotted import nest
 from ..jit import jitable
 
 #: kind codes of SurfaceParams.kind
@@ -470,19 +471,6 @@ def make_params(d: Mapping) -> SurfaceParams:
     return kernel_params(sf)
 
 
-def _nested(f: Mapping) -> Dict[str, Any]:
-    """A flat {dotted: value} mapping as the nested dict the lowerings read (nested at every dot:
-    surface.roughness.seed is d["surface"]["roughness"]["seed"], as Scenario.data)."""
-    out: Dict[str, Any] = {}
-    for path, v in f.items():
-        *parents, leaf = path.split(".")
-        node = out
-        for part in parents:
-            node = node.setdefault(part, {})
-        node[leaf] = v
-    return out
-
-
 # --------------------------------------------------------------------------- derived quantities
 
 def heights(sp: Surface, u):
@@ -627,13 +615,13 @@ def hfield_samples(sp: Surface, u):
 
 def _lowered(f: Mapping) -> Surface:
     """The lowered surface of flat {dotted: value} scenario values."""
-    return params(_nested(f))
+    return params(nest(f))
 
 
 def _base(f: Mapping) -> Surface:
     """The kind's own lowering before any roughness or defects overlay (flat values f): a sinusoid or
     multisine stays HARMONICS here, so its lambda / 8 and trough checks hold under an overlay too."""
-    return KINDS[f["surface.kind"]].lower(_nested(f))
+    return KINDS[f["surface.kind"]].lower(nest(f))
 
 
 def _term_key(f: Mapping, leaf: str, i: Optional[int] = None) -> str:
@@ -773,7 +761,7 @@ def check_lookup(f: Mapping, err: Callable[[str, str], Exception]) -> None:
         p = -(sp.tab_u0 + (i + 0.5) * sp.tab_du)  # the worst cell's middle, along the travel
         if periodic:
             p %= sp.tab_period
-        raise err(surface_kinds._feature_at(_nested(f), p),
+        raise err(surface_kinds._feature_at(nest(f), p),
                   f"the tip-centre locus table's lookup error bound {sp.lookup_error:.3g} m, worst at "
                   f"{p:.6g} m along the travel, exceeds {LOOKUP_FRACTION:g} of the contact's penetration "
                   f"F / k = {pen:.3g} m: the locus has too sharp a crease there (where the tip leaves one "

@@ -81,6 +81,7 @@ from functools import lru_cache
 from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple
 
 from . import surface
+from ..dotted import nest
 
 #: samples per shortest feature (m / m) of the true profile.
 SAMPLES_PER_FEATURE = 64
@@ -896,7 +897,7 @@ def foreign_key(kind: str, given: Mapping, defaults: Mapping, inherited=()) -> O
 def check(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     """The new kinds' and overlays' input checks on flat scenario values f; raise err(key, message)."""
     try:
-        check_surface(surface._nested(f))
+        check_surface(nest(f))
     except SurfaceInputError as e:
         raise err(e.key, e.message) from None
 

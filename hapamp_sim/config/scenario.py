@@ -35,6 +35,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Tuple
 
 import yaml
 
+from ..dotted import nest
 from ..errors import ScenarioError
 from ..blocks import surface, surface_kinds
 from ..loop.layout import SIGNALS
@@ -554,23 +555,6 @@ def _thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> N
     values[sha] = digest
 
 
-def _nest(flat: Mapping[str, Any]) -> Dict[str, Any]:
-    """{dotted: v} -> nested dict at every dot (surface.roughness.seed is d["surface"]["roughness"]["seed"]),
-    top-level keys first, then sections in schema order."""
-    out: Dict[str, Any] = {}
-    for path, v in flat.items():
-        if "." not in path:
-            out[path] = v
-    for path, v in flat.items():
-        if "." in path:
-            *parents, leaf = path.split(".")
-            node = out
-            for part in parents:
-                node = node.setdefault(part, {})
-            node[leaf] = v
-    return out
-
-
 # ---------------------------------------------------------------------------
 # Scenario
 # ---------------------------------------------------------------------------
@@ -614,7 +598,7 @@ class Scenario:
     @property
     def data(self) -> Dict[str, Any]:
         """The fully resolved nested dict (a fresh copy each time)."""
-        return _nest(self._values)
+        return nest(self._values)
 
     @property
     def flat(self) -> Dict[str, Any]:
@@ -634,7 +618,7 @@ class Scenario:
         if parts is not None and parts[1] < len(self._values[parts[0]]) and parts[2] in self._values[parts[0]][parts[1]]:
             return self._values[parts[0]][parts[1]][parts[2]]  # surface.defects[0].height
         if key in SECTIONS:
-            node = _nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})
+            node = nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})
             for part in key.split("."):
                 node = node[part]
             return node
@@ -709,7 +693,7 @@ class Scenario:
                 else:
                     lines.extend(line(indent, sub))
 
-        emit(_nest({p: p for p in self._values}), "")
+        emit(nest({p: p for p in self._values}), "")
         return "\n".join(lines) + "\n"
 
 

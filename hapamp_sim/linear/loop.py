@@ -115,7 +115,7 @@ def _nested(values):
     if hasattr(values, "data"):
         return values.data
     if any("." in k for k in values):
-        from ..config.scenario import _nest
+        from ..dotted import nest as _nest
         return _nest(values)
     return values
 

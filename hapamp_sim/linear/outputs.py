@@ -52,7 +52,7 @@ def flat_values(values) -> Dict[str, Any]:
     """The flat {dotted key: value} of a Scenario, a flat dict, or a nested resolved mapping."""
     if hasattr(values, "flat"):
         return dict(values.flat)
-    from ..results.analysis import flatten
+    from ..dotted import flatten
     return flatten(values)
 
 
@@ -158,8 +158,8 @@ def versions() -> Dict[str, Optional[str]]:
 def surface_frequency(values: Mapping[str, Any]) -> float:
     """v / the surface's period (Hz), NaN on a flat surface (the summary's surface_frequency_hz)."""
     from ..blocks import surface
-    from ..config.scenario import _nest
-    return float(surface.temporal_frequency(surface.params(_nest(values)), float(values["platform.velocity"])))
+    from ..dotted import nest
+    return float(surface.temporal_frequency(surface.params(nest(values)), float(values["platform.velocity"])))
 
 
 def linear_doc(loop, values: Mapping[str, Any], analysis: Mapping[str, Any]) -> Dict[str, Any]:

@@ -523,17 +523,6 @@ def summarize(signals, scenario_data: Mapping, cache: Optional[Dict[tuple, Any]]
 
 
 # --------------------------------------------------------------------------- helpers
-def flatten(summary: Mapping, sep: str = ".", prefix: str = "") -> Dict[str, Any]:
-    """Nested dict -> flat ``{"a.b.c": leaf}`` in insertion order (for CSV rows)."""
-    out: Dict[str, Any] = {}
-    for k, v in summary.items():
-        key = f"{prefix}{sep}{k}" if prefix else str(k)
-        if isinstance(v, Mapping):
-            out.update(flatten(v, sep, key))
-        else:
-            out[key] = v
-    return out
-
 
 def to_jsonable(obj: Any) -> Any:
     """Copy of a nested summary that ``json.dumps(allow_nan=False)`` accepts.
