@@ -92,7 +92,7 @@ def bench_run_keys() -> None:
     signals, sim_wall = api.simulate_scenario(sc)
     run_wall = time.perf_counter() - t0
     keys = ("amplification.bandwidth_hz", "amplification.force_bandwidth_hz")
-    from hapamp_sim.linear.outputs import run_bandwidths
+    from hapamp_sim.linear.analysis import run_bandwidths
     t0 = time.perf_counter()
     run_bandwidths(sc.data)  # the first call: hapamp_sim.linear's import, build, the bandwidth search
     t_cold = time.perf_counter() - t0

@@ -98,7 +98,7 @@ def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int
         runner = simulate
     from hapamp_sim.results import analysis, signals as sigmod
     from hapamp_sim.blocks import envelope
-    from hapamp_sim.linear import outputs as lin_out
+    from hapamp_sim.linear import analysis as lin_an, outputs as lin_out
 
     sc = clock("scenario load", lambda: load_scenario(REPO / scenario if not Path(scenario).is_absolute()
                                                       else scenario, overrides=dict(sets)))
@@ -144,7 +144,9 @@ def _stages_child(scenario: str, sets, batch_figures: str, figure_processes: int
             return r
         setattr(mod, attr, timed)
 
-    wrap(lin_out, "run_bandwidths", "analysis: linear bandwidths (run_bandwidths)")
+    # run_bandwidths' module: linear/analysis.py, linear/outputs.py in older trees
+    wrap(lin_an if hasattr(lin_an, "run_bandwidths") else lin_out, "run_bandwidths",
+         "analysis: linear bandwidths (run_bandwidths)")
     residual(analysis, "summarize", "analysis: spectra and other metrics")
     wrap(envelope, "run_profile", "surface profile / closing (run_profile)")
     wrap(sigmod.Signals, "to_npz", "signals.npz write")

@@ -108,7 +108,7 @@ def _scenario_only(scenario, cache: dict, profile: bool) -> None:
     its divergence). NumPy's error state is per thread (a context variable), so this changes nothing else."""
     import numpy as np
 
-    from .linear.outputs import run_bandwidths
+    from .linear.analysis import run_bandwidths
     from .results.analysis import single_threaded_blas
     errors: list = []
     got = {}

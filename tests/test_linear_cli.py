@@ -166,16 +166,23 @@ def test_summary_keys_are_the_linear_models():
 
 
 def test_summary_keys_null_with_reason_where_no_model(monkeypatch):
-    from hapamp_sim.linear import outputs
+    """The model's refusal (a ValueError) becomes null keys and its reason; an error of another kind (a bug)
+    is not swallowed."""
+    from hapamp_sim.linear import analysis, loop as lin_loop
 
-    class Refuses:
-        @staticmethod
-        def build(values):
-            raise ValueError("not in contact at the operating point")
+    def refuses(values):
+        raise ValueError("not in contact at the operating point")
 
-    monkeypatch.setattr(outputs, "core", lambda: Refuses)
-    bw, fbw, why = outputs.run_bandwidths(load_scenario(SBC1))
-    assert bw is None and fbw is None and "not in contact" in why
+    monkeypatch.setattr(lin_loop, "build", refuses)
+    bw, fbw, why = analysis.run_bandwidths(load_scenario(SBC1))
+    assert bw is None and fbw is None and why == "ValueError: not in contact at the operating point"
+
+    def breaks(values):
+        raise TypeError("a bug")
+
+    monkeypatch.setattr(lin_loop, "build", breaks)
+    with pytest.raises(TypeError, match="a bug"):
+        analysis.run_bandwidths(load_scenario(SBC1))
 
 
 def test_report_warns_above_a_bandwidth(tmp_path):

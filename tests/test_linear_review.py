@@ -168,14 +168,13 @@ def test_map_over_contact_stiffness_is_per_loop():
 def test_summary_says_why_the_bandwidths_are_null(monkeypatch, tmp_path):
     """A model that refuses the scenario: both bandwidth keys null and amplification.reason its error (the
     summary says why; report.md stays as it was, tests/test_metrics_outputs.py)."""
+    from hapamp_sim.linear import loop as lin_loop
     from hapamp_sim.results import metrics, report
 
-    class Refuses:
-        @staticmethod
-        def build(values):
-            raise ValueError("not in contact at the operating point")
+    def refuses(values):
+        raise ValueError("not in contact at the operating point")
 
-    monkeypatch.setattr(outputs, "core", lambda: Refuses)
+    monkeypatch.setattr(lin_loop, "build", refuses)
 
     class Run:
         scenario = load_scenario(SBC1).data

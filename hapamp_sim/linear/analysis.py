@@ -21,6 +21,7 @@ narrower than the grid step) refined by golden-section search, so a peak between
 from __future__ import annotations
 
 import math
+from typing import Optional, Tuple
 
 import numpy as np
 
@@ -179,6 +180,23 @@ def bandwidths(loop, sx, beta, n=N_GRID):
         return np.maximum(_log_dev(np.abs(rf), beta), ph)
 
     return _crossing(f, pos_dev), _crossing(f, force_dev)
+
+
+def run_bandwidths(values) -> Tuple[Optional[float], Optional[float], Optional[str]]:
+    """(bandwidth_hz, force_bandwidth_hz, reason): the linear model's bandwidths of a resolved scenario (nested
+    mapping, flat dict or Scenario; every run's amplification.* summary keys), or (None, None, why) where the
+    model cannot be built for it: `build`'s refusal of a loop it does not cover (a ValueError: not in contact
+    at the operating point, no linear form for a route), arithmetic it cannot do (an ArithmeticError), or a
+    key a partial scenario lacks (a KeyError: summarize may be handed one). Any other error is a bug: raised."""
+    from .loop import build
+    d = _values(values)
+    try:
+        # analyse's own bandwidths, without its modes and approach loop (a run's cost)
+        bw, fbw = bandwidths(build(d), float(d["controller"]["position_scale"]),
+                             float(d["controller"]["force_scale"]))
+    except (ValueError, ArithmeticError, KeyError) as e:
+        return None, None, f"{type(e).__name__}: {e}"
+    return bw, fbw, None
 
 
 def neutral_modes_mask(loop, lam, P):

@@ -38,8 +38,6 @@ LINEAR = Layout("linear folder", frozenset({MARKER, "scenario.yaml", "versions.j
 #: Inputs and outputs the tools read (i12.md's interface).
 SURFACE, OPERATOR = "surface_height", "operator_force"
 X_M, X_R, F_M, F_R = "x_m", "x_r", "f_m_hat", "f_r_hat"
-#: Where the bandwidth search starts (spec 9: "the lowest frequency above 0.1 Hz").
-F_LOW_HZ = 0.1
 
 
 def core():
@@ -287,26 +285,3 @@ def summary_lines(doc: Mapping[str, Any]) -> Sequence[str]:
     n = len(doc.get("neutral_modes") or [])
     lines.append(f"  {'neutral_modes':<40s} {n}")
     return lines
-
-
-# --------------------------------------------------------------------------- the run summary's keys
-#: Why a run's bandwidth keys are null (docs/stability-maps.md lists them).
-NO_SURFACE = "flat surface: no surface frequency, the loop is not driven by a texture"
-
-
-def run_bandwidths(values) -> Tuple[Optional[float], Optional[float], Optional[str]]:
-    """(bandwidth_hz, force_bandwidth_hz, reason): the linear model's bandwidths of a resolved scenario (nested
-    mapping, flat dict or Scenario), or (None, None, why) where the model cannot be built for it."""
-    flat = flat_values(values)
-    c = core()
-    try:
-        loop = c.build(flat)
-        bandwidths = getattr(getattr(c, "analysis", None), "bandwidths", None)
-        if bandwidths is not None:  # analyse's own bandwidths, without its modes and approach loop (a run's cost)
-            bw, fbw = bandwidths(loop, float(flat["controller.position_scale"]), float(flat["controller.force_scale"]))
-            amp = {"bandwidth_hz": bw, "force_bandwidth_hz": fbw}
-        else:
-            amp = c.analyse(loop, flat).get("amplification") or {}
-    except Exception as e:  # noqa: BLE001 - the model's own refusal (not in contact ...) becomes null + reason
-        return None, None, f"{type(e).__name__}: {e}"
-    return amp.get("bandwidth_hz"), amp.get("force_bandwidth_hz"), None

@@ -46,7 +46,7 @@ from ..shared import Held
 
 __all__ = [
     "amplitude_spectrum", "dtft", "find_peak", "relative_response", "wrap180", "rms",
-    "sample_rate", "summarize", "flatten", "to_jsonable", "versions",
+    "sample_rate", "summarize", "to_jsonable", "versions",
 ]
 
 #: Minimum number of surface periods the steady window must hold.

@@ -355,10 +355,10 @@ _comparisons("truth.", "x_m", "x_r", "f_m_true", "f_r_true", truth=True)
 
 def _linear_bandwidths(run):
     """(bandwidth_hz, force_bandwidth_hz, reason) of the run's scenario from its linear model (computed once per
-    run; hapamp_sim.linear.outputs.run_bandwidths: reason says why both are None where it cannot be built)."""
+    run; hapamp_sim.linear.analysis.run_bandwidths: reason says why both are None where it cannot be built)."""
     cache = run.__dict__.setdefault("_cache", {})
     if ("linear",) not in cache:
-        from ..linear.outputs import run_bandwidths
+        from ..linear.analysis import run_bandwidths
         cache[("linear",)] = run_bandwidths(run.scenario)
     return cache[("linear",)]
 
