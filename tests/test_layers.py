@@ -15,7 +15,7 @@ from package_scan import edges, modules
 #: layer of the longest entry that is its name or a package above it.
 LAYERS = (
     ("core", ("hapamp_sim.errors", "hapamp_sim.version", "hapamp_sim.shared", "hapamp_sim.interrupts",
-              "hapamp_sim.exits", "hapamp_sim.jit", "hapamp_sim.mjlog", "hapamp_sim.morphology",
+              "hapamp_sim.exits", "hapamp_sim.dotted", "hapamp_sim.jit", "hapamp_sim.mjlog", "hapamp_sim.morphology",
               "hapamp_sim.frf.design")),
     ("blocks", ("hapamp_sim.blocks",)),
     ("loop", ("hapamp_sim.loop",)),

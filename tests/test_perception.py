@@ -13,6 +13,7 @@ from hypothesis import strategies as st
 from conftest import PAPER
 from hapamp_sim import cli, perceive
 from hapamp_sim.config.scenario import load_scenario
+from hapamp_sim.config import thresholds as T
 from hapamp_sim.results import perception as P
 
 N = int(os.environ.get("HAPAMP_FUZZ_EXAMPLES", "200"))
@@ -23,11 +24,11 @@ SHORT = ["duration=8.0"]  # 0.5 Hz: a 5.3 s steady window, 2.6 periods (the anal
 # --------------------------------------------------------------------------- the table
 def test_the_shipped_table_has_a_citation_and_a_validity_range_on_every_row():
     rows = P.load_table()
-    assert {r.channel for r in rows} == set(P.CHANNELS)
+    assert {r.channel for r in rows} == set(T.CHANNELS)
     for r in rows:
         assert r.source and r.body_site and r.contactor and r.note
         assert 0.0 <= r.f_min_hz < r.f_max_hz
-        assert r.threshold > 0.0 and r.measure in P.MEASURES
+        assert r.threshold > 0.0 and r.measure in T.MEASURES
         assert (r.force_min_n is not None) == (r.channel == "force")
         # every row says what its number was checked against, or that it was not verified (docs/perception.md)
         assert "checked" in r.note or "NOT VERIFIED" in r.note, r.source
@@ -43,7 +44,7 @@ def test_the_position_rows_are_the_angles_at_the_stated_lever():
         assert r.threshold == pytest.approx(lever * math.radians(deg), rel=2e-3)  # the CSV's 3 digits
 
 
-HEADER = ",".join(P.COLUMNS)
+HEADER = ",".join(T.COLUMNS)
 GOOD = "position,0.1,5,1e-3,detection,elbow,handle,,,Someone (2000) A paper,a note"
 
 
@@ -61,19 +62,19 @@ GOOD = "position,0.1,5,1e-3,detection,elbow,handle,,,Someone (2000) A paper,a no
     ("position,0.1,5,1e-3,detection,elbow", r"row 1: 6 fields"),
 ])
 def test_a_bad_row_names_the_file_row_and_column(line, match):
-    with pytest.raises(P.TableError, match=r"^t\.csv: " + match):
-        P.read_table_text(f"{HEADER}\n{GOOD}\n".replace(GOOD, line), "t.csv")
+    with pytest.raises(T.TableError, match=r"^t\.csv: " + match):
+        T.read_table_text(f"{HEADER}\n{GOOD}\n".replace(GOOD, line), "t.csv")
 
 
 def test_a_bad_header_or_an_empty_table_is_refused():
-    with pytest.raises(P.TableError, match=r"t\.csv: header: missing note"):
-        P.read_table_text(HEADER.replace(",note", "") + "\n", "t.csv")
-    with pytest.raises(P.TableError, match=r"unknown column 'extra'"):
-        P.read_table_text(HEADER + ",extra\n", "t.csv")
-    with pytest.raises(P.TableError, match=r"t\.csv: no rows"):
-        P.read_table_text(HEADER + "\n", "t.csv")
-    with pytest.raises(P.TableError, match=r"more than 1000 rows"):
-        P.read_table_text(HEADER + "\n" + (GOOD + "\n") * 1001, "t.csv")
+    with pytest.raises(T.TableError, match=r"t\.csv: header: missing note"):
+        T.read_table_text(HEADER.replace(",note", "") + "\n", "t.csv")
+    with pytest.raises(T.TableError, match=r"unknown column 'extra'"):
+        T.read_table_text(HEADER + ",extra\n", "t.csv")
+    with pytest.raises(T.TableError, match=r"t\.csv: no rows"):
+        T.read_table_text(HEADER + "\n", "t.csv")
+    with pytest.raises(T.TableError, match=r"more than 1000 rows"):
+        T.read_table_text(HEADER + "\n" + (GOOD + "\n") * 1001, "t.csv")
 
 
 @settings(max_examples=N, deadline=None, database=None, derandomize=not os.environ.get("HAPAMP_FUZZ_RANDOM"),
@@ -81,7 +82,7 @@ def test_a_bad_header_or_an_empty_table_is_refused():
 @given(st.data())
 def test_fuzzed_tables_load_or_give_one_table_error(data):
     """Mutated shipped rows and random text: rows that pass every check, or a TableError naming the file."""
-    base = open(P.default_table_path(), encoding="utf-8").read().splitlines()
+    base = open(T.default_table_path(), encoding="utf-8").read().splitlines()
     lines = list(base)
     for _ in range(data.draw(st.integers(0, 4))):
         i = data.draw(st.integers(0, len(lines) - 1))
@@ -99,12 +100,12 @@ def test_fuzzed_tables_load_or_give_one_table_error(data):
             lines.insert(i, lines[i])
     text = "\n".join(lines)
     try:
-        rows = P.read_table_text(text, "fuzz.csv")
-    except P.TableError as e:
+        rows = T.read_table_text(text, "fuzz.csv")
+    except T.TableError as e:
         assert str(e).startswith("fuzz.csv: ") and "\n" not in str(e)
         return
     for r in rows:
-        assert r.channel in P.CHANNELS and 0 <= r.f_min_hz < r.f_max_hz and r.threshold > 0 and r.source
+        assert r.channel in T.CHANNELS and 0 <= r.f_min_hz < r.f_max_hz and r.threshold > 0 and r.source
 
 
 def test_perception_thresholds_key_resolves_like_surface_file(tmp_path):
@@ -135,7 +136,7 @@ def test_a_bad_thresholds_file_is_exit_2_naming_file_row_and_column(tmp_path, ca
 
 
 # --------------------------------------------------------------------------- the verdict logic
-ROWS = P.read_table_text("\n".join([
+ROWS = T.read_table_text("\n".join([
     HEADER,
     "position,0.1,5,1e-3,detection,elbow,handle,,,Most (2000),n",
     "position,0.1,2,4e-3,detection,elbow,handle,,,Least (2001),n",
@@ -241,9 +242,9 @@ def test_surface1_verdicts_and_a_60_times_smaller_amplitude(surface1):
     # the noise floor of x_m next to the line, measured, bounds that error (3 x: the Rayleigh 0.2 % tail), plus the
     # estimator's 0.04 dB. Not derived from the two margins themselves (that would be an identity).
     run = perceive._run_context(sig_small, sc_small.data)
-    from hapamp_sim.results.analysis import _prepare
+    from hapamp_sim.results.analysis import prepare
     amp = small["amplified"]["channels"]["position"]["amplitude"]
-    noise = P.noise_floor(_prepare(run.w["x_m"]), run.fs, (0.0, 5.4), 0.5)
+    noise = P.noise_floor(prepare(run.w["x_m"]), run.fs, (0.0, 5.4), 0.5)
     tol = 20 * math.log10(1 + 3 * noise / amp) + 0.04
     assert noise > 0 and tol < 1.0  # the bound is informative: the small run is well above its noise
     da = big["amplified"]["verdict"]["margin_db"] - small["amplified"]["verdict"]["margin_db"]
@@ -333,12 +334,12 @@ def test_noise_floor_is_the_rayleigh_median_of_white_noise_and_ignores_the_line(
     """White Gaussian noise sigma: a Hann bin's amplitude (2/sum w)|X| is Rayleigh with E|X|^2 = 6 sigma^2 / N, so its
     median is sqrt(3/N) sigma sqrt(2 ln 2); the sample median over M bins has a relative SD 1/(2 ln 2 sqrt(M)) (M ~
     4800 here: 1 %): 5 SD. A strong line at f (its +-4 bins left out) does not move it."""
-    from hapamp_sim.results.analysis import _prepare
+    from hapamp_sim.results.analysis import prepare
     fs, n, sigma = 1000.0, 20000, 1e-6
     rng = np.random.default_rng(3)
     t = np.arange(n) / fs
     x = sigma * rng.standard_normal(n) + 1e-3 * np.sin(2 * np.pi * 100.0 * t)
-    m = P.noise_floor(_prepare(x), fs, (10.0, 250.0), 100.0)
+    m = P.noise_floor(prepare(x), fs, (10.0, 250.0), 100.0)
     expect = math.sqrt(3.0 / n) * sigma * math.sqrt(2 * math.log(2))
     assert m == pytest.approx(expect, rel=5 / (2 * math.log(2) * math.sqrt(4800)))
 
@@ -351,8 +352,8 @@ def test_a_felt_line_below_three_times_the_loop_noise_is_not_judged():
     z = 1e-3 * np.sin(2 * np.pi * 0.5 * t)
     rng = np.random.default_rng(5)
     noise = 1e-6 * rng.standard_normal(n)
-    from hapamp_sim.results.analysis import _prepare
-    floor = P.noise_floor(_prepare(noise), fs, (0.0, 5.4), 0.5)
+    from hapamp_sim.results.analysis import prepare
+    floor = P.noise_floor(prepare(noise), fs, (0.0, 5.4), 0.5)
     sc = {"operator": {"model": "constant_force"}}
     rows = P.load_table()
     for k, judged in ((1.0, False), (10.0, True)):

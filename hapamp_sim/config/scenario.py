@@ -541,14 +541,14 @@ def _thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> N
         if sha in given:
             raise err(sha, "given without perception.thresholds (it records the table file's SHA-256)")
         return
-    from ..results import perception  # light: csv and the standard library only
+    from . import thresholds  # light: csv and the standard library only
 
     try:
-        perception.load_table(path)
-    except perception.TableError as e:
+        thresholds.load_table(path)
+    except thresholds.TableError as e:
         raise err(key, str(e)) from None
     with open(path, "rb") as fh:  # load_table bounded the size
-        digest = hashlib.sha256(fh.read(perception.MAX_TABLE_BYTES + 1)).hexdigest()
+        digest = hashlib.sha256(fh.read(thresholds.MAX_TABLE_BYTES + 1)).hexdigest()
     if sha in given and given[sha].lower() != digest:
         raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
                        "file is not the one recorded (set it to null to accept the file as it is)")

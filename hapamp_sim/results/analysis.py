@@ -71,7 +71,7 @@ def _detrend_linear(x):
     s -= x.mean()
     return s
 
-def _prepare(x) -> Tuple[np.ndarray, float]:
+def prepare(x) -> Tuple[np.ndarray, float]:
     """Detrended, Hann-windowed copy of x, and the amplitude correction 2/sum(w)."""
     x = np.asarray(x, dtype=np.float64)
     if x.ndim != 1:
@@ -125,7 +125,7 @@ def amplitude_spectrum(x, fs: float, oversample: int = 1, fast_length: bool = Fa
     oversample = int(oversample)
     if oversample < 1:
         raise ValueError(f"oversample must be a positive integer, got {oversample}")
-    return _spectrum(*_prepare(x), fs, oversample, fast=fast_length)
+    return prepared_spectrum(*prepare(x), fs, oversample, fast=fast_length)
 
 
 def _fast_len(n: int) -> int:
@@ -145,7 +145,8 @@ def _fast_len(n: int) -> int:
     return best
 
 
-def _spectrum(xw, corr, fs, oversample, fast=False):
+def prepared_spectrum(xw, corr, fs, oversample, fast=False):
+    """(frequencies, amplitudes) of a prepared signal (`prepare`: windowed xw, correction corr)."""
     m = xw.size * oversample
     if fast:
         m = _fast_len(m)
@@ -160,14 +161,14 @@ def _spectrum(xw, corr, fs, oversample, fast=False):
 _DTFT_BLOCK = 1024
 
 
-def _dtft_fn(x, fs: float, prepared=None):
+def dtft_fn(x, fs: float, prepared=None):
     """Return f -> complex amplitude X(f) of x (see module docstring); precomputes the window.
 
     The sum over n = i B + j is split as sum_i e^{-jw B i} sum_j xw[iB + j] e^{-jw j}, so one
     evaluation costs two real matrix-vector products and B + N/B exponentials instead of N
     (a full-rate 20 s log has ~5e5 samples and find_peak evaluates X ~40 times).
     """
-    xw, corr = _prepare(x) if prepared is None else prepared
+    xw, corr = prepare(x) if prepared is None else prepared
     n = xw.size
     rows = -(-n // _DTFT_BLOCK)
     mat = np.zeros(rows * _DTFT_BLOCK)
@@ -192,7 +193,7 @@ def dtft(x, fs: float, f: float) -> complex:
     first sample, over >= 8 periods) it returns A exp(j phi) to about 1e-4
     relative. Units: those of x.
     """
-    return _dtft_fn(x, fs)(f)
+    return dtft_fn(x, fs)(f)
 
 
 def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
@@ -209,8 +210,8 @@ def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
     (f_peak, amplitude) : (float, float)
         Frequency (Hz) and |dtft(x, fs, f_peak)| (units of x).
     """
-    prepared = _prepare(x)
-    freqs, amps = _spectrum(*prepared, fs, 1, fast=True)  # a finer grid is as good for the search
+    prepared = prepare(x)
+    freqs, amps = prepared_spectrum(*prepared, fs, 1, fast=True)  # a finer grid is as good for the search
     df = freqs[1] - freqs[0]
     usable = np.flatnonzero((freqs >= fmin) & (np.arange(freqs.size) >= 1))
     if usable.size == 0:
@@ -229,7 +230,7 @@ def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
         if denom < 0:
             f0 += float(np.clip(0.5 * (a - c) / denom, -0.5, 0.5)) * df
 
-    at = _dtft_fn(x, fs, prepared)
+    at = dtft_fn(x, fs, prepared)
     del prepared, amps
     lo = max(f0 - 0.5 * df, freqs[max(k - 1, 0)])
     hi = min(f0 + 0.5 * df, freqs[min(k + 1, freqs.size - 1)])
