@@ -177,7 +177,7 @@ def bisect_scale(scenario, engine: str = "auto", rtol: float = 0.01, s0: Optiona
 
 
 def _versions():
-    from .results.analysis import versions
+    from .version import versions
     return versions()
 
 

@@ -25,7 +25,7 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim.results import analysis
+from hapamp_sim.results import analysis, spectra
 from hapamp_sim import api
 from hapamp_sim.loop import simulate
 from hapamp_sim.blocks.observers import COULOMB_VELOCITY, lowpass_coeffs
@@ -106,7 +106,7 @@ def closed_form(sc, sig, side):
     # the stick samples' true friction, off F_c sgn(v) by up to 2 F_c each: at most (2 / sum(w)) sum_stick(w) 2 F_c
     # in the Hann-weighted bin, plus the leakage of the linear trend the detrending takes out (an OLS line of a
     # sequence bounded by 2 F_c stays within 2.5 times that: ptp <= 10 F_c), through the RFOB's low-pass
-    hann = analysis._hann(t.size)
+    hann = spectra._hann(t.size)
     tol += kr * abs(LP) * (2 * np.sum(hann[stick]) / np.sum(hann) * 2 * Fc + leak * 10 * Fc) / abs(Ft)
     return f_hat.mean() - f_true.mean(), pred_mean - f_true.mean(), eps, gain_meas, gain_pred, tol
 

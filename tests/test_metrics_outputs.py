@@ -23,7 +23,8 @@ from conftest import PAPER
 from hapamp_sim import batch, cli
 from hapamp_sim.dotted import flatten
 from hapamp_sim.results import analysis, metrics, report, runfolder
-from hapamp_sim.results.analysis import find_peak, relative_response, rms, sample_rate, versions, wrap180
+from hapamp_sim.results.analysis import find_peak, relative_response, rms, sample_rate, wrap180
+from hapamp_sim.version import versions
 from hapamp_sim.results.signals import Signals
 
 from test_report import scenario, synthetic_run

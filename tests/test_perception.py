@@ -242,7 +242,7 @@ def test_surface1_verdicts_and_a_60_times_smaller_amplitude(surface1):
     # the noise floor of x_m next to the line, measured, bounds that error (3 x: the Rayleigh 0.2 % tail), plus the
     # estimator's 0.04 dB. Not derived from the two margins themselves (that would be an identity).
     run = perceive._run_context(sig_small, sc_small.data)
-    from hapamp_sim.results.analysis import prepare
+    from hapamp_sim.results.spectra import prepare
     amp = small["amplified"]["channels"]["position"]["amplitude"]
     noise = P.noise_floor(prepare(run.w["x_m"]), run.fs, (0.0, 5.4), 0.5)
     tol = 20 * math.log10(1 + 3 * noise / amp) + 0.04
@@ -334,7 +334,7 @@ def test_noise_floor_is_the_rayleigh_median_of_white_noise_and_ignores_the_line(
     """White Gaussian noise sigma: a Hann bin's amplitude (2/sum w)|X| is Rayleigh with E|X|^2 = 6 sigma^2 / N, so its
     median is sqrt(3/N) sigma sqrt(2 ln 2); the sample median over M bins has a relative SD 1/(2 ln 2 sqrt(M)) (M ~
     4800 here: 1 %): 5 SD. A strong line at f (its +-4 bins left out) does not move it."""
-    from hapamp_sim.results.analysis import prepare
+    from hapamp_sim.results.spectra import prepare
     fs, n, sigma = 1000.0, 20000, 1e-6
     rng = np.random.default_rng(3)
     t = np.arange(n) / fs
@@ -352,7 +352,7 @@ def test_a_felt_line_below_three_times_the_loop_noise_is_not_judged():
     z = 1e-3 * np.sin(2 * np.pi * 0.5 * t)
     rng = np.random.default_rng(5)
     noise = 1e-6 * rng.standard_normal(n)
-    from hapamp_sim.results.analysis import prepare
+    from hapamp_sim.results.spectra import prepare
     floor = P.noise_floor(prepare(noise), fs, (0.0, 5.4), 0.5)
     sc = {"operator": {"model": "constant_force"}}
     rows = P.load_table()

@@ -70,7 +70,8 @@ import types
 
 from .executors import default_workers
 from .figure import sweep_figure
-from .folder import CASE_META, CASES, FAILED, LOCK, MARKER, STAGING, BatchUsageError
+from ..results.runfolder import CASE_META
+from .folder import CASES, FAILED, LOCK, MARKER, STAGING, BatchUsageError
 from .results import RESULT_COLUMNS, BatchResult
 from .run import run_batch
 

@@ -24,8 +24,8 @@ from ..errors import ScenarioError, SimulationDiverged, SimulationError
 from ..exits import one_line
 from ..config.scenario import Scenario
 from ..config.sweep import Case, Sweep
-from ..results.runfolder import is_complete, read_summary
-from .folder import CASE_META, CASES, STAGING
+from ..results.runfolder import CASE_META, is_complete, read_summary
+from .folder import CASES, STAGING
 
 
 @dataclass(frozen=True)

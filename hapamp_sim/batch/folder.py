@@ -23,7 +23,6 @@ LOCK = ".hapamp-batch.lock"
 CASES = "cases"
 FAILED = "failed"
 STAGING = ".staging"
-CASE_META = "batch_case.json"
 
 
 class BatchUsageError(HapampError):
@@ -113,7 +112,7 @@ def _is_case_id(name: str) -> bool:
 
 def _is_case_folder(folder: Path) -> bool:
     """A DIR/cases/<id> folder as run_case leaves it: a run folder's files and batch_case.json, nothing else."""
-    from ..results.runfolder import FIGURE_FILES, FIGURES, RUN_FILES
+    from ..results.runfolder import CASE_META, FIGURE_FILES, FIGURES, RUN_FILES
 
     if not _is_case_id(folder.name) or folder.is_symlink() or not folder.is_dir():
         return False

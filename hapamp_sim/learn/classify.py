@@ -438,7 +438,8 @@ def write_classify(out, ds: Dataset, doc: Mapping[str, Any], overwrite: bool = F
     """The classify folder (runfolder.publish: whole or not at all): classify.json, features.csv (case, label,
     group, features), versions.json, figures/confusion.png (and accuracy.png with `by`)."""
     from ..results import runfolder
-    from ..results.analysis import to_jsonable, versions
+    from ..results.analysis import to_jsonable
+    from ..version import versions
     from ..results.runfolder import FIGURES
 
     lay = layout()

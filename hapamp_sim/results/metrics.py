@@ -501,7 +501,7 @@ metric("perception.reason", label="why perception margins are null", unit="",
 @metric("versions", label="versions", unit="", doc="`package`, `mujoco`, `numpy`, `scipy`, `matplotlib`, "
         "`python`: the versions that made the run")
 def _versions(run):
-    from .analysis import versions
+    from ..version import versions
     return versions()
 
 

@@ -49,13 +49,13 @@ FINGERTIP_RADIUS_DEFAULT = 7.0e-3
 def band_peak(x, fs: float, f_lo: float, f_hi: float, prepared=None) -> Tuple[float, float]:
     """(frequency Hz, zero-to-peak amplitude) of the largest spectral component of x inside [f_lo, f_hi].
 
-    The analysis spectrum (analysis.amplitude_spectrum: linear detrend, Hann, 2/sum(w)); the largest local
+    The analysis spectrum (spectra.amplitude_spectrum: linear detrend, Hann, 2/sum(w)); the largest local
     maximum among the bins inside the band (the largest bin if none), refined by golden-section maximisation
     of |dtft| to 1e-3 bin (amplitude error < 2e-6 relative), kept inside the band. (nan, 0.0) when the band holds no bin above 0 Hz.
-    prepared: analysis.prepare(x), when several bands of one signal are read (it costs a detrend).
+    prepared: spectra.prepare(x), when several bands of one signal are read (it costs a detrend).
     """
     import numpy as np
-    from .analysis import dtft_fn, prepare, prepared_spectrum, golden_max
+    from .spectra import dtft_fn, golden_max, prepare, prepared_spectrum
 
     prepared = prepare(x) if prepared is None else prepared
     freqs, amps = prepared_spectrum(*prepared, fs, 1, fast=True)
@@ -193,7 +193,7 @@ def noise_floor(prepared, fs: float, band: Tuple[float, float], f: float, spectr
     """Median amplitude of the analysis spectrum over `band` (Hz), the bins within 4 bins of f (the Hann main lobe
     of a line at f, and its neighbours) left out; over at least 16 bins (the band widened about f if narrower)."""
     import numpy as np
-    from .analysis import prepared_spectrum
+    from .spectra import prepared_spectrum
 
     freqs, amps = prepared_spectrum(*prepared, fs, 1, fast=True) if spectrum is None else spectrum
     df = freqs[1] - freqs[0]
@@ -213,7 +213,7 @@ TEXTURE_FLOOR = 1.0e-4
 
 def texture_components(rows, z, fs, fmin) -> Dict[str, Tuple[float, float]]:
     """Per channel the texture z's dominant component (f Hz, zero-to-peak m) inside the table's ranges."""
-    from .analysis import prepare
+    from .spectra import prepare
     prep = prepare(z)
     return {ch: dominant(z, fs, rows, ch, fmin, prep) for ch in CHANNELS}
 
@@ -224,15 +224,15 @@ def texture_verdicts(rows, z, fs, fmin, scenario, mean_force, felt=None, comps=N
     Per channel the texture's dominant component (f, A_z) inside the table's ranges (:func:`dominant`). felt None
     (direct: the hand moves with z): the felt amplitude is A_z (position, vibration) or the hand's impedance times
     A_z over the mean force (force). felt = (x, f_h) (amplified): the felt signals' amplitudes at the texture's
-    frequency f (|DTFT| there, analysis.dtft's estimator), f_h over its mean for force.
+    frequency f (|DTFT| there, spectra.dtft's estimator), f_h over its mean for force.
     """
-    from .analysis import dtft_fn, prepare
+    from .spectra import dtft_fn, prepare
     comps = texture_components(rows, z, fs, fmin) if comps is None else comps
     ref = max((a for _, a in comps.values()), default=0.0)
     if felt is None:
         at = None
     else:
-        from .analysis import prepared_spectrum
+        from .spectra import prepared_spectrum
         prep_x, prep_f = prepare(felt[0]), prepare(felt[1])
         at = (dtft_fn(felt[0], fs, prep_x), dtft_fn(felt[1], fs, prep_f))
         spectra: Dict[int, Any] = {}  # one FFT per felt signal, read by every channel's noise floor

@@ -36,11 +36,12 @@ from typing import Callable, Mapping, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import analysis, metrics, runfolder
+from . import analysis, metrics, runfolder, spectra
 from ..blocks import envelope, surface
 from ..errors import ScenarioError
 from ..exits import why
 from .signals import Signals
+from ..version import versions
 
 __all__ = [
     "figure_position", "figure_force", "figure_fft", "figure_profile", "figure_psd", "compare_figure",
@@ -228,17 +229,17 @@ def _plot_oversample(n: int) -> int:
 def figure_fft(signals: Signals, scenario_data: Mapping, path, summary=None) -> Path:
     """Master-side spectra (paper Figs. 9-11 c): amplitude of x_m (mm) and f_m (N) vs frequency (Hz).
 
-    Spectra are those of :func:`analysis.amplitude_spectrum` over the steady
+    Spectra are those of :func:`spectra.amplitude_spectrum` over the steady
     window (the whole record, noted in the title, when there is none), drawn
     on a grid PLOT_OVERSAMPLE times finer than the FFT bins (display only); the
     surface frequency v / lambda is a dashed line and each refined peak
-    (:func:`analysis.find_peak`) is marked.
+    (:func:`spectra.find_peak`) is marked.
     """
     w = _steady(signals)
     note = ""
     if w is None:
         w, note = signals, " (no steady window: whole record)"
-    fs = analysis.sample_rate(w.t)
+    fs = spectra.sample_rate(w.t)
     fmin = float(metrics.get(scenario_data, "analysis.min_peak_frequency", 0.1))
     f_surf = _surface_frequency(scenario_data)
     Figure = _mpl()[0]
@@ -250,11 +251,11 @@ def figure_fft(signals: Signals, scenario_data: Mapping, path, summary=None) -> 
               (np.asarray(w["f_m"]), "master force $f_m$ (RFOB)", "amplitude [N]", "N", "C3")]
     xmax = _fft_xmax(f_surf, fs)
     for ax, (x, label, ylabel, unit, color) in zip(axes, series):
-        freqs, amps = analysis.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
+        freqs, amps = spectra.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
         keep = freqs <= xmax * 1.05
         ax.plot(freqs[keep], amps[keep], color=color, lw=1.2, label=label)
         try:
-            fp, ap = analysis.find_peak(x, fs, fmin)
+            fp, ap = spectra.find_peak(x, fs, fmin)
             ax.plot([fp], [ap], "kv", ms=6, label=f"peak {fp:.3f} Hz, {ap:.3g} {unit}")
         except ValueError:
             pass
@@ -533,13 +534,13 @@ def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping
     if not _finite(t0) or t0 >= sig.t[-1]:
         raise ScenarioError(d, None, "run has no steady window (the platform never started)")
     w = sig.window(t0)
-    fs = analysis.sample_rate(w.t)
+    fs = spectra.sample_rate(w.t)
     x = 1e3 * _pick(w, "x_m_enc", "x_m")
-    freqs, amps = analysis.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
+    freqs, amps = spectra.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
     fp = metrics.get(summ, "master.position.peak_frequency_hz")
     ap = metrics.get(summ, "master.position.peak_amplitude")
     if not _finite(fp):
-        fp, ap_mm = analysis.find_peak(x, fs, float(metrics.get(scen, "analysis.min_peak_frequency", 0.1)))
+        fp, ap_mm = spectra.find_peak(x, fs, float(metrics.get(scen, "analysis.min_peak_frequency", 0.1)))
     else:
         ap_mm = 1e3 * float(ap) if _finite(ap) else math.nan
     name = summ.get("scenario") or metrics.get(scen, "name", d.name)
@@ -758,7 +759,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     def fill(tmp: Path) -> None:
         (tmp / "scenario.yaml").write_text(scenario_yaml_text)
         _dump_json(summary, tmp / runfolder.SUMMARY)
-        _dump_json(summary.get("versions") or analysis.versions(), tmp / "versions.json")
+        _dump_json(summary.get("versions") or versions(), tmp / "versions.json")
         signals.to_npz(tmp / "signals.npz")
         # x, true height, tip envelope
         envelope.write_run_profile(tmp / "surface.npz", scenario_data, profile=profile)
@@ -781,10 +782,8 @@ def redraw(run_dir, processes: int = 1) -> list:
     figures and report. ScenarioError (exit 2) for a folder that is not a complete run folder
     (runfolder.not_a_run) or whose files cannot be read. processes: as draw_figures'.
     """
-    from ..batch.folder import CASE_META  # (light) a batch's case folder: a run folder + batch_case.json
-
     run_dir = Path(run_dir).absolute()
-    problem = runfolder.not_a_run(run_dir, runfolder.RUN._replace(files=runfolder.RUN.files | {CASE_META}))
+    problem = runfolder.not_a_run(run_dir, runfolder.RUN._replace(files=runfolder.RUN.files | {runfolder.CASE_META}))
     if problem is not None:
         raise ScenarioError(run_dir, None, f"not a complete hapamp run folder: {problem}")
     signals, scenario_data, summary = runfolder.read_run(run_dir)

@@ -60,6 +60,9 @@ class Layout(NamedTuple):
 
 
 RUN = Layout("run folder", RUN_FILES, FIGURE_FILES, REQUIRED)
+#: A batch case's record beside its run folder's files (hapamp_sim.batch: DIR/cases/<id>/ is a run folder plus
+#: this file); named here, where the run folder is, so that `hapamp report` can redraw a case folder.
+CASE_META = "batch_case.json"
 
 
 class RunFolderError(Exception):
