@@ -281,8 +281,7 @@ def run_profile(d):
     sf = surf.params(d)
     radius = d.get("replica", {}).get("tip_radius")
     if radius is None:  # a partial scenario (tests hand the writer one): the schema's default tip
-        from ..config.schema import KEY_BY_PATH
-        radius = KEY_BY_PATH["replica.tip_radius"].default
+        radius = surf.TIP_RADIUS_DEFAULT
     radius = float(radius)
     travel = float(d["platform"]["velocity"]) * float(d["duration"])
     pad = 2.0 * radius

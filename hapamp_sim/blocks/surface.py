@@ -52,6 +52,9 @@ TABULATED = 1
 
 #: m of surface beyond the platform's travel on each side (the hfield and the drawn profile), at least.
 SURFACE_MARGIN = 5e-3
+#: The read-head sphere's radius (m) where a scenario gives none: replica.tip_radius's default (config/schema.py
+#: reads it), and the tip a partial scenario's surface locus is built for (envelope, surface_kinds).
+TIP_RADIUS_DEFAULT = 0.5e-3
 #: MuJoCo needs a positive hfield elevation range even for a flat surface (m).
 MIN_RELIEF = 1e-6
 #: MuJoCo's mjMAXVAL: it resets a position beyond it, so |u| stays below it (m).
@@ -271,9 +274,10 @@ def harmonics(amplitudes, wavelengths, phases, period: Optional[float] = None,
 #: The C1 lookup error of the locus a tabulated surface aims at (m): 1/30 of the contact's own
 #: penetration F / k at the defaults (0.8 N / 3e6 N/m = 0.27 um); `tabulated` refines its table to it.
 LOOKUP_TARGET = 1e-8
-#: Refinement factors and table sizes `tabulated` allows itself (samples) before handing the bound on.
+#: Refinement factors and table sizes `tabulated` allows itself (samples) before handing the bound on to
+#: check_lookup (not a limit a scenario meets: surface_kinds.MAX_TABLE_SAMPLES, 2e6, refuses larger inputs).
 MAX_REFINE = 16
-MAX_TABLE_SAMPLES = 4_000_000
+MAX_REFINED_SAMPLES = 4_000_000
 #: The lookup error a run may have, as a fraction of the contact's penetration F / k (check_lookup).
 LOOKUP_FRACTION = 0.1
 
@@ -287,7 +291,7 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
     spatial period (m; NaN for none); margin (m): profile shown beyond each end of the travel.
     The table holds h, h' (central differences) and the locus L, L' at every node. Where a cell's
     lookup bound (envelope.lookup_bound: a crease of the locus, where the tip bridges a trough) exceeds
-    LOOKUP_TARGET, the table is refined by an integer factor (at most MAX_REFINE, MAX_TABLE_SAMPLES):
+    LOOKUP_TARGET, the table is refined by an integer factor (at most MAX_REFINE, MAX_REFINED_SAMPLES):
     the new nodes take the coarse cubic (which the finer Hermite reproduces exactly) except in the
     flagged cells, whose nodes get the exact locus. Where no factor within those caps reaches the target
     (a fall, a trough bridged sharply), the flagged cells are split at their creases instead
@@ -321,7 +325,7 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
         kink = env.lookup_bound(lo, lp, du, periodic, radius)
         room = LOOKUP_TARGET - float((cells - kink).max())
         m_need = math.ceil(float(kink.max()) / room) if room > 0.0 else math.ceil(worst / LOOKUP_TARGET)
-        m = int(min(MAX_REFINE, m_need, max(1, MAX_TABLE_SAMPLES // n)))
+        m = int(min(MAX_REFINE, m_need, max(1, MAX_REFINED_SAMPLES // n)))
     extra = np.zeros(0)
     refined_table = None
     if m > 1:

@@ -681,10 +681,9 @@ def _thaw(v):
 
 def _key(d: Mapping):
     """The lowering's cache key: the surface section, the tip radius, the travel, the top-level seed."""
-    from ..config import schema  # light; imported here (schema imports the surface registry)
     tip = d.get("replica", {}).get("tip_radius")
     if tip is None:  # a partial scenario (the analysis): the schema's default
-        tip = schema.KEY_BY_PATH["replica.tip_radius"].default
+        tip = surface.TIP_RADIUS_DEFAULT
     return (_freeze(d["surface"]), float(tip), _travel(d), int(d.get("seed") or 0))
 
 

@@ -149,8 +149,6 @@ def _sha256_cached(path: str, size: int, mtime_ns: int, ino: int) -> str:
 # Limits that keep every accepted scenario runnable (checked before any simulation):
 #: MuJoCo's mjMINVAL: the compiler refuses a moving body whose mass or any inertia is below it.
 MJ_MINVAL = 1e-15
-#: MuJoCo's mjMAXVAL: it resets a state whose position, velocity or acceleration passes it.
-MJ_MAXVAL = 1e10
 #: Physics steps (duration / timestep) one run may take.
 MAX_PHYSICS_STEPS = 10**9
 #: The run-time estimate, compiled engine on one core: seconds per control period (the controller,

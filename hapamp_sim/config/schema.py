@@ -154,7 +154,7 @@ KEYS: Tuple[Key, ...] = (
     _k("replica.encoder_resolution", "float", 2 * math.pi / 2**20, "rad/count",
        "rotary encoder resolution (default 2^20 counts/rev)", gt=0.0),
     _k("replica.position_noise", "float", 0.0, "rad", "rms of white noise added before quantisation", ge=0.0),
-    _k("replica.tip_radius", "float", 0.5e-3, "m", "read-head sphere radius", gt=0.0),
+    _k("replica.tip_radius", "float", _surface.TIP_RADIUS_DEFAULT, "m", "read-head sphere radius", gt=0.0),
     _k("replica.initial_gap", "float", 1e-3, "m", "tip-to-surface gap at t = 0", ge=0.0),
     _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
     # --- operator ----------------------------------------------------------

@@ -44,8 +44,6 @@ METRICS = ("min_damping_ratio", "spectral_radius", "slowest_decay_rate_per_s", "
 LOOPS = ("contact", "approach")
 #: Most grid points one map may have (N1 * N2): 40,000 points take about 4 min on 2 cores.
 MAX_POINTS = 40_000
-#: A map point that counts as a simulated failure (`--check`): these outcomes mean "not held".
-NOT_HELD = ("diverged", "contact lost")
 #: `--check`: a run whose contact_lost_fraction is above this counts as "contact lost". The four paper runs
 #: hold contact throughout (0 exactly, tests/test_paper.py); an unstable loop chatters and loses it for a large
 #: share of the window (tens of percent); 1 % keeps a brief lift-off (one crest) from counting as a failure.
