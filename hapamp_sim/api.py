@@ -18,7 +18,7 @@ from pathlib import Path
 from typing import Optional
 
 from .blocks import controllers as ctl
-from .loop import ENGINES, simulate
+from .loop import ENGINES, engines, simulate
 from .results.signals import Signals
 
 
@@ -89,7 +89,7 @@ def simulate_scenario(scenario, engine: str = "auto", before_loop=None) -> tuple
     if before_loop is not None:
         before_loop()
     t0 = time.perf_counter()
-    res = simulate.run_loop(setup, engine)
+    res = engines.run_loop(setup, engine)
     wall = time.perf_counter() - t0
     signals = signals_from_loop(setup, res, engine)
     return signals, wall
@@ -111,7 +111,7 @@ def _scenario_only(scenario, cache: dict, profile: bool) -> None:
     its divergence). NumPy's error state is per thread (a context variable), so this changes nothing else."""
     import numpy as np
 
-    from .linear.outputs import run_bandwidths
+    from .linear.analysis import run_bandwidths
     from .results.analysis import single_threaded_blas
     errors: list = []
     got = {}

@@ -34,7 +34,7 @@ from __future__ import annotations
 
 from typing import Any, Callable, NamedTuple, Optional, Sequence
 
-from ..loop.jit import by_type, each
+from ..jit import by_type, each
 
 
 class Param(NamedTuple):
@@ -105,7 +105,7 @@ LAWS: dict = {}
 #: name -> Effect, in registration order
 EFFECTS: dict = {}
 
-#: The steps, chosen by the type of their first argument (loop/jit.by_type).
+#: The steps, chosen by the type of their first argument (jit.by_type).
 encode = by_type("encode", "p, s, local, payload", __name__)
 decode = by_type("decode", "p, s, local, remote", __name__)
 transmit = by_type("transmit", "e, s, k, buf", __name__)

@@ -37,7 +37,7 @@ from __future__ import annotations
 
 import math
 
-from ..loop.jit import HAVE_NUMBA
+from ..jit import HAVE_NUMBA
 
 #: The parabolic refinement applies where |f''| <= REFINE_CURVATURE / R (f smooth on the sample scale: the
 #: disc's own curvature is (1 + f'^2)^(3/2) / R, 2.8 / R at slope 1); elsewhere the sample extremum stands.
@@ -281,8 +281,7 @@ def run_profile(d):
     sf = surf.params(d)
     radius = d.get("replica", {}).get("tip_radius")
     if radius is None:  # a partial scenario (tests hand the writer one): the schema's default tip
-        from ..config.schema import KEY_BY_PATH
-        radius = KEY_BY_PATH["replica.tip_radius"].default
+        radius = surf.TIP_RADIUS_DEFAULT
     radius = float(radius)
     travel = float(d["platform"]["velocity"]) * float(d["duration"])
     pad = 2.0 * radius

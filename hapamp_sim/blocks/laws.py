@@ -27,7 +27,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from ..loop.jit import jitable
+from ..jit import jitable
 from .declare import Law, Param, Side, law
 
 #: scenario `controller.sbc_inverse`: how `sbc_matrices` gets the inverse of S2

@@ -43,7 +43,8 @@ import math
 from collections.abc import Sequence
 from typing import Any, Callable, Dict, Mapping, NamedTuple, Optional, Tuple
 
-from ..loop.jit import jitable
+from ..dotted import nest
+from ..jit import jitable
 
 #: kind codes of SurfaceParams.kind
 HARMONICS = 0
@@ -51,6 +52,9 @@ TABULATED = 1
 
 #: m of surface beyond the platform's travel on each side (the hfield and the drawn profile), at least.
 SURFACE_MARGIN = 5e-3
+#: The read-head sphere's radius (m) where a scenario gives none: replica.tip_radius's default (config/schema.py
+#: reads it), and the tip a partial scenario's surface locus is built for (envelope, surface_kinds).
+TIP_RADIUS_DEFAULT = 0.5e-3
 #: MuJoCo needs a positive hfield elevation range even for a flat surface (m).
 MIN_RELIEF = 1e-6
 #: MuJoCo's mjMAXVAL: it resets a position beyond it, so |u| stays below it (m).
@@ -270,9 +274,10 @@ def harmonics(amplitudes, wavelengths, phases, period: Optional[float] = None,
 #: The C1 lookup error of the locus a tabulated surface aims at (m): 1/30 of the contact's own
 #: penetration F / k at the defaults (0.8 N / 3e6 N/m = 0.27 um); `tabulated` refines its table to it.
 LOOKUP_TARGET = 1e-8
-#: Refinement factors and table sizes `tabulated` allows itself (samples) before handing the bound on.
+#: Refinement factors and table sizes `tabulated` allows itself (samples) before handing the bound on to
+#: check_lookup (not a limit a scenario meets: surface_kinds.MAX_TABLE_SAMPLES, 2e6, refuses larger inputs).
 MAX_REFINE = 16
-MAX_TABLE_SAMPLES = 4_000_000
+MAX_REFINED_SAMPLES = 4_000_000
 #: The lookup error a run may have, as a fraction of the contact's penetration F / k (check_lookup).
 LOOKUP_FRACTION = 0.1
 
@@ -286,7 +291,7 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
     spatial period (m; NaN for none); margin (m): profile shown beyond each end of the travel.
     The table holds h, h' (central differences) and the locus L, L' at every node. Where a cell's
     lookup bound (envelope.lookup_bound: a crease of the locus, where the tip bridges a trough) exceeds
-    LOOKUP_TARGET, the table is refined by an integer factor (at most MAX_REFINE, MAX_TABLE_SAMPLES):
+    LOOKUP_TARGET, the table is refined by an integer factor (at most MAX_REFINE, MAX_REFINED_SAMPLES):
     the new nodes take the coarse cubic (which the finer Hermite reproduces exactly) except in the
     flagged cells, whose nodes get the exact locus. Where no factor within those caps reaches the target
     (a fall, a trough bridged sharply), the flagged cells are split at their creases instead
@@ -320,7 +325,7 @@ def tabulated(u0: float, du: float, h, *, periodic: bool, tip_radius: float, per
         kink = env.lookup_bound(lo, lp, du, periodic, radius)
         room = LOOKUP_TARGET - float((cells - kink).max())
         m_need = math.ceil(float(kink.max()) / room) if room > 0.0 else math.ceil(worst / LOOKUP_TARGET)
-        m = int(min(MAX_REFINE, m_need, max(1, MAX_TABLE_SAMPLES // n)))
+        m = int(min(MAX_REFINE, m_need, max(1, MAX_REFINED_SAMPLES // n)))
     extra = np.zeros(0)
     refined_table = None
     if m > 1:
@@ -470,19 +475,6 @@ def make_params(d: Mapping) -> SurfaceParams:
     return kernel_params(sf)
 
 
-def _nested(f: Mapping) -> Dict[str, Any]:
-    """A flat {dotted: value} mapping as the nested dict the lowerings read (nested at every dot:
-    surface.roughness.seed is d["surface"]["roughness"]["seed"], as Scenario.data)."""
-    out: Dict[str, Any] = {}
-    for path, v in f.items():
-        *parents, leaf = path.split(".")
-        node = out
-        for part in parents:
-            node = node.setdefault(part, {})
-        node[leaf] = v
-    return out
-
-
 # --------------------------------------------------------------------------- derived quantities
 
 def heights(sp: Surface, u):
@@ -627,13 +619,13 @@ def hfield_samples(sp: Surface, u):
 
 def _lowered(f: Mapping) -> Surface:
     """The lowered surface of flat {dotted: value} scenario values."""
-    return params(_nested(f))
+    return params(nest(f))
 
 
 def _base(f: Mapping) -> Surface:
     """The kind's own lowering before any roughness or defects overlay (flat values f): a sinusoid or
     multisine stays HARMONICS here, so its lambda / 8 and trough checks hold under an overlay too."""
-    return KINDS[f["surface.kind"]].lower(_nested(f))
+    return KINDS[f["surface.kind"]].lower(nest(f))
 
 
 def _term_key(f: Mapping, leaf: str, i: Optional[int] = None) -> str:
@@ -773,7 +765,7 @@ def check_lookup(f: Mapping, err: Callable[[str, str], Exception]) -> None:
         p = -(sp.tab_u0 + (i + 0.5) * sp.tab_du)  # the worst cell's middle, along the travel
         if periodic:
             p %= sp.tab_period
-        raise err(surface_kinds._feature_at(_nested(f), p),
+        raise err(surface_kinds._feature_at(nest(f), p),
                   f"the tip-centre locus table's lookup error bound {sp.lookup_error:.3g} m, worst at "
                   f"{p:.6g} m along the travel, exceeds {LOOKUP_FRACTION:g} of the contact's penetration "
                   f"F / k = {pen:.3g} m: the locus has too sharp a crease there (where the tip leaves one "

@@ -81,6 +81,7 @@ from functools import lru_cache
 from typing import Any, Callable, Dict, List, Mapping, NamedTuple, Optional, Tuple
 
 from . import surface
+from ..dotted import nest
 
 #: samples per shortest feature (m / m) of the true profile.
 SAMPLES_PER_FEATURE = 64
@@ -680,10 +681,9 @@ def _thaw(v):
 
 def _key(d: Mapping):
     """The lowering's cache key: the surface section, the tip radius, the travel, the top-level seed."""
-    from ..config import schema  # light; imported here (schema imports the surface registry)
     tip = d.get("replica", {}).get("tip_radius")
     if tip is None:  # a partial scenario (the analysis): the schema's default
-        tip = schema.KEY_BY_PATH["replica.tip_radius"].default
+        tip = surface.TIP_RADIUS_DEFAULT
     return (_freeze(d["surface"]), float(tip), _travel(d), int(d.get("seed") or 0))
 
 
@@ -896,7 +896,7 @@ def foreign_key(kind: str, given: Mapping, defaults: Mapping, inherited=()) -> O
 def check(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     """The new kinds' and overlays' input checks on flat scenario values f; raise err(key, message)."""
     try:
-        check_surface(surface._nested(f))
+        check_surface(nest(f))
     except SurfaceInputError as e:
         raise err(e.key, e.message) from None
 

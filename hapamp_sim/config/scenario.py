@@ -35,6 +35,7 @@ from typing import Any, Callable, Dict, Iterable, List, Mapping, Optional, Tuple
 
 import yaml
 
+from ..dotted import nest
 from ..errors import ScenarioError
 from ..blocks import declare, surface, surface_kinds
 from ..loop.layout import SIGNALS
@@ -148,8 +149,6 @@ def _sha256_cached(path: str, size: int, mtime_ns: int, ino: int) -> str:
 # Limits that keep every accepted scenario runnable (checked before any simulation):
 #: MuJoCo's mjMINVAL: the compiler refuses a moving body whose mass or any inertia is below it.
 MJ_MINVAL = 1e-15
-#: MuJoCo's mjMAXVAL: it resets a state whose position, velocity or acceleration passes it.
-MJ_MAXVAL = 1e10
 #: Physics steps (duration / timestep) one run may take.
 MAX_PHYSICS_STEPS = 10**9
 #: The run-time estimate, compiled engine on one core: seconds per control period (the controller,
@@ -592,35 +591,18 @@ def _thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> N
         if sha in given:
             raise err(sha, "given without perception.thresholds (it records the table file's SHA-256)")
         return
-    from ..results import perception  # light: csv and the standard library only
+    from . import thresholds  # light: csv and the standard library only
 
     try:
-        perception.load_table(path)
-    except perception.TableError as e:
+        thresholds.load_table(path)
+    except thresholds.TableError as e:
         raise err(key, str(e)) from None
     with open(path, "rb") as fh:  # load_table bounded the size
-        digest = hashlib.sha256(fh.read(perception.MAX_TABLE_BYTES + 1)).hexdigest()
+        digest = hashlib.sha256(fh.read(thresholds.MAX_TABLE_BYTES + 1)).hexdigest()
     if sha in given and given[sha].lower() != digest:
         raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
                        "file is not the one recorded (set it to null to accept the file as it is)")
     values[sha] = digest
-
-
-def _nest(flat: Mapping[str, Any]) -> Dict[str, Any]:
-    """{dotted: v} -> nested dict at every dot (surface.roughness.seed is d["surface"]["roughness"]["seed"]),
-    top-level keys first, then sections in schema order."""
-    out: Dict[str, Any] = {}
-    for path, v in flat.items():
-        if "." not in path:
-            out[path] = v
-    for path, v in flat.items():
-        if "." in path:
-            *parents, leaf = path.split(".")
-            node = out
-            for part in parents:
-                node = node.setdefault(part, {})
-            node[leaf] = v
-    return out
 
 
 # ---------------------------------------------------------------------------
@@ -666,7 +648,7 @@ class Scenario:
     @property
     def data(self) -> Dict[str, Any]:
         """The fully resolved nested dict (a fresh copy each time)."""
-        return _nest(self._values)
+        return nest(self._values)
 
     @property
     def flat(self) -> Dict[str, Any]:
@@ -686,7 +668,7 @@ class Scenario:
         if parts is not None and parts[1] < len(self._values[parts[0]]) and parts[2] in self._values[parts[0]][parts[1]]:
             return self._values[parts[0]][parts[1]][parts[2]]  # surface.defects[0].height
         if key in SECTIONS:
-            node = _nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})
+            node = nest({p: v for p, v in self._values.items() if p.startswith(key + ".")})
             for part in key.split("."):
                 node = node[part]
             return node
@@ -766,7 +748,7 @@ class Scenario:
                 else:
                     lines.extend(line(indent, sub))
 
-        emit(_nest({p: p for p in self._values}), "")
+        emit(nest({p: p for p in self._values}), "")
         return "\n".join(lines) + "\n"
 
 

@@ -60,6 +60,9 @@ class Layout(NamedTuple):
 
 
 RUN = Layout("run folder", RUN_FILES, FIGURE_FILES, REQUIRED)
+#: A batch case's record beside its run folder's files (hapamp_sim.batch: DIR/cases/<id>/ is a run folder plus
+#: this file); named here, where the run folder is, so that `hapamp report` can redraw a case folder.
+CASE_META = "batch_case.json"
 
 
 class RunFolderError(Exception):
@@ -69,7 +72,7 @@ class RunFolderError(Exception):
 def marker_text(**extra) -> str:
     """A marker's content: package name, version and format (and `extra`, e.g. a batch's sweep), one JSON line.
     The run folder's .hapamp-run and the batch folder's .hapamp-batch follow this one rule (read_marker)."""
-    from .. import __version__
+    from ..version import __version__
     return json.dumps({"package": PACKAGE, "version": __version__, "format": FORMAT, **extra}) + "\n"
 
 
