@@ -20,9 +20,12 @@ so the compiled code can be cached on disk.
 from __future__ import annotations
 
 import ctypes
+import functools
 import glob
+import hashlib
 import importlib.util
 import os
+import sys
 
 #: numba is installed (not imported: `enable` does that).
 HAVE_NUMBA = importlib.util.find_spec("numba") is not None
@@ -33,14 +36,23 @@ HAVE_NUMBA = importlib.util.find_spec("numba") is not None
 #: left off by hand.
 JITABLE_MODULES: list = []
 
+#: sha256 (hex) of each module's source file as it was when the module registered (at its import: a
+#: re-import with other sources records anew), or None for a module with no source file (`python -c`, a
+#: notebook's __main__): what the kernel cache is keyed on, the sources this process compiles, not the
+#: files as they are later.
+SOURCES: dict = {}
+
+#: Modules whose `jitable` functions are compiled only into a kernel of their own that keys its cache on them
+#: (identify's rig), said with `own_kernel(__name__)`: the closed loop's key leaves them out.
+OWN_KERNEL_MODULES: set = set()
+
 _MARKED: list = []  # every marked function, registered with numba by enable()
 _ENABLED = False
 
 
 def jitable(fn):
     """Mark fn as compilable into numba code; fn itself is returned unchanged. Records fn's module."""
-    if fn.__module__ not in JITABLE_MODULES:
-        JITABLE_MODULES.append(fn.__module__)
+    _record(fn.__module__)
     _MARKED.append(fn)
     if _ENABLED:
         _register(fn)
@@ -51,8 +63,34 @@ def compiled_in(module_name: str) -> None:
     """Key the compiled kernel's cache on module `module_name` (call as `compiled_in(__name__)` at import):
     for a module with no `jitable` function whose module-level constants the kernel reads (numba freezes
     globals into the compiled code, so editing such a constant must recompile)."""
+    _record(module_name)
+
+
+def own_kernel(module_name: str) -> None:
+    """Say (as `own_kernel(__name__)` at import) that module `module_name`'s jitable functions are compiled only
+    into a kernel of its own, which keys its cache on the module: the closed loop's key leaves it out."""
+    OWN_KERNEL_MODULES.add(module_name)
+
+
+def _record(module_name: str) -> None:
     if module_name not in JITABLE_MODULES:
         JITABLE_MODULES.append(module_name)
+    SOURCES[module_name] = source_hash(getattr(sys.modules.get(module_name), "__file__", None))
+
+
+def source_hash(path):
+    """sha256 (hex) of the file at path now, or None if there is none (re-read only when its size or mtime moved)."""
+    try:
+        st = os.stat(path)
+    except (TypeError, OSError):
+        return None
+    return _hash_file(path, st.st_mtime_ns, st.st_size)
+
+
+@functools.lru_cache(maxsize=None)
+def _hash_file(path, mtime_ns, size):
+    with open(path, "rb") as f:
+        return hashlib.sha256(f.read()).hexdigest()
 
 
 def _register(fn):
