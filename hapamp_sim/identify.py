@@ -30,9 +30,7 @@ scatter of the means plus the quantisation floors carried through the fit.
 """
 from __future__ import annotations
 
-import hashlib
 import math
-from pathlib import Path
 from typing import Dict, List, NamedTuple, Tuple
 
 import mujoco
@@ -43,7 +41,7 @@ from .blocks import plant as plt
 from .loop import simulate
 from .blocks import actuators as act_mod
 from .blocks.actuators import amplifier_input
-from .loop.jit import jitable, physics_step
+from .loop.jit import SOURCES, jitable, own_kernel, physics_step
 from .errors import SimulationError
 from .config.schema import KEY_BY_PATH
 from .config.yamlio import check_bounds
@@ -122,6 +120,9 @@ def program(period: float, radius: float) -> Program:
     return Program(np.array(mas.xs), np.array(mas.vs), np.array(rep.xs), np.array(rep.vs), seg)
 
 
+own_kernel(__name__)  # identification_loop is compiled into the rig's kernel (_kernel) only, not the closed loop
+
+
 @jitable
 def identification_loop(mh, dh, mj, p, refs, kp, kd, noise, state, rec, status):
     """The lab's experiment: robust PD position control of both axes along the references refs = (x_m, v_m,
@@ -182,14 +183,12 @@ def _kernel():
     global _KERNEL
     from .loop import fastloop
     if _KERNEL is None and fastloop.available():
-        from numba import njit
-
-        @njit(cache=True, nogil=True)
         def kernel(m_addr, d_addr, mj, p, refs, kp, kd, noise, state, rec, status):
             return identification_loop(m_addr, d_addr, mj, p, refs, kp, kd, noise, state, rec, status)
-        # As fastloop's kernel: the disk cache keyed on every compiled-in source, this module's too.
-        fastloop.key_cache_on_sources(kernel, hashlib.sha256(Path(__file__).read_bytes()).hexdigest())
-        _KERNEL = kernel
+        # As fastloop's kernel: the disk cache keyed on every compiled-in source (the closed loop's blocks and
+        # this module, as imported), or none at all.
+        _KERNEL = fastloop.cached_njit(kernel, fastloop.closed_loop_sources() + ((__name__, SOURCES[__name__]),),
+                                       nogil=True)
     return _KERNEL
 
 

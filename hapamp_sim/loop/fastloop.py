@@ -11,27 +11,26 @@ process-global state inside MuJoCo, and a Python loop around mj_step would
 still cost a Python round trip per step; a compiled loop owns the whole
 experiment, needs no global state and is a plain function call.
 
-Compiled code is cached on disk (numba `cache=True`, in `__pycache__` next to
-this file or numba's user cache). Numba keys its cache index on this file's
-timestamp only, so the index key is extended with a digest of the sources of
-every module the kernel compiles in, taken when this process imported them:
-a process only loads, and only saves, kernels built from the very sources it
-runs (a long-lived notebook with older code cannot poison the cache for newer
-processes, nor load theirs).
+Compiled code is cached on disk (in `__pycache__` next to this file or numba's user cache). Numba keys its
+cache on the defining file alone, so the kernel is built by `cached_njit`, whose numba cache locator (numba's
+extension point for where a cache lives and how fresh it is) adds to that stamp a digest of every module the
+kernel compiles in, as this process imported them (jit.SOURCES): a process only loads, and only saves, kernels
+built from the very sources it runs (a long-lived notebook with older code cannot poison the cache for newer
+processes, nor load theirs). `cached_njit` checks that numba took the locator; if numba's internals changed so
+that it did not, the kernel is compiled in every process with a one-line warning, never loaded stale
+(tests/test_kernel_cache.py). The key is taken from jit's registry when the kernel is defined; a module
+registered (or re-imported with other sources) later re-keys it before its first compilation, and after one
+turns its disk cache off for the process, with a warning.
 """
 from __future__ import annotations
 
 import hashlib
-import sys
-from pathlib import Path
+import warnings
 
 import mujoco
 
 from . import jit, simulate
 from .jit import HAVE_NUMBA
-
-# Every module whose functions are compiled into the kernel (recorded by `jitable`), and the two that build it.
-KERNEL_MODULES = tuple(simulate.KERNEL_MODULES) + (f"{__package__}.jit", __name__)
 
 
 def available() -> bool:
@@ -43,55 +42,188 @@ def available() -> bool:
     return not config.DISABLE_JIT and libmujoco_bound()
 
 
-def _sources_digest() -> str:
-    """sha256 of the kernel modules' sources (as loaded: module __file__) and MuJoCo's version."""
+#: The modules the closed loop compiles in (its cache key): every module in jit's registry except those with a
+#: kernel of their own, then the two that build it. Set when the kernel is (re)defined.
+KERNEL_MODULES: tuple = ()
+
+#: Digest of those modules' sources (as imported) and MuJoCo's version: the closed loop's cache key.
+SOURCES_DIGEST = None
+
+# jit's and this module's own sources, as imported (neither registers a jitable function).
+_BUILDERS = {f"{__package__}.jit": jit.source_hash(jit.__file__), __name__: jit.source_hash(__file__)}
+
+
+def closed_loop_sources() -> tuple:
+    """((module, sha256 of its source as imported), ...) of the closed loop's modules now."""
+    mods = sorted(m for m in jit.JITABLE_MODULES if m not in jit.OWN_KERNEL_MODULES)
+    return tuple((m, jit.SOURCES.get(m)) for m in mods) + tuple(_BUILDERS.items())
+
+
+def sources_digest(sources) -> str:
+    """sha256 of ((module, source sha256), ...) and MuJoCo's version; ValueError for a module with no source
+    file (its code cannot be keyed)."""
+    missing = [m for m, h in sources if h is None]
+    if missing:
+        raise ValueError(f"no source file to key the compiled kernel on for {', '.join(missing)}")
     h = hashlib.sha256()
-    for name in KERNEL_MODULES:
-        h.update(Path(sys.modules[name].__file__).read_bytes())
+    for name, digest in sources:
+        h.update(f"{name}\0{digest}\n".encode())
     h.update(mujoco.__version__.encode())
     return h.hexdigest()
 
 
-# Digest of the kernel's sources as imported by this process (simulate imported them all).
-SOURCES_DIGEST = None
+class KernelCacheWarning(RuntimeWarning):
+    """The compiled kernel's disk cache is off for this process (it is compiled instead: slower, never stale)."""
 
 
-def key_cache_on_sources(kernel, *extra: str) -> None:
-    """Extend a numba kernel's disk-cache key (numba's: the defining file's timestamp) with SOURCES_DIGEST
-    and extra digests (another module compiled in), so a process loads only kernels of its own sources."""
-    cache_file = getattr(getattr(kernel, "_cache", None), "_cache_file", None)
-    if cache_file is not None and hasattr(cache_file, "_source_stamp"):
-        cache_file._source_stamp = (cache_file._source_stamp, SOURCES_DIGEST, *extra)
-    if cache_file is not None and hasattr(cache_file, "_load_index"):
-        cache_file._load_index = _tolerant(cache_file._load_index)
+def _no_disk_cache(what: str, why) -> None:
+    warnings.warn(f"{what}: disk cache off, compiling in this process ({why})", KernelCacheWarning, stacklevel=3)
 
 
-def _tolerant(load_index):
-    """numba unpickles an index's overload keys before it compares the stamp, so an index written by other
-    sources whose parameter types have since been renamed or removed (a NamedTuple class gone after an
-    update) raises AttributeError instead of reading as stale: read it as empty (numba then recompiles and
-    rewrites it)."""
-    def load():
-        try:
-            return load_index()
-        except Exception:  # noqa: BLE001  (any unreadable index is just not ours)
-            return {}
-    return load
+def _sources_cache_class(digest: str):
+    """A numba FunctionCache whose locator is numba's own (the first of numba's locators that takes the
+    function, as numba would pick) with `digest` added to its source stamp; and that locator class."""
+    from numba.core import caching
 
-if jit.enable():
+    class Locator(caching._CacheLocator):
+        stamped = False  # set when numba asks for the stamp (Cache.__init__): proof that numba took this locator
+
+        def __init__(self, inner):
+            self._inner = inner
+
+        @classmethod
+        def from_function(cls, py_func, py_file):
+            for numba_cls in caching.CacheImpl._locator_classes:
+                inner = numba_cls.from_function(py_func, py_file)
+                if inner is not None:
+                    return cls(inner)
+            return None
+
+        def ensure_cache_path(self):
+            self._inner.ensure_cache_path()
+
+        def get_cache_path(self):
+            return self._inner.get_cache_path()
+
+        def get_disambiguator(self):
+            return self._inner.get_disambiguator()
+
+        def get_source_stamp(self):
+            type(self).stamped = True
+            return self._inner.get_source_stamp(), digest
+
+    class Impl(caching.CompileResultCacheImpl):
+        _locator_classes = [Locator]
+
+    class SourcesCache(caching.FunctionCache):
+        _impl_class = Impl
+
+        def load_overload(self, sig, target_context):
+            # numba unpickles an index's overload keys before it compares the stamp, so an index written by
+            # other sources whose parameter types have since been renamed or removed (a NamedTuple class gone
+            # after an update) raises instead of reading as stale: read it as a miss.
+            try:
+                return super().load_overload(sig, target_context)
+            except Exception:  # noqa: BLE001  (any unreadable index is just not ours)
+                return None
+
+        def save_overload(self, sig, data):
+            try:
+                super().save_overload(sig, data)
+            except Exception:  # noqa: BLE001  (the same unreadable index: start it anew, then save)
+                self.flush()
+                super().save_overload(sig, data)
+
+    return SourcesCache, Locator
+
+
+def cached_njit(py_func, sources, **options):
+    """numba.njit(py_func, **options) with a disk cache keyed on py_func's file and on `sources`
+    (((module, sha256), ...): every module compiled in), or, if that cannot be set up, with none at all
+    (compiled in each process, one-line KernelCacheWarning): never a cache keyed on less."""
+    return _cached_njit(py_func, sources, **options)[0]
+
+
+def _cached_njit(py_func, sources, **options):
+    """(dispatcher, its sources cache or None). The dispatcher is made without numba's cache (its NullCache
+    never reads or writes the disk), then given the cache numba's `Dispatcher.enable_caching` would give it
+    (dispatcher.py: `self._cache = FunctionCache(self.py_func)`), built with the locator above; the cache stays
+    only if numba asked that locator for the stamp and the dispatcher reports its path (`stats.cache_path`,
+    numba's public view of the cache it uses)."""
     from numba import njit
 
-    SOURCES_DIGEST = _sources_digest()
+    disp = njit(**options)(py_func)
+    what = f"compiled kernel {py_func.__module__}.{py_func.__qualname__}"
+    try:
+        digest = sources_digest(sources)
+        cache_class, locator = _sources_cache_class(digest)
+        cache = cache_class(py_func)
+        if not locator.stamped:
+            raise RuntimeError("numba did not ask the sources locator for the source stamp")
+    except Exception as e:  # noqa: BLE001  (numba's caching internals changed, or a source cannot be keyed)
+        _no_disk_cache(what, e)
+        return disp, None
+    null = getattr(disp, "_cache", None)
+    disp._cache = cache
+    try:
+        took = cache.cache_path is not None and disp.stats.cache_path == cache.cache_path
+    except Exception:  # noqa: BLE001
+        took = False
+    if not took:
+        disp._cache = null
+        _no_disk_cache(what, "numba's dispatcher does not use the cache it was given")
+        return disp, None
+    return disp, cache
 
+
+_kernel = None
+_kernel_cache = None  # _kernel's sources cache (None: it has none)
+_keyed = None  # the closed loop's sources (closed_loop_sources()) _kernel is keyed on
+
+
+def _define_kernel() -> None:
+    """Define the closed loop's kernel, keyed on the registry's modules now."""
+    global _kernel, _kernel_cache, _keyed, KERNEL_MODULES, SOURCES_DIGEST
+    _keyed = closed_loop_sources()
+    KERNEL_MODULES = tuple(m for m, _ in _keyed)
+    try:
+        SOURCES_DIGEST = sources_digest(_keyed)
+    except ValueError:
+        SOURCES_DIGEST = None  # cached_njit says why, and caches nothing
     # error_model="numpy": a float division by zero gives IEEE inf/nan instead of raising. Every divisor the
     # kernel meets is validated > 0 (or guarded), so results are bit for bit the same; without the raise
     # branches numba prunes the per-call reference counting of the state arrays passed into the blocks
     # (controller_step: 26 NRT incref/decref calls a period before, none after), which cost ~6 % of the loop.
-    @njit(cache=True, nogil=True, error_model="numpy")
-    def _kernel(m_addr, d_addr, mj, params, state, noise, out):
-        return simulate.closed_loop(m_addr, d_addr, mj, params, state, noise, out)
+    _kernel, _kernel_cache = _cached_njit(_closed_loop, _keyed, nogil=True, error_model="numpy")
 
-    key_cache_on_sources(_kernel)
+
+def _closed_loop(m_addr, d_addr, mj, params, state, noise, out):
+    return simulate.closed_loop(m_addr, d_addr, mj, params, state, noise, out)
+
+
+def _current_kernel():
+    """_kernel, first re-keyed if a module registered (or re-imported with other sources) since it was keyed:
+    anew while it has compiled nothing, else (this process's kernel was built without that module) with its
+    disk cache off for the rest of the process, so that nothing is saved or loaded under a key that does not
+    cover what it compiles."""
+    global _keyed
+    now = closed_loop_sources()
+    if now != _keyed:
+        if not _kernel.signatures:
+            _define_kernel()
+        else:
+            late = ", ".join(m for m, h in now if (m, h) not in _keyed)
+            if _kernel_cache is not None:
+                _kernel_cache.disable()
+            _no_disk_cache("compiled closed loop", f"{late} registered after it was compiled")
+            _keyed = now
+    return _kernel
+
+
+if jit.enable():
+    _define_kernel()
+else:
+    KERNEL_MODULES = tuple(m for m, _ in closed_loop_sources())
 
 
 def _arguments(setup: simulate.LoopSetup):
@@ -110,7 +242,7 @@ def load(setup: simulate.LoopSetup) -> None:
     is free, and keeps the load out of the simulation's wall time. Once the process has an overload it returns
     at once (a batch worker's next case): the loop's arguments have the same types for every scenario, and a
     setup whose types differed would have numba load its overload on the kernel's first call, as before."""
-    if not available() or _kernel.signatures:
+    if not available() or _current_kernel().signatures:
         return
     from numba import typeof
 
@@ -130,7 +262,7 @@ def run_compiled(setup: simulate.LoopSetup) -> simulate.LoopResult:
     data, args = _arguments(setup)
     state, out = args[4], args[6]
     try:
-        _kernel(*args)
+        _current_kernel()(*args)
     except BaseException:  # as in simulate.run_reference: stop collecting MuJoCo's warnings on this thread
         from . import mjlog
         mjlog.end()
