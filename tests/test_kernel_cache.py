@@ -91,7 +91,8 @@ def small(tmp_path, monkeypatch):
     name = f"small_{abs(hash(str(tmp_path)))}"
     (tmp_path / f"{name}.py").write_text(SMALL)
     monkeypatch.syspath_prepend(str(tmp_path))
-    monkeypatch.setenv("NUMBA_CACHE_DIR", "")
+    from numba.core import config
+    monkeypatch.setattr(config, "CACHE_DIR", "")  # numba's in-tree locator: the cache in tmp_path/__pycache__
     mod = importlib.import_module(name)
     yield mod.twice, tmp_path / "__pycache__"
     sys.modules.pop(name, None)
@@ -137,9 +138,6 @@ def test_numba_not_taking_the_locator_turns_the_cache_off(small, monkeypatch):
     say), so that numba's own locator, stamping the defining file alone, would be used."""
     from numba.core import caching
     fn, cache_dir = small
-    _compiled(fn, A)  # a kernel of these sources on disk: it must not be loaded either
-    for f in cache_dir.glob("*.nb*"):
-        f.unlink()
     orig = caching.CacheImpl.__init__
 
     def init(self, py_func):
