@@ -412,7 +412,6 @@ def run_reference(setup: LoopSetup) -> LoopResult:
     return finish(setup, data, *out)
 
 
-#: The modules compiled into the closed loop: every module with a `jitable` function that this module's imports
-#: brought in, itself included (recorded by the decorator; taken now, so a module imported later, such as
-#: identify, which keys its own kernel, does not change the closed loop's cache key).
+#: The modules with a `jitable` function that this module's imports brought in, itself included (recorded by the
+#: decorator, taken now). The compiled kernel's cache key is fastloop.KERNEL_MODULES, read from jit's registry.
 KERNEL_MODULES = tuple(sorted(JITABLE_MODULES))
