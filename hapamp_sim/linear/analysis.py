@@ -187,13 +187,16 @@ def run_bandwidths(values) -> Tuple[Optional[float], Optional[float], Optional[s
     mapping, flat dict or Scenario; every run's amplification.* summary keys), or (None, None, why) where the
     model cannot be built for it: `build`'s refusal of a loop it does not cover (a ValueError: not in contact
     at the operating point, no linear form for a route), arithmetic it cannot do (an ArithmeticError), or a
-    key a partial scenario lacks (a KeyError: summarize may be handed one). Any other error is a bug: raised."""
-    from .loop import build
+    key a partial scenario lacks (a KeyError: summarize may be handed one), or a law or channel effect that
+    declares no linear form (NoLinearModel, naming it). Any other error is a bug: raised."""
+    from .loop import NoLinearModel, build
     d = _values(values)
     try:
         # analyse's own bandwidths, without its modes and approach loop (a run's cost)
         bw, fbw = bandwidths(build(d), float(d["controller"]["position_scale"]),
                              float(d["controller"]["force_scale"]))
+    except NoLinearModel as e:
+        return None, None, e.message
     except (ValueError, ArithmeticError, KeyError) as e:
         return None, None, f"{type(e).__name__}: {e}"
     return bw, fbw, None

@@ -148,6 +148,11 @@ def _steps(cp, ap_m, ap_r, pl):
 OPERATING_POINTS = ("contact", "approach")
 
 
+class NoLinearModel(ScenarioError):
+    """The scenario's law or channel declares no linear form (or the law no steady force to linearise about):
+    the linear model is refused by name (CLI exit 2), never built from another form."""
+
+
 def _params(d, operating_point="contact"):
     """The blocks' parameter tuples of one resolved scenario (nested dict), from their own builders: the
     channel's chains as the scenario gives them."""
@@ -155,7 +160,7 @@ def _params(d, operating_point="contact"):
         raise ValueError(f"operating_point must be one of {OPERATING_POINTS}, got {operating_point!r}")
     cp = ctl.make_params(d)
     if operating_point == "contact" and ctl.law_of(d).steady_force is None:
-        raise ScenarioError(d.get("name"), "controller.kind", f"the law {d['controller']['kind']!r} declares no "
+        raise NoLinearModel(d.get("name"), "controller.kind", f"the law {d['controller']['kind']!r} declares no "
                             "steady_force: the linear model has no steady contact to linearise about")
     delayed = 1 if d["controller"]["computation_delay"] else 0
     contact = operating_point == "contact"
@@ -167,11 +172,11 @@ def _params(d, operating_point="contact"):
     return cp, delayed, delayed, plt.linear_params(d, contact=contact, diag_approx=diag)
 
 
-def _loop(cp, ap_m, ap_r, pl, dt, structure):
+def _loop(cp, ap_m, ap_r, pl, dt, structure, where=None):
     try:
         steps = _steps(cp, ap_m, ap_r, pl)
     except ctl.NoLinearForm as e:  # a law or channel effect without a linear form: refuse, never another form
-        raise ScenarioError(None, "controller.kind" if "law" in str(e) else "channel",
+        raise NoLinearModel(where, "controller.kind" if "law" in str(e) else "channel",
                             f"{e}: the linear model (hapamp linear, stability, frf) cannot be built") from None
     f = compose(steps, INPUTS, tuple(OUTPUTS.values()))
     neutral = [{"state": s, "origin": o} for s, o in NEUTRAL_STATES.items() if s in f.states]
@@ -206,7 +211,8 @@ def build(values, operating_point: str = "contact") -> LinearLoop:
     observer cutoffs and amplifier lag go unstable)."""
     d = _nested(values)
     cp, am, ar, pl = _params(d, operating_point)
-    return _loop(cp, am, ar, pl, d["control_period"], _structure(d, operating_point))
+    return _loop(cp, am, ar, pl, d["control_period"], _structure(d, operating_point),
+                 getattr(values, "source", None) or d.get("name"))
 
 
 def _stack(tuples):

@@ -23,7 +23,7 @@ import math
 from pathlib import Path
 from typing import Any, Dict, Mapping, Optional, Sequence, Tuple
 
-from ..errors import HapampError
+from ..errors import HapampError, ScenarioError
 from ..results.runfolder import FIGURES, MARKER, Layout
 
 
@@ -246,6 +246,8 @@ def linearise(scenario) -> Tuple[Any, Dict[str, Any], Dict[str, Any]]:
     try:
         loop = c.build(scenario)
         return loop, values, c.analyse(loop, scenario)
+    except ScenarioError:  # the scenario's own law or channel has no linear form (NoLinearModel): exit 2
+        raise
     except Exception as e:  # noqa: BLE001 - the model's refusal of a scenario it does not cover: one line
         raise LinearModelError(f"{getattr(scenario, 'source', None) or values.get('name')}: the linear model cannot "
                                f"be built for this scenario: {type(e).__name__}: {e}") from None

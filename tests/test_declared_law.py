@@ -1,0 +1,222 @@
+"""A law and a channel effect declared from outside the package, through hapamp_sim.blocks.declare alone, as
+docs/architecture.md's recipes write them ("one module plus tests": this module is that one module).
+
+- `position_twin`, the position law (5) written again here, gives the built-in position law's signals bit for
+  bit on both engines, and its linear model's matrices equal the built-in's;
+- `hold`, a sample-and-hold effect, runs in a chain on both engines bit for bit, and its closed form holds;
+- a law without a linear form makes the linear model refuse by name.
+"""
+from __future__ import annotations
+
+from typing import NamedTuple
+
+import numpy as np
+import pytest
+
+from conftest import PAPER
+from hapamp_sim.blocks import declare, laws
+from hapamp_sim.blocks.linear_form import static
+
+N_STEPS = 20000  # 0.7 s of the paper's 35 us loop: the approach and the first contact
+
+
+# --- the outside declarations (the recipe's code) --------------------------------------------------------------
+
+class TwinMaster(NamedTuple):
+    kp: float
+    kd: float
+    alpha: float
+
+
+class TwinReplica(NamedTuple):
+    cf: float
+    f_ref: float
+
+
+def send(p, s, local, payload):
+    payload[0], payload[1], payload[2] = local
+
+
+def twin_master_decode(p, s, local, remote):
+    x, v, f = local
+    return p.kp * (p.alpha * remote[0] - x) + p.kd * (p.alpha * remote[1] - v)
+
+
+def twin_replica_decode(p, s, local, remote):
+    return p.cf * (p.f_ref - local[2])
+
+
+def twin_master_linear(p):
+    return None, static(laws.LAW_INPUTS, ("a",), {("a", "x_rem"): p.kp * p.alpha, ("a", "x_loc"): -p.kp,
+                                                 ("a", "v_rem"): p.kd * p.alpha, ("a", "v_loc"): -p.kd})
+
+
+def twin_replica_linear(p):
+    return None, static(laws.LAW_INPUTS, ("a",), {("a", "f_loc"): -p.cf})
+
+
+def _controller(d):
+    return d["controller"]
+
+
+TWIN = declare.Law(
+    name="position_twin", doc="position control (5), declared outside the package",
+    keys=(laws.KP, laws.KD, laws.CF, laws.F_REF),
+    master=declare.Side(TwinMaster, lambda d: TwinMaster(_controller(d)["kp"], _controller(d)["kd"],
+                                                         _controller(d)["position_scale"]),
+                        send, twin_master_decode, linear=twin_master_linear),
+    replica=declare.Side(TwinReplica, lambda d: TwinReplica(_controller(d)["cf"],
+                                                            _controller(d)["replica_force_reference"]),
+                         send, twin_replica_decode, linear=twin_replica_linear),
+    scales=lambda d: {"alpha": _controller(d)["position_scale"], "beta": _controller(d)["force_scale"],
+                      "gamma": laws.gamma_of(d)},
+    steady_force=lambda d: _controller(d)["replica_force_reference"])
+
+
+class Hold(NamedTuple):
+    every: int
+
+
+def hold_transmit(e, s, k, buf):
+    if k % e.every:
+        for i in range(buf.shape[0]):
+            buf[i] = s[i]
+    else:
+        for i in range(buf.shape[0]):
+            s[i] = buf[i]
+
+
+HOLD = declare.Effect(
+    name="hold", doc="sample and hold every N periods", type=Hold, transmit=hold_transmit,
+    make=lambda item, d: Hold(int(item["every"])), state_size=lambda e, n: n,
+    keys=(declare.Param("every", "int", 1, "", "hold: periods between samples", ge=1),))
+
+
+@pytest.fixture(scope="module")
+def declared():
+    declare.law(TWIN)
+    declare.effect(HOLD)
+    yield
+    declare.unregister(TWIN.name)
+    declare.unregister(HOLD.name)
+
+
+def _setup(kind):
+    from hapamp_sim import load_scenario
+    from hapamp_sim.loop import simulate
+    sc = load_scenario(PAPER / "position_surface1.yaml", overrides={"controller.kind": kind})
+    return sc, simulate.prepare(sc).with_loop(n_steps=N_STEPS)
+
+
+def _run(setup, engine):
+    from hapamp_sim.loop import engines
+    return engines.run_loop(setup, engine)
+
+
+def _engines():
+    from hapamp_sim.loop import fastloop
+    return ("reference", "compiled") if fastloop.available() else ("reference",)
+
+
+@pytest.mark.filterwarnings("ignore::hapamp_sim.loop.fastloop.KernelCacheWarning")
+def test_an_outside_position_law_is_the_builtin_bit_for_bit_on_both_engines(declared):
+    _, builtin = _setup("position")
+    sc, twin = _setup("position_twin")
+    assert type(twin.cp.law_m) is TwinMaster and type(builtin.cp.law_m) is laws.PositionMaster
+    assert tuple(twin.cp.law_m) == tuple(builtin.cp.law_m) and tuple(twin.cp.law_r) == tuple(builtin.cp.law_r)
+    ref = None
+    for engine in _engines():
+        a, b = _run(builtin, engine), _run(twin, engine)
+        np.testing.assert_array_equal(a.log, b.log)
+        np.testing.assert_array_equal(a.t, b.t)
+        assert a.t_platform_start == b.t_platform_start or (np.isnan(a.t_platform_start)
+                                                            and np.isnan(b.t_platform_start))
+        if ref is None:
+            ref = a.log
+        np.testing.assert_array_equal(a.log, ref)  # and the engines agree
+    assert np.ptp(ref[0]) > 0  # the run moved (a silent zero log would pass the equalities)
+    # the signals' metadata from the declared scales
+    from hapamp_sim import api
+    meta = api.signals_from_loop(twin, _run(twin, "reference")).meta
+    assert (meta["alpha"], meta["beta"], meta["gamma"]) == (3.0, 3.0, laws.gamma_of(sc.data))
+
+
+def test_an_outside_position_law_has_the_builtins_linear_model(declared):
+    from hapamp_sim import linear
+    sc, _ = _setup("position")
+    tw, _ = _setup("position_twin")
+    for point in ("contact", "approach"):
+        a, b = linear.build(sc, point), linear.build(tw, point)
+        assert a.state_names == b.state_names and a.output_names == b.output_names
+        for m in ("A", "B", "C", "D"):
+            np.testing.assert_array_equal(getattr(a, m), getattr(b, m))
+
+
+def test_the_key_table_and_the_scenario_read_the_declared_law(declared):
+    from hapamp_sim.config import schema
+    assert "position_twin" in schema.KEY_BY_PATH["controller.kind"].choices
+    sc, _ = _setup("position_twin")
+    assert sc["controller.kp"] == 1210.0 and "sbc_inverse" not in sc.to_yaml()
+    from hapamp_sim import load_scenario
+    from hapamp_sim.errors import ScenarioError
+    with pytest.raises(ScenarioError, match="controller.kp: required key missing for controller.kind position_twin"):
+        load_scenario(PAPER / "force_surface1.yaml", overrides={"controller.kind": "position_twin"})
+
+
+def test_a_hold_effect_holds_and_runs_in_a_chain_on_both_engines(declared):
+    from hapamp_sim.blocks import channel
+    e = Hold(3)
+    s = np.zeros(HOLD.state_size(e, 2))
+    got = []
+    for k in range(7):
+        buf = np.array([float(k), -float(k)])
+        declare.transmit(e, s, k, buf)
+        got.append(buf[0])
+    assert got == [0.0, 0.0, 0.0, 3.0, 3.0, 3.0, 6.0]
+    _, setup = _setup("position")
+    chained = setup.replace(controller=setup.cp._replace(channel=channel.ChannelParams(
+        mr=(Hold(4), channel.Delay(2)), rm=(channel.Delay(1),))))
+    logs = [_run(chained, engine).log for engine in _engines()]
+    for log in logs[1:]:
+        np.testing.assert_array_equal(log, logs[0])
+    assert np.any(logs[0] != _run(setup, "reference").log)
+    with pytest.raises(Exception, match="'hold' declares no linear form"):
+        from hapamp_sim.blocks import controllers as ctl
+        ctl.linear_steps(chained.cp)
+
+
+def test_a_law_without_a_linear_form_makes_the_linear_model_refuse_by_name(declared, monkeypatch):
+    from hapamp_sim import linear
+    from hapamp_sim.errors import ScenarioError
+    monkeypatch.setitem(declare.LAWS, "position_twin", TWIN._replace(master=TWIN.master._replace(linear=None)))
+    sc, _ = _setup("position_twin")
+    with pytest.raises(ScenarioError, match="controller.kind: the master side of the law 'position_twin' declares "
+                                            "no linear form"):
+        linear.build(sc)
+    monkeypatch.setitem(declare.LAWS, "position_twin", TWIN._replace(steady_force=None))
+    with pytest.raises(ScenarioError, match="declares no steady_force"):
+        linear.build(sc)
+    linear.build(sc, "approach")  # the approach has no contact force: it needs none
+
+
+def test_a_run_of_a_law_without_a_linear_form_reports_its_bandwidths_null_with_the_reason(declared, monkeypatch):
+    from hapamp_sim.linear.analysis import run_bandwidths
+    monkeypatch.setitem(declare.LAWS, "position_twin", TWIN._replace(replica=TWIN.replica._replace(linear=None)))
+    sc, _ = _setup("position_twin")
+    bw, fbw, why = run_bandwidths(sc)
+    assert bw is None and fbw is None
+    assert why.startswith("the replica side of the law 'position_twin' declares no linear form")
+    assert run_bandwidths(_setup("position")[0])[2] is None
+
+
+def test_hapamp_linear_of_a_law_without_a_linear_form_exits_2_naming_it_and_writes_nothing(declared, monkeypatch,
+                                                                                            tmp_path, capsys):
+    from hapamp_sim import cli
+    monkeypatch.setitem(declare.LAWS, "position_twin", TWIN._replace(master=TWIN.master._replace(linear=None)))
+    out = tmp_path / "lin"
+    rc = cli.main(["linear", str(PAPER / "position_surface1.yaml"), "--set", "controller.kind=position_twin",
+                   "--out", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 2 and "the master side of the law 'position_twin' declares no linear form" in err
+    assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
+    assert not out.exists()
