@@ -118,6 +118,23 @@ def make_params(d) -> ChannelParams:
                          rm=make_chain(c.get("replica_to_master", ()), d))
 
 
+def check(f, err) -> None:
+    """Each chain item of flat scenario values f makes its effect's parameters (a delay of no whole number of
+    periods is refused here, before anything simulates): raise err(dotted key, message)."""
+    d = None
+    for _, key in DIRECTIONS:
+        for i, item in enumerate(f.get(key) or ()):
+            decl = EFFECTS[item["kind"]]
+            if d is None:
+                from ..dotted import nest
+                d = nest(f)
+            try:
+                decl.make(item, d)
+            except ValueError as e:
+                where = f"{key}[{i}]" + (f".{decl.keys[0].name}" if len(decl.keys) == 1 else "")
+                raise err(where, f"{decl.name}: {e}") from None
+
+
 def effect_of(e) -> Effect:
     """The declaration of an effect parameter tuple."""
     for decl in EFFECTS.values():

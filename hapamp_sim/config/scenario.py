@@ -37,7 +37,7 @@ import yaml
 
 from ..dotted import nest
 from ..errors import ScenarioError
-from ..blocks import declare, surface, surface_kinds
+from ..blocks import channel, declare, surface, surface_kinds
 from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
@@ -311,6 +311,7 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
         raise err("control_period", f"must be an integer multiple of timestep: control_period = {dt!r} s, "
                                     f"timestep = {h!r} s, ratio {ratio:.12g}")
     _size_checks(f, err)
+    channel.check(f, err)  # each effect's parameters from its item (a delay of whole control periods)
 
     surface.check_profile(f, err)  # the tip follows the profile; enough surface periods
 
