@@ -2,15 +2,16 @@
 
 Per control period T (= n_sub physics steps h):
  1. sensors: true joint positions -> encoder counts (seeded noise, quantisation);
- 2. controller_step (blocks/controllers.py): each axis counts -> x, v -> DOB/RFOB (axis.py);
-    the channel delivers each side the other's (x, v, f) (channel.py); each side's law (laws.py)
-    -> xdd_ref; each axis -> I_ref;
+ 2. controller_step (blocks/controllers.py, its WIRING): each axis counts -> x, v -> DOB/RFOB (axis.py);
+    each side's law encodes its payload, the channel's chains deliver it (channel.py), each side's law
+    decodes the other's -> xdd_ref (declare.py, laws.py); each axis -> I_ref;
  3. actuators: optional one-sample delay -> amplifier input (MuJoCo ctrl);
  4. experiment sequencer (sequencer.py): platform start once the RFOB replica force has held
     above the threshold (or at a fixed time), drive reference x = v (t - t_start);
  5. n_sub times: plant forces (operator, analytic contact, drive feed-forward)
     -> qfrc_applied -> mj_step;
- 6. every `log.decimation` periods a row of signals at the period's start time.
+ 6. every `log.decimation` periods a row of signals at the period's start time: the blocks' declared
+    outputs (the controller's, the sampled truth, a law's state signals) into their rows (LogParams).
 
 The sequencer reads only what the rig knows (the RFOB estimate). The truth
 (MuJoCo state, contact force) is logged, never fed back.
@@ -123,8 +124,8 @@ class KernelParams(NamedTuple):
 class LoopState(NamedTuple):
     """Every block's state (float64 arrays, updated in place; `new_buffers`), each of its declared size:
     controller (controllers.initial_state's tuple), controller outputs (CO_SIZE, the period's values),
-    sampled truth (S_SIZE, a logged period's), plant forces (PF_SIZE, the step's values), plant (PS_SIZE: contact warm start), actuator_m / actuator_r
-    (ACT_SIZE), operator (OP_SIZE), sequencer (SQ_SIZE)."""
+    sampled truth (S_SIZE, a logged period's), plant forces (PF_SIZE, the step's values), plant (PS_SIZE:
+    contact warm start), actuator_m / actuator_r (ACT_SIZE), operator (OP_SIZE), sequencer (SQ_SIZE)."""
 
     controller: tuple
     outputs: object
@@ -237,8 +238,8 @@ def prepare(scenario) -> LoopSetup:
         f_thr=plat["contact_force_threshold"],
         hold_steps=_hold_steps(plat["contact_hold_time"], period, n_steps), v_plat=plat["velocity"],
     )
-    params = KernelParams(loop=lp, log=log_params(ctl.law_of(d)), mj=info, controller=ctl.make_params(d), plant=plt.make_params(d, info),
-                          operator=opr.make_params(d),
+    params = KernelParams(loop=lp, log=log_params(ctl.law_of(d)), mj=info, controller=ctl.make_params(d),
+                          plant=plt.make_params(d, info), operator=opr.make_params(d),
                           actuator_m=act_mod.make_params(d, "master", model.actuator_actadr[info.act_m]),
                           actuator_r=act_mod.make_params(d, "replica", model.actuator_actadr[info.act_r]))
     return LoopSetup(d=d, model=model, info=info, params=params, noise=(noise_m, noise_r))
@@ -366,8 +367,8 @@ def new_buffers(setup: LoopSetup):
     are collected from here to finish()."""
     mjlog.begin()
     state = LoopState(controller=ctl.initial_state(setup.cp), outputs=np.zeros(ctl.CO_SIZE),
-                      sampled=np.zeros(S_SIZE), forces=np.zeros(plt.PF_SIZE), plant=plt.initial_state(), actuator_m=act_mod.initial_state(),
-                      actuator_r=act_mod.initial_state(), operator=opr.initial_state(),
+                      sampled=np.zeros(S_SIZE), forces=np.zeros(plt.PF_SIZE), plant=plt.initial_state(),
+                      actuator_m=act_mod.initial_state(), actuator_r=act_mod.initial_state(), operator=opr.initial_state(),
                       sequencer=seq.initial_state())
     return state, (np.empty((len(setup.signals), setup.n_log)), np.empty(setup.n_log), np.zeros(ST_SIZE))
 
