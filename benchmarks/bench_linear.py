@@ -67,12 +67,13 @@ def bench_map(n: int) -> None:
     print(f"   CLI wall {wall:.2f} s, CPU {cpu[0]:.2f} s ({n * n} points, {wall / (n * n) * 1e3:.2f} ms a point)")
     from hapamp_sim.config.scenario import load_scenario
     from hapamp_sim.linear import stability
+    from hapamp_sim.linear.stability.grid import overrides_at
     sc = load_scenario(base)
     axes = [stability.parse_grid(g) for g in grid]
     t0 = time.perf_counter()
     for i in range(n):
         for j in range(n):
-            sc.with_overrides(stability.overrides_at(axes, i, j)).flat
+            sc.with_overrides(overrides_at(axes, i, j)).flat
     t_res = time.perf_counter() - t0
     t0 = time.perf_counter()
     rows = stability.compute_map(sc, axes)

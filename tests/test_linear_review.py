@@ -16,6 +16,7 @@ import pytest
 from hapamp_sim.config.scenario import load_scenario
 from hapamp_sim.linear import analysis as an
 from hapamp_sim.linear import outputs, stability
+from hapamp_sim.linear.stability import checks
 from hapamp_sim.linear.loop import LinearLoop
 
 SBC1 = Path(__file__).resolve().parents[1] / "scenarios" / "paper" / "sbc_surface1.yaml"
@@ -230,7 +231,7 @@ def test_check_sweep_file_is_written_in_the_staging_folder(monkeypatch, tmp_path
     staging = tmp_path / ".stage"
     staging.mkdir()
     picks = [{"observer.dob_cutoff": 300.0, "contact.stiffness": 1e6, "stable": True}]
-    rows = stability.run_checks(str(SBC1), (), (), axes, picks, staging / "checks", 1, staging=staging)
+    rows = checks.run_checks(str(SBC1), (), (), axes, picks, staging / "checks", 1, staging=staging)
     assert seen["existed"] and seen["sweep"].parent == staging
     assert list(staging.iterdir()) == [] and sorted(p.name for p in tmp_path.iterdir()) == [".stage"]
     assert rows[0]["simulated"] == "held" and rows[0]["agree"] is True

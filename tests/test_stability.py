@@ -19,6 +19,7 @@ import pytest
 from hapamp_sim import cli
 from hapamp_sim.config.scenario import load_scenario
 from hapamp_sim.linear import outputs, stability
+from hapamp_sim.linear.stability import checks
 
 REPO = Path(__file__).resolve().parents[1]
 SBC1 = REPO / "scenarios" / "paper" / "sbc_surface1.yaml"
@@ -86,9 +87,9 @@ def test_pick_checks_nearest_on_each_side(toy, tmp_path):
     sc = load_scenario(SBC1)
     axes = [stability.parse_grid("observer.dob_cutoff=log:2e4:8e4:25"), stability.parse_grid("controller.cf=0.3:3:20")]
     rows = stability.compute_map(sc, axes)
-    g = stability.stable_grid(rows, 25, 20)
+    g = checks.stable_grid(rows, 25, 20)
     for steps in (1, 2):
-        picks = stability.pick_checks(rows, 25, 20, 6, steps)
+        picks = checks.pick_checks(rows, 25, 20, 6, steps)
         assert sum(p["stable"] for p in picks) == 3 and sum(not p["stable"] for p in picks) == 3
         for p in picks:  # `steps` grid steps (Chebyshev) from the nearest point of the other class
             i, j = p["i"], p["j"]
@@ -99,7 +100,7 @@ def test_pick_checks_nearest_on_each_side(toy, tmp_path):
 
 def test_boundary_distance_by_hand():
     g = np.array([[1, 1, 1, 0], [1, 1, 0, 0], [-1, 1, 1, 0]])
-    d = stability.boundary_distance(g, 2)
+    d = checks.boundary_distance(g, 2)
     assert d.tolist() == [[2, 1, 1, 1], [2, 1, 1, 1], [0, 1, 1, 1]]
 
 

@@ -1,0 +1,141 @@
+"""`hapamp stability --check`: the predicted boundary, the points picked on both sides of it, their simulation
+through the batch runner and each one's outcome."""
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
+
+from .grid import Axis
+from .maps import METRICS
+
+#: `--check`: a run whose contact_lost_fraction is above this counts as "contact lost". The four paper runs
+#: hold contact throughout (0 exactly, tests/test_paper.py); an unstable loop chatters and loses it for a large
+#: share of the window (tens of percent); 1 % keeps a brief lift-off (one crest) from counting as a failure.
+#: stability.json reports the agreement under both this threshold and "any loss" (> 0).
+CONTACT_LOST_MAX = 0.01
+
+
+def stable_grid(rows, n1: int, n2: int):
+    """(n1, n2) int array: 1 stable, 0 unstable, -1 invalid."""
+    import numpy as np
+    g = -np.ones((n1, n2), int)
+    for r in rows:
+        if r["valid"]:
+            g[r["i"], r["j"]] = 1 if r["stable"] else 0
+    return g
+
+
+def boundary_distance(g, steps: int):
+    """(n1, n2) array: for each valid point, the Chebyshev distance in grid steps (1..steps) to the nearest
+    valid point of the other class, 0 where there is none that close."""
+    import numpy as np
+
+    dist = np.zeros(g.shape, int)
+    for cls in (0, 1):
+        other = g == (1 - cls)
+        reach = other.copy()
+        for d in range(1, steps + 1):
+            p = np.pad(reach, 1)
+            grown = np.zeros_like(reach)
+            for di in (-1, 0, 1):
+                for dj in (-1, 0, 1):
+                    grown |= p[1 + di:1 + di + g.shape[0], 1 + dj:1 + dj + g.shape[1]]
+            new = grown & ~reach
+            dist[(g == cls) & new & (dist == 0)] = d
+            reach = grown
+    return dist
+
+
+def pick_checks(rows, n1: int, n2: int, n: int, steps: int = 1) -> List[Dict[str, Any]]:
+    """n rows, half stable and half unstable (the extra one stable), among the points `steps` grid steps from
+    the boundary (nearer ones when too few are that far), spread evenly along each side."""
+    import numpy as np
+
+    g = stable_grid(rows, n1, n2)
+    dist = boundary_distance(g, max(steps, 1))
+    by_ij = {(r["i"], r["j"]): r for r in rows}
+    want = {1: n - n // 2, 0: n // 2}
+    out: List[Dict[str, Any]] = []
+    for cls in (1, 0):
+        cand: List[Tuple[int, int]] = []
+        for d in range(steps, 0, -1):  # the stated distance first, then nearer
+            cand = [tuple(ij) for ij in np.argwhere((g == cls) & (dist == d))]
+            if len(cand) >= want[cls]:
+                break
+        if not cand:
+            continue
+        k = want[cls]
+        pick = [cand[int(round(x))] for x in np.linspace(0, len(cand) - 1, min(k, len(cand)))]
+        out.extend(by_ij[ij] for ij in dict.fromkeys(pick))
+    return out
+
+
+def outcome(rec: Mapping[str, Any], lost_max: float = CONTACT_LOST_MAX) -> str:
+    """A batch row's simulated outcome: held, diverged, contact lost (contact_lost_fraction above lost_max, or
+    the platform never started), invalid, or failed (another error)."""
+    status = rec.get("status")
+    if status == "ok":
+        lost = rec.get("contact_lost_fraction")
+        return "contact lost" if isinstance(lost, (int, float)) and lost > lost_max else "held"
+    kind = rec.get("error_kind")
+    if kind == "diverged":
+        return "diverged"
+    if kind == "invalid":
+        return "invalid"
+    err = str(rec.get("error") or "")
+    if kind == "simulation" and ("contact" in err or "never started" in err):
+        return "contact lost"
+    return "failed"
+
+
+def run_checks(scenario_path: str, overrides: Sequence[str], overlays: Sequence[str], axes: Sequence[Axis],
+               picks: Sequence[Mapping[str, Any]], out: Path, workers: Optional[int], engine: str = "auto",
+               staging: Optional[Path] = None):
+    """Simulate the picked points through the batch runner into out (a batch folder); one checks.csv row each.
+    The batch's sweep file is written to `staging` (write_stability: its own staging folder, removed whole on
+    failure) and deleted after the batch; never beside a folder we did not create."""
+    from ...batch import run_batch
+    from ...config.yamlio import parse_overrides
+
+    base_set = {k: v for k, (v, _) in parse_overrides(list(overrides)).items()}
+    keys = [k for ax in axes for k in ax.keys]
+    cases = [{k: p[k] for k in keys} for p in picks]
+    sweep = {"name": "stability_checks", "description": "hapamp stability --check: points on both sides of the "
+             "predicted boundary", "base": str(Path(scenario_path).absolute()), "cases": cases}
+    if base_set:
+        sweep["set"] = base_set
+    if staging is None:
+        raise ValueError("run_checks: staging (the folder being written) is required")
+    sweep_path = Path(staging) / "checks.sweep.yaml"
+    sweep_path.write_text(json.dumps(sweep, indent=1) + "\n")
+    try:
+        res = run_batch(str(sweep_path), out, workers=workers, engine=engine, progress="lines",
+                        overlays=tuple(overlays))
+    finally:
+        sweep_path.unlink()
+    from ...results.metrics import get
+    rows = res.rows
+    checks = []
+    for p in picks:
+        match = [r for r in rows if all(_same(r.get(k), p[k]) for k in keys)]
+        rec = match[0] if match else {"status": "missing"}
+        sim = outcome(rec)
+        pred = bool(p["stable"])
+        agree = None if sim in ("invalid", "failed") else (pred == (sim == "held"))
+        strict = outcome(rec, 0.0)
+        agree_any = None if strict in ("invalid", "failed") else (pred == (strict == "held"))
+        checks.append({**{k: p[k] for k in keys}, "predicted_stable": pred,
+                       **{m: p.get(m) for m in METRICS}, "simulated": sim, "agree": agree,
+                       "simulated_any_loss": strict, "agree_any_loss": agree_any,
+                       "contact_lost_fraction": get(rec, "contact_lost_fraction"),
+                       "case": rec.get("case"), "error": rec.get("error")})
+    return checks
+
+
+def _same(a, b) -> bool:
+    try:
+        return math.isclose(float(a), float(b), rel_tol=1e-12, abs_tol=0.0)
+    except (TypeError, ValueError):
+        return False
