@@ -35,10 +35,10 @@ class RunResult:
 
     def plot(self):
         """The paper-style figures (position, force, FFT) as matplotlib Figures, for notebooks."""
-        from .results import report
+        from .results import figures
         d = self.scenario.data
-        return (report.figure_position(self.signals, d, None), report.figure_force(self.signals, d, None),
-                report.figure_fft(self.signals, d, None))
+        return (figures.figure_position(self.signals, d, None), figures.figure_force(self.signals, d, None),
+                figures.figure_fft(self.signals, d, None))
 
 
 def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult, engine: str = "reference") -> Signals:

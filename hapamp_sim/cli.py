@@ -203,8 +203,8 @@ def _cmd_compare(args) -> int:
     folder = out.parent if str(out.parent) else Path(".")
     if not folder.is_dir():
         raise _UsageError(f"{out}: folder {folder} does not exist")
-    report = importlib.import_module("hapamp_sim.results.report")
-    report.compare_figure([str(d) for d in args.run_dirs], str(out))
+    figures = importlib.import_module("hapamp_sim.results.figures")
+    figures.compare_figure([str(d) for d in args.run_dirs], str(out))
     print(f"wrote {out}")
     return 0
 

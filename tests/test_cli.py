@@ -1,6 +1,6 @@
 """The `hapamp` command line: exit codes, one-line errors, no tracebacks (hapamp_sim.cli).
 
-The physics (api.run, model.compose_xml) and the figures (report.compare_figure) are
+The physics (api.run, model.compose_xml) and the figures (figures.compare_figure) are
 replaced by stand-ins here: these tests check the CLI's own contract only.
 """
 from __future__ import annotations
@@ -335,7 +335,7 @@ def test_compare_missing_run_dir(tmp_path, capsys):
     assert_one_line_error(capsys.readouterr().err, str(notrun), "summary.json")
 
 
-def test_compare_calls_report(tmp_path, monkeypatch, capsys):
+def test_compare_calls_compare_figure(tmp_path, monkeypatch, capsys):
     runs = []
     for n in ("a", "b"):
         d = tmp_path / n
@@ -343,9 +343,9 @@ def test_compare_calls_report(tmp_path, monkeypatch, capsys):
         (d / "summary.json").write_text("{}")
         runs.append(str(d))
     seen = []
-    mod = types.ModuleType("hapamp_sim.results.report")
+    mod = types.ModuleType("hapamp_sim.results.figures")
     mod.compare_figure = lambda run_dirs, out_path: seen.append((list(run_dirs), out_path))
-    monkeypatch.setitem(sys.modules, "hapamp_sim.results.report", mod)
+    monkeypatch.setitem(sys.modules, "hapamp_sim.results.figures", mod)
     out = tmp_path / "c.png"
     assert cli.main(["compare", *runs, "--out", str(out)]) == 0
     assert seen == [(runs, str(out))]

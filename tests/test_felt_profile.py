@@ -308,8 +308,8 @@ def _summary_with(**kw):
 
 
 def test_report_section_has_the_iso_table_the_bandwidths_and_the_defects():
-    from hapamp_sim.results import report
-    md = "\n".join(report.felt_report_lines(_summary_with()))
+    from hapamp_sim.results import report_md
+    md = "\n".join(report_md.felt_report_lines(_summary_with()))
     assert "| parameter | true surface | tip envelope | felt |" in md
     for p in iso.PARAMETER_NAMES:
         assert f"| {p} |" in md
@@ -319,7 +319,7 @@ def test_report_section_has_the_iso_table_the_bandwidths_and_the_defects():
     assert "| pit | 5 mm | 1 mm | -10 um | not covered (outside the steady window) | - | - |" in md
     # the figures are linked by report.md's RUN_FIGURES section (only where drawn), not by this section
     assert "figures/" not in md
-    from hapamp_sim.results.report import RUN_FIGURES
+    from hapamp_sim.results.figures import RUN_FIGURES
     assert {"profile.png", "psd.png"} <= {f.file for f in RUN_FIGURES}
 
 

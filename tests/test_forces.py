@@ -174,10 +174,10 @@ def test_controller_knows_only_nominal_and_model_values():
 
 
 def test_report_md_shows_force_bias_and_gain(tmp_path):
-    from hapamp_sim.results import report
+    from hapamp_sim.results import report_md
     sc, sig = run(**CASES["masses"])
     summ = analysis.summarize(sig, sc.data)
-    text = report.write_report_md(tmp_path, summ, sc.data).read_text()
+    text = report_md.write_report_md(tmp_path, summ, sc.data).read_text()
     row = next(line for line in text.splitlines() if line.startswith("| force bias"))
     assert f"{summ['force_bias']['replica']:.4g} N" in row and f"{summ['force_bias']['master']:.4g} N" in row
     row = next(line for line in text.splitlines() if line.startswith("| force gain"))

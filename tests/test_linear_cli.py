@@ -16,7 +16,7 @@ import pytest
 
 from hapamp_sim import api, cli
 from hapamp_sim.config.scenario import load_scenario
-from hapamp_sim.results import metrics, report
+from hapamp_sim.results import metrics, report_md
 
 REPO = Path(__file__).resolve().parents[1]
 SBC1 = REPO / "scenarios" / "paper" / "sbc_surface1.yaml"
@@ -188,18 +188,18 @@ def test_summary_keys_null_with_reason_where_no_model(monkeypatch):
 def test_report_warns_above_a_bandwidth(tmp_path):
     summary = {"scenario": "s", "controller": "sbc", "surface_frequency_hz": 2.0, "position_scale_target": 3.0,
                "force_scale_target": 3.0, "amplification": {"bandwidth_hz": 41.0, "force_bandwidth_hz": 1.04}}
-    w = report.bandwidth_warnings(summary)
+    w = report_md.bandwidth_warnings(summary)
     assert len(w) == 1 and "force scale is not beta here" in w[0] and "1.04 Hz" in w[0]
     summary["amplification"]["bandwidth_hz"] = 0.0  # already off s_x at 0.1 Hz
-    assert len(report.bandwidth_warnings(summary)) == 2
+    assert len(report_md.bandwidth_warnings(summary)) == 2
     summary["surface_frequency_hz"] = 0.5
     summary["amplification"] = {"bandwidth_hz": 41.0, "force_bandwidth_hz": 1.04}
-    assert report.bandwidth_warnings(summary) == []
+    assert report_md.bandwidth_warnings(summary) == []
     summary["amplification"] = {"bandwidth_hz": None, "force_bandwidth_hz": None}  # no model: no warning
     summary["surface_frequency_hz"] = 5.0
-    assert report.bandwidth_warnings(summary) == []
+    assert report_md.bandwidth_warnings(summary) == []
     summary["amplification"]["force_bandwidth_hz"] = 1.0
-    report.write_report_md(tmp_path, summary, {"controller": {"position_scale": 3, "force_scale": 3}})
+    report_md.write_report_md(tmp_path, summary, {"controller": {"position_scale": 3, "force_scale": 3}})
     assert "force scale is not beta here" in (tmp_path / "report.md").read_text()
 
 

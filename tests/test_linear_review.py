@@ -170,7 +170,7 @@ def test_summary_says_why_the_bandwidths_are_null(monkeypatch, tmp_path):
     """A model that refuses the scenario: both bandwidth keys null and amplification.reason its error (the
     summary says why; report.md stays as it was, tests/test_metrics_outputs.py)."""
     from hapamp_sim.linear import loop as lin_loop
-    from hapamp_sim.results import metrics, report
+    from hapamp_sim.results import metrics, report_md
 
     def refuses(values):
         raise ValueError("not in contact at the operating point")
@@ -187,7 +187,7 @@ def test_summary_says_why_the_bandwidths_are_null(monkeypatch, tmp_path):
         metrics.put(summary, k, m[k].compute(run))
     assert summary["amplification"]["bandwidth_hz"] is None
     assert "not in contact" in summary["amplification"]["reason"]
-    assert report.bandwidth_warnings(summary) == []  # report.md as before (no bandwidth, no warning)
+    assert report_md.bandwidth_warnings(summary) == []  # report.md as before (no bandwidth, no warning)
 
 
 def test_check_outcome_threshold():

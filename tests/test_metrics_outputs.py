@@ -22,7 +22,7 @@ import pytest
 from conftest import PAPER
 from hapamp_sim import batch, cli
 from hapamp_sim.dotted import flatten
-from hapamp_sim.results import analysis, metrics, report, runfolder
+from hapamp_sim.results import analysis, figures, metrics, report_md, runfolder
 from hapamp_sim.results.analysis import find_peak, relative_response, rms, sample_rate, wrap180
 from hapamp_sim.version import versions
 from hapamp_sim.results.signals import Signals
@@ -278,7 +278,7 @@ def test_summary_report_cli_and_batch_as_before(tmp_path, case, flat):
     expected = _main_summarize(sig, scen)
     _assert_old_summary(summary, expected)  # the old keys: nesting, order, values to the bit, formatting
     assert _is_subsequence(_main_report_rows(expected, scen), metrics.report_rows(summary, scen))
-    md = report.write_report_md(tmp_path, summary, scen).read_text()
+    md = report_md.write_report_md(tmp_path, summary, scen).read_text()
     _assert_old_table(md, _main_report_rows(expected, scen))
     lines = [f"  {k:<36s} {metrics.get(summary, k):.6g}" if isinstance(metrics.get(summary, k), float)
              else f"  {k:<36s} {metrics.get(summary, k)}" for k in metrics.cli_fields()]
@@ -297,9 +297,9 @@ def test_write_report_md_unchanged_around_the_table(tmp_path):
     sig = synthetic_run(scen)
     summary = analysis.summarize(sig, scen)
     (tmp_path / "figures").mkdir()  # report.md links the figures it finds (tests/test_overhead.py: none)
-    for f in report.RUN_FIGURES:
+    for f in figures.RUN_FIGURES:
         (tmp_path / "figures" / f.file).write_bytes(b"")
-    md = report.write_report_md(tmp_path, summary, scen).read_text()
+    md = report_md.write_report_md(tmp_path, summary, scen).read_text()
     head = (f"# Run report: {scen['name']} (sbc controller)\n\nSurface: sinusoid, analysis window "
             f"{_main_fmt(summary['window_start'], 's')} + {_main_fmt(summary['window_duration_s'], 's')} "
             f"({summary['window_samples']} samples). Positions are encoder readings, forces RFOB estimates, as "

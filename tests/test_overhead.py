@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from hapamp_sim import cli
+from hapamp_sim.results import figures as figs
 from hapamp_sim.results import report, runfolder
 
 REPO = Path(__file__).resolve().parents[1]
@@ -48,7 +49,7 @@ def two_runs(tmp_path_factory):
 def test_figures_none_leaves_out_the_figures_only(two_runs):
     with_f, without = two_runs
     assert not (without / runfolder.FIGURES).exists()
-    assert sorted(p.name for p in (with_f / runfolder.FIGURES).iterdir()) == sorted(f.file for f in report.RUN_FIGURES)
+    assert sorted(p.name for p in (with_f / runfolder.FIGURES).iterdir()) == sorted(f.file for f in figs.RUN_FIGURES)
     for name in ("scenario.yaml", "versions.json", "surface.npz", runfolder.MARKER):
         assert (with_f / name).read_bytes() == (without / name).read_bytes(), name
     s1, s2 = (json.loads((d / "summary.json").read_text()) for d in two_runs)
@@ -81,7 +82,7 @@ def test_report_md_without_figures_has_no_broken_links_and_says_how(two_runs):
     assert _links(md) == []
     assert "`hapamp report RUN_DIR` draws them" in md
     links = _links((with_f / "report.md").read_text())
-    assert links == [f"figures/{f.file}" for f in report.RUN_FIGURES]
+    assert links == [f"figures/{f.file}" for f in figs.RUN_FIGURES]
     assert all((with_f / link).is_file() for link in links)
 
 
@@ -125,7 +126,7 @@ def test_a_failed_redraw_keeps_the_old_figures(two_runs, tmp_path, monkeypatch):
     def boom(*a, **k):
         raise KeyboardInterrupt
 
-    monkeypatch.setattr(report, "figure_fft", boom)
+    monkeypatch.setattr(figs, "figure_fft", boom)
     with pytest.raises(KeyboardInterrupt):
         report.redraw(later)
     assert {n: (later / n).read_bytes() for n in _files(later)} == before  # and no temporary folder
@@ -187,9 +188,9 @@ def test_a_figureless_batch_worker_imports_no_matplotlib_and_loads_the_kernel_on
     case = tmp_path / "cases" / "c0"
     meta = (case / "batch_case.json").read_bytes()
     assert cli.main(["report", str(case)]) == 0
-    assert sorted(p.name for p in (case / runfolder.FIGURES).iterdir()) == sorted(f.file for f in report.RUN_FIGURES)
+    assert sorted(p.name for p in (case / runfolder.FIGURES).iterdir()) == sorted(f.file for f in figs.RUN_FIGURES)
     assert (case / "batch_case.json").read_bytes() == meta
-    assert _links((case / "report.md").read_text()) == [f"figures/{f.file}" for f in report.RUN_FIGURES]
+    assert _links((case / "report.md").read_text()) == [f"figures/{f.file}" for f in figs.RUN_FIGURES]
 
 
 @pytest.mark.parametrize("figures, warns, drawn", [("failed", True, True), ("failed", False, False),
@@ -225,8 +226,8 @@ def test_batch_figures_failed_draws_the_cases_that_warned(tmp_path, monkeypatch,
     case = tmp_path / "cases" / "0123456789ab"
     links = _links((case / "report.md").read_text())
     if drawn:
-        assert sorted(p.name for p in (case / "figures").iterdir()) == sorted(f.file for f in report.RUN_FIGURES)
-        assert links == [f"figures/{f.file}" for f in report.RUN_FIGURES]
+        assert sorted(p.name for p in (case / "figures").iterdir()) == sorted(f.file for f in figs.RUN_FIGURES)
+        assert links == [f"figures/{f.file}" for f in figs.RUN_FIGURES]
     else:
         assert not (case / "figures").exists() and links == []
     assert sorted(p.name for p in case.iterdir() if p.name.startswith(".")) == [runfolder.MARKER]
@@ -265,7 +266,7 @@ def test_fuzz_sweep_figures_key(tmp_path_factory):
 
 def test_every_registered_figure_is_a_file_a_run_folder_may_hold():
     """A RUN_FIGURES entry whose file runfolder.FIGURE_FILES lacks would make its own folder unreplaceable."""
-    files = [f.file for f in report.RUN_FIGURES]
+    files = [f.file for f in figs.RUN_FIGURES]
     assert len(set(files)) == len(files) and set(files) <= runfolder.FIGURE_FILES
 
 
@@ -347,8 +348,8 @@ def test_figures_on_two_processes_are_the_files_one_process_draws(two_runs, tmp_
     """`hapamp run` (two_runs: cli.main) shares the figures with a forked child; one process draws the same bytes."""
     with_f = two_runs[0]
     signals, data, summary = _read(with_f)
-    report.draw_figures(tmp_path, signals, data, summary, processes=1)
-    assert _pngs(tmp_path) == _pngs(with_f) and len(_pngs(tmp_path)) == len(report.RUN_FIGURES)
+    figs.draw_figures(tmp_path, signals, data, summary, processes=1)
+    assert _pngs(tmp_path) == _pngs(with_f) and len(_pngs(tmp_path)) == len(figs.RUN_FIGURES)
 
 
 @needs_fork
@@ -357,8 +358,8 @@ def test_a_child_that_fails_leaves_its_share_to_the_parent(two_runs, tmp_path, m
 
     signals, data, summary = _read(two_runs[0])
     parent = os.getpid()
-    real = report.figure_fft  # fft is the child's (forked.split of RUN_FIGURES' costs)
-    assert "fft.png" in [report.RUN_FIGURES[i].file for i in forked.split([f.cost for f in report.RUN_FIGURES])[1]]
+    real = figs.figure_fft  # fft is the child's (forked.split of RUN_FIGURES' costs)
+    assert "fft.png" in [figs.RUN_FIGURES[i].file for i in forked.split([f.cost for f in figs.RUN_FIGURES])[1]]
 
     def fft_fails_in_the_child(signals_, data_, path, *a, **k):
         if os.getpid() != parent:  # half-written, then a failure: the file is there but not whole
@@ -366,8 +367,8 @@ def test_a_child_that_fails_leaves_its_share_to_the_parent(two_runs, tmp_path, m
             raise RuntimeError("child fails")
         return real(signals_, data_, path, *a, **k)
 
-    monkeypatch.setattr(report, "figure_fft", fft_fails_in_the_child)
-    report.draw_figures(tmp_path, signals, data, summary, processes=2)
+    monkeypatch.setattr(figs, "figure_fft", fft_fails_in_the_child)
+    figs.draw_figures(tmp_path, signals, data, summary, processes=2)
     assert _pngs(tmp_path) == _pngs(two_runs[0])
 
 
@@ -391,11 +392,11 @@ def test_a_parent_failure_kills_the_child_and_raises(two_runs, tmp_path, monkeyp
             time.sleep(0.01)
         raise RuntimeError("parent fails")
 
-    monkeypatch.setattr(report, "figure_position", position_in_the_child_hangs)
-    monkeypatch.setattr(report, "figure_psd", psd_fails)
+    monkeypatch.setattr(figs, "figure_position", position_in_the_child_hangs)
+    monkeypatch.setattr(figs, "figure_psd", psd_fails)
     t0 = time.monotonic()
     with pytest.raises(RuntimeError, match="parent fails"):
-        report.draw_figures(tmp_path, signals, data, summary, processes=2)
+        figs.draw_figures(tmp_path, signals, data, summary, processes=2)
     assert time.monotonic() - t0 < 30  # not the child's 60 s: it was killed, not waited for
     child = int(pid_file.read_text())
     with pytest.raises(ProcessLookupError):  # killed and reaped: no such process (no zombie either)

@@ -112,7 +112,8 @@ def test_the_run_folder_is_written_by_runfolder_only():
     found = []
     for name, path, tree in _modules():
         for node in ast.walk(tree):
-            if name not in ("hapamp_sim.results.report", "hapamp_sim.cli", "hapamp_sim.api"):
+            if name not in ("hapamp_sim.results.report", "hapamp_sim.results.figures", "hapamp_sim.results.report_md",
+                            "hapamp_sim.cli", "hapamp_sim.api"):
                 pass
             elif isinstance(node, ast.Attribute) and node.attr in moves:  # os.rename(...), path.unlink()
                 found.append(f"{name}:{node.lineno} {node.attr}")

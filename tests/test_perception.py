@@ -307,15 +307,15 @@ def test_the_dominant_component_is_looked_for_where_the_table_has_rows():
 
 
 def test_report_line_states_both_verdicts_margins_and_channel():
-    from hapamp_sim.results import report
+    from hapamp_sim.results import report_md
     s = {"perception": {"direct": {"margin_db": -7.41, "margin_db_least_sensitive": -15.9, "channel": "position"},
                         "amplified": {"margin_db": 2.06, "margin_db_least_sensitive": -6.45},
                         "channel": "position", "perceivable_direct": False, "perceivable_amplified": True,
                         "min_position_scale": 2.37, "reason": None}}
-    (line,) = report.perception_line(s)
+    (line,) = report_md.perception_line(s)
     assert "directly not perceivable (margin -7.4 dB" in line and "through the amplifier perceivable (margin +2.1 dB" in line
     assert "channel position" in line and "2.37" in line
-    assert report.perception_line({}) == []
+    assert report_md.perception_line({}) == []
 
 
 def test_the_thenar_vibration_rows_follow_the_verified_shape_from_their_anchor():

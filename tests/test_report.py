@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 import yaml
 
-from hapamp_sim.results import analysis, report, runfolder
+from hapamp_sim.results import analysis, figures, report, runfolder
 from hapamp_sim.errors import ScenarioError
 from hapamp_sim.results.signals import Signals
 
@@ -101,7 +101,7 @@ def test_write_run_is_atomic_on_failure(tmp_path, monkeypatch):
     def boom(*args, **kwargs):
         raise RuntimeError("figure failed")
 
-    monkeypatch.setattr(report, "figure_force", boom)
+    monkeypatch.setattr(figures, "figure_force", boom)
     scen = scenario()
     sig = synthetic_run(scen)
     summary = analysis.summarize(sig, scen)
@@ -115,7 +115,7 @@ def test_write_run_is_atomic_on_failure(tmp_path, monkeypatch):
 def test_failed_overwrite_keeps_the_old_run(tmp_path, monkeypatch):
     out, *_ = make_run(tmp_path)
     inode = out.stat().st_ino
-    monkeypatch.setattr(report, "figure_fft", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt()))
+    monkeypatch.setattr(figures, "figure_fft", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt()))
     scen = scenario()
     sig = synthetic_run(scen)
     with pytest.raises(KeyboardInterrupt):
@@ -172,7 +172,7 @@ def test_figures_without_platform_start_and_large_records(tmp_path):
     sig = synthetic_run(scen, n=60000)       # > MAX_PLOT_POINTS: min/max decimated
     sig = Signals(sig.t, sig.data, sig.units,
                   meta=dict(sig.meta, t_platform_start=math.nan, t_steady_start=math.nan))
-    for fn in (report.figure_position, report.figure_force, report.figure_fft):
+    for fn in (figures.figure_position, figures.figure_force, figures.figure_fft):
         p = fn(sig, scen, tmp_path / f"{fn.__name__}.png")
         assert p.read_bytes()[:8] == PNG
 
@@ -180,7 +180,7 @@ def test_figures_without_platform_start_and_large_records(tmp_path):
 def test_decimate_keeps_envelope():
     t = np.arange(100_001) * 1e-4
     y = np.sin(2 * np.pi * 3.0 * t) + np.where(np.arange(t.size) == 54_321, 5.0, 0.0)   # one spike
-    td, yd = report._decimate(t, y, 2000)
+    td, yd = figures._decimate(t, y, 2000)
     assert td.size <= 2100 and np.all(np.diff(td) >= 0)
     assert yd.max() == y.max() > 5.0 and yd.min() == y.min()
 

@@ -14,6 +14,7 @@ import pytest
 import yaml
 
 from hapamp_sim import cli
+from hapamp_sim.results import figures as figs
 from hapamp_sim.results import report, runfolder
 from hapamp_sim.errors import SimulationDiverged
 
@@ -232,7 +233,7 @@ def test_compare_refuses_an_unsupported_suffix_and_writes_atomically(tmp_path, c
     assert fig.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n" and not tmp.exists()
     # a failure while drawing leaves the old figure as it was and no temporary file
     fig.write_bytes(b"old figure")
-    monkeypatch.setattr(report._mpl()[0], "savefig", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt()))
+    monkeypatch.setattr(figs._mpl()[0], "savefig", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt()))
     with pytest.raises(KeyboardInterrupt):
         report.compare_figure([d1], fig)
     assert fig.read_bytes() == b"old figure"

@@ -182,6 +182,7 @@ def fake_api_raising(monkeypatch, before_write: bool):
     import yaml
 
     from hapamp_sim.results import analysis, report
+    from hapamp_sim.results import figures as figs
     from test_report import scenario, synthetic_run
 
     def run(scenario_, out=None, overwrite=False, engine="auto", figures=True, figure_processes=1):
@@ -189,7 +190,7 @@ def fake_api_raising(monkeypatch, before_write: bool):
             signal.raise_signal(signal.SIGINT)
         s = scenario()
         sig = synthetic_run(s)
-        monkeypatch.setattr(report, "figure_fft", lambda *a, **k: signal.raise_signal(signal.SIGINT))
+        monkeypatch.setattr(figs, "figure_fft", lambda *a, **k: signal.raise_signal(signal.SIGINT))
         report.write_run(Path(out), yaml.safe_dump(s), sig, analysis.summarize(sig, s), overwrite=overwrite)
 
     mod = types.ModuleType("hapamp_sim.api")
@@ -254,12 +255,12 @@ def test_a_255_byte_name_of_multibyte_characters_is_written_and_replaced(scen, t
 def test_a_full_disk_while_writing_is_one_line_and_leaves_nothing(scen, tmp_path, capsys, monkeypatch, fake_api):
     import errno
 
-    from hapamp_sim.results import report
+    from hapamp_sim.results import figures
 
     def full(*a, **k):
         raise OSError(errno.ENOSPC, os.strerror(errno.ENOSPC))
 
-    monkeypatch.setattr(report, "figure_force", full)
+    monkeypatch.setattr(figures, "figure_force", full)
     monkeypatch.chdir(tmp_path)
     assert cli.main(["run", str(scen), "--out", "full_out"]) == 1
     err = capsys.readouterr().err

@@ -41,7 +41,7 @@ _STAGED = """\
 import os, sys, time
 from pathlib import Path
 from hapamp_sim import cli
-from hapamp_sim.results import report
+from hapamp_sim.results import figures
 from hapamp_sim.loop import simulate
 mark, stage = Path(sys.argv[1]), sys.argv[2]
 
@@ -63,7 +63,7 @@ def hooked(real, blocking):
 if stage == "simulation":  # the closed loop itself (the reference engine: seconds of Python)
     simulate.closed_loop = hooked(simulate.closed_loop, False)
 else:  # write_run, drawing a figure into the staging folder
-    report.figure_force = hooked(report.figure_force, True)
+    figures.figure_force = hooked(figures.figure_force, True)
 sys.exit(cli.main(sys.argv[3:]))
 """
 

@@ -20,7 +20,7 @@ it becomes ``null`` in summary.json). Who reads the registry:
   (``master.position.peak_frequency_hz`` is ``summary["master"]["position"]["peak_frequency_hz"]``), so
   declaration order is the order of summary.json, of its flattened columns in the batch's results.csv
   (every metric is a column there) and of the rows of report.md's table;
-- ``report.write_report_md``: one table row per ``report`` row name (metrics naming the same row share it,
+- ``report_md.write_report_md``: one table row per ``report`` row name (metrics naming the same row share it,
   their values joined by ``report_sep``), with the first non-empty ``claim`` of the row's metrics in the
   "paper / target" column;
 - ``batch.sweep_figure``: a row of panels per metric with a ``batch`` rank (smallest first), its ``target``
