@@ -16,6 +16,7 @@ import pytest
 from hapamp_sim.config.scenario import load_scenario
 from hapamp_sim.linear import analysis as an
 from hapamp_sim.linear import outputs, stability
+from hapamp_sim.linear.stability import checks
 from hapamp_sim.linear.loop import LinearLoop
 
 SBC1 = Path(__file__).resolve().parents[1] / "scenarios" / "paper" / "sbc_surface1.yaml"
@@ -169,7 +170,7 @@ def test_summary_says_why_the_bandwidths_are_null(monkeypatch, tmp_path):
     """A model that refuses the scenario: both bandwidth keys null and amplification.reason its error (the
     summary says why; report.md stays as it was, tests/test_metrics_outputs.py)."""
     from hapamp_sim.linear import loop as lin_loop
-    from hapamp_sim.results import metrics, report
+    from hapamp_sim.results import metrics, report_md
 
     def refuses(values):
         raise ValueError("not in contact at the operating point")
@@ -186,7 +187,7 @@ def test_summary_says_why_the_bandwidths_are_null(monkeypatch, tmp_path):
         metrics.put(summary, k, m[k].compute(run))
     assert summary["amplification"]["bandwidth_hz"] is None
     assert "not in contact" in summary["amplification"]["reason"]
-    assert report.bandwidth_warnings(summary) == []  # report.md as before (no bandwidth, no warning)
+    assert report_md.bandwidth_warnings(summary) == []  # report.md as before (no bandwidth, no warning)
 
 
 def test_check_outcome_threshold():
@@ -230,7 +231,7 @@ def test_check_sweep_file_is_written_in_the_staging_folder(monkeypatch, tmp_path
     staging = tmp_path / ".stage"
     staging.mkdir()
     picks = [{"observer.dob_cutoff": 300.0, "contact.stiffness": 1e6, "stable": True}]
-    rows = stability.run_checks(str(SBC1), (), (), axes, picks, staging / "checks", 1, staging=staging)
+    rows = checks.run_checks(str(SBC1), (), (), axes, picks, staging / "checks", 1, staging=staging)
     assert seen["existed"] and seen["sweep"].parent == staging
     assert list(staging.iterdir()) == [] and sorted(p.name for p in tmp_path.iterdir()) == [".stage"]
     assert rows[0]["simulated"] == "held" and rows[0]["agree"] is True
