@@ -333,6 +333,7 @@ def _cmd_stability(args) -> int:
     except stab.GridError as e:
         raise _UsageError(str(e)) from None
     sc = _load(args)
+    importlib.import_module("hapamp_sim.linear.loop").require_linear_forms(sc)  # a law without one: exit 2
     out = Path(os.path.abspath(args.out))
     out_dir, doc = _write_folder(out, stab.STABILITY, lambda overwrite: stab.write_stability(
         out, sc, args.scenario, axes, metric=args.metric, check=args.check, check_steps=args.check_steps,

@@ -220,3 +220,15 @@ def test_hapamp_linear_of_a_law_without_a_linear_form_exits_2_naming_it_and_writ
     assert rc == 2 and "the master side of the law 'position_twin' declares no linear form" in err
     assert len(err.strip().splitlines()) == 1 and "Traceback" not in err
     assert not out.exists()
+
+
+def test_hapamp_stability_of_a_law_without_a_linear_form_exits_2_before_mapping(declared, monkeypatch, tmp_path,
+                                                                                 capsys):
+    from hapamp_sim import cli
+    monkeypatch.setitem(declare.LAWS, "position_twin", TWIN._replace(replica=TWIN.replica._replace(linear=None)))
+    out = tmp_path / "map"
+    rc = cli.main(["stability", str(PAPER / "position_surface1.yaml"), "--set", "controller.kind=position_twin",
+                   "--grid", "controller.kp=1000:2000:2", "--grid", "controller.kd=500:900:2", "--out", str(out)])
+    err = capsys.readouterr().err
+    assert rc == 2 and "the replica side of the law 'position_twin' declares no linear form" in err, err
+    assert not out.exists()

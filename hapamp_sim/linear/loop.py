@@ -176,8 +176,7 @@ def _loop(cp, ap_m, ap_r, pl, dt, structure, where=None):
     try:
         steps = _steps(cp, ap_m, ap_r, pl)
     except ctl.NoLinearForm as e:  # a law or channel effect without a linear form: refuse, never another form
-        raise NoLinearModel(where, "controller.kind" if "law" in str(e) else "channel",
-                            f"{e}: the linear model (hapamp linear, stability, frf) cannot be built") from None
+        raise _refusal(e, where) from None
     f = compose(steps, INPUTS, tuple(OUTPUTS.values()))
     neutral = [{"state": s, "origin": o} for s, o in NEUTRAL_STATES.items() if s in f.states]
     return LinearLoop(A=f.A, B=f.B, C=f.C, D=f.D, dt=dt, state_names=f.states, input_names=INPUTS,
@@ -195,6 +194,23 @@ def _structure(d, operating_point="contact"):
             "replica.lag": d["replica"]["amplifier_time_constant"] > 0,
             "operator.model": d["operator"]["model"], "contact.model": d["contact"]["model"],
             "n_sub": int(round(d["control_period"] / d["timestep"]))}
+
+
+def require_linear_forms(values) -> None:
+    """Raise NoLinearModel (naming it) when the scenario's law or a channel effect declares no linear form, or
+    its law no steady force: what `hapamp stability` checks before it maps anything."""
+    d = _nested(values)
+    cp, _, _, _ = _params(d, "contact")
+    try:
+        ctl.linear_steps(cp)
+    except ctl.NoLinearForm as e:
+        raise _refusal(e, getattr(values, "source", None) or d.get("name")) from None
+
+
+def _refusal(e: "ctl.NoLinearForm", where) -> NoLinearModel:
+    """The NoLinearModel for a block without a linear form (its key: the law's, or the channel's)."""
+    return NoLinearModel(where, "controller.kind" if "law" in str(e) else "channel",
+                         f"{e}: the linear model (hapamp linear, stability, frf) cannot be built")
 
 
 def structure_key(values, operating_point: str = "contact") -> tuple:
