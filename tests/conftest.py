@@ -36,6 +36,25 @@ contact: {model: analytic}
 """
 
 
+def copy_package(tmp_path: Path) -> Path:
+    """A copy of the package (with its models) under tmp_path/pkg, to be put first on PYTHONPATH: the folder."""
+    import shutil
+    pkg = tmp_path / "pkg"
+    ignore = shutil.ignore_patterns("__pycache__")
+    shutil.copytree(REPO / "hapamp_sim", pkg / "hapamp_sim", ignore=ignore)
+    shutil.copytree(REPO / "models", pkg / "hapamp_sim" / "models", ignore=ignore)
+    return pkg
+
+
+def shortest_run_json() -> str:
+    """MINIMAL at the shortest run the scenario checks accept (start + 2 surface periods: 0.05 + 2 * 3 mm /
+    20 mm/s = 0.35 s), as JSON for a child process."""
+    import json
+    return json.dumps(dict(MINIMAL, duration=0.4, platform={"velocity": 20e-3, "start": "time", "start_time": 0.05},
+                           analysis={"settle_time": 0.0},
+                           surface={"kind": "sinusoid", "amplitude": 0.3e-3, "wavelength": 3e-3}))
+
+
 #: F_r^ref of the paper (section V-A) for a MINIMAL switched to the force or position law (SBC has none)
 FORCE_REFERENCE = 0.8
 

@@ -143,21 +143,15 @@ def test_disk_cache_never_serves_a_kernel_built_from_other_sources(tmp_path):
     """Numba keys its cache on fastloop.py alone; editing another kernel module (here the
     encoder) must not let a later process load the old kernel from disk."""
     import json
-    import shutil
     import subprocess
     import sys
     import time
-    from conftest import MINIMAL, REPO
+    from conftest import copy_package, shortest_run_json
 
-    pkg = tmp_path / "pkg"
-    shutil.copytree(REPO / "hapamp_sim", pkg / "hapamp_sim", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copytree(REPO / "models", pkg / "hapamp_sim" / "models", ignore=shutil.ignore_patterns("__pycache__"))
-    # The shortest run the scenario checks accept (start + 2 surface periods: 0.05 + 2 * 3 mm / 20 mm/s =
-    # 0.35 s): each probe compares only the first 50 logged encoder samples, which the edit below shifts by
-    # one count from the first step on, so a longer run only added plain-Python reference time (~2 s a probe).
-    scen = json.dumps(dict(MINIMAL, duration=0.4, platform={"velocity": 20e-3, "start": "time", "start_time": 0.05},
-                           analysis={"settle_time": 0.0},
-                           surface={"kind": "sinusoid", "amplitude": 0.3e-3, "wavelength": 3e-3}))
+    pkg = copy_package(tmp_path)
+    # The shortest run: each probe compares only the first 50 logged encoder samples, which the edit below
+    # shifts by one count from the first step on, so a longer run only added plain-Python reference time.
+    scen = shortest_run_json()
 
     env = {**os.environ, "PYTHONPATH": str(pkg)}
 

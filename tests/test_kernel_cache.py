@@ -13,11 +13,8 @@ from __future__ import annotations
 import functools
 import json
 import os
-import shutil
 import subprocess
 import sys
-import textwrap
-import warnings
 
 import pytest
 
@@ -254,15 +251,11 @@ print(json.dumps({"file": fastloop.__file__, "path": st.cache_path, "hits": sum(
 def test_the_closed_loop_key_covers_every_compiled_source(tmp_path):
     """In a copy of the package: unchanged sources load the kernel from disk without compiling; a comment
     added to any one compiled module (a law, the declarations' dispatch) makes it miss (~8 s a compile)."""
-    from conftest import MINIMAL, REPO
+    from conftest import copy_package, shortest_run_json
     pytest.importorskip("numba")
 
-    pkg = tmp_path / "pkg"
-    shutil.copytree(REPO / "hapamp_sim", pkg / "hapamp_sim", ignore=shutil.ignore_patterns("__pycache__"))
-    shutil.copytree(REPO / "models", pkg / "hapamp_sim" / "models", ignore=shutil.ignore_patterns("__pycache__"))
-    scen = json.dumps(dict(MINIMAL, duration=0.4, platform={"velocity": 20e-3, "start": "time", "start_time": 0.05},
-                           analysis={"settle_time": 0.0},
-                           surface={"kind": "sinusoid", "amplitude": 0.3e-3, "wavelength": 3e-3}))
+    pkg = copy_package(tmp_path)
+    scen = shortest_run_json()
     env = {**os.environ, "PYTHONPATH": str(pkg), "NUMBA_CACHE_DIR": ""}
 
     def probe():

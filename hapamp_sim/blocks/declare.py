@@ -131,13 +131,18 @@ def _check_params(what: str, keys, declared: dict) -> None:
             raise DeclarationError(f"{what}: key {k.name!r} is declared differently by {declared[k.name][1]}")
 
 
-def law_keys() -> dict:
-    """name -> Param of every registered law's keys, in first-declaration order."""
+def _keys_of(registry: dict) -> dict:
+    """name -> Param of every key the registry's declarations own, in first-declaration order."""
     out: dict = {}
-    for lw in LAWS.values():
-        for k in lw.keys:
+    for decl in registry.values():
+        for k in decl.keys:
             out.setdefault(k.name, k)
     return out
+
+
+def law_keys() -> dict:
+    """name -> Param of every registered law's keys (under `controller.`), in first-declaration order."""
+    return _keys_of(LAWS)
 
 
 def owners(name: str) -> tuple:
@@ -209,8 +214,4 @@ def unregister(name: str) -> None:
 
 def effect_keys() -> dict:
     """name -> Param of every registered effect's item fields, in first-declaration order."""
-    out: dict = {}
-    for e in EFFECTS.values():
-        for k in e.keys:
-            out.setdefault(k.name, k)
-    return out
+    return _keys_of(EFFECTS)
