@@ -305,3 +305,22 @@ def test_a_delayed_channel_runs_the_same_on_both_engines():
     ref = engines.run_loop(delayed, "reference")
     np.testing.assert_array_equal(engines.run_loop(delayed, "compiled").log, ref.log)
     assert np.any(ref.log != engines.run_loop(setup, "compiled").log)
+
+
+@pytest.mark.parametrize("key", ["kp", "kd", "cf", "replica_force_reference"])
+def test_every_law_gain_refuses_a_negative_value_and_takes_zero(key):
+    from hapamp_sim.errors import ScenarioError
+    kind = "position"  # owns all four
+    with pytest.raises(ScenarioError, match=rf"controller.{key}: must be >= 0, got -1.0"):
+        make_scenario(controller__kind=kind, **{f"controller__{key}": -1.0})
+    assert make_scenario(controller__kind=kind, **{f"controller__{key}": 0.0})[f"controller.{key}"] == 0.0
+
+
+def test_each_law_declares_the_steady_contact_force_it_holds():
+    """Force and position: F_r^ref; SBC: the common mode f_m + beta f_r = 0 with the hand's f_m = -F_op, so
+    F_op / beta (the linear model's operating point, plant.steady_force)."""
+    d = make_scenario(operator__force=2.1, controller__force_scale=2.5).data
+    assert dcl.LAWS["sbc"].steady_force(d) == 2.1 / 2.5 == plant.steady_force(d)
+    for kind in ("force", "position"):
+        d = make_scenario(controller__kind=kind, controller__replica_force_reference=0.65).data
+        assert dcl.LAWS[kind].steady_force(d) == 0.65 == plant.steady_force(d)
