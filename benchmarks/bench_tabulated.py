@@ -43,15 +43,15 @@ def main(argv=None) -> int:
     ap.add_argument("--samples", type=int, default=200_000)
     args = ap.parse_args(argv)
 
-    from hapamp_sim.blocks import envelope as env
+    from hapamp_sim.blocks import envelope as env, locus
     from hapamp_sim.blocks import surface
     from hapamp_sim.blocks.contact import sphere_contact
 
     du = 1e-6
     u = np.arange(args.samples) * du
     h = 0.3e-3 * np.sin(2 * math.pi * u / 10e-3) + 2e-6 * np.sin(2 * math.pi * u / 0.37e-3)
-    t_locus = _best(lambda: env.locus(h, du, R, False), args.rounds)
-    lo, _ = env.locus(h, du, R, False)
+    t_locus = _best(lambda: locus.locus(h, du, R, False), args.rounds)
+    lo, _ = locus.locus(h, du, R, False)
     t_close = _best(lambda: env.closing(h, du, R, False, centre=lo), args.rounds)
     t_tab = _best(lambda: surface.tabulated(0.0, du, h, periodic=False, tip_radius=R), args.rounds)
     print(f"envelope, {args.samples} samples at 1 um, R = 0.5 mm: locus {t_locus:.3f} s, closing "

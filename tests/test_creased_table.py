@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim.blocks import envelope as env
+from hapamp_sim.blocks import surface_checks
 from hapamp_sim.blocks import surface
 from hapamp_sim.blocks.contact import sphere_contact
 
@@ -49,7 +49,7 @@ def test_grating_with_a_fall_validates_on_the_analytic_route(kw, creased):
     sf = surface.params(sc.data)
     # the square's wall is low enough for the rise rule, and a uniform refinement reaches the target there
     assert sf.kind == surface.TABULATED and (len(sf.tab_cells) > 0) == creased
-    assert sf.lookup_error <= surface.LOOKUP_FRACTION * 0.8 / 3e6
+    assert sf.lookup_error <= surface_checks.LOOKUP_FRACTION * 0.8 / 3e6
 
 
 # the sawtooth only: under the 45-degree rise rule a square grating low enough to ride needs no creases

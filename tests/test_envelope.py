@@ -13,6 +13,7 @@ import numpy as np
 import pytest
 
 from hapamp_sim.blocks import envelope as env
+from hapamp_sim.blocks import locus
 
 R = 0.5e-3
 
@@ -33,7 +34,7 @@ def test_flat_profile_locus_is_the_profile_raised_by_the_radius():
     """h = c: every window's best sample is the one under the centre, sqrt(R^2 - 0) = R: exact, slope 0."""
     h = np.full(3000, 1.7e-4)
     for periodic in (True, False):
-        lo, lp = env.locus(h, 1e-6, R, periodic)
+        lo, lp = locus.locus(h, 1e-6, R, periodic)
         np.testing.assert_array_equal(lo, h + R)
         np.testing.assert_array_equal(lp, 0.0)
         np.testing.assert_array_equal(env.closing(h, 1e-6, R, periodic), h)
@@ -49,7 +50,7 @@ def test_locus_of_a_single_peak_is_a_circle():
     h = np.full(n, -10 * R)
     s0 = 2000
     h[s0] = 0.0
-    lo, lp = env.locus(h, du, R, False)
+    lo, lp = locus.locus(h, du, R, False)
     d = (np.arange(n) - s0) * du
     near = np.abs(d) < 0.999 * R
     circle = np.sqrt(R * R - d[near] ** 2)
@@ -74,13 +75,13 @@ def test_a_sine_locus_is_its_parallel_curve_with_the_profile_slope():
     locus slope there is h'(s) (the envelope theorem). The table's C1 Hermite interpolant at those centres
     (envelope.hermite) must give both within the sample bound plus the lookup bound."""
     u, du, h, amp, k = _sine(4000)
-    lo, lp = env.locus(h, du, R, True)
+    lo, lp = locus.locus(h, du, R, True)
     s = np.linspace(0, 10e-3, 777, endpoint=False)
     hs, hps = amp * np.sin(k * s), amp * k * np.cos(k * s)
     q = np.sqrt(1 + hps ** 2)
     uc, zc = s - R * hps / q, hs + R / q
-    got, got_slope = env.hermite(lo, lp, 0.0, du, 10e-3, uc)
-    lookup = float(env.lookup_bound(lo, lp, du, True, R).max())
+    got, got_slope = locus.hermite(lo, lp, 0.0, du, 10e-3, uc)
+    lookup = float(locus.lookup_bound(lo, lp, du, True, R).max())
     tol = _sample_bound(du, amp * k * k, amp * k) + lookup
     assert np.max(np.abs(got - zc)) <= tol
     # Slope: the parabola's vertex misplaces the contact point of a cubic f by du^2 |f'''| / (6 |f''|), and
@@ -132,10 +133,10 @@ def test_closing_is_idempotent_and_between_profile_and_locus():
     du = 2e-6
     h = np.cumsum(rng.normal(0, 1e-6, 5000))
     h -= np.linspace(h[0], h[-1], len(h))
-    lo, _ = env.locus(h, du, R, True)
+    lo, _ = locus.locus(h, du, R, True)
     c = env.closing(h, du, R, True, centre=lo)
     assert np.all(c >= h - 1e-15)
-    lo2, _ = env.locus(c, du, R, True)
+    lo2, _ = locus.locus(c, du, R, True)
     np.testing.assert_allclose(lo2, lo, rtol=0, atol=2 * _sample_bound(du, 4 / R, 1.0))
     c2 = env.closing(c, du, R, True)
     np.testing.assert_allclose(c2, c, rtol=0, atol=4 * _sample_bound(du, 4 / R, 1.0))
@@ -149,7 +150,7 @@ def test_kink_constant_is_the_worst_hermite_error_of_a_slope_jump():
     for theta in np.linspace(0, 1, 401):
         cubic = (1 - theta) * (3 * t ** 2 - 2 * t ** 3) + t ** 3 - t ** 2
         worst = max(worst, np.max(np.abs(cubic - np.maximum(0.0, t - theta))))
-    assert worst == pytest.approx(env.KINK_CONSTANT, rel=1e-6)
+    assert worst == pytest.approx(locus.KINK_CONSTANT, rel=1e-6)
 
 
 
@@ -162,7 +163,7 @@ def test_compiled_and_numpy_passes_give_the_same_bits():
     h[5000:5200] = -1e-4  # a groove: corners and a crease
     for periodic in (True, False):
         for frac, rows in ((0.0, None), (0.37, np.arange(3, 20000, 11))):
-            a = env.dilate(h, du, R, periodic, frac, rows, compiled=False)
-            b = env.dilate(h, du, R, periodic, frac, rows, compiled=True)
+            a = locus.dilate(h, du, R, periodic, frac, rows, compiled=False)
+            b = locus.dilate(h, du, R, periodic, frac, rows, compiled=True)
             np.testing.assert_array_equal(a[0], b[0])
             np.testing.assert_array_equal(a[1], b[1])

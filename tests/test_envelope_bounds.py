@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 from hapamp_sim.blocks import envelope as env
+from hapamp_sim.blocks import locus
 from hapamp_sim.blocks import surface
 
 R = 0.5e-3
@@ -34,7 +35,7 @@ def test_unclamped_erosion_stays_within_the_derived_bound_below_the_profile(name
     unrefined erosion is >= h; its parabolic vertex lowers it by at most REFINE_CURVATURE du^2 / (8 R)
     (clamp_bound; 4e-9 m at 2 um, 1e-9 m at 1 um). The clamp moves the closing by no more (plus float
     rounding of the heights, 4 ulp of 1e-4 m)."""
-    lo, _ = env.locus(h, du, R, periodic)
+    lo, _ = locus.locus(h, du, R, periodic)
     e = env.erosion(lo, du, R, periodic)
     bound = env.clamp_bound(du, R) + 4 * np.spacing(1e-4)
     assert np.min(e - h) >= -bound

@@ -11,6 +11,7 @@ import numpy as np
 import pytest
 
 from hapamp_sim.blocks import envelope as env
+from hapamp_sim.blocks import locus
 
 R = 0.5e-3
 EPS = np.finfo(float).eps
@@ -26,18 +27,18 @@ def test_hermite_reproduces_a_cubic_and_holds_the_ends():
     p = lambda x: 1e-6 + 0.3 * x - 4e2 * x * x + 7e7 * x ** 3  # noqa: E731
     dp = lambda x: 0.3 - 8e2 * x + 2.1e8 * x * x  # noqa: E731
     u = np.linspace(un[0], un[-1], 997)
-    y, yp = env.hermite(p(un), dp(un), u0, du, 0.0, u)
+    y, yp = locus.hermite(p(un), dp(un), u0, du, 0.0, u)
     scale = 1e-6 + 0.3 * 25e-6
     np.testing.assert_allclose(y, p(u), rtol=0, atol=64 * EPS * scale)
     np.testing.assert_allclose(yp, dp(u), rtol=0, atol=64 * EPS * scale / du)
-    y_out, yp_out = env.hermite(p(un), dp(un), u0, du, 0.0, np.array([un[0] - 5 * du, un[-1] + 5 * du]))
+    y_out, yp_out = locus.hermite(p(un), dp(un), u0, du, 0.0, np.array([un[0] - 5 * du, un[-1] + 5 * du]))
     np.testing.assert_allclose(y_out, [p(un[0]), p(un[-1])], rtol=0, atol=64 * EPS * scale)
     np.testing.assert_allclose(yp_out, [dp(un[0]), dp(un[-1])], rtol=0, atol=64 * EPS * scale / du)
     # periodic: the same cubic on the interior cells, and the wrap by one period (n du)
     inner = u[u < un[-2]]
-    y, yp = env.hermite(p(un), dp(un), u0, du, n * du, inner)
+    y, yp = locus.hermite(p(un), dp(un), u0, du, n * du, inner)
     np.testing.assert_allclose(y, p(inner), rtol=0, atol=64 * EPS * scale)
-    y2, yp2 = env.hermite(p(un), dp(un), u0, du, n * du, inner + 3 * n * du)
+    y2, yp2 = locus.hermite(p(un), dp(un), u0, du, n * du, inner + 3 * n * du)
     np.testing.assert_allclose(y2, y, rtol=0, atol=64 * EPS * scale)
     np.testing.assert_allclose(yp2, yp, rtol=0, atol=1e-6 * np.max(np.abs(yp)))
 
@@ -46,12 +47,12 @@ def test_hermite_last_periodic_cell_joins_the_last_node_to_the_first():
     """Periodic table: the cell [n - 1, 0] runs from the last node to the first; at its middle, with zero
     slopes, the cubic is the mean of the two values (t = 1/2: 1/2 + 1/2 weights)."""
     vals = np.array([2.0, 5.0, 7.0, 11.0])
-    y, yp = env.hermite(vals, np.zeros(4), 0.0, 1.0, 4.0, np.array([3.5, -0.5, 1.5]))
+    y, yp = locus.hermite(vals, np.zeros(4), 0.0, 1.0, 4.0, np.array([3.5, -0.5, 1.5]))
     np.testing.assert_allclose(y, [6.5, 6.5, 6.0], rtol=1e-15)
     # slope at the middle of a cell with zero end slopes: 1.5 dy / du
     np.testing.assert_allclose(yp, [1.5 * (2.0 - 11.0), 1.5 * (2.0 - 11.0), 1.5 * 2.0], rtol=1e-15)
     # just below u0: x / n floors to -1 and x + n rounds to n itself; the lookup stays on the table (node 0)
-    y, yp = env.hermite(vals, np.zeros(4), 0.0, 1.0, 4.0, np.array([-1e-20]))
+    y, yp = locus.hermite(vals, np.zeros(4), 0.0, 1.0, 4.0, np.array([-1e-20]))
     assert y[0] == 2.0 and yp[0] == 0.0
 
 
@@ -65,19 +66,19 @@ def test_lookup_bound_is_the_kink_error_plus_the_arcs_term_and_bounds_the_hermit
     un = du * np.arange(n)
     f = delta * np.maximum(0.0, un - un[k])
     fp = np.where(np.arange(n) > k, delta, 0.0)
-    cells = env.lookup_bound(f, fp, du, False, R)
+    cells = locus.lookup_bound(f, fp, du, False, R)
     assert len(cells) == n - 1
     arcs = du * du / (8.0 * R)
     want = np.full(n - 1, arcs)
     want[k] += 4.0 / 27.0 * du * delta
     np.testing.assert_allclose(cells, want, rtol=1e-12)
     t = np.linspace(0.0, 1.0, 2001)
-    y, _ = env.hermite(f, fp, 0.0, du, 0.0, un[k] + t * du)
+    y, _ = locus.hermite(f, fp, 0.0, du, 0.0, un[k] + t * du)
     err = np.max(np.abs(y - delta * t * du))
     assert err == pytest.approx(4.0 / 27.0 * delta * du, rel=1e-5)
     assert err <= cells[k]
     # periodic: n cells, the wrap cell n - 1 -> 0 carries the jump Delta - 0
-    cells_p = env.lookup_bound(f, fp, du, True, R)
+    cells_p = locus.lookup_bound(f, fp, du, True, R)
     assert len(cells_p) == n
     np.testing.assert_allclose(cells_p[:-1], want, rtol=1e-12)
     assert cells_p[-1] == pytest.approx(4.0 / 27.0 * du * delta + arcs, rel=1e-12)
@@ -91,25 +92,25 @@ def test_cell_extremes_bound_the_interpolant_and_are_reached_by_a_symmetric_bump
     y = np.full(4, c)
     m = np.array([s, -s, s, -s])
     for periodic in (True, False):
-        hi, lo = env.cell_extremes(y, m, du, periodic)
+        hi, lo = locus.cell_extremes(y, m, du, periodic)
         assert hi == pytest.approx(c + s * du / 4, rel=1e-15)
         assert lo == pytest.approx(c - s * du / 4, rel=1e-15)
         u = np.linspace(0.0, 3 * du, 3001)
-        h, _ = env.hermite(y, m, 0.0, du, 4 * du if periodic else 0.0, u)
+        h, _ = locus.hermite(y, m, 0.0, du, 4 * du if periodic else 0.0, u)
         assert np.max(h) <= hi * (1 + 1e-15) and np.min(h) >= lo * (1 - 1e-15)
         assert np.max(h) == pytest.approx(hi, rel=1e-12) and np.min(h) == pytest.approx(lo, rel=1e-12)
     # periodic, one slope against its cell's rise: y = (0, a, 0), slopes (0, -a / du, 0). Cell 0 has dy = a and
     # m1 = -a: bulge |m1 - dy| / 4 = a / 2 over max(y0, y1) = a; the others bulge less (cell 1: |m0 - dy| = 0,
     # |m1 - dy| = a; cell 2 (wrap): none); lower: cell 1's min 0 - a / 4... and cell 0's 0 - a / 2.
     a = 2e-6
-    hi, lo = env.cell_extremes(np.array([0.0, a, 0.0]), np.array([0.0, -a / du, 0.0]), du, True)
+    hi, lo = locus.cell_extremes(np.array([0.0, a, 0.0]), np.array([0.0, -a / du, 0.0]), du, True)
     assert hi == pytest.approx(1.5 * a, rel=1e-12) and lo == pytest.approx(-0.5 * a, rel=1e-12)
     b = 0.1
     line = c + b * du * np.arange(5)
-    hi, lo = env.cell_extremes(line, np.full(5, b), du, False)
+    hi, lo = locus.cell_extremes(line, np.full(5, b), du, False)
     assert hi == pytest.approx(line[-1], rel=1e-12) and lo == pytest.approx(line[0], rel=1e-12)
     # periodic: the wrap cell (last node -> first) drops by 4 b du against slope b: bulge (b du + 4 b du) / 4
-    hi, lo = env.cell_extremes(line, np.full(5, b), du, True)
+    hi, lo = locus.cell_extremes(line, np.full(5, b), du, True)
     assert hi == pytest.approx(line[-1] + 5 * b * du / 4, rel=1e-12)
     assert lo == pytest.approx(line[0] - 5 * b * du / 4, rel=1e-12)
 
@@ -122,13 +123,13 @@ def test_slope_is_the_central_difference():
     du = lam / n
     k = 2 * math.pi / lam
     u = du * np.arange(n)
-    got = env.slope(amp * np.sin(k * u), du, True)
+    got = locus.slope(amp * np.sin(k * u), du, True)
     tol = du * du * amp * k ** 3 / 6 + 8 * EPS * amp / du
     assert np.max(np.abs(got - amp * k * np.cos(k * u))) <= tol
     assert tol < 1e-4 * amp * k
     a = 3e2
     q = a * u * u
-    got = env.slope(q, du, False)
+    got = locus.slope(q, du, False)
     np.testing.assert_allclose(got[1:-1], 2 * a * u[1:-1], rtol=0, atol=1e-9 * 2 * a * u[-1])
     assert got[0] == pytest.approx(a * du, rel=1e-9)
     assert got[-1] == pytest.approx(2 * a * u[-1] - a * du, rel=1e-9)
@@ -144,7 +145,7 @@ def test_locus_between_samples_of_a_single_peak_is_its_circle(frac):
     h[s0] = 0.0
     rows = np.arange(600, 1400)
     for compiled in (True, False):
-        value, off = env.dilate(h, du, R, False, frac, rows, compiled=compiled)
+        value, off = locus.dilate(h, du, R, False, frac, rows, compiled=compiled)
         d = (rows + frac - s0) * du
         np.testing.assert_allclose(value, np.sqrt(R * R - d * d), rtol=0, atol=8 * EPS * R)
         np.testing.assert_allclose(off, -d, rtol=0, atol=1e-9 * du)

@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import ast
 
-import pytest
-
 from package_scan import edges, modules
 
 #: The layers, lowest first: a module imports only from its own layer or one below. A module belongs to the
@@ -30,12 +28,9 @@ LAYERS = (
                   "hapamp_sim.identify", "hapamp_sim.view", "hapamp_sim.learn")),
 )
 
-#: Edges allowed although they break the rules above: (importer, imported). To be emptied (issue 24, the
-#: surface split by job: kernel, description and registry, kinds, envelope apart), and then to stay empty.
-ALLOWED = frozenset({
-    ("hapamp_sim.blocks.surface", "hapamp_sim.blocks.surface_kinds"),  # registers the kinds at import
-    ("hapamp_sim.blocks.surface", "hapamp_sim.blocks.envelope"),  # tabulated(), table_heights, check_lookup
-})
+#: Edges allowed although they break the rules above: (importer, imported). Empty since issue 24 (the surface
+#: split by job), and to stay empty.
+ALLOWED = frozenset()
 
 RANK = {layer: i for i, (layer, _) in enumerate(LAYERS)}
 ENTRIES = {entry: layer for layer, entries in LAYERS for entry in entries}
@@ -147,7 +142,6 @@ def test_a_module_imports_only_its_own_layer_or_below():
     assert upward == [], "imports from a layer above:\n" + "\n".join(upward)
 
 
-@pytest.mark.xfail(strict=True, reason="the surface set's two edges are left (issue 24: split surface.py by job)")
 def test_the_allow_list_is_empty():
     assert ALLOWED == frozenset()
 

@@ -18,7 +18,7 @@ import pytest
 from conftest import make_scenario
 from hapamp_sim import api
 from hapamp_sim.blocks import model as model_mod
-from hapamp_sim.blocks import envelope as env
+from hapamp_sim.blocks import locus, surface_description
 from hapamp_sim.blocks import surface as surf
 
 START, SETTLE = 0.5, 1.0  # s: platform start and settling before the compared window
@@ -252,7 +252,7 @@ def locus_error(sp, m, info, u_lo, u_hi, fine=8):
     delta = dx / fine
     uf = np.arange(u_lo - radius - 2 * dx, u_hi + radius + 2 * dx, delta)
     pf = np.interp(uf, uh, ph)
-    l_mj, _ = env.dilate(pf, delta, radius, False)
+    l_mj, _ = locus.dilate(pf, delta, radius, False)
     l_true, lp_true = surf.table_heights(sp, uf, 2)
     inside = (uf >= u_lo) & (uf <= u_hi)
     chord = delta * math.sqrt(1.0 + float(np.max(np.abs(np.diff(pf)))) ** 2 / delta ** 2)
@@ -375,8 +375,11 @@ def test_hfield_of_a_tabulated_surface(monkeypatch):
                             period=math.nan, margin=surf.SURFACE_MARGIN)
 
     real_heights = surf.heights
-    monkeypatch.setattr(surf, "heights", lambda sp, u: _bumpy(u) if sp.kind == surf.TABULATED
-                        else real_heights(sp, u))
+
+    def stand_in(sp, u):
+        return _bumpy(u) if sp.kind == surf.TABULATED else real_heights(sp, u)
+    for owner in (surf, surface_description):  # the facade model.py asks, and hfield_samples' own module
+        monkeypatch.setattr(owner, "heights", stand_in)
     try:
         sc = make_scenario(contact__model="mujoco")
         d = {k: (dict(v) if isinstance(v, dict) else v) for k, v in sc.data.items()}

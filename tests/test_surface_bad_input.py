@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from hapamp_sim.blocks import surface
-from hapamp_sim.blocks import surface_kinds as sk
+from hapamp_sim.blocks import surface_checks, surface_input, surface_shapes
 
 TIP = 0.5e-3
 
@@ -20,8 +20,8 @@ def scen(section, duration=2.0, velocity=5e-3, model="analytic", resolution=1e-4
 
 
 def refused(d):
-    with pytest.raises(sk.SurfaceInputError) as e:
-        sk.check_surface(d)
+    with pytest.raises(surface_input.SurfaceInputError) as e:
+        surface_checks.check_surface(d)
     return e.value.key, e.value.message
 
 
@@ -37,7 +37,7 @@ def good_rows(n=300, dx=1e-3, amp=1e-5):
 
 
 def test_a_good_profile_passes(tmp_path):
-    sk.check_surface(scen({"kind": "profile", "file": csv(tmp_path, good_rows())}))
+    surface_checks.check_surface(scen({"kind": "profile", "file": csv(tmp_path, good_rows())}))
 
 
 @pytest.mark.parametrize("text,what", [
@@ -83,8 +83,8 @@ def test_profile_shorter_than_the_run(tmp_path):
     path = csv(tmp_path, good_rows())
     key, msg = refused(scen({"kind": "profile", "file": path}, duration=60.0))
     assert key == "surface.file" and "periodic" in msg and "0.3" in msg
-    sk.check_surface(scen({"kind": "profile", "file": path, "periodic": True}, duration=60.0))
-    sk.check_surface(scen({"kind": "profile", "file": path}, duration=40.0))
+    surface_checks.check_surface(scen({"kind": "profile", "file": path, "periodic": True}, duration=60.0))
+    surface_checks.check_surface(scen({"kind": "profile", "file": path}, duration=40.0))
 
 
 def test_square_edge_the_tip_cannot_ride():
@@ -97,10 +97,10 @@ def test_square_edge_the_tip_cannot_ride():
     assert key == "surface.amplitude" and "jams" in msg
     key, msg = refused(scen(dict(g, amplitude=1e-4)))
     assert key == "surface.amplitude" and "jams" in msg
-    sk.check_surface(scen(dict(g, amplitude=7e-5)))
+    surface_checks.check_surface(scen(dict(g, amplitude=7e-5)))
     # triangle and sawtooth have no wall facing the tip
-    sk.check_surface(scen(dict(g, shape="triangle", edge_radius=0.0)))
-    sk.check_surface(scen(dict(g, shape="sawtooth", edge_radius=0.0)))
+    surface_checks.check_surface(scen(dict(g, shape="triangle", edge_radius=0.0)))
+    surface_checks.check_surface(scen(dict(g, shape="sawtooth", edge_radius=0.0)))
 
 
 def test_step_higher_than_the_tip_can_ride():
@@ -110,10 +110,10 @@ def test_step_higher_than_the_tip_can_ride():
     assert key == "surface.defects[0].height" and "jams" in msg
     # a near-vertical step (w = 10 um) of H: the sphere meets its top at c = (R - H) / R, its centre climbs
     # sqrt(1 - c^2) / c: H = 0.2 R gives 0.75 (rides), H = 0.4 R 1.33 (refused, though below the tip radius)
-    sk.check_surface(scen(dict(base, defects=[dict(step, width=1e-5, height=1e-4)])))
+    surface_checks.check_surface(scen(dict(base, defects=[dict(step, width=1e-5, height=1e-4)])))
     key, msg = refused(scen(dict(base, defects=[dict(step, width=1e-5, height=2e-4)])))
     assert key == "surface.defects[0].height" and "jams" in msg
-    sk.check_surface(scen(dict(base, defects=[dict(step, width=1e-3)])))  # pi H / (2 w) = 0.94 <= 1
+    surface_checks.check_surface(scen(dict(base, defects=[dict(step, width=1e-3)])))  # pi H / (2 w) = 0.94 <= 1
 
 
 def test_defect_outside_the_travel():
@@ -129,7 +129,7 @@ def test_defect_outside_the_travel():
 
 def test_random_cutoffs():
     r = {"kind": "random", "rms_height": 2e-6, "hurst": 0.8, "short_cutoff": 1e-4, "long_cutoff": 1e-2}
-    sk.check_surface(scen(r))
+    surface_checks.check_surface(scen(r))
     key, msg = refused(scen(r, model="mujoco", resolution=2e-4))
     assert key == "surface.short_cutoff" and "hfield" in msg
     key, _ = refused(scen(dict(r, long_cutoff=1e-4)))
@@ -147,7 +147,7 @@ def test_roughness_on_the_mujoco_route():
     # lambda / 8, as the harmonic kinds: 0.1 mm / 8 = 12.5 um
     key, msg = refused(scen(s, model="mujoco", resolution=1e-4))
     assert key == "surface.roughness.short_cutoff" and "1.25e-05" in msg
-    sk.check_surface(scen(s, model="mujoco", resolution=1.25e-5))
+    surface_checks.check_surface(scen(s, model="mujoco", resolution=1.25e-5))
 
 
 def test_grating_arcs_that_do_not_fit():
@@ -174,7 +174,7 @@ def test_check_wraps_in_the_scenario_error():
         pass
 
     with pytest.raises(E) as e:
-        sk.check(f, lambda key, msg: E(key, msg))
+        surface_checks.check(f, lambda key, msg: E(key, msg))
     assert e.value.args[0] == "surface.amplitude"
 
 
@@ -247,8 +247,8 @@ def test_hostile_profile_bytes_give_the_clear_error(tmp_path):
         path = tmp_path / ("f" + ext)
         path.write_bytes(head + body)
         try:
-            sk.read_profile(str(path))
-        except sk.SurfaceInputError as e:
+            surface_shapes.read_profile(str(path))
+        except surface_input.SurfaceInputError as e:
             assert e.key == "surface.file"
 
     check()
@@ -286,8 +286,8 @@ def test_extreme_numbers_give_the_clear_error():
         warnings.simplefilter("ignore", RuntimeWarning)
         for d in cases:
             try:
-                sk.check_surface(d)
+                surface_checks.check_surface(d)
                 passed += 1
-            except sk.SurfaceInputError as e:
+            except surface_input.SurfaceInputError as e:
                 assert e.key.startswith("surface.") or e.key.startswith("contact."), e.key
     assert 0 < passed < len(cases)

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from hapamp_sim.blocks import surface
-from hapamp_sim.blocks import surface_kinds as sk
+from hapamp_sim.blocks import surface_checks, surface_input, surface_lowering, surface_overlays, surface_shapes
 
 TIP = 0.5e-3
 EPS = 1e-12
@@ -31,13 +31,13 @@ def test_square_levels_and_duty():
     A, lam, duty = 1e-4, 2e-3, 0.3
     n = 10000
     p = (np.arange(n) + 0.5) * lam / n
-    z = sk.grating_heights(p, "square", A, lam, duty=duty)
+    z = surface_shapes.grating_heights(p, "square", A, lam, duty=duty)
     assert set(np.unique(z)) == {-A, A}
     assert abs(np.mean(z == A) - duty) <= 1.0 / n
     assert np.all(z[p < duty * lam] == A) and np.all(z[p > duty * lam] == -A)
     # the phase shifts it by phase / (2 pi) of a period
-    zs = sk.grating_heights(p, "square", A, lam, phase=math.pi / 2, duty=duty)
-    assert np.array_equal(zs, sk.grating_heights(p + lam / 4, "square", A, lam, duty=duty))
+    zs = surface_shapes.grating_heights(p, "square", A, lam, phase=math.pi / 2, duty=duty)
+    assert np.array_equal(zs, surface_shapes.grating_heights(p + lam / 4, "square", A, lam, duty=duty))
 
 
 def test_square_edge_arcs():
@@ -46,7 +46,7 @@ def test_square_edge_arcs():
     the walls keep their vertical part (2A - 2 r_e: the jump at each wall)."""
     A, lam, duty, r = 1e-4, 2e-3, 0.5, 3e-5
     s = np.linspace(0.0, lam, 20001)[:-1]
-    z = sk.grating_heights(s, "square", A, lam, duty=duty, edge_radius=r)
+    z = surface_shapes.grating_heights(s, "square", A, lam, duty=duty, edge_radius=r)
     dl = duty * lam
 
     def arc(cx, cz, sign, m):
@@ -62,7 +62,7 @@ def test_square_edge_arcs():
     # the vertical part of each wall: the values either side of it (eps before the wall the fillet has
     # risen by r - sqrt(r^2 - (r - eps)^2) < sqrt(2 r eps) above its foot)
     eps = 1e-12
-    lo, hi = sk.grating_heights(np.array([-eps, 0.0]), "square", A, lam, duty=duty, edge_radius=r)
+    lo, hi = surface_shapes.grating_heights(np.array([-eps, 0.0]), "square", A, lam, duty=duty, edge_radius=r)
     assert abs((hi - lo) - (2 * A - 2 * r)) <= math.sqrt(2 * r * eps)
 
 
@@ -72,23 +72,23 @@ def test_triangle_and_sawtooth():
     corner on its bisector). Sawtooth: A (2 xi - 1), rising over the period, falling at once at xi = 0."""
     A, lam = 1e-4, 2e-3
     s = np.linspace(0.0, lam, 4001)[:-1]
-    z = sk.grating_heights(s, "triangle", A, lam)
+    z = surface_shapes.grating_heights(s, "triangle", A, lam)
     ref = np.where(s < lam / 2, -A + 4 * A * s / lam, 3 * A - 4 * A * s / lam)
     assert np.max(np.abs(z - ref)) <= EPS * A
     r = 2e-4
     alpha = math.atan(4 * A / lam)
-    apex = sk.grating_heights(np.array([lam / 2]), "triangle", A, lam, edge_radius=r)[0]
+    apex = surface_shapes.grating_heights(np.array([lam / 2]), "triangle", A, lam, edge_radius=r)[0]
     assert abs(apex - (A - r * (1 / math.cos(alpha) - 1))) <= EPS * A
-    z = sk.grating_heights(s, "sawtooth", A, lam)
+    z = surface_shapes.grating_heights(s, "sawtooth", A, lam)
     assert np.max(np.abs(z - A * (2 * s / lam - 1))) <= EPS * A
     # in the travel direction (p increasing) it rises slowly, then falls at once
-    assert sk.grating_heights(np.array([lam - 1e-12]), "sawtooth", A, lam)[0] > 0.99 * A
-    assert sk.grating_heights(np.array([lam]), "sawtooth", A, lam)[0] == -A
+    assert surface_shapes.grating_heights(np.array([lam - 1e-12]), "sawtooth", A, lam)[0] > 0.99 * A
+    assert surface_shapes.grating_heights(np.array([lam]), "sawtooth", A, lam)[0] == -A
 
 
 def test_edge_radius_too_large_is_refused():
-    with pytest.raises(sk.SurfaceInputError) as e:
-        sk.grating_heights(np.zeros(3), "square", 1e-4, 2e-3, edge_radius=2e-4)  # wall 2e-4 < 2 r_e
+    with pytest.raises(surface_input.SurfaceInputError) as e:
+        surface_shapes.grating_heights(np.zeros(3), "square", 1e-4, 2e-3, edge_radius=2e-4)  # wall 2e-4 < 2 r_e
     assert e.value.key == "surface.edge_radius"
 
 
@@ -101,7 +101,7 @@ def test_bump_and_pit(kind, sign):
     c, w, H = 0.01, 2e-3, 2e-5
     p = np.linspace(0.0, 0.02, 200001)
     du = p[1] - p[0]
-    z = sk.defect_heights(p, [{"kind": kind, "position": c, "width": w, "height": H}])
+    z = surface_overlays.defect_heights(p, [{"kind": kind, "position": c, "width": w, "height": H}])
     assert abs(z[np.argmin(np.abs(p - c))] - sign * H) <= EPS * H
     assert np.all(z[np.abs(p - c) >= w / 2] == 0.0)
     area = np.trapezoid(z, p)
@@ -114,9 +114,9 @@ def test_scratch_and_step():
     grid holds its three corners). Step: 0 before its start c, H beyond c + w, H / 2 half way up."""
     c, w, H = 0.01, 2e-3, 2e-5
     p = np.linspace(0.0, 0.02, 20001)  # the corners c, c +- w/2 are grid points
-    z = sk.defect_heights(p, [{"kind": "scratch", "position": c, "width": w, "height": H}])
+    z = surface_overlays.defect_heights(p, [{"kind": "scratch", "position": c, "width": w, "height": H}])
     assert abs(z.min() + H) <= EPS * H and abs(np.trapezoid(z, p) + H * w / 2) <= 1e-9 * H * w
-    z = sk.defect_heights(p, [{"kind": "step", "position": c, "width": w, "height": H}])
+    z = surface_overlays.defect_heights(p, [{"kind": "step", "position": c, "width": w, "height": H}])
     assert np.all(z[p <= c] == 0.0) and np.all(z[p >= c + w] == H)
     assert abs(z[np.argmin(np.abs(p - (c + w / 2)))] - H / 2) <= EPS * H
     assert np.all(np.diff(z) >= 0.0)
@@ -147,7 +147,7 @@ def test_random_rms_and_psd_slope(hurst):
     -(1 + 2H) (P = 6e-5 each); the mean of 6 seeds within 4 se / sqrt(6). Nothing outside the band."""
     slopes = []
     for seed in range(6):
-        du, z = sk.random_profile(**{**{k: v for k, v in RANDOM.items() if k != "kind"}, "hurst": hurst},
+        du, z = surface_shapes.random_profile(**{**{k: v for k, v in RANDOM.items() if k != "kind"}, "hurst": hurst},
                                   seed=seed)
         assert abs(math.sqrt(np.mean(z ** 2)) - 2e-6) <= 1e-12 * 2e-6
         assert abs(z.mean()) <= 1e-12 * 2e-6
@@ -163,17 +163,17 @@ def test_random_rms_and_psd_slope(hurst):
 
 
 def test_random_same_seed_same_surface_whatever_the_duration():
-    a = sk.samples(scen(dict(RANDOM, seed=7), duration=2.0))
-    b = sk.samples(scen(dict(RANDOM, seed=7), duration=20.0))
-    c = sk.samples(scen(dict(RANDOM, seed=8), duration=2.0))
+    a = surface_lowering.samples(scen(dict(RANDOM, seed=7), duration=2.0))
+    b = surface_lowering.samples(scen(dict(RANDOM, seed=7), duration=20.0))
+    c = surface_lowering.samples(scen(dict(RANDOM, seed=8), duration=2.0))
     assert a.periodic and np.array_equal(a.h, b.h) and (a.u0, a.du) == (b.u0, b.du)
     assert not np.array_equal(a.h, c.h)
     assert math.isnan(a.period)
     # the seed defaults to the scenario's top-level seed
-    assert np.array_equal(sk.samples(scen(dict(RANDOM), seed=7)).h, a.h)
+    assert np.array_equal(surface_lowering.samples(scen(dict(RANDOM), seed=7)).h, a.h)
     # an overlay over the travel: the shorter run's profile is the start of the longer one's
     sec = {"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2, "roughness": {"rms_height": 1e-6, "seed": 3}}
-    s2, s20 = sk.samples(scen(sec, duration=2.0)), sk.samples(scen(sec, duration=20.0))
+    s2, s20 = surface_lowering.samples(scen(sec, duration=2.0)), surface_lowering.samples(scen(sec, duration=20.0))
     p2 = -(s2.u0 + np.arange(len(s2.h)) * s2.du)
     p20 = -(s20.u0 + np.arange(len(s20.h)) * s20.du)
     assert s2.du == s20.du
@@ -201,7 +201,7 @@ def test_profile_of_the_paper_sine_reads_back(tmp_path):
     A, lam, dx = 3e-4, 1e-2, 1e-4
     x = np.arange(-20, 1021) * dx  # [-2 mm, 102 mm]: the travel 0.1 m, inside the margins
     path = _sine_file(tmp_path, "sine.csv", x, A, lam)
-    sm = sk.samples(scen({"kind": "profile", "file": path}, duration=20.0))
+    sm = surface_lowering.samples(scen({"kind": "profile", "file": path}, duration=20.0))
     assert not sm.periodic and math.isnan(sm.period)
     p = -(sm.u0 + np.arange(len(sm.h)) * sm.du)
     on = (p >= x[0]) & (p <= x[-1])
@@ -215,7 +215,7 @@ def test_profile_of_the_paper_sine_reads_back(tmp_path):
     # periodic: one period of an .npy file, the last point where the next period starts
     xp = np.linspace(0.0, lam, 101)
     pth = _sine_file(tmp_path, "one.npy", xp, A, lam)
-    sp = sk.samples(scen({"kind": "profile", "file": pth, "periodic": True}, duration=20.0))
+    sp = surface_lowering.samples(scen({"kind": "profile", "file": pth, "periodic": True}, duration=20.0))
     assert sp.periodic and abs(len(sp.h) * sp.du - lam) <= 1e-12 * lam
     pp = -(sp.u0 + np.arange(len(sp.h)) * sp.du)
     assert np.max(np.abs(sp.h - (-A * np.sin(2 * math.pi * pp / lam)))) <= A * (2 * math.pi / lam) ** 2 * (lam / 100) ** 2 / 8
@@ -226,18 +226,18 @@ def test_profile_of_the_paper_sine_reads_back(tmp_path):
 def test_sampling_rule():
     """du <= shortest feature / 64, <= 1 um with walls or corners; a periodic table's du divides its period."""
     g = {"kind": "grating", "shape": "triangle", "amplitude": 1e-4, "wavelength": 2e-3, "edge_radius": 2e-4}
-    sm = sk.samples(scen(g))
+    sm = surface_lowering.samples(scen(g))
     assert sm.periodic and sm.du <= 2e-4 / 64 and abs(len(sm.h) * sm.du - 2e-3) <= 1e-15
     assert sm.period == 2e-3
-    sm = sk.samples(scen(dict(g, shape="square", edge_radius=0.0)))
+    sm = surface_lowering.samples(scen(dict(g, shape="square", edge_radius=0.0)))
     assert sm.du <= 1e-6
-    sm = sk.samples(scen({"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2,
+    sm = surface_lowering.samples(scen({"kind": "sinusoid", "amplitude": 1e-4, "wavelength": 1e-2,
                           "defects": [{"kind": "bump", "position": 5e-3, "width": 3.2e-4, "height": 1e-5}]}))
     assert not sm.periodic and sm.du <= 3.2e-4 / 64 and sm.period == 1e-2
     p = -(sm.u0 + np.arange(len(sm.h)) * sm.du)
     assert p.max() >= 1e-2 + surface.SURFACE_MARGIN and p.min() <= -surface.SURFACE_MARGIN
     # the heights: the sinusoid A sin(k u) at u = -p plus the bump
-    ref = 1e-4 * np.sin(2 * math.pi * (-p) / 1e-2) + sk.defect_heights(p, [{"kind": "bump", "position": 5e-3,
+    ref = 1e-4 * np.sin(2 * math.pi * (-p) / 1e-2) + surface_overlays.defect_heights(p, [{"kind": "bump", "position": 5e-3,
                                                                            "width": 3.2e-4, "height": 1e-5}])
     assert np.max(np.abs(sm.h - ref)) <= 1e-18
 
@@ -282,11 +282,11 @@ def test_vertical_edge_rule_against_the_locus(over):
     A = 0.5 * (R + r_e + over * R)
     lam = 20 * R  # a wide trough: the tip reaches the wall's foot
     p = np.linspace(-lam / 2, lam / 2, 40001)
-    z = sk.grating_heights(p, "square", A, lam, edge_radius=r_e)  # the rising wall at p = 0
+    z = surface_shapes.grating_heights(p, "square", A, lam, edge_radius=r_e)  # the rising wall at p = 0
     c = _locus(p, z, R)
     core = slice(2000, -2000)
     jump = np.max(np.diff(c[core]))
-    assert sk.square_edge_jams(A, lam, 0.5, r_e, R) == (over > 0)
+    assert surface_checks.square_edge_jams(A, lam, 0.5, r_e, R) == (over > 0)
     if over > 0:
         assert jump > 0.05 * R
     else:
@@ -295,8 +295,8 @@ def test_vertical_edge_rule_against_the_locus(over):
 
 def test_square_trough_narrower_than_the_tip_is_bridged():
     R = TIP
-    assert not sk.square_edge_jams(2 * R, 1.8 * R, 0.5, 0.0, R)  # trough 0.9 R < 2 R
-    assert sk.square_edge_jams(2 * R, 10 * R, 0.5, 0.0, R)
+    assert not surface_checks.square_edge_jams(2 * R, 1.8 * R, 0.5, 0.0, R)  # trough 0.9 R < 2 R
+    assert surface_checks.square_edge_jams(2 * R, 10 * R, 0.5, 0.0, R)
 
 
 @pytest.mark.parametrize("shape,r", [("triangle", 2e-4), ("sawtooth", 4e-5)])
@@ -309,7 +309,7 @@ def test_rounded_corners_have_curvature_one_over_r(shape, r):
     A, lam = 1e-4, 2e-3
     s = np.linspace(0.0, lam, 200001)
     h = s[1] - s[0]
-    z = sk.grating_heights(s, shape, A, lam, edge_radius=r)
+    z = surface_shapes.grating_heights(s, shape, A, lam, edge_radius=r)
     zp = np.gradient(z, h)
     zpp = (z[2:] - 2 * z[1:-1] + z[:-2]) / h ** 2
     kappa = np.abs(zpp) / (1 + zp[1:-1] ** 2) ** 1.5
@@ -328,13 +328,13 @@ def test_multisine_with_roughness_keeps_its_dominant_period():
     comps = [{"amplitude": 1e-4, "wavelength": 2e-2, "phase": 0.0}, {"amplitude": 5e-5, "wavelength": 5e-3,
                                                                       "phase": 0.3}]
     sec = {"kind": "multisine", "components": comps, "roughness": {"rms_height": 1e-6, "seed": 2}}
-    sm = sk.samples(scen(sec))
+    sm = surface_lowering.samples(scen(sec))
     assert not sm.periodic and sm.period == 2e-2
     u = sm.u0 + np.arange(len(sm.h)) * sm.du
     sines = sum(c["amplitude"] * np.sin(2 * math.pi / c["wavelength"] * u + c["phase"]) for c in comps)
-    du_g, zg = sk.random_profile(1e-6, 0.8, 1e-4, 1e-2, 0.2, seed=2, stream=sk.ROUGHNESS_STREAM)  # the defaults
+    du_g, zg = surface_shapes.random_profile(1e-6, 0.8, 1e-4, 1e-2, 0.2, seed=2, stream=surface_shapes.ROUGHNESS_STREAM)  # the defaults
     p = -u
     # the grid divides the roughness's own spacing: its samples are taken as they are (up to p mod L rounding)
     assert abs(du_g / sm.du - round(du_g / sm.du)) < 1e-9
-    np.testing.assert_allclose(sm.h - sines, sk._periodic_lookup(du_g, zg, p), rtol=0, atol=1e-17)
+    np.testing.assert_allclose(sm.h - sines, surface_shapes._periodic_lookup(du_g, zg, p), rtol=0, atol=1e-17)
     assert surface.params(scen(sec)).period == 2e-2

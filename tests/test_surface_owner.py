@@ -12,6 +12,7 @@ import pytest
 from conftest import make_scenario
 from hapamp_sim import api
 from hapamp_sim.blocks import model, plant, surface
+from hapamp_sim.blocks import surface_checks, surface_registry
 from hapamp_sim.blocks.contact import sphere_contact
 from hapamp_sim.config import schema
 from hapamp_sim.errors import ScenarioError
@@ -247,7 +248,7 @@ def test_keys_every_kind_requires(monkeypatch):
     # sinusoid and flat require the amplitude; multisine (issue 11) does not, so no longer every kind
     assert not surface.required_by_every_kind("surface.amplitude")
     assert "surface.amplitude" not in surface.KINDS["multisine"].requires
-    monkeypatch.setattr(surface, "KINDS", {k: surface.KINDS[k] for k in ("sinusoid", "flat")})
+    monkeypatch.setattr(surface_registry, "KINDS", {k: surface.KINDS[k] for k in ("sinusoid", "flat")})
     assert surface.required_by_every_kind("surface.amplitude")
     assert not surface.required_by_every_kind("surface.phase")
     assert not surface.required_by_every_kind("surface.no_such_key")
@@ -271,10 +272,10 @@ def test_hfield_samples_range():
 
 
 def test_hfield_columns_count_the_travel_and_both_margins():
-    assert surface.hfield_columns(_flat()) == 0.0  # the analytic route has no hfield
+    assert surface_checks.hfield_columns(_flat()) == 0.0  # the analytic route has no hfield
     # 5 mm/s for 10 s plus two margins (one wavelength, 10 mm; else SURFACE_MARGIN, 5 mm) at 0.1 mm
-    assert surface.hfield_columns(_flat(contact__model="mujoco")) == pytest.approx(700.0, rel=1e-12)
-    assert surface.hfield_columns(_flat(contact__model="mujoco", surface__wavelength=2e-3)) == pytest.approx(
+    assert surface_checks.hfield_columns(_flat(contact__model="mujoco")) == pytest.approx(700.0, rel=1e-12)
+    assert surface_checks.hfield_columns(_flat(contact__model="mujoco", surface__wavelength=2e-3)) == pytest.approx(
         600.0, rel=1e-12)
 
 
@@ -283,10 +284,10 @@ def test_too_many_hfield_columns_name_the_key_to_change():
     pads a wavelength each side, more than the travel (the wavelength is)."""
     f = _flat(contact__model="mujoco", duration=1.0, surface__wavelength=2e-3)
     with pytest.raises(ValueError, match=r"^contact\.hfield_resolution: .* 150 hfield samples over the 0\.015 m"):
-        surface.check_extent(f, _err, 10)
-    surface.check_extent(f, _err, 150)  # exactly at the limit: accepted
+        surface_checks.check_extent(f, _err, 10)
+    surface_checks.check_extent(f, _err, 150)  # exactly at the limit: accepted
     with pytest.raises(ValueError, match=r"^surface\.wavelength: .*0\.045 m in all, 450 samples"):
-        surface.check_extent(dict(f, **{"surface.wavelength": 20e-3}), _err, 10)
+        surface_checks.check_extent(dict(f, **{"surface.wavelength": 20e-3}), _err, 10)
 
 
 def _radius_for_exactly_one(product, r0):
@@ -308,10 +309,10 @@ def test_a_tip_exactly_as_round_as_the_trough_is_refused():
     r = _radius_for_exactly_one(lambda r: r * A * k * k, 1.0 / (A * k * k))
     assert r is not None
     with pytest.raises(ValueError, match=r"^surface\.wavelength: .*cannot follow the troughs"):
-        surface.check_profile(_flat(surface__wavelength=lam, replica__tip_radius=r), _err)
+        surface_checks.check_profile(_flat(surface__wavelength=lam, replica__tip_radius=r), _err)
     R = 0.5e-3
     with pytest.raises(ValueError) as e:
-        surface.check_profile(_flat(surface__wavelength=lam, replica__tip_radius=R), _err)
+        surface_checks.check_profile(_flat(surface__wavelength=lam, replica__tip_radius=R), _err)
     import re
     got = re.search(r"= (\S+) >= 1; the minimum wavelength for this tip and amplitude is (\S+) m", str(e.value))
     assert float(got.group(1)) == pytest.approx(R * A * k * k, rel=1e-3)  # 4 digits
@@ -325,14 +326,14 @@ def test_several_terms_exactly_at_the_curvature_bound_are_refused(two_tone):
     r = _radius_for_exactly_one(lambda r: r * curv, 1.0 / curv)
     assert r is not None
     with pytest.raises(ValueError, match=r"^surface\.wavelength: .*may not follow the troughs.* = 1 >= 1"):
-        surface.check_profile(_flat(**SHORT, replica__tip_radius=r), _err)
+        surface_checks.check_profile(_flat(**SHORT, replica__tip_radius=r), _err)
 
 
 def test_check_messages_give_the_numbers_to_meet():
     with pytest.raises(ValueError, match=r"^duration: .*analysis\.settle_time = 2\.5 s$"):
-        surface.check_profile(_flat(surface__kind="flat", duration=2.5, platform__start_time=0.5), _err)
+        surface_checks.check_profile(_flat(surface__kind="flat", duration=2.5, platform__start_time=0.5), _err)
     with pytest.raises(ValueError, match=r"^contact\.hfield_resolution: .*<= wavelength / 8 = 0\.00125 m$"):
-        surface.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=2e-3), _err)
+        surface_checks.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=2e-3), _err)
 
 
 def test_flat_has_an_infinite_radius_of_curvature():
@@ -347,19 +348,19 @@ def test_the_wavelength_is_named_when_its_two_pads_outgrow_the_travel(duration, 
     50 mm (the resolution is)."""
     f = _flat(contact__model="mujoco", duration=duration, surface__wavelength=20e-3)
     with pytest.raises(ValueError, match="^" + key.replace(".", r"\.") + ": "):
-        surface.check_extent(f, _err, 10)
+        surface_checks.check_extent(f, _err, 10)
 
 
 def test_the_hfield_sampling_rule_is_wavelength_over_8_on_the_mujoco_route_only():
     lam = 10e-3
     between = lam / 7.5  # coarser than lambda / 8, finer than lambda / 7
     with pytest.raises(ValueError, match=r"^contact\.hfield_resolution: .*too coarse"):
-        surface.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=between), _err)
-    surface.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=lam / 8), _err)
-    surface.check_sampling(_flat(contact__hfield_resolution=2e-3), _err)  # analytic: no hfield to sample
+        surface_checks.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=between), _err)
+    surface_checks.check_sampling(_flat(contact__model="mujoco", contact__hfield_resolution=lam / 8), _err)
+    surface_checks.check_sampling(_flat(contact__hfield_resolution=2e-3), _err)  # analytic: no hfield to sample
 
 
 def test_the_duration_message_gives_the_period_and_the_minimum():
     # lambda / v = 10 mm / 5 mm/s = 2 s; need 0.5 + 2 + 2 * 2 = 6.5 s
     with pytest.raises(ValueError, match=r"^duration: .*0\.5 \+ 2 \+ 2 \* 2 s; the minimum duration is 6\.5 s$"):
-        surface.check_profile(_flat(duration=5.0), _err)
+        surface_checks.check_profile(_flat(duration=5.0), _err)

@@ -15,7 +15,7 @@ import yaml
 
 from conftest import PAPER
 from hapamp_sim import load_scenario
-from hapamp_sim.blocks import surface, surface_kinds as sk
+from hapamp_sim.blocks import surface_checks, surface_input
 from hapamp_sim.config import scenario as scenario_mod
 from hapamp_sim.errors import ScenarioError
 
@@ -87,7 +87,7 @@ def test_edge_rule_is_the_locus_rule(tmp_path):
     g = {"kind": "grating", "shape": "square", "amplitude": 1e-4, "wavelength": 1e-2, "edge_radius": 5e-5}
     refused(write(tmp_path, g), r"surface\.amplitude: .*jams")
     load_scenario(write(tmp_path, dict(g, amplitude=7e-5)))
-    assert not sk.square_edge_jams(1e-4, 1e-2, 0.5, 5e-5, R)  # what the old rule accepted
+    assert not surface_checks.square_edge_jams(1e-4, 1e-2, 0.5, 5e-5, R)  # what the old rule accepted
 
 
 # --------------------------------------------------------------------------- 2. harmonic base under overlays
@@ -152,7 +152,7 @@ def test_defect_beyond_the_travel_after_start_time(tmp_path):
 
 
 def test_one_profile_file_size_limit():
-    assert scenario_mod.MAX_SURFACE_FILE_BYTES == sk.MAX_FILE_BYTES == 64 * 2**20
+    assert scenario_mod.MAX_SURFACE_FILE_BYTES == surface_input.MAX_FILE_BYTES == 64 * 2**20
 
 
 # --------------------------------------------------------------------------- 11. keys of other kinds

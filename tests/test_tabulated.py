@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from conftest import make_scenario
-from hapamp_sim.blocks import envelope as env
+from hapamp_sim.blocks import locus
 from hapamp_sim.blocks import surface
 from hapamp_sim.blocks.contact import sphere_contact
 from hapamp_sim.config.scenario import ScenarioError
@@ -72,7 +72,7 @@ def test_tabulated_builds_the_documented_table():
     sf = _tabsine_surface(0.3e-3, 10e-3, 0.0, R)
     du = 10e-3 / 10000
     h = 0.3e-3 * np.sin(2 * math.pi * (np.arange(10000) * du) / 10e-3 + 0.0)
-    lo, lp = env.locus(h, du, R, True)
+    lo, lp = locus.locus(h, du, R, True)
     np.testing.assert_array_equal(sf.table[0::4], h)
     np.testing.assert_array_equal(sf.table[2::4], lo)
     np.testing.assert_array_equal(sf.table[3::4], lp)
@@ -240,12 +240,12 @@ def test_refined_table_meets_its_stated_lookup_bound_at_creases():
     h = np.where(np.abs(np.arange(n) * du - 1e-3) < 0.2e-3, -0.1e-3, 0.0)
     worst = 0.0
     for f in np.linspace(0.0, 1.0, 9, endpoint=False):
-        exact, _ = env.locus(h, du, R, True, frac=f)
+        exact, _ = locus.locus(h, du, R, True, frac=f)
         got, _ = surface.table_heights(sf, (np.arange(n) + f) * du, 2)
         worst = max(worst, float(np.max(np.abs(got - exact))))
     assert worst <= sf.lookup_error
     crease = 2 * 0.2e-3 / math.sqrt(R * R - 0.2e-3 ** 2)
-    assert env.KINK_CONSTANT * du * crease > surface.LOOKUP_TARGET  # the refinement was needed
+    assert locus.KINK_CONSTANT * du * crease > surface.LOOKUP_TARGET  # the refinement was needed
 
 
 def test_scenario_refuses_a_lookup_error_large_against_the_contact_penetration():

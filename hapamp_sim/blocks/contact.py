@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import math
 
-from .surface import TABULATED, height, height_derivatives, tip_locus
+from .surface_kernel import TABULATED, height, height_derivatives, tip_locus
 from ..jit import jitable
 
 #: The contact routes (scenario `contact.model`): analytic, this module's sphere on the exact profile applied

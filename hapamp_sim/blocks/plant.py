@@ -28,7 +28,7 @@ from .contact import sphere_contact
 from ..jit import jitable
 from .operator import hand_force
 from . import surface as surf
-from .surface import height
+from .surface_kernel import height
 
 # Outputs of plant_forces.
 PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE = range(5)

@@ -37,7 +37,7 @@ import yaml
 
 from ..dotted import nest
 from ..errors import ScenarioError
-from ..blocks import declare, surface, surface_kinds
+from ..blocks import declare, surface, surface_checks, surface_input
 from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
@@ -78,8 +78,8 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
 
 AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required and k.auto)
 
-#: Bytes of a surface.file read for its SHA-256: the profile kind's own limit (surface_kinds owns it).
-MAX_SURFACE_FILE_BYTES = surface_kinds.MAX_FILE_BYTES
+#: Bytes of a surface.file read for its SHA-256: the profile kind's own limit (surface_input owns it).
+MAX_SURFACE_FILE_BYTES = surface_input.MAX_FILE_BYTES
 
 
 def _abs_file(path: str, source: Optional[str]) -> str:
@@ -195,7 +195,7 @@ def _rate_text() -> str:
 
 
 def _hfield_columns(f: Mapping[str, Any]) -> float:
-    return surface.hfield_columns(f)
+    return surface_checks.hfield_columns(f)
 
 
 #: `hapamp run` notes on stderr a run estimated to take longer than this (s).
@@ -272,7 +272,7 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
                       f"{(lim + 10.0 * rms) / COUNT_MAX:.3g})")
     if not 0.5 * f["surface.width"] > 0.0:  # MuJoCo refuses an hfield or box half-size that rounds to 0
         raise err("surface.width", f"{f['surface.width']!r} m: half of it rounds to 0, a size MuJoCo refuses")
-    surface.check_extent(f, err, MAX_HFIELD_COLUMNS)  # the hfield over the travel and its margins
+    surface_checks.check_extent(f, err, MAX_HFIELD_COLUMNS)  # the hfield over the travel and its margins
     # MuJoCo refuses a moving body whose mass or principal inertia is below mjMINVAL, and a
     # diagonal inertia that breaks A + B >= C. model.py builds the arm as mass m with
     # J = m r^2 about the hinge, I_com = J - m l_c^2 about x and z and 0.01 J about y (the arm's
@@ -299,8 +299,8 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
 
 def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
     """Raise err(key, message) for the first combination of values that cannot run."""
-    surface.check_multisine(f, err)  # before anything lowers the surface: at least one component
-    surface_kinds.check(f, err)  # the new kinds' and overlays' input, before anything lowers them
+    surface_checks.check_multisine(f, err)  # before anything lowers the surface: at least one component
+    surface_checks.check(f, err)  # the new kinds' and overlays' input, before anything lowers them
     dt = f["control_period"]
     h = f["timestep"]
     ratio = dt / h
@@ -312,7 +312,7 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
                                     f"timestep = {h!r} s, ratio {ratio:.12g}")
     _size_checks(f, err)
 
-    surface.check_profile(f, err)  # the tip follows the profile; enough surface periods
+    surface_checks.check_profile(f, err)  # the tip follows the profile; enough surface periods
 
     nyquist = math.pi / dt
     for key in ("observer.dob_cutoff", "observer.rfob_cutoff", "observer.velocity_cutoff"):
@@ -320,8 +320,8 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
             raise err(key, f"{f[key]!r} rad/s must be below the Nyquist rate pi / control_period = "
                            f"{nyquist:.6g} rad/s")
 
-    surface.check_sampling(f, err)  # hfield sampling, the arm's reach, finite sine arguments
-    surface.check_lookup(f, err)  # a tabulated surface's locus lookup error against F / k (analytic route)
+    surface_checks.check_sampling(f, err)  # hfield sampling, the arm's reach, finite sine arguments
+    surface_checks.check_lookup(f, err)  # a tabulated surface's locus lookup error against F / k (analytic route)
     # The platform's position servo is applied explicitly each physics step, like the analytic contact
     # below: resolve its oscillator (sqrt(k / m) h < 1) and damping (c h / m < 1).
     mp, h = f["platform.mass"], f["timestep"]

@@ -436,9 +436,9 @@ def _iso_block(z, dx, lc):
 def unavailable(reason: str, scenario_data: Mapping) -> Dict[str, Any]:
     """The analysis's result where it cannot be made (e.g. a log without x_platform): every value null,
     ``reason`` set, the true defects listed as not covered."""
-    from ..blocks import surface_kinds
+    from ..blocks import surface_overlays
     try:
-        truth = surface_kinds.defects_of(scenario_data)
+        truth = surface_overlays.defects_of(scenario_data)
     except (KeyError, TypeError, AttributeError):
         truth = ()
     names = ("surface", "envelope", "felt")
@@ -457,7 +457,7 @@ def analyse(signals, scenario_data: Mapping, profile: Mapping, t_start: float) -
     """The spatial analysis of one run (see the module docstring): everything the summary, the figures and
     report.md read. Keys: grid (felt_grid), lag_m, cutoff_m, reason, iso {surface, envelope, felt},
     transfer, bandwidth_per_m, bandwidth_hz, limited_by, reproduction_reason, defects, defects_truth."""
-    from ..blocks import surface as surf, surface_kinds
+    from ..blocks import surface as surf, surface_overlays
 
     d = scenario_data
     s_x = float(d["controller"]["position_scale"])
@@ -495,7 +495,7 @@ def analyse(signals, scenario_data: Mapping, profile: Mapping, t_start: float) -
 
     # one component: a sinusoid (or flat), whatever defects are overlaid (they add no band of content)
     single = (sf.kind == surf.HARMONICS and len(sf.amplitudes) == 1) or \
-        (d["surface"]["kind"] in ("sinusoid", "flat") and surface_kinds.roughness_of(d) is None)
+        (d["surface"]["kind"] in ("sinusoid", "flat") and surface_overlays.roughness_of(d) is None)
     tr = transfer(g["locus"], g["felt"], dx, v)  # the loop's input: the tip centre (module docstring)
     out["transfer"] = tr
     if single:
@@ -518,6 +518,6 @@ def analyse(signals, scenario_data: Mapping, profile: Mapping, t_start: float) -
         f["position"] -= shift
     out["residual"] = res
     out["defects"] = found
-    out["defects_truth"] = match_defects(found, surface_kinds.defects_of(d), float(x[0]) - shift,
+    out["defects_truth"] = match_defects(found, surface_overlays.defects_of(d), float(x[0]) - shift,
                                          float(x[-1]) - shift, radius)
     return out
