@@ -176,3 +176,18 @@ def test_keys_of_another_kind_are_refused(tmp_path):
     # but a foreign key given as an override, the kind not switched, is
     with pytest.raises(ScenarioError, match=r"surface\.rms_height"):
         load_scenario(PAPER / "sbc_surface1.yaml", overrides=SHORT + ["surface.rms_height=5e-6"])
+
+
+def test_lookup_bound_uses_the_chosen_laws_declared_steady_force():
+    """surface_checks.lookup_penetration: F / k with F the law's declared steady force (the SBC's F_op / beta,
+    where controller.replica_force_reference does not exist), operator.force only for a law declaring none."""
+    from conftest import make_scenario
+    from hapamp_sim.dotted import flatten
+    sbc = flatten(make_scenario(controller__kind="sbc", operator__force=0.6, controller__force_scale=3.0).data)
+    assert "controller.replica_force_reference" not in sbc
+    assert surface_checks.lookup_penetration(sbc) == 0.6 / 3.0 / sbc["contact.stiffness"]
+    force = flatten(make_scenario(controller__kind="force", operator__force=0.6,
+                                  controller__replica_force_reference=0.5).data)
+    assert surface_checks.lookup_penetration(force) == 0.5 / force["contact.stiffness"]
+    none = dict(sbc, **{"controller.kind": "a law declaring no steady force"})
+    assert surface_checks.lookup_penetration(none) == 0.6 / sbc["contact.stiffness"]

@@ -168,11 +168,18 @@ def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
 
 
 def lookup_penetration(f: Mapping) -> float:
-    """The contact's own penetration F / k (m) the lookup error is judged against: the smaller positive
-    of the replica force reference and the operator's force over contact.stiffness."""
-    forces = [x for x in (f.get("controller.replica_force_reference"), f.get("operator.force"))
-              if x is not None and x > 0.0]
-    return (min(forces) if forces else 0.0) / f["contact.stiffness"]
+    """The contact's own penetration F / k (m) the lookup error is judged against: F the steady replica contact
+    force the chosen law declares (blocks/declare.py, `LAWS[kind].steady_force` of the nested scenario:
+    F_r^ref for the force and position laws, F_op / beta for the SBC), or operator.force for a law that
+    declares none; over contact.stiffness, 0 when F is not positive."""
+    from . import laws  # noqa: F401  (registers the built-in laws)
+    from .declare import LAWS
+    law = LAWS.get(f.get("controller.kind"))
+    if law is not None and law.steady_force is not None:
+        force = law.steady_force(nest(f))
+    else:
+        force = f.get("operator.force")
+    return (force if force is not None and force > 0.0 else 0.0) / f["contact.stiffness"]
 
 
 def check_lookup(f: Mapping, err: Callable[[str, str], Exception]) -> None:
