@@ -112,18 +112,21 @@ def test_summary_json_has_no_nan_multisine(multisine_run):
 
 
 def test_flat_run_nulls_periodic_keys_and_records_the_file(tmp_path):
-    """A flat surface has no period: surface_frequency_hz, the *_scale_realized and force_phase_deg keys
-    are null (not NaN) in summary.json; a given surface.file is recorded in the run folder's scenario.yaml
-    with its absolute path and SHA-256."""
+    """A surface without a period (flat; here a periodic profile file, the kind that owns surface.file, whose
+    period the summary does not report either): surface_frequency_hz, the *_scale_realized and
+    force_phase_deg keys are null (not NaN) in summary.json; the given surface.file is recorded in the run
+    folder's scenario.yaml with its absolute path and SHA-256."""
     import hashlib
+    import math
 
     prof = tmp_path / "scen" / "trace.csv"
     prof.parent.mkdir()
-    prof.write_text("x_m,z_m\n0.0,0.0\n1.0,0.0\n")
+    prof.write_text("x_m,z_m\n" + "".join(f"{i * 1e-4!r},{1e-6 * math.sin(2 * math.pi * i / 100)!r}\n"
+                                          for i in range(101)))
     scen = tmp_path / "scen" / "flat.yaml"
     scen.write_text((PAPER / "sbc_surface1.yaml").read_text())
-    sc = load_scenario(scen, overrides=["surface.kind=flat", "duration=1.5", "analysis.settle_time=0.5",
-                                        "surface.file=trace.csv"])
+    sc = load_scenario(scen, overrides=["surface.kind=profile", "surface.periodic=true", "duration=1.5",
+                                        "analysis.settle_time=0.5", "surface.file=trace.csv"])
     res = api.run(sc, out=tmp_path / "run")
     text = (res.out_dir / "summary.json").read_text()
     assert "NaN" not in text and "Infinity" not in text

@@ -12,8 +12,10 @@
 """
 import copy
 import hashlib
+import math
 import pickle
 import re
+import warnings
 
 import pytest
 from hypothesis import HealthCheck, event, given, settings
@@ -148,15 +150,36 @@ def test_existing_sinusoid_and_flat_scenarios_unchanged():
         Scenario.from_dict(d)
 
 
+#: A surface section of a kind that owns each key (a key of another kind would be dropped, with a warning).
+_OWNER = {"shape": {"kind": "grating", "amplitude": 5e-5, "wavelength": 1e-2, "shape": "triangle"},
+          "random": {"kind": "random", "rms_height": 2e-6, "hurst": 0.8, "short_cutoff": 1e-4, "long_cutoff": 1e-2,
+                     "length": 0.1},
+          "profile": {"kind": "profile", "file": "p.csv", "periodic": True}}
+_PROFILE = ("x_m,z_m\n" + "".join(f"{i * 1e-4!r},{1e-6 * math.sin(2 * math.pi * i / 100)!r}\n"
+                                  for i in range(101))).encode()
+
+
+def _owning(path):
+    """_ms() with its surface switched to a kind that owns `path`."""
+    d = _ms()
+    leaf = path.split(".", 1)[1]
+    for name, keys in (("shape", ("shape", "duty", "edge_radius")),
+                       ("random", ("rms_height", "hurst", "short_cutoff", "long_cutoff", "length", "seed")),
+                       ("profile", ("periodic", "file", "file_sha256"))):
+        if leaf in keys:
+            d["surface"] = dict(_OWNER[name])
+    return d
+
+
 @pytest.mark.parametrize("path", NEW_KEYS)
 def test_round_trip_of_every_new_key(path, tmp_path):
-    """The resolved scenario.yaml of a scenario giving this key loads back to an equal Scenario."""
-    (tmp_path / "p.csv").write_text("x_m,z_m\n0,0\n")
-    d = _ms()
+    """The resolved scenario.yaml of a scenario giving this key (for a kind that owns it) loads back to an
+    equal Scenario."""
+    (tmp_path / "p.csv").write_bytes(_PROFILE)
+    d = _owning(path)
     if path in ("surface.file", "surface.file_sha256"):
-        d["surface"]["file"] = "p.csv"
         if path == "surface.file_sha256":
-            d["surface"]["file_sha256"] = hashlib.sha256(b"x_m,z_m\n0,0\n").hexdigest().upper()  # case-blind
+            d["surface"]["file_sha256"] = hashlib.sha256(_PROFILE).hexdigest().upper()  # case-blind
     else:  # nested, as a file writes it
         node = d
         for part in path.split(".")[:-1]:
@@ -215,7 +238,7 @@ def test_to_yaml_writes_lists_and_the_sub_section():
     ("{kind: sinusoid, amplitude: 1e-4, wavelength: 1e-2, duty: 1.0}", r"surface\.duty", "must be < 1"),
     ("{kind: sinusoid, amplitude: 1e-4, wavelength: 1e-2, shape: sine}", r"surface\.shape", "must be one of"),
     ("{kind: sinusoid, amplitude: 1e-4, wavelength: 1e-2, file: 3}", r"surface\.file", "expected a path"),
-    ("{kind: sinusoid, amplitude: 1e-4, wavelength: 1e-2, file: nope.csv}", r"surface\.file",
+    ("{kind: profile, file: nope.csv}", r"surface\.file",
      r"nope\.csv: no such file"),
     ("{kind: sinusoid, amplitude: 1e-4, wavelength: 1e-2, file_sha256: abc}", r"surface\.file_sha256",
      "given without surface.file"),
@@ -265,9 +288,10 @@ def test_list_length_limit():
 def test_file_relative_to_the_scenario_file(tmp_path, monkeypatch):
     d = tmp_path / "scenarios"
     d.mkdir()
-    (d / "trace.csv").write_text("x_m,z_m\n0,0\n1,1e-6\n")
-    scen = d / "s.yaml"
-    scen.write_text(MINIMAL_YAML + "surface.file: trace.csv\n")
+    (d / "trace.csv").write_bytes(_PROFILE)
+    scen = d / "s.yaml"  # the profile kind: surface.file is its key (another kind's would be dropped)
+    scen.write_text(MINIMAL_YAML.replace("surface: {kind: sinusoid, amplitude: 0.3e-3, wavelength: 10e-3}",
+                                         "surface: {kind: profile, file: trace.csv, periodic: true}"))
     monkeypatch.chdir(tmp_path)  # not the scenario's directory
     sc = load_scenario("scenarios/s.yaml")
     want = str((d / "trace.csv").resolve())
@@ -275,16 +299,19 @@ def test_file_relative_to_the_scenario_file(tmp_path, monkeypatch):
     assert sc["surface.file_sha256"] == hashlib.sha256((d / "trace.csv").read_bytes()).hexdigest()
     # --set: relative to the scenario file too
     (d / "sub").mkdir()
-    (d / "sub" / "other.csv").write_text("x_m,z_m\n")
+    other = _PROFILE.replace(b"e-06", b"e-07")
+    (d / "sub" / "other.csv").write_bytes(other)
     sc2 = load_scenario(scen, overrides=["surface.file=sub/other.csv"])
     assert sc2["surface.file"] == str((d / "sub" / "other.csv").resolve())
-    assert sc2["surface.file_sha256"] == hashlib.sha256(b"x_m,z_m\n").hexdigest()
+    assert sc2["surface.file_sha256"] == hashlib.sha256(other).hexdigest()
     assert sc.with_overrides(["surface.file=sub/other.csv"]) == sc2
     # a scenario with no file: relative to the current directory
-    assert Scenario.from_dict({**MINIMAL, "surface.file": "scenarios/trace.csv"})["surface.file"] == want
+    assert Scenario.from_dict({**MINIMAL, "surface": {"kind": "profile", "file": "scenarios/trace.csv",
+                                                      "periodic": True}}
+                              )["surface.file"] == want
     # the recorded SHA-256 is checked: a changed file is refused, naming the key
     text = sc.to_yaml()
-    (d / "trace.csv").write_text("x_m,z_m\n0,0\n1,2e-6\n")
+    (d / "trace.csv").write_bytes(_PROFILE.replace(b"e-06", b"e-08"))
     rec = tmp_path / "rec.yaml"
     rec.write_text(text)
     with pytest.raises(ScenarioError, match=r"surface\.file_sha256: the scenario records .* the file is not the "
@@ -298,7 +325,7 @@ def test_file_errors(tmp_path, monkeypatch):
     (tmp_path / "dir.csv").mkdir()
     big = tmp_path / "big.csv"
     big.write_bytes(b"0" * 2048)
-    base = {**MINIMAL}
+    base = {**MINIMAL, "surface": {"kind": "profile"}}  # surface.file is the profile kind's key
     with pytest.raises(ScenarioError, match=r"surface\.file: .*dir\.csv: is a directory"):
         Scenario.from_dict({**base, "surface.file": str(tmp_path / "dir.csv")})
     monkeypatch.setattr(scenario_mod, "MAX_SURFACE_FILE_BYTES", 1024)
@@ -339,10 +366,17 @@ def test_sweep_over_whole_lists_and_item_fields(tmp_path):
     base.write_text(MINIMAL_YAML.replace("surface: {kind: sinusoid, amplitude: 0.3e-3, wavelength: 10e-3}",
                                          "surface: {kind: multisine, components: " + MS + "}")
                     .replace("duration: 10", "duration: 20"))
-    (d / "p.csv").write_text("x_m,z_m\n")
+    (d / "p.csv").write_bytes(_PROFILE)
+    (d / "profile.yaml").write_text(MINIMAL_YAML.replace("surface: {kind: sinusoid, amplitude: 0.3e-3, wavelength: 10e-3}",
+                                                         "surface: {kind: profile, periodic: true}"))
     sw = tmp_path / "sweeps" / "sw.yaml"
     sw.parent.mkdir()
-    sw.write_text("base: ../sc/base.yaml\nset: {surface.file: p.csv}\ngrid:\n"
+    # a set surface.file: relative to the base's folder (the profile kind's key)
+    sw.write_text("base: ../sc/profile.yaml\nset: {surface.file: p.csv}\ngrid:\n  seed: [1, 2]\n")
+    cases = expand(load_sweep(sw))
+    assert [c.error for c in cases] == [None] * 2
+    assert all(c.scenario["surface.file"] == str((d / "p.csv").resolve()) for c in cases)  # the base's folder
+    sw.write_text("base: ../sc/base.yaml\ngrid:\n"
                   "  surface.components: [[{amplitude: 1e-4, wavelength: 2e-2}], " + MS + "]\n"
                   "  surface.components[0].amplitude: [1e-4, 2e-4]\n")
     cases = expand(load_sweep(sw))
@@ -350,7 +384,6 @@ def test_sweep_over_whole_lists_and_item_fields(tmp_path):
     assert [len(c.scenario["surface.components"]) for c in cases] == [1, 1, 2, 2]
     assert [c.scenario["surface.components"][0]["amplitude"] for c in cases] == [1e-4, 2e-4] * 2
     assert len({c.id for c in cases}) == 4
-    assert all(c.scenario["surface.file"] == str((d / "p.csv").resolve()) for c in cases)  # the base's folder
     assert "surface.components[0].amplitude=0.0002" in cases[1].label()
     sw.write_text("base: ../sc/base.yaml\ngrid:\n  surface.components: [[{amplitude: 1e-4, wavelength: 0}]]\n")
     with pytest.raises(ScenarioError, match=r"sw\.yaml: grid\.surface\.components\[0\]\[0\]\.wavelength: must be > 0"):
@@ -444,3 +477,46 @@ def test_fuzz_set_text_of_lists(key, text):
         assert "\n" not in str(e)
         return
     hash(sc2)
+
+
+# --------------------------------------------------------------------------- keys of another kind (issue 24)
+def test_a_surface_key_of_another_kind_is_dropped_with_a_warning_naming_its_kind(tmp_path):
+    """surface.duty on a sinusoid: one line naming the key and the kind that owns it; the value is dropped
+    (the key resolves as if not given: the resolved YAML has its default, not the value written)."""
+    from hapamp_sim.config.scenario import KeyOfAnotherKind
+    d = copy.deepcopy(MINIMAL)
+    d["surface"] = dict(d["surface"], duty=0.3, rms_height=2e-6)
+    with pytest.warns(KeyOfAnotherKind) as got:
+        sc = Scenario.from_dict(d)
+    lines = [str(w.message) for w in got if issubclass(w.category, KeyOfAnotherKind)]
+    assert any(m.startswith("surface.duty: is a key of surface.kind grating, not of sinusoid") for m in lines), lines
+    assert any("surface.rms_height: is a key of surface.kind random, not of sinusoid" in m
+               and "use surface.roughness.rms_height" in m for m in lines), lines
+    assert all("\n" not in m for m in lines)
+    assert sc["surface.duty"] == schema.KEY_BY_PATH["surface.duty"].default and sc["surface.rms_height"] is None
+    text = sc.to_yaml()
+    assert "0.3" not in re.findall(r"^  duty:.*$", text, re.M)[0] and "2e-06" not in text
+    with warnings.catch_warnings():  # the resolved scenario loads back without a word
+        warnings.simplefilter("error", KeyOfAnotherKind)
+        (tmp_path / "r.yaml").write_text(text)
+        assert load_scenario(tmp_path / "r.yaml") == sc
+
+
+def test_defaults_and_inherited_surface_keys_are_not_warned_about(tmp_path):
+    """A value equal to the schema default (a resolved scenario.yaml records them all) and the keys of a base
+    whose surface.kind an override switches go without a word, and are dropped all the same."""
+    from hapamp_sim.config.scenario import KeyOfAnotherKind
+    d = copy.deepcopy(MINIMAL)
+    d["surface"] = dict(d["surface"], duty=schema.KEY_BY_PATH["surface.duty"].default)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", KeyOfAnotherKind)
+        Scenario.from_dict(d)
+        grating = copy.deepcopy(MINIMAL)
+        grating["surface"] = {"kind": "grating", "amplitude": 5e-5, "wavelength": 1e-2, "shape": "triangle",
+                              "duty": 0.3}
+        base = Scenario.from_dict(grating)
+        assert base["surface.duty"] == 0.3
+        switched = base.with_overrides(["surface.kind=sinusoid"])  # duty inherited from the grating base
+    assert switched["surface.duty"] == schema.KEY_BY_PATH["surface.duty"].default
+    assert re.findall(r"^  duty:.*$", switched.to_yaml(), re.M) == re.findall(
+        r"^  duty:.*$", Scenario.from_dict(MINIMAL).to_yaml(), re.M)

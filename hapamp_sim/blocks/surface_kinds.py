@@ -6,13 +6,13 @@ to TABULATED (surface_lowering.lower: the shapes of surface_shapes). Any kind wi
 (surface_registry.KINDS) with the built-in kinds; `params(d)` and `make_params(d)` lower a resolved nested
 scenario with them (blocks/surface.py, the surface's public face, re-exports both).
 
-`KIND_KEYS`: the surface.* keys each built-in kind owns; `foreign_key` finds a key the scenario gave that
-belongs to another kind (config/scenario.py drops it with a warning naming its kind: docs/surfaces.md).
+`KIND_KEYS`: the surface.* keys each built-in kind owns; `foreign_keys` finds the keys the scenario gave that
+belong to another kind (config/scenario.py drops them with a warning naming their kind: docs/surfaces.md).
 """
 from __future__ import annotations
 
 import math
-from typing import Mapping, Optional, Tuple
+from typing import Mapping, Tuple
 
 from .surface_description import TABULATED, Surface, harmonics, kernel_params, temporal_frequency
 from .surface_kernel import SurfaceParams
@@ -91,7 +91,7 @@ def characteristic_frequency(d: Mapping, velocity: Optional[float] = None) -> fl
 # --------------------------------------------------------------------------- the keys each kind owns
 
 #: The surface.* keys each kind reads (the others' keys are foreign to it; roughness, defects and width
-#: apply to every kind). surface.seed and surface.file_sha256 are derived, never refused.
+#: apply to every kind). surface.seed and surface.file_sha256 are derived, never foreign.
 KIND_KEYS = {
     "flat": ("amplitude", "wavelength", "phase"),
     "sinusoid": ("amplitude", "wavelength", "phase"),
@@ -100,28 +100,24 @@ KIND_KEYS = {
     "random": ("rms_height", "hurst", "short_cutoff", "long_cutoff", "length", "seed"),
     "profile": ("file", "file_sha256", "periodic"),
 }
-
 _DERIVED = ("seed", "file_sha256")
+#: keys of the random kind that the roughness overlay has too (surface.roughness.<leaf>)
+_ROUGHNESS_LEAVES = ("rms_height", "hurst", "short_cutoff", "long_cutoff", "length")
 
 
-def foreign_key(kind: str, given: Mapping, defaults: Mapping, inherited=()) -> Optional[Tuple[str, str]]:
-    """(key, message) for the first key of another kind the user gave for `kind` (dotted `given` values),
-    or None. A value equal to the schema default (a resolved scenario.yaml records them all) and a key in
-    `inherited` (from a base whose surface.kind a sweep case or override switched) are not refused."""
+def foreign_keys(kind: str, given) -> Tuple[Tuple[str, Tuple[str, ...], str], ...]:
+    """The keys of other kinds in `given` (dotted keys) for surface.kind `kind`: (key, the kinds that own it,
+    a hint or ""), in schema order of KIND_KEYS. config/scenario.py drops them with a one-line warning (a value
+    equal to the schema default and an inherited key without one). A kind registered elsewhere declares no
+    keys here: nothing is foreign to it."""
     own = KIND_KEYS.get(kind)
-    if own is None:  # a kind registered elsewhere: it declares no keys here
-        return None
+    if own is None:
+        return ()
+    out = []
     for leaf in sorted({k for keys in KIND_KEYS.values() for k in keys} - set(own) - set(_DERIVED)):
         path = f"surface.{leaf}"
-        if path not in given or path in inherited:
+        if path not in given:
             continue
-        v = given[path]
-        if v == defaults.get(path) or (isinstance(v, (list, tuple)) and not v):  # the default: changes nothing
-            continue
-        kinds = [k for k, keys in KIND_KEYS.items() if leaf in keys]
-        hint = ""
-        if leaf in ("rms_height", "hurst", "short_cutoff", "long_cutoff", "length"):
-            hint = f"; for roughness on a {kind} use surface.roughness.{leaf}"
-        return path, (f"is a key of kind {' or '.join(kinds)}, not of surface.kind {kind}, which would ignore "
-                      f"it{hint} (or delete it; in a sweep case that switches the kind, set it to null)")
-    return None
+        hint = f"; for roughness on a {kind} use surface.roughness.{leaf}" if leaf in _ROUGHNESS_LEAVES else ""
+        out.append((path, tuple(k for k, keys in KIND_KEYS.items() if leaf in keys), hint))
+    return tuple(out)

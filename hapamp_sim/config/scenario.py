@@ -37,7 +37,7 @@ import yaml
 
 from ..dotted import nest
 from ..errors import ScenarioError
-from ..blocks import declare, surface, surface_checks, surface_input
+from ..blocks import declare, surface, surface_checks, surface_input, surface_kinds
 from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
@@ -544,7 +544,7 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
 
 
 class KeyOfAnotherKind(UserWarning):
-    """A scenario or sweep gives a key that belongs to another law (dropped, one line)."""
+    """A scenario or sweep gives a key that belongs to another law or surface kind (dropped, one line)."""
 
 
 def law_owners(path: str) -> tuple:
@@ -566,20 +566,25 @@ def inherited_keys(items, overrides) -> frozenset:
 
 
 def _drop_foreign_keys(given: Dict[str, Any], inherited: frozenset, file: Optional[str]) -> None:
-    """Warn (one line each) about the keys `given` holds for another law and drop them (a scenario holds its
-    own law's keys only); a value equal to the schema default and an inherited key go without a word."""
+    """Warn (one line each) about the keys `given` holds for another law or another surface kind and drop them
+    (a scenario holds its own law's keys only; a surface key of another kind resolves as if not given: to its
+    default); a value equal to the schema default and an inherited key go without a word (issue 24)."""
     import warnings
     where = f"{file}: " if file else ""
+    foreign = []  # (key, which kind it is of, the owners, the chosen kind, a hint)
     kind = given["controller.kind"]
     for k in KEYS:
-        if not k.law or k.path not in given or kind in law_owners(k.path):
+        if k.law and k.path in given and kind not in law_owners(k.path):
+            foreign.append((k.path, "controller.kind", law_owners(k.path), kind, ""))
+    skind = given["surface.kind"]
+    for path, owners, hint in surface_kinds.foreign_keys(skind, given):
+        foreign.append((path, "surface.kind", owners, skind, hint))
+    for path, what, owners, chosen, hint in foreign:
+        v = given.pop(path)
+        if path in inherited or v == KEY_BY_PATH[path].default:
             continue
-        v = given.pop(k.path)
-        if k.path in inherited or v == k.default:
-            continue
-        warnings.warn(f"{where}{k.path}: is a key of controller.kind {' or '.join(law_owners(k.path))}, not of "
-                      f"{kind}, which ignores it (dropped from the resolved scenario; delete it)", KeyOfAnotherKind,
-                      stacklevel=2)
+        warnings.warn(f"{where}{path}: is a key of {what} {' or '.join(owners)}, not of {chosen}, which ignores it "
+                      f"(dropped from the resolved scenario; delete it{hint})", KeyOfAnotherKind, stacklevel=2)
 
 
 def _thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
