@@ -37,7 +37,7 @@ import yaml
 
 from ..dotted import nest
 from ..errors import ScenarioError
-from ..blocks import channel, declare, surface, surface_kinds
+from ..blocks import channel, declare, surface, surface_checks, surface_input, surface_kinds
 from ..loop.layout import SIGNALS
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
@@ -78,8 +78,8 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
 
 AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required and k.auto)
 
-#: Bytes of a surface.file read for its SHA-256: the profile kind's own limit (surface_kinds owns it).
-MAX_SURFACE_FILE_BYTES = surface_kinds.MAX_FILE_BYTES
+#: Bytes of a surface.file read for its SHA-256: the profile kind's own limit (surface_input owns it).
+MAX_SURFACE_FILE_BYTES = surface_input.MAX_FILE_BYTES
 
 
 def _abs_file(path: str, source: Optional[str]) -> str:
@@ -195,7 +195,7 @@ def _rate_text() -> str:
 
 
 def _hfield_columns(f: Mapping[str, Any]) -> float:
-    return surface.hfield_columns(f)
+    return surface_checks.hfield_columns(f)
 
 
 #: `hapamp run` notes on stderr a run estimated to take longer than this (s).
@@ -272,7 +272,7 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
                       f"{(lim + 10.0 * rms) / COUNT_MAX:.3g})")
     if not 0.5 * f["surface.width"] > 0.0:  # MuJoCo refuses an hfield or box half-size that rounds to 0
         raise err("surface.width", f"{f['surface.width']!r} m: half of it rounds to 0, a size MuJoCo refuses")
-    surface.check_extent(f, err, MAX_HFIELD_COLUMNS)  # the hfield over the travel and its margins
+    surface_checks.check_extent(f, err, MAX_HFIELD_COLUMNS)  # the hfield over the travel and its margins
     # MuJoCo refuses a moving body whose mass or principal inertia is below mjMINVAL, and a
     # diagonal inertia that breaks A + B >= C. model.py builds the arm as mass m with
     # J = m r^2 about the hinge, I_com = J - m l_c^2 about x and z and 0.01 J about y (the arm's
@@ -299,8 +299,8 @@ def _size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) ->
 
 def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
     """Raise err(key, message) for the first combination of values that cannot run."""
-    surface.check_multisine(f, err)  # before anything lowers the surface: at least one component
-    surface_kinds.check(f, err)  # the new kinds' and overlays' input, before anything lowers them
+    surface_checks.check_multisine(f, err)  # before anything lowers the surface: at least one component
+    surface_checks.check(f, err)  # the new kinds' and overlays' input, before anything lowers them
     dt = f["control_period"]
     h = f["timestep"]
     ratio = dt / h
@@ -313,7 +313,7 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
     _size_checks(f, err)
     channel.check(f, err)  # each effect's parameters from its item (a delay of whole control periods)
 
-    surface.check_profile(f, err)  # the tip follows the profile; enough surface periods
+    surface_checks.check_profile(f, err)  # the tip follows the profile; enough surface periods
 
     nyquist = math.pi / dt
     for key in ("observer.dob_cutoff", "observer.rfob_cutoff", "observer.velocity_cutoff"):
@@ -321,8 +321,8 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
             raise err(key, f"{f[key]!r} rad/s must be below the Nyquist rate pi / control_period = "
                            f"{nyquist:.6g} rad/s")
 
-    surface.check_sampling(f, err)  # hfield sampling, the arm's reach, finite sine arguments
-    surface.check_lookup(f, err)  # a tabulated surface's locus lookup error against F / k (analytic route)
+    surface_checks.check_sampling(f, err)  # hfield sampling, the arm's reach, finite sine arguments
+    surface_checks.check_lookup(f, err)  # a tabulated surface's locus lookup error against F / k (analytic route)
     # The platform's position servo is applied explicitly each physics step, like the analytic contact
     # below: resolve its oscillator (sqrt(k / m) h < 1) and damping (c h / m < 1).
     mp, h = f["platform.mass"], f["timestep"]
@@ -545,7 +545,7 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
 
 
 class KeyOfAnotherKind(UserWarning):
-    """A scenario or sweep gives a key that belongs to another law (dropped, one line)."""
+    """A scenario or sweep gives a key that belongs to another law or surface kind (dropped, one line)."""
 
 
 def law_owners(path: str) -> tuple:
@@ -567,20 +567,27 @@ def inherited_keys(items, overrides) -> frozenset:
 
 
 def _drop_foreign_keys(given: Dict[str, Any], inherited: frozenset, file: Optional[str]) -> None:
-    """Warn (one line each) about the keys `given` holds for another law and drop them (a scenario holds its
-    own law's keys only); a value equal to the schema default and an inherited key go without a word."""
+    """Warn (one line each) about the keys `given` holds for another law or another surface kind and drop them
+    (a scenario holds its own law's keys only; a surface key of another kind resolves as if not given: to its
+    default); a value equal to the schema default and an inherited key (from a base whose kind a case or
+    override switched) go without a word, and are dropped all the same (so a resolved scenario.yaml loads back
+    equal, without a warning)."""
     import warnings
     where = f"{file}: " if file else ""
+    foreign = []  # (key, which kind it is of, the owners, the chosen kind, a hint)
     kind = given["controller.kind"]
     for k in KEYS:
-        if not k.law or k.path not in given or kind in law_owners(k.path):
+        if k.law and k.path in given and kind not in law_owners(k.path):
+            foreign.append((k.path, "controller.kind", law_owners(k.path), kind, ""))
+    skind = given["surface.kind"]
+    for path, owners, hint in surface_kinds.foreign_keys(skind, given):
+        foreign.append((path, "surface.kind", owners, skind, hint))
+    for path, what, owners, chosen, hint in foreign:
+        v = given.pop(path)
+        if path in inherited or v == KEY_BY_PATH[path].default:
             continue
-        v = given.pop(k.path)
-        if k.path in inherited or v == k.default:
-            continue
-        warnings.warn(f"{where}{k.path}: is a key of controller.kind {' or '.join(law_owners(k.path))}, not of "
-                      f"{kind}, which ignores it (dropped from the resolved scenario; delete it)", KeyOfAnotherKind,
-                      stacklevel=2)
+        warnings.warn(f"{where}{path}: is a key of {what} {' or '.join(owners)}, not of {chosen}, which ignores it "
+                      f"(dropped from the resolved scenario; delete it{hint})", KeyOfAnotherKind, stacklevel=2)
 
 
 def _thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
