@@ -324,3 +324,30 @@ def test_each_law_declares_the_steady_contact_force_it_holds():
     for kind in ("force", "position"):
         d = make_scenario(controller__kind=kind, controller__replica_force_reference=0.65).data
         assert dcl.LAWS[kind].steady_force(d) == 0.65 == plant.steady_force(d)
+
+
+def test_a_delay_item_defaults_to_the_ideal_channel_and_zero_periods_keep_no_state():
+    d = make_scenario(**{"channel.master_to_replica": [{"kind": "delay"}]}).data
+    assert d["channel"]["master_to_replica"][0]["delay"] == 0.0
+    assert channel.make_params(d).mr == (channel.Delay(0),)
+    assert channel.DELAY.state_size(channel.Delay(0), 3) == 0 and channel.DELAY.state_size(channel.Delay(2), 3) == 9
+
+
+@pytest.mark.parametrize("delay, want", [(1e-15, 0), (35e-6 * (1 + 0.9e-9), 1), (35e-6 * 1e6 * (1 + 0.9e-9), 10 ** 6)])
+def test_the_whole_period_rule_is_1e9_relative_and_1e9_of_a_period_below_one(delay, want):
+    assert channel.whole_periods(delay, 35e-6) == want
+
+
+@pytest.mark.parametrize("delay", [1e-13, 35e-6 * (1 + 1.5e-9), 35e-6 * 1e6 * (1 + 1.5e-9)])
+def test_a_delay_just_off_the_rule_is_refused(delay):
+    with pytest.raises(ValueError, match="not a whole number of control periods"):
+        channel.whole_periods(delay, 35e-6)
+
+
+@pytest.mark.parametrize("kind, alpha_per_sx", [("position", 1.0), ("force", 1.0), ("sbc", 0.106 / 0.643)])
+def test_each_law_declares_its_scales(kind, alpha_per_sx):
+    """The signals' alpha: s_x for position and force, s_x gamma for the SBC (mass normalisation); beta and
+    gamma as configured."""
+    d = make_scenario(controller__kind=kind, controller__position_scale=2.5, controller__force_scale=1.5).data
+    sc = dcl.LAWS[kind].scales(d)
+    assert sc == {"alpha": 2.5 * alpha_per_sx if kind == "sbc" else 2.5, "beta": 1.5, "gamma": 0.106 / 0.643}

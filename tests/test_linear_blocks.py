@@ -232,13 +232,16 @@ def test_compose_refuses_an_algebraic_loop():
         compose([Step(g, "a.", {"u": "y2"}, {"y": "y1"}), Step(g, "b.", {"u": "y1"}, {"y": "y2"})], (), ("y1",))
 
 
-@pytest.mark.parametrize("delay", [0, 2])
-def test_controller_form_is_controller_step(d, delay):
-    """controller_step (both axes, the channel, the SBC law, the currents) against its composed linear
-    steps, from encoder counts (the replica's gravity model off: exactly linear)."""
+@pytest.mark.parametrize("chains", [((), ()), ((0,), (0,)), ((2,), (2,)), ((2, 1), (0, 3, 1))],
+                         ids=["ideal", "delay0", "delay2", "chains"])
+def test_controller_form_is_controller_step(d, chains):
+    """controller_step (both axes, the channel's chains, the SBC law, the currents) against its composed linear
+    steps, from encoder counts (the replica's gravity model off: exactly linear); chains of several delays
+    compose effect by effect."""
     d = dict(d)
     d["replica"] = dict(d["replica"], model_gravity_force=0.0)
-    p = ctl.make_params(d, chn.ChannelParams(mr=(chn.Delay(delay),), rm=(chn.Delay(delay),)))
+    mr, rm = (tuple(chn.Delay(k) for k in c) for c in chains)
+    p = ctl.make_params(d, chn.ChannelParams(mr=mr, rm=rm))
     cs = ctl.initial_state(p)
     rng = np.random.default_rng(8)
     cm = np.round(np.cumsum(rng.normal(0, 30, N)))
