@@ -160,7 +160,7 @@ def test_a_law_name_or_parameter_class_taken_is_refused(toy):
         dcl.law(toy)
     with pytest.raises(dcl.DeclarationError, match="another block's"):
         dcl.law(toy._replace(name="toy_again", master=toy.master._replace(encode=lambda p, s, l, q: None)))
-    with pytest.raises(dcl.DeclarationError, match="declared differently"):
+    with pytest.raises(dcl.DeclarationError, match="key 'kp' is declared differently by law position, sbc"):
         dcl.law(toy._replace(name="toy_kp", master=_toy_law("x", 3).master, replica=_toy_law("y", 1).replica,
                              keys=(laws.KP._replace(default=1.0),)))
 
@@ -351,3 +351,26 @@ def test_each_law_declares_its_scales(kind, alpha_per_sx):
     d = make_scenario(controller__kind=kind, controller__position_scale=2.5, controller__force_scale=1.5).data
     sc = dcl.LAWS[kind].scales(d)
     assert sc == {"alpha": 2.5 * alpha_per_sx if kind == "sbc" else 2.5, "beta": 1.5, "gamma": 0.106 / 0.643}
+
+
+def test_the_builtin_laws_keep_no_state_and_a_shared_parameter_class_needs_shared_steps():
+    for name in ("position", "force", "sbc"):
+        assert dcl.LAWS[name].master.state_size == dcl.LAWS[name].replica.state_size == 0
+    toy = _toy_law("toy_shared", 3)
+    both = toy._replace(replica=toy.replica._replace(type=toy.master.type))  # one class, two decode steps
+    with pytest.raises(dcl.DeclarationError, match="share the parameter class ToyM but not their steps"):
+        dcl.law(both)
+    assert "toy_shared" not in dcl.LAWS
+
+
+def test_unregistering_a_law_frees_its_parameter_classes():
+    toy = _toy_law("toy_again", 3)
+    dcl.law(toy)
+    dcl.unregister("toy_again")
+    assert toy.master.type not in dcl.encode.table and toy.replica.type not in dcl.decode.table
+    other = toy._replace(name="toy_other", master=toy.master._replace(decode=lambda p, s, l, r: 0.0))
+    dcl.law(other)  # the class is free again: another law may take it
+    try:
+        assert dcl.decode.table[toy.master.type] is other.master.decode
+    finally:
+        dcl.unregister("toy_other")

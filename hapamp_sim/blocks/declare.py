@@ -131,6 +131,16 @@ def _check_params(what: str, keys, declared: dict) -> None:
             raise DeclarationError(f"{what}: key {k.name!r} is declared differently by {declared[k.name][1]}")
 
 
+def _declared(registry: dict, what: str) -> dict:
+    """name -> (Param, "law position, sbc"): each key the registry's declarations own and who owns it."""
+    out: dict = {}
+    for n, decl in registry.items():
+        for k in decl.keys:
+            p, who = out.get(k.name, (k, []))
+            out[k.name] = (p, who + [n])
+    return {name: (p, f"{what} {', '.join(who)}") for name, (p, who) in out.items()}
+
+
 def _keys_of(registry: dict) -> dict:
     """name -> Param of every key the registry's declarations own, in first-declaration order."""
     out: dict = {}
@@ -159,8 +169,7 @@ def law(decl: Law) -> Law:
         raise DeclarationError(f"a law named {decl.name!r} is already registered")
     if not decl.name.isidentifier():
         raise DeclarationError(f"law name {decl.name!r} is not an identifier")
-    _check_params(f"law {decl.name}", decl.keys,
-                  {k.name: (k, f"law {n}") for n, other in LAWS.items() for k in other.keys})
+    _check_params(f"law {decl.name}", decl.keys, _declared(LAWS, "law"))
     if decl.master.type is decl.replica.type and (decl.master.encode is not decl.replica.encode
                                                   or decl.master.decode is not decl.replica.decode):
         raise DeclarationError(f"law {decl.name}: both sides share the parameter class "
@@ -191,8 +200,7 @@ def effect(decl: Effect) -> Effect:
         raise DeclarationError(f"a channel effect named {decl.name!r} is already registered")
     if any(k.name == "kind" for k in decl.keys):
         raise DeclarationError(f"effect {decl.name}: 'kind' is the item's own field")
-    _check_params(f"effect {decl.name}", decl.keys,
-                  {k.name: (k, f"effect {n}") for n, other in EFFECTS.items() for k in other.keys})
+    _check_params(f"effect {decl.name}", decl.keys, _declared(EFFECTS, "effect"))
     if decl.type in transmit.table:
         raise DeclarationError(f"effect {decl.name}: parameter class {decl.type.__name__} is another effect's")
     transmit.register(decl.type, decl.transmit)
