@@ -187,11 +187,10 @@ def linear_steps(p: ControllerParams, theta0=0.0, count_m="m.enc_in", count_r="r
                 effects = chn.linear_forms(chains[who], payload)
             except ValueError as e:
                 raise NoLinearForm(f"{dict(chn.DIRECTIONS)[who]}: {e}") from None
-            signals = sent[src]
+            signals = sent[src]  # each effect reads the one before it; the decode reads the last one's outputs
             for i, (_, f) in enumerate(effects):
                 pre = f"ch_{who}." if len(effects) == 1 else f"ch_{who}.{i}."
-                last = i == len(effects) - 1
-                outs = {"out_" + e: (f"at_{dst}.{e}" if last else f"{pre}out.{e}") for e in payload}
+                outs = {"out_" + e: f"{pre}out.{e}" for e in payload}
                 steps.append(Step(f, pre, dict(signals), outs))
                 signals = {e: outs["out_" + e] for e in payload}
             delivered[dst] = signals
