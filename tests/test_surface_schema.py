@@ -24,8 +24,7 @@ from hypothesis import strategies as st
 from conftest import MINIMAL, MINIMAL_YAML, PAPER
 from hapamp_sim import cli
 from hapamp_sim.blocks import surface
-from hapamp_sim.config import scenario as scenario_mod
-from hapamp_sim.config import schema
+from hapamp_sim.config import named_files, schema
 from hapamp_sim.config.scenario import Scenario, load_scenario
 from hapamp_sim.config.sweep import expand, load_sweep
 from hapamp_sim.config.yamlio import FrozenMap
@@ -328,7 +327,7 @@ def test_file_errors(tmp_path, monkeypatch):
     base = {**MINIMAL, "surface": {"kind": "profile"}}  # surface.file is the profile kind's key
     with pytest.raises(ScenarioError, match=r"surface\.file: .*dir\.csv: is a directory"):
         Scenario.from_dict({**base, "surface.file": str(tmp_path / "dir.csv")})
-    monkeypatch.setattr(scenario_mod, "MAX_SURFACE_FILE_BYTES", 1024)
+    monkeypatch.setattr(named_files, "MAX_SURFACE_FILE_BYTES", 1024)
     with pytest.raises(ScenarioError, match=r"surface\.file: .*big\.csv: 2048 bytes is too large"):
         Scenario.from_dict({**base, "surface.file": str(big)})
     with pytest.raises(ScenarioError, match=r"surface\.file: .*: not a regular file"):

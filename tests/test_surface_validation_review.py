@@ -16,7 +16,7 @@ import yaml
 from conftest import PAPER
 from hapamp_sim import load_scenario
 from hapamp_sim.blocks import surface_checks, surface_input
-from hapamp_sim.config import scenario as scenario_mod
+from hapamp_sim.config import named_files
 from hapamp_sim.errors import ScenarioError
 
 R = 0.5e-3  # the paper's tip radius (m)
@@ -152,7 +152,7 @@ def test_defect_beyond_the_travel_after_start_time(tmp_path):
 
 
 def test_one_profile_file_size_limit():
-    assert scenario_mod.MAX_SURFACE_FILE_BYTES == surface_input.MAX_FILE_BYTES == 64 * 2**20
+    assert named_files.MAX_SURFACE_FILE_BYTES == surface_input.MAX_FILE_BYTES == 64 * 2**20
 
 
 # --------------------------------------------------------------------------- 11. keys of other kinds

@@ -1,0 +1,116 @@
+"""The files a scenario names (surface.file, perception.thresholds): their absolute paths, and their bytes read
+once for a SHA-256 that the resolved scenario records and checks against a recorded one (issue 16).
+
+Every problem is raised as err(key, message), naming the key that names the file.
+"""
+from __future__ import annotations
+
+import hashlib
+import os
+import stat
+from typing import Any, Callable, Dict, Mapping, Optional, Tuple
+
+from ..blocks import surface_input
+from ..errors import ScenarioError
+
+
+#: Bytes of a surface.file read for its SHA-256: the profile kind's own limit (surface_input owns it).
+MAX_SURFACE_FILE_BYTES = surface_input.MAX_FILE_BYTES
+
+
+def abs_file(path: str, source: Optional[str]) -> str:
+    """surface.file (or perception.thresholds) as an absolute path: relative to the scenario file's directory
+    (the current directory for a scenario with no file)."""
+    p = os.path.expanduser(path)
+    if not os.path.isabs(p):
+        p = os.path.join(os.path.dirname(os.path.abspath(source)) if source else os.getcwd(), p)
+    return os.path.normpath(os.path.abspath(p))
+
+
+def file_sha256(path: str, err: Callable[[str, str], ScenarioError]) -> str:
+    """SHA-256 (hex) of a surface file, read once up to MAX_SURFACE_FILE_BYTES; err naming surface.file."""
+    try:
+        st = os.stat(path)
+        if stat.S_ISDIR(st.st_mode):
+            raise err("surface.file", f"{path}: is a directory, not a profile file")
+        if not stat.S_ISREG(st.st_mode):
+            raise err("surface.file", f"{path}: not a regular file (a device, pipe or socket)")
+        if st.st_size > MAX_SURFACE_FILE_BYTES:
+            raise err("surface.file", f"{path}: {st.st_size} bytes is too large for a profile file (at most "
+                                      f"{MAX_SURFACE_FILE_BYTES >> 20} MiB)")
+        return _sha256_cached(path, st.st_size, st.st_mtime_ns, st.st_ino)
+    except FileNotFoundError:
+        raise err("surface.file", f"{path}: no such file") from None
+    except ScenarioError:
+        raise
+    except _TooLarge:
+        raise err("surface.file", f"{path}: too large for a profile file (at most "
+                                  f"{MAX_SURFACE_FILE_BYTES >> 20} MiB)") from None
+    except (OSError, ValueError) as e:
+        raise err("surface.file", f"{path}: cannot read: {getattr(e, 'strerror', None) or e}") from None
+
+
+class _TooLarge(Exception):
+    pass
+
+
+_SHA_CACHE: Dict[Tuple, str] = {}
+
+
+def _sha256_cached(path: str, size: int, mtime_ns: int, ino: int) -> str:
+    """The file's SHA-256, once per (path, size, mtime, inode): sweeps and with_overrides resolve it often."""
+    key = (path, size, mtime_ns, ino)
+    if key not in _SHA_CACHE:
+        h = hashlib.sha256()
+        n = 0
+        with open(path, "rb") as fh:
+            while True:
+                block = fh.read(1 << 20)
+                if not block:
+                    break
+                n += len(block)
+                if n > MAX_SURFACE_FILE_BYTES:  # the file grew since stat
+                    raise _TooLarge()
+                h.update(block)
+        if len(_SHA_CACHE) > 256:
+            _SHA_CACHE.clear()
+        _SHA_CACHE[key] = h.hexdigest()
+    return _SHA_CACHE[key]
+
+
+def record_surface_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
+    """surface.file: record its SHA-256 (checked against a given one); a given SHA-256 without a file is
+    refused."""
+    sha = "surface.file_sha256"
+    if values["surface.file"] is not None:
+        digest = file_sha256(values["surface.file"], err)
+        if sha in given and given[sha].lower() != digest:
+            raise err(sha, f"the scenario records {given[sha][:80]!r}, but surface.file ({values['surface.file']}) "
+                           f"has SHA-256 {digest}: the file is not the one recorded (set it to null to accept "
+                           "the file as it is)")
+        values[sha] = digest
+    elif sha in given:
+        raise err(sha, "given without surface.file (it records the profile file's SHA-256)")
+
+
+def record_thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
+    """perception.thresholds: read and check the table now (before any simulation; its errors name the file,
+    row and column), record its SHA-256 (checked against a given one), as surface.file (issue 16)."""
+    key, sha = "perception.thresholds", "perception.thresholds_sha256"
+    path = values[key]
+    if path is None:
+        if sha in given:
+            raise err(sha, "given without perception.thresholds (it records the table file's SHA-256)")
+        return
+    from . import thresholds  # light: csv and the standard library only
+
+    try:
+        thresholds.load_table(path)
+    except thresholds.TableError as e:
+        raise err(key, str(e)) from None
+    with open(path, "rb") as fh:  # load_table bounded the size
+        digest = hashlib.sha256(fh.read(thresholds.MAX_TABLE_BYTES + 1)).hexdigest()
+    if sha in given and given[sha].lower() != digest:
+        raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
+                       "file is not the one recorded (set it to null to accept the file as it is)")
+    values[sha] = digest
