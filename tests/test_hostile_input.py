@@ -13,7 +13,7 @@ import pytest
 
 from conftest import PAPER, REPO
 from hapamp_sim import cli
-from hapamp_sim.config import scenario, yamlio
+from hapamp_sim.config import run_bounds, scenario, yamlio
 from hapamp_sim.config.scenario import load_scenario
 
 SBC = PAPER / "sbc_surface1.yaml"
@@ -270,9 +270,9 @@ def test_the_mass_and_inertia_bounds_are_exactly_mujocos():
         model.build(d)
     with pytest.raises(scenario.ScenarioError, match="replica.com_distance"):
         load_scenario(SBC, {"replica.com_distance": bad})
-    model.build(load_scenario(SBC, {"master.mass": scenario.MJ_MINVAL}))
+    model.build(load_scenario(SBC, {"master.mass": run_bounds.MJ_MINVAL}))
     d = load_scenario(SBC).data
-    d["master"]["mass"] = 0.9 * scenario.MJ_MINVAL
+    d["master"]["mass"] = 0.9 * run_bounds.MJ_MINVAL
     with pytest.raises(ValueError, match="mjMINVAL"):
         model.build(d)
 
@@ -280,7 +280,7 @@ def test_the_mass_and_inertia_bounds_are_exactly_mujocos():
 def test_constants_shared_with_the_physics_modules():
     from hapamp_sim.loop import layout, simulate
     from hapamp_sim.blocks import model
-    assert scenario.LOG_ROWS == len(simulate.SIGNALS) + 1 and simulate.SIGNALS is layout.SIGNALS
+    assert run_bounds.LOG_ROWS == len(simulate.SIGNALS) + 1 and simulate.SIGNALS is layout.SIGNALS
     # the surface's extent has one owner, asked by the scenario checks and the model build
     assert scenario.surface is model.surf and model.surf.margin is scenario.surface.margin
 

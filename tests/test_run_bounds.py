@@ -12,7 +12,8 @@ from hapamp_sim import cli
 from hapamp_sim.config import scenario, yamlio
 from hapamp_sim.loop import simulate
 from hapamp_sim.errors import ScenarioError
-from hapamp_sim.config.scenario import COUNT_MAX, load_scenario
+from hapamp_sim.config.run_bounds import COUNT_MAX
+from hapamp_sim.config.scenario import load_scenario
 from hapamp_sim.blocks.sensors import encoder_count
 
 SBC = PAPER / "sbc_surface1.yaml"
