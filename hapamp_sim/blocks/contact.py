@@ -179,3 +179,29 @@ def linear_form(stiffness, damping, radius, cos0, sin0, f0):
     D[("tau", "theta")] = D[("tau", "theta")] + r * sin0 * f0
     D[("f_r_true", "theta")] = D[("f_r_true", "theta")] - sin0 * f0
     return static(("theta", "theta_dot", "surface_height", "surface_rate"), ("fn", "tau", "f_r_true"), D)
+
+
+def check(f, err) -> None:
+    """Raise err(key, message) for an analytic contact (contact.model analytic) that the physics step does not
+    resolve (the scenario's flat values f)."""
+    if f["contact.model"] != "analytic":
+        return
+    h = f["timestep"]
+    # The analytic contact force is applied explicitly once per physics step, so the
+    # contact oscillator sqrt(k/m) must be resolved by it (conservatively w*h < 1).
+    m = f["replica.mass"]
+    kc = f["contact.stiffness"]
+    wh = math.sqrt(kc / m) * h
+    if wh >= 1.0:
+        raise err("contact.stiffness",
+                  f"the explicit analytic contact is not resolved by the timestep: "
+                  f"sqrt(contact.stiffness / replica.mass) * timestep = {wh:.4g} >= 1; lower "
+                  f"contact.stiffness below {m / (h * h):.4g} N/m or timestep below "
+                  f"{math.sqrt(m / kc):.4g} s")
+    # Same for the explicit damping term: c h / m < 1 keeps it from overshooting in one step.
+    ch = f["contact.damping"] * h / m
+    if ch >= 1.0:
+        raise err("contact.damping",
+                  f"the explicit analytic contact damping is not resolved by the timestep: "
+                  f"contact.damping * timestep / replica.mass = {ch:.4g} >= 1; lower contact.damping "
+                  f"below {m / h:.4g} N s/m")

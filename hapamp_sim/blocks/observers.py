@@ -85,3 +85,14 @@ def observer_linear_form(mass_n, kf_n, g, a, b, f_error_v=0.0, f_error_theta=0.0
     D[("f", "v")] = D[("f", "v")] - mg
     return form(("y", "u"), ("i_prev", "v", "theta"), ("f",),
                 A={("y", "y"): a, ("y", "u"): b}, B=B, C={("f", "y"): a, ("f", "u"): b}, D=D)
+
+
+def check(f, err) -> None:
+    """Raise err(key, message) for a cutoff (observer.*_cutoff, rad/s) not below the Nyquist rate
+    pi / control_period (the scenario's flat values f)."""
+    dt = f["control_period"]
+    nyquist = math.pi / dt
+    for key in ("observer.dob_cutoff", "observer.rfob_cutoff", "observer.velocity_cutoff"):
+        if f[key] >= nyquist:
+            raise err(key, f"{f[key]!r} rad/s must be below the Nyquist rate pi / control_period = "
+                           f"{nyquist:.6g} rad/s")

@@ -113,6 +113,69 @@ def excitation_table(d):
     return np.repeat(e, n_sub), i0
 
 
+#: the most physics steps one period of the operator excitation's table may hold (8 bytes each: 80 MB)
+MAX_EXCITATION_TABLE = 10_000_000
+
+
+def check(f, err, max_lines: int) -> None:
+    """Raise err(key, message) for operator.excitation.* that cannot run (the scenario's flat values f):
+    lines between f_min and f_max, below the logged Nyquist rate, a table of a bounded size, at most max_lines
+    lines (docs/transparency.md)."""
+    if f["operator.excitation.kind"] == "none":
+        return
+    pre = "operator.excitation."
+    fmin, fmax, per = f[pre + "f_min"], f[pre + "f_max"], f[pre + "period"]
+    if fmin > fmax:
+        raise err(pre + "f_min", f"{fmin!r} Hz is above {pre}f_max = {fmax!r} Hz")
+    ts = f["control_period"] * f["log.decimation"]
+    if fmax >= 0.5 / ts:
+        raise err(pre + "f_max", f"{fmax!r} Hz must be below the logged samples' Nyquist rate "
+                                 f"1 / (2 control_period log.decimation) = {0.5 / ts:.6g} Hz")
+    if f[pre + "kind"] == "noise":
+        _check_noise(f, err)
+        return
+    if per / f["timestep"] > MAX_EXCITATION_TABLE:
+        raise err(pre + "period", f"{per!r} s is {per / f['timestep']:.3g} physics steps, more than the "
+                                  f"{MAX_EXCITATION_TABLE:.0e} the excitation's table may hold")
+    from ..frf.design import harmonics
+    n = max(1, int(round(per / ts)))
+    lines = harmonics(fmin, fmax, n * ts, f[pre + "lines"], f[pre + "lines_per_decade"], max_lines + 1)
+    if not lines and 1.0 / (n * ts) > fmax:  # the period is too short: even the first line is above the band
+        raise err(pre + "period", f"{per!r} s puts the first line 1 / P = {1.0 / (n * ts):.6g} Hz above {pre}f_max = "
+                                  f"{fmax!r} Hz: lengthen the period")
+    if not lines:
+        raise err(pre + "f_min", f"no {f[pre + 'lines']} line k / P lies in [{fmin!r}, {fmax!r}] Hz for the "
+                                 f"period P = {n * ts:.9g} s (lines at multiples of 1 / P)")
+    if len(lines) > max_lines:
+        raise err(pre + "f_max", f"more than {max_lines} lines between f_min and f_max for the period "
+                                 f"P = {n * ts:.9g} s (`hapamp frf`'s surface takes at most {max_lines} components): "
+                                 f"narrow the band, shorten the period or set lines_per_decade")
+
+
+def _check_noise(f, err) -> None:
+    """operator.excitation.kind noise: a table spanning the run (bounded), and a band holding at least one DFT
+    bin of that record (noise_samples)."""
+    pre = "operator.excitation."
+    cp, h = f["control_period"], f["timestep"]
+    j0 = int(round(f[pre + "start"] / cp))
+    n = max(2, int(math.ceil(f["duration"] / cp)) - j0 + 1)
+    steps = n * int(round(cp / h))
+    if steps > MAX_EXCITATION_TABLE:
+        raise err(pre + "kind", f"noise: the table spans the run from {pre}start to duration, {steps:.3g} "
+                                f"physics steps, more than the {MAX_EXCITATION_TABLE:.0e} it may hold: shorten "
+                                f"duration or start the noise later")
+    df = 1.0 / (n * cp)  # numpy.fft.rfftfreq's bins are k * df, computed so: the same test as noise_samples'
+    fmin, fmax = f[pre + "f_min"], f[pre + "f_max"]
+    k = max(0, math.ceil(fmin / df))
+    while k > 0 and (k - 1) * df >= fmin:
+        k -= 1
+    while k * df < fmin:
+        k += 1
+    if k * df > fmax or k > n // 2:
+        raise err(pre + "f_min", f"noise: no frequency k / {n * cp:.9g} s (the record from {pre}start to "
+                                 f"duration) lies in [{fmin!r}, {fmax!r}] Hz: widen the band")
+
+
 def make_params(d) -> OperatorParams:
     o = d["operator"]
     if o["model"] not in MODELS:

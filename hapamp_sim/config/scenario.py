@@ -22,8 +22,6 @@ Public API::
 from __future__ import annotations
 
 import json
-import math
-import os
 import re
 from dataclasses import dataclass, field
 from functools import lru_cache
@@ -35,8 +33,9 @@ import yaml
 
 from ..dotted import nest
 from ..errors import ScenarioError
-from ..blocks import channel, declare, surface, surface_checks, surface_kinds
-from .run_bounds import MAX_PHYSICS_STEPS, long_run_note, run_cost, size_checks
+from ..blocks import declare, surface, surface_kinds
+from .cross_checks import cross_checks
+from .run_bounds import long_run_note, run_cost
 from .named_files import abs_file, record_surface_file, record_thresholds_file
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
@@ -44,7 +43,8 @@ from .schema import KEY_BY_PATH, KEYS, SECTIONS
 from .yamlio import (Flat, Overrides, YamlDumper, YamlLoader, coerce_checked, describe_value,
                      did_you_mean, flatten_obj, keyed, parse_overrides, read_file, split_indexed, yaml_load)
 
-__all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper"]
+__all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper", "run_cost",
+           "long_run_note"]
 
 
 
@@ -76,146 +76,6 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
 }
 
 AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required and k.auto)
-
-
-# ---------------------------------------------------------------------------
-# Cross-key checks
-# ---------------------------------------------------------------------------
-
-def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
-    """Raise err(key, message) for the first combination of values that cannot run."""
-    surface_checks.check_multisine(f, err)  # before anything lowers the surface: at least one component
-    surface_checks.check(f, err)  # the new kinds' and overlays' input, before anything lowers them
-    dt = f["control_period"]
-    h = f["timestep"]
-    ratio = dt / h
-    if ratio > MAX_PHYSICS_STEPS:  # round() below would overflow for 1e-308
-        size_checks(f, err)
-    n = round(ratio)
-    if n < 1 or abs(ratio - n) > 1e-9 * ratio:
-        raise err("control_period", f"must be an integer multiple of timestep: control_period = {dt!r} s, "
-                                    f"timestep = {h!r} s, ratio {ratio:.12g}")
-    size_checks(f, err)
-    channel.check(f, err)  # each effect's parameters from its item (a delay of whole control periods)
-
-    surface_checks.check_profile(f, err)  # the tip follows the profile; enough surface periods
-
-    nyquist = math.pi / dt
-    for key in ("observer.dob_cutoff", "observer.rfob_cutoff", "observer.velocity_cutoff"):
-        if f[key] >= nyquist:
-            raise err(key, f"{f[key]!r} rad/s must be below the Nyquist rate pi / control_period = "
-                           f"{nyquist:.6g} rad/s")
-
-    surface_checks.check_sampling(f, err)  # hfield sampling, the arm's reach, finite sine arguments
-    surface_checks.check_lookup(f, err)  # a tabulated surface's locus lookup error against F / k (analytic route)
-    # The platform's position servo is applied explicitly each physics step, like the analytic contact
-    # below: resolve its oscillator (sqrt(k / m) h < 1) and damping (c h / m < 1).
-    mp, h = f["platform.mass"], f["timestep"]
-    wh = math.sqrt(f["platform.servo_stiffness"] / mp) * h
-    if not wh < 1.0:
-        raise err("platform.servo_stiffness", f"the platform servo is not resolved by the timestep: "
-                  f"sqrt(platform.servo_stiffness / platform.mass) * timestep = {wh:.4g} >= 1; lower it below "
-                  f"{mp / (h * h):.4g} N/m")
-    ch = f["platform.servo_damping"] * h / mp
-    if not ch < 1.0:
-        raise err("platform.servo_damping", f"the platform servo damping is not resolved by the timestep: "
-                  f"platform.servo_damping * timestep / platform.mass = {ch:.4g} >= 1; lower it below "
-                  f"{mp / h:.4g} N s/m")
-
-    if f["replica.tip_radius"] >= f["replica.arm_radius"]:
-        raise err("replica.tip_radius", f"{f['replica.tip_radius']!r} m must be smaller than "
-                                        f"replica.arm_radius = {f['replica.arm_radius']!r} m")
-
-    if f["replica.com_distance"] >= f["replica.arm_radius"]:
-        # The arm's mass is replica.mass with J = mass r^2 about the hinge; its inertia about the
-        # centre of mass, J - mass l_c^2, must stay positive.
-        raise err("replica.com_distance", f"{f['replica.com_distance']!r} m must be smaller than "
-                                          f"replica.arm_radius = {f['replica.arm_radius']!r} m (the arm's "
-                                          f"inertia about its centre of mass would not be positive)")
-
-    if f["contact.model"] == "analytic":
-        # The analytic contact force is applied explicitly once per physics step, so the
-        # contact oscillator sqrt(k/m) must be resolved by it (conservatively w*h < 1).
-        m = f["replica.mass"]
-        kc = f["contact.stiffness"]
-        wh = math.sqrt(kc / m) * h
-        if wh >= 1.0:
-            raise err("contact.stiffness",
-                      f"the explicit analytic contact is not resolved by the timestep: "
-                      f"sqrt(contact.stiffness / replica.mass) * timestep = {wh:.4g} >= 1; lower "
-                      f"contact.stiffness below {m / (h * h):.4g} N/m or timestep below "
-                      f"{math.sqrt(m / kc):.4g} s")
-        # Same for the explicit damping term: c h / m < 1 keeps it from overshooting in one step.
-        ch = f["contact.damping"] * h / m
-        if ch >= 1.0:
-            raise err("contact.damping",
-                      f"the explicit analytic contact damping is not resolved by the timestep: "
-                      f"contact.damping * timestep / replica.mass = {ch:.4g} >= 1; lower contact.damping "
-                      f"below {m / h:.4g} N s/m")
-    _check_excitation(f, err)
-
-
-#: the most physics steps one period of the operator excitation's table may hold (8 bytes each: 80 MB)
-MAX_EXCITATION_TABLE = 10_000_000
-
-
-def _check_excitation(f, err) -> None:
-    """operator.excitation.*: lines between f_min and f_max, below the logged Nyquist rate, a table of a
-    bounded size (docs/transparency.md)."""
-    if f["operator.excitation.kind"] == "none":
-        return
-    pre = "operator.excitation."
-    fmin, fmax, per = f[pre + "f_min"], f[pre + "f_max"], f[pre + "period"]
-    if fmin > fmax:
-        raise err(pre + "f_min", f"{fmin!r} Hz is above {pre}f_max = {fmax!r} Hz")
-    ts = f["control_period"] * f["log.decimation"]
-    if fmax >= 0.5 / ts:
-        raise err(pre + "f_max", f"{fmax!r} Hz must be below the logged samples' Nyquist rate "
-                                 f"1 / (2 control_period log.decimation) = {0.5 / ts:.6g} Hz")
-    if f[pre + "kind"] == "noise":
-        _check_noise(f, err)
-        return
-    if per / f["timestep"] > MAX_EXCITATION_TABLE:
-        raise err(pre + "period", f"{per!r} s is {per / f['timestep']:.3g} physics steps, more than the "
-                                  f"{MAX_EXCITATION_TABLE:.0e} the excitation's table may hold")
-    from ..frf.design import harmonics
-    from .schema import MAX_ITEMS
-    n = max(1, int(round(per / ts)))
-    lines = harmonics(fmin, fmax, n * ts, f[pre + "lines"], f[pre + "lines_per_decade"], MAX_ITEMS + 1)
-    if not lines and 1.0 / (n * ts) > fmax:  # the period is too short: even the first line is above the band
-        raise err(pre + "period", f"{per!r} s puts the first line 1 / P = {1.0 / (n * ts):.6g} Hz above {pre}f_max = "
-                                  f"{fmax!r} Hz: lengthen the period")
-    if not lines:
-        raise err(pre + "f_min", f"no {f[pre + 'lines']} line k / P lies in [{fmin!r}, {fmax!r}] Hz for the "
-                                 f"period P = {n * ts:.9g} s (lines at multiples of 1 / P)")
-    if len(lines) > MAX_ITEMS:
-        raise err(pre + "f_max", f"more than {MAX_ITEMS} lines between f_min and f_max for the period "
-                                 f"P = {n * ts:.9g} s (`hapamp frf`'s surface takes at most {MAX_ITEMS} components): "
-                                 f"narrow the band, shorten the period or set lines_per_decade")
-
-
-def _check_noise(f, err) -> None:
-    """operator.excitation.kind noise: a table spanning the run (bounded), and a band holding at least one DFT
-    bin of that record (blocks/operator.noise_samples)."""
-    pre = "operator.excitation."
-    cp, h = f["control_period"], f["timestep"]
-    j0 = int(round(f[pre + "start"] / cp))
-    n = max(2, int(math.ceil(f["duration"] / cp)) - j0 + 1)
-    steps = n * int(round(cp / h))
-    if steps > MAX_EXCITATION_TABLE:
-        raise err(pre + "kind", f"noise: the table spans the run from {pre}start to duration, {steps:.3g} "
-                                f"physics steps, more than the {MAX_EXCITATION_TABLE:.0e} it may hold: shorten "
-                                f"duration or start the noise later")
-    df = 1.0 / (n * cp)  # numpy.fft.rfftfreq's bins are k * df, computed so: the same test as noise_samples'
-    fmin, fmax = f[pre + "f_min"], f[pre + "f_max"]
-    k = max(0, math.ceil(fmin / df))
-    while k > 0 and (k - 1) * df >= fmin:
-        k -= 1
-    while k * df < fmin:
-        k += 1
-    if k * df > fmax or k > n // 2:
-        raise err(pre + "f_min", f"noise: no frequency k / {n * cp:.9g} s (the record from {pre}start to "
-                                 f"duration) lies in [{fmin!r}, {fmax!r}] Hz: widen the band")
 
 
 # ---------------------------------------------------------------------------
@@ -316,7 +176,7 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
     record_surface_file(values, given, err)
     record_thresholds_file(values, given, err)
 
-    _cross_checks(values, err)
+    cross_checks(values, err)
     return values, given
 
 

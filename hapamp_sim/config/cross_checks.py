@@ -1,0 +1,65 @@
+"""The cross-key checks of a resolved scenario, in the order they always ran (the first failing one wins): the
+surface's input, the run's size (run_bounds), then each block's own check beside its keys (blocks/channel.py,
+surface_checks, observers, contact, operator) and the platform servo's and the arm's, which the MuJoCo model
+(blocks/model.py) needs.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Callable, Dict
+
+from ..blocks import channel, contact, observers, operator, surface_checks
+from ..errors import ScenarioError
+from .run_bounds import MAX_PHYSICS_STEPS, size_checks
+from .schema import MAX_ITEMS
+
+
+def cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
+    """Raise err(key, message) for the first combination of values that cannot run."""
+    surface_checks.check_multisine(f, err)  # before anything lowers the surface: at least one component
+    surface_checks.check(f, err)  # the new kinds' and overlays' input, before anything lowers them
+    dt = f["control_period"]
+    h = f["timestep"]
+    ratio = dt / h
+    if ratio > MAX_PHYSICS_STEPS:  # round() below would overflow for 1e-308
+        size_checks(f, err)
+    n = round(ratio)
+    if n < 1 or abs(ratio - n) > 1e-9 * ratio:
+        raise err("control_period", f"must be an integer multiple of timestep: control_period = {dt!r} s, "
+                                    f"timestep = {h!r} s, ratio {ratio:.12g}")
+    size_checks(f, err)
+    channel.check(f, err)  # each effect's parameters from its item (a delay of whole control periods)
+
+    surface_checks.check_profile(f, err)  # the tip follows the profile; enough surface periods
+
+    observers.check(f, err)  # the cutoffs below the Nyquist rate
+
+    surface_checks.check_sampling(f, err)  # hfield sampling, the arm's reach, finite sine arguments
+    surface_checks.check_lookup(f, err)  # a tabulated surface's locus lookup error against F / k (analytic route)
+    # The platform's position servo is applied explicitly each physics step, like the analytic contact
+    # below: resolve its oscillator (sqrt(k / m) h < 1) and damping (c h / m < 1).
+    mp, h = f["platform.mass"], f["timestep"]
+    wh = math.sqrt(f["platform.servo_stiffness"] / mp) * h
+    if not wh < 1.0:
+        raise err("platform.servo_stiffness", f"the platform servo is not resolved by the timestep: "
+                  f"sqrt(platform.servo_stiffness / platform.mass) * timestep = {wh:.4g} >= 1; lower it below "
+                  f"{mp / (h * h):.4g} N/m")
+    ch = f["platform.servo_damping"] * h / mp
+    if not ch < 1.0:
+        raise err("platform.servo_damping", f"the platform servo damping is not resolved by the timestep: "
+                  f"platform.servo_damping * timestep / platform.mass = {ch:.4g} >= 1; lower it below "
+                  f"{mp / h:.4g} N s/m")
+
+    if f["replica.tip_radius"] >= f["replica.arm_radius"]:
+        raise err("replica.tip_radius", f"{f['replica.tip_radius']!r} m must be smaller than "
+                                        f"replica.arm_radius = {f['replica.arm_radius']!r} m")
+
+    if f["replica.com_distance"] >= f["replica.arm_radius"]:
+        # The arm's mass is replica.mass with J = mass r^2 about the hinge; its inertia about the
+        # centre of mass, J - mass l_c^2, must stay positive.
+        raise err("replica.com_distance", f"{f['replica.com_distance']!r} m must be smaller than "
+                                          f"replica.arm_radius = {f['replica.arm_radius']!r} m (the arm's "
+                                          f"inertia about its centre of mass would not be positive)")
+
+    contact.check(f, err)  # the explicit analytic contact resolved by the timestep
+    operator.check(f, err, MAX_ITEMS)  # the excitation's lines and table
