@@ -33,8 +33,9 @@ import yaml
 
 from ..dotted import nest
 from ..errors import ScenarioError
-from ..blocks import declare, surface, surface_kinds
+from ..blocks import surface
 from .cross_checks import cross_checks
+from .foreign_keys import KeyOfAnotherKind, drop_foreign_keys, inherited_keys, law_missing_keys, law_owners
 from .run_bounds import long_run_note, run_cost
 from .named_files import abs_file, record_surface_file, record_thresholds_file
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
@@ -44,7 +45,7 @@ from .yamlio import (Flat, Overrides, YamlDumper, YamlLoader, coerce_checked, de
                      did_you_mean, flatten_obj, keyed, parse_overrides, read_file, split_indexed, yaml_load)
 
 __all__ = ["Scenario", "load_scenario", "parse_overrides", "yaml_load", "YamlLoader", "YamlDumper", "run_cost",
-           "long_run_note"]
+           "long_run_note", "KeyOfAnotherKind", "inherited_keys"]
 
 
 
@@ -140,7 +141,7 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
     if missing:
         more = f" (also missing: {', '.join(missing[1:])})" if len(missing) > 1 else ""
         raise ScenarioError(file, missing[0], f"required key missing{more}")
-    _drop_foreign_keys(given, frozenset(inherited), file)
+    drop_foreign_keys(given, frozenset(inherited), file)
     kind = given["controller.kind"]
     for what, missing in (("surface.kind", surface.missing_keys(given["surface.kind"], given)),
                           ("controller.kind", law_missing_keys(kind, given))):  # the keys this kind needs
@@ -178,54 +179,6 @@ def _resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
 
     cross_checks(values, err)
     return values, given
-
-
-class KeyOfAnotherKind(UserWarning):
-    """A scenario or sweep gives a key that belongs to another law or surface kind (dropped, one line)."""
-
-
-def law_owners(path: str) -> tuple:
-    """The registered laws that own a `controller.` key (blocks/declare.py)."""
-    return declare.owners(path.split(".", 1)[1])
-
-
-def law_missing_keys(kind: str, given) -> Tuple[str, ...]:
-    """The keys without a default the law `kind` owns that `given` lacks."""
-    return tuple(k.path for k in KEYS if k.law and k.default is None and kind in law_owners(k.path)
-                 and k.path not in given)
-
-
-def inherited_keys(items, overrides) -> frozenset:
-    """Keys of a base whose surface.kind or controller.kind the overrides switch: its keys of the old kind
-    are not the user's mistake there (not warned about)."""
-    return frozenset(items) - frozenset(overrides) if {"surface.kind", "controller.kind"} & set(overrides) \
-        else frozenset()
-
-
-def _drop_foreign_keys(given: Dict[str, Any], inherited: frozenset, file: Optional[str]) -> None:
-    """Warn (one line each) about the keys `given` holds for another law or another surface kind and drop them
-    (a scenario holds its own law's keys only; a surface key of another kind resolves as if not given: to its
-    default); a value equal to the schema default and an inherited key (from a base whose kind a case or
-    override switched) go without a word, and are dropped all the same (so a resolved scenario.yaml loads back
-    equal, without a warning)."""
-    import warnings
-    where = f"{file}: " if file else ""
-    foreign = []  # (key, which kind it is of, the owners, the chosen kind, a hint)
-    kind = given["controller.kind"]
-    for k in KEYS:
-        if k.law and k.path in given and kind not in law_owners(k.path):
-            foreign.append((k.path, "controller.kind", law_owners(k.path), kind, ""))
-    skind = given["surface.kind"]
-    for path, owners, hint in surface_kinds.foreign_keys(skind, given):
-        foreign.append((path, "surface.kind", owners, skind, hint))
-    for path, what, owners, chosen, hint in foreign:
-        v = given.pop(path)
-        if path in inherited or v == KEY_BY_PATH[path].default:
-            continue
-        warnings.warn(f"{where}{path}: is a key of {what} {' or '.join(owners)}, not of {chosen}, which ignores it "
-                      f"(dropped from the resolved scenario; delete it{hint})", KeyOfAnotherKind, stacklevel=2)
-
-
 
 
 # ---------------------------------------------------------------------------

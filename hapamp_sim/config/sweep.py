@@ -49,7 +49,8 @@ from typing import Any, Dict, Iterator, List, Mapping, Optional, Tuple, Union
 import yaml
 
 from ..errors import ScenarioError
-from .scenario import Scenario, inherited_keys
+from .foreign_keys import inherited_keys
+from .scenario import Scenario
 from .yamlio import (coerce_checked, describe_value, did_you_mean, item_field, keyed, read_file,
                      read_mapping_node, split_indexed, yaml_problem)
 from .schema import KEY_BY_PATH, SECTIONS
