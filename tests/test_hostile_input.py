@@ -280,9 +280,10 @@ def test_the_mass_and_inertia_bounds_are_exactly_mujocos():
 def test_constants_shared_with_the_physics_modules():
     from hapamp_sim.loop import layout, simulate
     from hapamp_sim.blocks import model
+    from hapamp_sim.config import resolve
     assert run_bounds.LOG_ROWS == len(simulate.SIGNALS) + 1 and simulate.SIGNALS is layout.SIGNALS
     # the surface's extent has one owner, asked by the scenario checks and the model build
-    assert scenario.surface is model.surf and model.surf.margin is scenario.surface.margin
+    assert resolve.surface is model.surf and model.surf.margin is resolve.surface.margin
 
 
 def test_the_analytic_route_builds_a_bounded_render_hfield():

@@ -13,7 +13,8 @@ import pytest
 from hapamp_sim.blocks import declare
 from hapamp_sim.config import schema
 from hapamp_sim.errors import ScenarioError
-from hapamp_sim.config.scenario import AUTO_KEYS, Scenario, _AUTO, load_scenario, yaml_load
+from hapamp_sim.config.resolve import _AUTO
+from hapamp_sim.config.scenario import AUTO_KEYS, Scenario, load_scenario, yaml_load
 
 from conftest import MINIMAL_YAML as MINIMAL  # noqa: E402  (the file form of conftest.MINIMAL)
 
