@@ -11,6 +11,12 @@ gives always wins), then runs the cross-key checks. Every problem is a
 `ScenarioError(file, dotted_key, message)`, which the CLI prints as one line
 and exits 2.
 
+This module is the public home (`__all__`) of the `Scenario` class, loading (`load_scenario`, `read_overlay`)
+and the names the other modules own: resolution (`resolve`: the auto keys, item fields), the keys of another
+kind (`foreign_keys`), the files a scenario names and their SHA-256 (`named_files`), the cross-key checks
+(`cross_checks`, with the blocks' own checks beside their keys), the run's size and cost (`run_bounds`) and the
+YAML writing (`resolved_yaml`).
+
 Public API::
 
     sc = load_scenario("scenarios/paper/sbc_surface1.yaml", overrides=["duration=8"])
@@ -21,20 +27,16 @@ Public API::
 """
 from __future__ import annotations
 
-import json
-import re
 from dataclasses import dataclass, field
-from functools import lru_cache
 from pathlib import Path
 from types import MappingProxyType
-from typing import Any, Dict, Iterable, List, Mapping, Optional, Tuple, Union
-
-import yaml
+from typing import Any, Dict, Iterable, Mapping, Optional, Tuple, Union
 
 from ..dotted import nest
 from ..errors import ScenarioError
 from .foreign_keys import KeyOfAnotherKind, inherited_keys, law_owners
 from .resolve import AUTO_KEYS, resolve
+from .resolved_yaml import resolved_yaml
 from .run_bounds import long_run_note, run_cost
 from .schema import KEY_BY_PATH, KEYS, SECTIONS
 # The shared YAML reading and checks, by yamlio's public names; yaml_load, YamlLoader, YamlDumper and
@@ -163,79 +165,11 @@ class Scenario:
         load_scenario() of this text gives an equal Scenario. Comments give units
         and mark derived (auto) values.
         """
-        lines = ["# hapamp-sim scenario, fully resolved: every default and derived (auto) value is written out.",
-                 "# Units are SI (see scenarios/README.md)."]
-        width = max(len(p.rsplit(".", 1)[-1]) for p in self._values) + 2
-
-        def line(indent: str, path: str) -> List[str]:
-            key = KEY_BY_PATH[path]
-            leaf = path.rsplit(".", 1)[-1]
-            value = self._values[path]
-            notes = [key.unit] if key.unit else []
-            if path in self._derived:
-                notes.append(f"auto: {key.auto}")
-            comment = f"  # {'; '.join(notes)}" if notes else ""
-            if key.type == "list":  # one flow mapping per item, every field written
-                if not value:
-                    return [f"{indent}{(leaf + ':').ljust(width)} []{comment}"]
-                return [f"{indent}{leaf}:{comment}"] + [f"{indent}  - {_flow_item(item)}" for item in value]
-            return [f"{indent}{(leaf + ':').ljust(width)} {_scalar(value)}{comment}"]
-
-        def emit(node: Mapping[str, Any], indent: str) -> None:
-            for name, sub in node.items():
-                if isinstance(sub, dict):  # a section or a sub-section (surface.roughness)
-                    lines.append(f"{indent}{name}:")
-                    emit(sub, indent + "  ")
-                else:
-                    lines.extend(line(indent, sub))
-
-        emit(nest({p: p for p in self._values}), "")
-        return "\n".join(lines) + "\n"
+        return resolved_yaml(self._values, self._derived)
 
 
 def _unpickle(values, given, source, derived) -> Scenario:
     return Scenario(MappingProxyType(values), MappingProxyType(given), source, frozenset(derived))
-
-
-_PLAIN = re.compile(r"[A-Za-z_][A-Za-z0-9_.-]*")
-
-
-def _flow_item(item: Mapping[str, Any]) -> str:
-    """One item of a list key as a YAML flow mapping on one line ({amplitude: 1e-05, wavelength: 0.005})."""
-    parts = []
-    for k, v in item.items():
-        if isinstance(v, str) and not _PLAIN.fullmatch(v):  # quoted: flow context reserves , [ ] { } :
-            text = json.dumps(v)  # a JSON string is a YAML double-quoted scalar
-        else:
-            text = _scalar(v)
-        parts.append(f"{k}: {text}")
-    return "{" + ", ".join(parts) + "}"
-
-
-@lru_cache(maxsize=4096)
-def _read_float_text(text: str) -> Any:
-    """yaml_load of a float's repr, remembered: to_yaml guards every float it writes, and a sweep writes the
-    same few hundred texts once per case (case_id: a YAML parse per float, ~15 ms a case)."""
-    return yaml_load(text)
-
-
-def _scalar(value: Any) -> str:
-    """One scalar as a single YAML line that YamlLoader reads back to the same value."""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        text = repr(value)  # shortest repr round-trips exactly; YamlLoader reads 1e-07 as a float
-        if _read_float_text(text) != value:  # pragma: no cover - guards the resolver
-            raise AssertionError(f"float {value!r} does not round-trip through YAML")
-        return text
-    text = yaml.dump(value, Dumper=YamlDumper, width=float("inf"), allow_unicode=True)
-    text = text[:-len("\n...\n")] if text.endswith("\n...\n") else text.rstrip("\n")
-    if "\n" in text:  # multi-line plain or single-quoted strings: force one escaped line
-        text = yaml.dump(value, Dumper=YamlDumper, width=float("inf"), allow_unicode=True,
-                         default_style='"').rstrip("\n")
-    return text
 
 
 #: Keys an overlay file (`--overlay`, as written by `hapamp identify`) may hold: the f_error model only.
