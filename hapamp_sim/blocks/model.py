@@ -181,7 +181,7 @@ def _configure_surface(platform: mujoco.MjSpec, d) -> None:
     dx = c["hfield_resolution"]
     if c["model"] != "mujoco":
         # Render-only on the analytic route: a bounded sample count whatever the resolution
-        # asked (1e-9 m would be 10^8 samples); the mujoco route's count is bounded by scenario.py.
+        # asked (1e-9 m would be 10^8 samples); the mujoco route's count is bounded by config/run_bounds.py.
         dx = max(dx, 2 * half_len / RENDER_HFIELD_COLUMNS)
     ncol = int(math.ceil(2 * half_len / dx)) + 1
     nrow = 3

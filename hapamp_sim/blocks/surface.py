@@ -18,7 +18,7 @@ it as one parameter tuple, `SurfaceParams`. The modules, lowest first, each with
   surface_lowering     the sampling rule and the cached tabulated lowering (samples, lower, overlaid)
   surface_kinds        the built-in kinds registered; params(d), make_params(d); the keys each kind owns
   surface (this one)   the names callers use, from the modules above
-  surface_checks       the validation config/scenario.py runs (exit 2 naming the key)
+  surface_checks       the validation config/cross_checks.py runs (exit 2 naming the key)
   envelope             the ISO 16610-41 closing and a run's realised profile (surface.npz)
 
 Light: imports without numpy (it is imported inside the functions that need it), so scenario validation

@@ -1,4 +1,4 @@
-"""The surface's validation: what config/scenario.py runs before anything simulates (exit 2, naming the key).
+"""The surface's validation: what config/cross_checks.py runs before anything simulates (exit 2, naming the key).
 
 - `check(f, err)` first (the section's own input: grating shape, duty and edge radius, the random keys,
   defects on the travelled surface, the mujoco route's hfield against every feature, the table built, and

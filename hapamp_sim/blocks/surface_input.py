@@ -20,7 +20,7 @@ EDGE_SPACING = 1e-6
 MAX_TABLE_SAMPLES = 2_000_000
 
 #: a profile file larger than this is refused (bytes): a profilometer trace of 10^6 points is ~40 MB of
-#: CSV. The one owner of the limit: config/scenario.py's SHA-256 read uses it too.
+#: CSV. The one owner of the limit: config/named_files.py's SHA-256 read uses it too.
 MAX_FILE_BYTES = 64 * 2**20
 
 #: m: a profile height above this is taken for a unit mistake.

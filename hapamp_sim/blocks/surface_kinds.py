@@ -7,7 +7,7 @@ to TABULATED (surface_lowering.lower: the shapes of surface_shapes). Any kind wi
 scenario with them (blocks/surface.py, the surface's public face, re-exports both).
 
 `KIND_KEYS`: the surface.* keys each built-in kind owns; `foreign_keys` finds the keys the scenario gave that
-belong to another kind (config/scenario.py drops them with a warning naming their kind: docs/surfaces.md).
+belong to another kind (config/foreign_keys.py drops them with a warning naming their kind: docs/surfaces.md).
 """
 from __future__ import annotations
 
@@ -107,7 +107,7 @@ _ROUGHNESS_LEAVES = ("rms_height", "hurst", "short_cutoff", "long_cutoff", "leng
 
 def foreign_keys(kind: str, given) -> Tuple[Tuple[str, Tuple[str, ...], str], ...]:
     """The keys of other kinds in `given` (dotted keys) for surface.kind `kind`: (key, the kinds that own it,
-    a hint or ""), in schema order of KIND_KEYS. config/scenario.py drops them with a one-line warning (a value
+    a hint or ""), in schema order of KIND_KEYS. config/foreign_keys.py drops them with a one-line warning (a value
     equal to the schema default and an inherited key without one). A kind registered elsewhere declares no
     keys here: nothing is foreign to it."""
     own = KIND_KEYS.get(kind)

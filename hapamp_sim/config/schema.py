@@ -1,6 +1,6 @@
 """The scenario schema: every key, its type, unit, default and allowed range.
 
-This table is the single source of truth for scenario keys. `scenario.py`
+This table is the single source of truth for scenario keys. `resolve.py`
 validates against it, `hapamp validate` reports against it, and
 `scenarios/README.md` is generated from it (`python -m hapamp_sim.config.schema`).
 
@@ -19,7 +19,7 @@ Two types hold more than a scalar:
   long; it resolves to a tuple of read-only mappings (`yamlio.FrozenMap`), every
   field filled, so a Scenario stays hashable;
 - ``file``: a path, written relative to the scenario file; it resolves to an
-  absolute path (config/scenario.py).
+  absolute path (config/named_files.py).
 A dotted key of three levels (``surface.roughness.rms_height``) is a key of the
 sub-section ``surface.roughness`` (listed in SECTIONS).
 """

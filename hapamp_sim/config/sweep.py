@@ -24,7 +24,7 @@ key, e.g. ``sweeps/x.yaml: grid.controller.kp: expected a list of values``;
 missing or unreadable base, an unknown scenario key, or a value that is wrong
 on its own (type, range, choice) anywhere in `set`, `grid` or `cases` (and in
 the base file, named as such). What depends on the combination of values (the
-cross-key checks of `scenario.py`, e.g. a duration too short for the
+cross-key checks of `cross_checks.py`, e.g. a duration too short for the
 wavelength, or a required key that no entry gives) is found when each case is
 resolved: that case is *invalid after expansion*, recorded as a failed case,
 and the other cases run.

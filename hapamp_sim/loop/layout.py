@@ -1,4 +1,4 @@
-"""What the loop logs: the blocks' declared signals in row order, shared by simulate.py and scenario.py's
+"""What the loop logs: the blocks' declared signals in row order, shared by simulate.py and config/run_bounds.py's
 checks (light imports only: the blocks' declarations). How far the surface extends is the surface's own
 (blocks/surface.py: margin).
 
@@ -22,8 +22,8 @@ FAMILIES = (
     ("acceleration references", controllers.SIGNALS),
 )
 
-#: Logged signals: (name, unit, description), in the order of the log's rows (scenario.py sizes the
-#: log from them; tests check each row against its physical meaning).
+#: Logged signals: (name, unit, description), in the order of the log's rows (config/run_bounds.py sizes
+#: the log from them; tests check each row against its physical meaning).
 SIGNALS = tuple(sig for _, declared in FAMILIES for sig in declared)
 #: signal name -> row of the log
 SIGNAL_INDEX = {name: i for i, (name, _, _) in enumerate(SIGNALS)}

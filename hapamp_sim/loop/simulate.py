@@ -44,7 +44,7 @@ from ..blocks.actuators import amplifier_input, applied_current
 from ..errors import SimulationDiverged, SimulationError
 from ..jit import JITABLE_MODULES, jitable, physics_step
 from . import layout
-from .layout import SIGNAL_INDEX, SIGNALS  # the logged rows; scenario.py sizes the log from them
+from .layout import SIGNAL_INDEX, SIGNALS  # the logged rows; config/run_bounds.py sizes the log from them
 from ..blocks.sensors import encoder_count
 from . import sequencer as seq
 from .sequencer import platform_reference, sequencer_step
