@@ -174,8 +174,14 @@ def test_a_hold_effect_holds_and_runs_in_a_chain_on_both_engines(declared):
         got.append(buf[0])
     assert got == [0.0, 0.0, 0.0, 3.0, 3.0, 3.0, 6.0]
     _, setup = _setup("position")
-    chained = setup.replace(controller=setup.cp._replace(channel=channel.ChannelParams(
-        mr=(Hold(4), channel.Delay(2)), rm=(channel.Delay(1),))))
+    # its key came with it: the chain items of a scenario take `every` (the schema re-reads the declarations)
+    from hapamp_sim import load_scenario
+    from hapamp_sim.loop import simulate
+    sc = load_scenario(PAPER / "position_surface1.yaml", overrides={
+        "channel.master_to_replica": [{"kind": "hold", "every": 4}, {"kind": "delay", "delay": 2 * 35e-6}],
+        "channel.replica_to_master": [{"kind": "delay", "delay": 35e-6}]})
+    chained = simulate.prepare(sc).with_loop(n_steps=N_STEPS)
+    assert chained.cp.channel == channel.ChannelParams(mr=(Hold(4), channel.Delay(2)), rm=(channel.Delay(1),))
     logs = [_run(chained, engine).log for engine in _engines()]
     for log in logs[1:]:
         np.testing.assert_array_equal(log, logs[0])
@@ -232,3 +238,31 @@ def test_hapamp_stability_of_a_law_without_a_linear_form_exits_2_before_mapping(
     err = capsys.readouterr().err
     assert rc == 2 and "the replica side of the law 'position_twin' declares no linear form" in err, err
     assert not out.exists()
+
+
+def test_a_law_declared_late_brings_keys_of_its_own(declared):
+    """A law registered after the schema was imported (a plug-in) adds its own key: in the key table, required
+    for its kind only, validated with its bounds; unregistered, the key goes again."""
+    from hapamp_sim import load_scenario
+    from hapamp_sim.config import schema
+    from hapamp_sim.errors import ScenarioError
+    gain = declare.Param("twin_gain", "float", None, "1/s^2", "a gain of the twin's own", ge=0.0)
+    own = TWIN._replace(name="twin_own", keys=TWIN.keys + (gain,),
+                        master=TWIN.master._replace(type=type("TwinOwnMaster", (TwinMaster,), {})),
+                        replica=TWIN.replica._replace(type=type("TwinOwnReplica", (TwinReplica,), {})))
+    declare.law(own)
+    try:
+        assert schema.KEY_BY_PATH["controller.twin_gain"].law
+        assert "**required** for twin_own" in schema.markdown_table()
+        base = PAPER / "position_surface1.yaml"
+        with pytest.raises(ScenarioError, match="controller.twin_gain: required key missing for controller.kind "
+                                                "twin_own"):
+            load_scenario(base, overrides={"controller.kind": "twin_own"})
+        with pytest.raises(ScenarioError, match="controller.twin_gain: must be >= 0"):
+            load_scenario(base, overrides={"controller.kind": "twin_own", "controller.twin_gain": -1})
+        sc = load_scenario(base, overrides={"controller.kind": "twin_own", "controller.twin_gain": 2.0})
+        assert sc["controller.twin_gain"] == 2.0
+        assert "controller.twin_gain" not in load_scenario(base).flat  # the position law does not own it
+    finally:
+        declare.unregister("twin_own")
+    assert "controller.twin_gain" not in schema.KEY_BY_PATH

@@ -113,6 +113,20 @@ transmit = by_type("transmit", "e, s, k, buf", __name__)
 transmit_chain = each("transmit_chain", transmit, "k, buf", __name__)
 
 
+_LISTENERS: list = []  # called with no argument after each registration (config/schema.py: its key table)
+
+
+def on_register(fn) -> None:
+    """Call fn() after every law or effect registered or unregistered from now on (the schema re-reads the keys,
+    so a law declared after it was imported brings keys of its own)."""
+    _LISTENERS.append(fn)
+
+
+def _registered() -> None:
+    for fn in _LISTENERS:
+        fn()
+
+
 class DeclarationError(ValueError):
     """A law or a channel effect declared inconsistently (raised at registration)."""
 
@@ -189,6 +203,7 @@ def law(decl: Law) -> Law:
         encode.register(side.type, side.encode)
         decode.register(side.type, side.decode)
     LAWS[decl.name] = decl
+    _registered()
     return decl
 
 
@@ -205,6 +220,7 @@ def effect(decl: Effect) -> Effect:
         raise DeclarationError(f"effect {decl.name}: parameter class {decl.type.__name__} is another effect's")
     transmit.register(decl.type, decl.transmit)
     EFFECTS[decl.name] = decl
+    _registered()
     return decl
 
 
@@ -218,6 +234,7 @@ def unregister(name: str) -> None:
     decl = EFFECTS.pop(name, None)
     if decl is not None:
         transmit.table.pop(decl.type, None)
+    _registered()
 
 
 def effect_keys() -> dict:

@@ -127,202 +127,219 @@ def _chain(direction: str, what: str) -> Key:
               items=fields)
 
 
-KEYS: Tuple[Key, ...] = (
-    # --- run ---------------------------------------------------------------
-    _k("name", "str", None, "", "scenario name, copied into summary.json", required=True),
-    _k("description", "str", "", "", "free text"),
-    _k("duration", "float", None, "s", "simulated time", required=True, gt=0.0),
-    _k("timestep", "float", None, "s", "MuJoCo physics step; control_period must be an integer multiple",
-       required=True, gt=0.0, le=1e-3),
-    _k("control_period", "float", 35e-6, "s", "controller sampling period dt (Table I: 35 us)", gt=0.0, le=1e-2),
-    _k("seed", "int", None, "", "seed of every random stream (sensor noise)", required=True, ge=0),
-    # --- controller --------------------------------------------------------
-    _k("controller.kind", "choice", None, "", "position (5), force (3)(4) or sbc (8)-(17)", required=True,
-       choices=LAW_NAMES),  # the registered laws (blocks/laws.py, blocks/declare.py)
-    _k("controller.position_scale", "float", None, "", "s_x, the intended x_m / x_r "
-       "(alpha = s_x for position, alpha = s_x*gamma for sbc)", required=True, gt=0.0),
-    _k("controller.force_scale", "float", None, "", "beta, the intended -f_m / f_r", required=True, gt=0.0),
-    # the laws' own keys (blocks/laws.py: kp, kd, cf, replica_force_reference, sbc_inverse)
-    *_law_keys(),
-    _k("controller.computation_delay", "bool", False, "",
-       "apply each current reference one control period late (one-sample computation delay)"),
-    # --- channel (blocks/channel.py) ---------------------------------------
-    _chain("channel.master_to_replica", "master -> replica"),
-    _chain("channel.replica_to_master", "replica -> master"),
-    # --- observers ---------------------------------------------------------
-    _k("observer.dob_cutoff", "float", 300.0, "rad/s", "g_d of the disturbance observer (1)", gt=0.0),
-    _k("observer.rfob_cutoff", "float", 300.0, "rad/s", "g_r of the reaction force observer (2)", gt=0.0),
-    _k("observer.velocity_cutoff", "float", 250.0, "rad/s", "g_pd of the pseudo-derivative velocity", gt=0.0),
-    # --- master ------------------------------------------------------------
-    _k("master.mass", "float", None, "kg", "true moving mass m_m", gt=0.0, auto="nominal_mass"),
-    _k("master.nominal_mass", "float", 0.643, "kg", "M_nm used by the observers and gamma", gt=0.0),
-    _k("master.force_constant", "float", None, "N/A", "true force constant K_f,m", gt=0.0,
-       auto="nominal_force_constant"),
-    _k("master.nominal_force_constant", "float", 24.0, "N/A", "K_fn,m (Table I)", gt=0.0),
-    _k("master.viscous_friction", "float", 0.0, "N s/m", "true viscous friction", ge=0.0),
-    _k("master.coulomb_friction", "float", 0.0, "N", "true Coulomb friction (MuJoCo frictionloss)", ge=0.0),
-    _k("master.model_viscous_friction", "float", 0.0, "N s/m", "viscous term of the RFOB f_error model; "
-       "the nominal model has none (give the identified value: `hapamp identify`)", ge=0.0, le=1e6),
-    _k("master.model_coulomb_friction", "float", 0.0, "N", "Coulomb term of the RFOB f_error model; "
-       "the nominal model has none (give the identified value: `hapamp identify`)", ge=0.0, le=1e6),
-    _k("master.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
-    _k("master.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
-       ge=0.0),
-    _k("master.encoder_resolution", "float", 1e-7, "m/count", "linear encoder resolution", gt=0.0),
-    _k("master.position_noise", "float", 0.0, "m", "rms of white noise added before quantisation", ge=0.0),
-    _k("master.travel_limit", "float", 0.05, "m", "|x_m| beyond this stops the run as diverged", gt=0.0),
-    # --- replica -----------------------------------------------------------
-    _k("replica.mass", "float", None, "kg", "true equivalent mass at the tip, J = m r^2", gt=0.0,
-       auto="nominal_mass"),
-    _k("replica.nominal_mass", "float", 0.106, "kg", "M_nr used by the observers and gamma", gt=0.0),
-    _k("replica.arm_radius", "float", 0.05, "m", "r, hinge to tip centre (assumed)", gt=0.0),
-    _k("replica.com_distance", "float", 0.025, "m", "centre of mass of the arm from the hinge; the arm's "
-       "mass is taken as replica.mass, so gravity torque = mass g com_distance cos theta; 0 for a balanced arm",
-       ge=0.0),
-    _k("replica.force_constant", "float", None, "N/A", "true K_t / r", gt=0.0, auto="nominal_force_constant"),
-    _k("replica.nominal_force_constant", "float", 8.87, "N/A", "K_fn,r = K_t / r (Table I)", gt=0.0),
-    _k("replica.viscous_friction", "float", 0.0, "N s/m", "true viscous friction, tip-equivalent", ge=0.0),
-    _k("replica.coulomb_friction", "float", 0.0, "N", "true Coulomb friction, tip-equivalent", ge=0.0),
-    _k("replica.model_viscous_friction", "float", 0.0, "N s/m", "viscous term of the RFOB f_error model, "
-       "tip-equivalent; the nominal model has none (give the identified value: `hapamp identify`)",
-       ge=0.0, le=1e6),
-    _k("replica.model_coulomb_friction", "float", 0.0, "N", "Coulomb term of the RFOB f_error model, "
-       "tip-equivalent; the nominal model has none (give the identified value: `hapamp identify`)",
-       ge=0.0, le=1e6),
-    _k("replica.model_gravity_force", "float", None, "N", "arm-gravity term of the RFOB f_error model, "
-       "tip-equivalent at theta = 0; by default the nominal arm's (nominal_mass, never the true mass)",
-       ge=0.0, le=1e6,
-       auto="nominal_mass * gravity * com_distance / arm_radius (nominal model; `hapamp identify` measures it)"),
-    _k("replica.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
-    _k("replica.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
-       ge=0.0),
-    _k("replica.encoder_resolution", "float", 2 * math.pi / 2**20, "rad/count",
-       "rotary encoder resolution (default 2^20 counts/rev)", gt=0.0),
-    _k("replica.position_noise", "float", 0.0, "rad", "rms of white noise added before quantisation", ge=0.0),
-    _k("replica.tip_radius", "float", _surface.TIP_RADIUS_DEFAULT, "m", "read-head sphere radius", gt=0.0),
-    _k("replica.initial_gap", "float", 1e-3, "m", "tip-to-surface gap at t = 0", ge=0.0),
-    _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
-    # --- operator ----------------------------------------------------------
-    _k("operator.model", "choice", "impedance", "", "impedance: F_op - K_h (x_m - xbar_m) - B_h xd_m; "
-       "constant_force: F_op only", choices=_operator.MODELS),
-    _k("operator.force", "float", 2.4, "N", "pressing force F_op after the ramp", ge=0.0),
-    _k("operator.ramp_time", "float", 0.5, "s", "linear ramp of F_op from 0", ge=0.0),
-    _k("operator.stiffness", "float", 300.0, "N/m", "hand stiffness K_h", ge=0.0),
-    _k("operator.damping", "float", 5.0, "N s/m", "hand damping B_h", ge=0.0),
-    _k("operator.mean_time_constant", "float", 5.0, "s", "tau_h of the slow mean xbar_m", gt=0.0),
-    # operator.excitation: a periodic multisine added to F_op (issue 14, `hapamp frf`, docs/transparency.md)
-    _k("operator.excitation.kind", "choice", "none", "", "none, multisine: a periodic random-phase "
-       "multisine added to F_op from operator.excitation.start on, or noise: the hand's force noise, band-limited "
-       "Gaussian noise added to F_op from start on, over the whole run (never repeats; period, lines and "
-       "lines_per_decade unused)", choices=_operator.EXCITATIONS),
-    _k("operator.excitation.rms", "float", 0.5, "N", "multisine, noise: rms of the excitation force", ge=0.0, le=100.0),
-    _k("operator.excitation.f_min", "float", 0.5, "Hz", "multisine: lowest excited line; noise: lower band edge", gt=0.0, le=1e5),
-    _k("operator.excitation.f_max", "float", 250.0, "Hz", "multisine: highest excited line; noise: upper band edge", gt=0.0, le=1e5),
-    _k("operator.excitation.period", "float", 2.0, "s", "multisine: period P, rounded to a whole number of "
-       "logged samples (lines at k / P)", gt=0.0, le=100.0),
-    _k("operator.excitation.lines", "choice", "odd", "", "multisine: odd (odd harmonics of 1/P only: the even "
-       "lines show distortion) or all", choices=("odd", "all")),
-    _k("operator.excitation.lines_per_decade", "float", 10.0, "", "multisine: thin the lines "
-       "quasi-logarithmically to about this many per decade (0: every line)", ge=0.0, le=1000.0),
-    _k("operator.excitation.seed", "int", None, "", "multisine: seed of the random phases; noise: of the samples", ge=0, auto="seed"),
-    _k("operator.excitation.start", "float", 0.0, "s", "multisine, noise: time it starts (rounded to a control period)",
-       ge=0.0, le=1e6),
-    # --- surface -----------------------------------------------------------
-    # kinds, and which keys they require, from the surface's registry (blocks/surface.py)
-    _k("surface.kind", "choice", None, "", " or ".join(_surface.KIND_NAMES), required=True,
-       choices=_surface.KIND_NAMES),
-    _k("surface.amplitude", "float", None, "m", "A, half of peak-to-peak (sinusoid, flat, grating)",
-       required=_surface.required_by_every_kind("surface.amplitude"), ge=0.0),
-    _k("surface.wavelength", "float", None, "m", "spatial period lambda (sinusoid, flat, grating)",
-       required=_surface.required_by_every_kind("surface.wavelength"), gt=0.0),
-    _k("surface.phase", "float", 0.0, "rad", "phase of the profile under the tip at t = 0 (sinusoid, flat, grating)"),
-    _k("surface.width", "float", 0.02, "m", "extent across the travel direction (rendering, hfield)", gt=0.0),
-    _k("surface.components", "list", (), "", "multisine: its terms A sin(2 pi u / lambda + phase), "
-       "[{amplitude, wavelength, phase}, ...]", max_items=MAX_ITEMS, items=(
-           _k("amplitude", "float", None, "m", "A of the term", required=True, ge=0.0),
-           _k("wavelength", "float", None, "m", "lambda of the term", required=True, gt=0.0),
-           _k("phase", "float", 0.0, "rad", "phase of the term under the tip at t = 0"))),
-    _k("surface.shape", "choice", "square", "", "grating: the profile of one period (sawtooth: rising slowly, "
-       "falling at once, in the travel direction)", choices=("square", "triangle", "sawtooth")),
-    _k("surface.duty", "float", 0.5, "", "grating (square): fraction of a period that is raised", gt=0.0, lt=1.0),
-    _k("surface.edge_radius", "float", 0.0, "m", "grating: rounding radius of its corners (0: sharp)", ge=0.0),
-    _k("surface.rms_height", "float", None, "m", "random: rms of the generated profile over its whole band",
-       ge=0.0),
-    _k("surface.hurst", "float", None, "", "random: Hurst exponent H, 1-D PSD ~ q^-(1+2H) between the cutoffs",
-       gt=0.0, le=1.0),
-    _k("surface.short_cutoff", "float", None, "m", "random: shortest wavelength of the band", gt=0.0),
-    _k("surface.long_cutoff", "float", None, "m", "random: longest wavelength of the band", gt=0.0),
-    _k("surface.length", "float", 0.2, "m", "random: length generated; the profile repeats beyond it", gt=0.0),
-    _k("surface.seed", "int", None, "", "random: seed of the generated profile", ge=0, auto="seed"),
-    _k("surface.file", "file", None, "", "profile: CSV with header x_m,z_m, or .npy of shape (N, 2), in metres; "
-       "relative to the scenario file (resolved: the absolute path)"),
-    _k("surface.file_sha256", "str", None, "", "SHA-256 of surface.file (given: checked against the file)",
-       auto="SHA-256 of surface.file's bytes (null without a file)"),
-    _k("surface.periodic", "bool", False, "", "profile: repeat the file's profile (otherwise the run must fit "
-       "in it)"),
-    _k("surface.roughness.rms_height", "float", 0.0, "m", "roughness overlaid on any kind: rms height "
-       "(0: none)", ge=0.0),
-    _k("surface.roughness.hurst", "float", 0.8, "", "roughness: Hurst exponent H", gt=0.0, le=1.0),
-    _k("surface.roughness.short_cutoff", "float", 1e-4, "m", "roughness: shortest wavelength of the band",
-       gt=0.0),
-    _k("surface.roughness.long_cutoff", "float", 1e-2, "m", "roughness: longest wavelength of the band", gt=0.0),
-    _k("surface.roughness.length", "float", 0.2, "m", "roughness: length generated; it repeats beyond it",
-       gt=0.0),
-    _k("surface.roughness.seed", "int", None, "", "roughness: seed of its profile", ge=0, auto="seed"),
-    _k("surface.defects", "list", (), "", "defects overlaid on any kind, [{kind, position, width, height}, ...] "
-       "(bump / pit: raised cosine; scratch: V-groove; step: half-cosine rise)", max_items=MAX_ITEMS, items=(
-           _k("kind", "choice", None, "", "the defect's shape", required=True,
-              choices=("bump", "pit", "step", "scratch")),
-           _k("position", "float", None, "m", "its centre (step: its start) along the travel from the point "
-              "under the tip at t = 0", required=True),
-           _k("width", "float", None, "m", "its full width (step: the length of its rise)", required=True,
-              gt=0.0),
-           _k("height", "float", None, "m", "its height (pit, scratch: depth)", required=True, gt=0.0))),
-    # --- platform ----------------------------------------------------------
-    _k("platform.velocity", "float", None, "m/s", "constant drag velocity v", required=True, gt=0.0),
-    _k("platform.mass", "float", 2.0, "kg", "moving platform mass", gt=0.0),
-    _k("platform.servo_stiffness", "float", 2e5, "N/m", "position servo gain of the platform drive", gt=0.0),
-    _k("platform.servo_damping", "float", 1300.0, "N s/m", "velocity gain of the platform drive", ge=0.0),
-    _k("platform.start", "choice", "contact", "", "contact: start once the RFOB replica force has held "
-       "above the threshold; time: start at start_time", choices=("contact", "time")),
-    _k("platform.start_time", "float", 0.5, "s", "start time (time), earliest start (contact)", ge=0.0),
-    _k("platform.contact_force_threshold", "float", 0.2, "N", "RFOB replica force that counts as contact",
-       gt=0.0),
-    _k("platform.contact_hold_time", "float", 0.2, "s", "how long contact must hold before the start", ge=0.0),
-    # --- contact -----------------------------------------------------------
-    _k("contact.model", "choice", None, "", "analytic (compliant sphere on exact profile) or mujoco (hfield)",
-       required=True, choices=_contact.ROUTES),  # blocks/contact.py
-    _k("contact.stiffness", "float", 3e6, "N/m", "analytic contact stiffness", gt=0.0),
-    _k("contact.damping", "float", 150.0, "N s/m", "analytic contact damping", ge=0.0),
-    _k("contact.hfield_resolution", "float", 0.1e-3, "m", "hfield sample spacing along travel (mujoco)",
-       gt=0.0),
-    _k("contact.solref_timeconst", "float", None, "s", "MuJoCo contact solref time constant (mujoco)",
-       gt=0.0, auto="2 * timestep"),
-    _k("contact.solref_dampratio", "float", 1.0, "", "MuJoCo contact solref damping ratio (mujoco)", gt=0.0),
-    # --- physics -----------------------------------------------------------
-    _k("physics.gravity", "float", 9.81, "m/s^2", "gravity magnitude (acts on the replica arm)", ge=0.0),
-    _k("physics.integrator", "choice", "euler", "", "MuJoCo integrator", choices=("euler", "implicitfast")),
-    # --- analysis ----------------------------------------------------------
-    _k("analysis.settle_time", "float", 2.0, "s", "steady window starts this long after the platform start",
-       ge=0.0),
-    _k("analysis.min_peak_frequency", "float", 0.1, "Hz", "spectral peaks are searched above this", ge=0.0),
-    _k("analysis.roughness_cutoff", "float", None, "m", "ISO 16610-21 Gaussian cutoff of the ISO roughness "
-       "parameters (null: the ISO 21920-3 rule from the true surface's RSm; docs/felt-profile.md)", gt=0.0,
-       le=1.0),
-    # --- perception (issue 16, docs/perception.md) ---------------------------
-    _k("perception.thresholds", "file", None, "", "threshold table CSV (docs/perception.md: channel, f_min_hz, "
-       "f_max_hz, threshold, measure, body_site, contactor, force_min_n, force_max_n, source, note); relative to "
-       "the scenario file (resolved: the absolute path); null: the shipped table"),
-    _k("perception.thresholds_sha256", "str", None, "", "SHA-256 of perception.thresholds (given: checked "
-       "against the file)", auto="SHA-256 of perception.thresholds's bytes (null without a file)"),
-    _k("perception.fingertip_radius", "float", 7.0e-3, "m", "radius of the fingertip pad of the second direct "
-       "baseline (its own closing of the surface)", ge=1.0e-3, le=20.0e-3),
-    # --- log ---------------------------------------------------------------
-    _k("log.decimation", "int", 10, "", "control periods per logged sample (1: full 35 us rate)", ge=1),
-    _k("log.mat", "bool", False, "", "also write signals.mat for MATLAB"),
-)
+def _keys() -> Tuple[Key, ...]:
+    """Every key, in order: the fixed ones, and the registered laws' and channel effects' read now."""
+    return (
+        # --- run ---------------------------------------------------------------
+        _k("name", "str", None, "", "scenario name, copied into summary.json", required=True),
+        _k("description", "str", "", "", "free text"),
+        _k("duration", "float", None, "s", "simulated time", required=True, gt=0.0),
+        _k("timestep", "float", None, "s", "MuJoCo physics step; control_period must be an integer multiple",
+           required=True, gt=0.0, le=1e-3),
+        _k("control_period", "float", 35e-6, "s", "controller sampling period dt (Table I: 35 us)", gt=0.0, le=1e-2),
+        _k("seed", "int", None, "", "seed of every random stream (sensor noise)", required=True, ge=0),
+        # --- controller --------------------------------------------------------
+        _k("controller.kind", "choice", None, "", "position (5), force (3)(4) or sbc (8)-(17)", required=True,
+           choices=LAW_NAMES),  # the registered laws (blocks/laws.py, blocks/declare.py)
+        _k("controller.position_scale", "float", None, "", "s_x, the intended x_m / x_r "
+           "(alpha = s_x for position, alpha = s_x*gamma for sbc)", required=True, gt=0.0),
+        _k("controller.force_scale", "float", None, "", "beta, the intended -f_m / f_r", required=True, gt=0.0),
+        # the laws' own keys (blocks/laws.py: kp, kd, cf, replica_force_reference, sbc_inverse)
+        *_law_keys(),
+        _k("controller.computation_delay", "bool", False, "",
+           "apply each current reference one control period late (one-sample computation delay)"),
+        # --- channel (blocks/channel.py) ---------------------------------------
+        _chain("channel.master_to_replica", "master -> replica"),
+        _chain("channel.replica_to_master", "replica -> master"),
+        # --- observers ---------------------------------------------------------
+        _k("observer.dob_cutoff", "float", 300.0, "rad/s", "g_d of the disturbance observer (1)", gt=0.0),
+        _k("observer.rfob_cutoff", "float", 300.0, "rad/s", "g_r of the reaction force observer (2)", gt=0.0),
+        _k("observer.velocity_cutoff", "float", 250.0, "rad/s", "g_pd of the pseudo-derivative velocity", gt=0.0),
+        # --- master ------------------------------------------------------------
+        _k("master.mass", "float", None, "kg", "true moving mass m_m", gt=0.0, auto="nominal_mass"),
+        _k("master.nominal_mass", "float", 0.643, "kg", "M_nm used by the observers and gamma", gt=0.0),
+        _k("master.force_constant", "float", None, "N/A", "true force constant K_f,m", gt=0.0,
+           auto="nominal_force_constant"),
+        _k("master.nominal_force_constant", "float", 24.0, "N/A", "K_fn,m (Table I)", gt=0.0),
+        _k("master.viscous_friction", "float", 0.0, "N s/m", "true viscous friction", ge=0.0),
+        _k("master.coulomb_friction", "float", 0.0, "N", "true Coulomb friction (MuJoCo frictionloss)", ge=0.0),
+        _k("master.model_viscous_friction", "float", 0.0, "N s/m", "viscous term of the RFOB f_error model; "
+           "the nominal model has none (give the identified value: `hapamp identify`)", ge=0.0, le=1e6),
+        _k("master.model_coulomb_friction", "float", 0.0, "N", "Coulomb term of the RFOB f_error model; "
+           "the nominal model has none (give the identified value: `hapamp identify`)", ge=0.0, le=1e6),
+        _k("master.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
+        _k("master.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
+           ge=0.0),
+        _k("master.encoder_resolution", "float", 1e-7, "m/count", "linear encoder resolution", gt=0.0),
+        _k("master.position_noise", "float", 0.0, "m", "rms of white noise added before quantisation", ge=0.0),
+        _k("master.travel_limit", "float", 0.05, "m", "|x_m| beyond this stops the run as diverged", gt=0.0),
+        # --- replica -----------------------------------------------------------
+        _k("replica.mass", "float", None, "kg", "true equivalent mass at the tip, J = m r^2", gt=0.0,
+           auto="nominal_mass"),
+        _k("replica.nominal_mass", "float", 0.106, "kg", "M_nr used by the observers and gamma", gt=0.0),
+        _k("replica.arm_radius", "float", 0.05, "m", "r, hinge to tip centre (assumed)", gt=0.0),
+        _k("replica.com_distance", "float", 0.025, "m", "centre of mass of the arm from the hinge; the arm's "
+           "mass is taken as replica.mass, so gravity torque = mass g com_distance cos theta; 0 for a balanced arm",
+           ge=0.0),
+        _k("replica.force_constant", "float", None, "N/A", "true K_t / r", gt=0.0, auto="nominal_force_constant"),
+        _k("replica.nominal_force_constant", "float", 8.87, "N/A", "K_fn,r = K_t / r (Table I)", gt=0.0),
+        _k("replica.viscous_friction", "float", 0.0, "N s/m", "true viscous friction, tip-equivalent", ge=0.0),
+        _k("replica.coulomb_friction", "float", 0.0, "N", "true Coulomb friction, tip-equivalent", ge=0.0),
+        _k("replica.model_viscous_friction", "float", 0.0, "N s/m", "viscous term of the RFOB f_error model, "
+           "tip-equivalent; the nominal model has none (give the identified value: `hapamp identify`)",
+           ge=0.0, le=1e6),
+        _k("replica.model_coulomb_friction", "float", 0.0, "N", "Coulomb term of the RFOB f_error model, "
+           "tip-equivalent; the nominal model has none (give the identified value: `hapamp identify`)",
+           ge=0.0, le=1e6),
+        _k("replica.model_gravity_force", "float", None, "N", "arm-gravity term of the RFOB f_error model, "
+           "tip-equivalent at theta = 0; by default the nominal arm's (nominal_mass, never the true mass)",
+           ge=0.0, le=1e6,
+           auto="nominal_mass * gravity * com_distance / arm_radius (nominal model; `hapamp identify` measures it)"),
+        _k("replica.current_limit", "float", 5.0, "A", "amplifier saturation", gt=0.0),
+        _k("replica.amplifier_time_constant", "float", 0.0, "s", "first-order current amplifier lag (0: none)",
+           ge=0.0),
+        _k("replica.encoder_resolution", "float", 2 * math.pi / 2**20, "rad/count",
+           "rotary encoder resolution (default 2^20 counts/rev)", gt=0.0),
+        _k("replica.position_noise", "float", 0.0, "rad", "rms of white noise added before quantisation", ge=0.0),
+        _k("replica.tip_radius", "float", _surface.TIP_RADIUS_DEFAULT, "m", "read-head sphere radius", gt=0.0),
+        _k("replica.initial_gap", "float", 1e-3, "m", "tip-to-surface gap at t = 0", ge=0.0),
+        _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
+        # --- operator ----------------------------------------------------------
+        _k("operator.model", "choice", "impedance", "", "impedance: F_op - K_h (x_m - xbar_m) - B_h xd_m; "
+           "constant_force: F_op only", choices=_operator.MODELS),
+        _k("operator.force", "float", 2.4, "N", "pressing force F_op after the ramp", ge=0.0),
+        _k("operator.ramp_time", "float", 0.5, "s", "linear ramp of F_op from 0", ge=0.0),
+        _k("operator.stiffness", "float", 300.0, "N/m", "hand stiffness K_h", ge=0.0),
+        _k("operator.damping", "float", 5.0, "N s/m", "hand damping B_h", ge=0.0),
+        _k("operator.mean_time_constant", "float", 5.0, "s", "tau_h of the slow mean xbar_m", gt=0.0),
+        # operator.excitation: a periodic multisine added to F_op (issue 14, `hapamp frf`, docs/transparency.md)
+        _k("operator.excitation.kind", "choice", "none", "", "none, multisine: a periodic random-phase "
+           "multisine added to F_op from operator.excitation.start on, or noise: the hand's force noise, band-limited "
+           "Gaussian noise added to F_op from start on, over the whole run (never repeats; period, lines and "
+           "lines_per_decade unused)", choices=_operator.EXCITATIONS),
+        _k("operator.excitation.rms", "float", 0.5, "N", "multisine, noise: rms of the excitation force", ge=0.0, le=100.0),
+        _k("operator.excitation.f_min", "float", 0.5, "Hz", "multisine: lowest excited line; noise: lower band edge", gt=0.0, le=1e5),
+        _k("operator.excitation.f_max", "float", 250.0, "Hz", "multisine: highest excited line; noise: upper band edge", gt=0.0, le=1e5),
+        _k("operator.excitation.period", "float", 2.0, "s", "multisine: period P, rounded to a whole number of "
+           "logged samples (lines at k / P)", gt=0.0, le=100.0),
+        _k("operator.excitation.lines", "choice", "odd", "", "multisine: odd (odd harmonics of 1/P only: the even "
+           "lines show distortion) or all", choices=("odd", "all")),
+        _k("operator.excitation.lines_per_decade", "float", 10.0, "", "multisine: thin the lines "
+           "quasi-logarithmically to about this many per decade (0: every line)", ge=0.0, le=1000.0),
+        _k("operator.excitation.seed", "int", None, "", "multisine: seed of the random phases; noise: of the samples", ge=0, auto="seed"),
+        _k("operator.excitation.start", "float", 0.0, "s", "multisine, noise: time it starts (rounded to a control period)",
+           ge=0.0, le=1e6),
+        # --- surface -----------------------------------------------------------
+        # kinds, and which keys they require, from the surface's registry (blocks/surface.py)
+        _k("surface.kind", "choice", None, "", " or ".join(_surface.KIND_NAMES), required=True,
+           choices=_surface.KIND_NAMES),
+        _k("surface.amplitude", "float", None, "m", "A, half of peak-to-peak (sinusoid, flat, grating)",
+           required=_surface.required_by_every_kind("surface.amplitude"), ge=0.0),
+        _k("surface.wavelength", "float", None, "m", "spatial period lambda (sinusoid, flat, grating)",
+           required=_surface.required_by_every_kind("surface.wavelength"), gt=0.0),
+        _k("surface.phase", "float", 0.0, "rad", "phase of the profile under the tip at t = 0 (sinusoid, flat, grating)"),
+        _k("surface.width", "float", 0.02, "m", "extent across the travel direction (rendering, hfield)", gt=0.0),
+        _k("surface.components", "list", (), "", "multisine: its terms A sin(2 pi u / lambda + phase), "
+           "[{amplitude, wavelength, phase}, ...]", max_items=MAX_ITEMS, items=(
+               _k("amplitude", "float", None, "m", "A of the term", required=True, ge=0.0),
+               _k("wavelength", "float", None, "m", "lambda of the term", required=True, gt=0.0),
+               _k("phase", "float", 0.0, "rad", "phase of the term under the tip at t = 0"))),
+        _k("surface.shape", "choice", "square", "", "grating: the profile of one period (sawtooth: rising slowly, "
+           "falling at once, in the travel direction)", choices=("square", "triangle", "sawtooth")),
+        _k("surface.duty", "float", 0.5, "", "grating (square): fraction of a period that is raised", gt=0.0, lt=1.0),
+        _k("surface.edge_radius", "float", 0.0, "m", "grating: rounding radius of its corners (0: sharp)", ge=0.0),
+        _k("surface.rms_height", "float", None, "m", "random: rms of the generated profile over its whole band",
+           ge=0.0),
+        _k("surface.hurst", "float", None, "", "random: Hurst exponent H, 1-D PSD ~ q^-(1+2H) between the cutoffs",
+           gt=0.0, le=1.0),
+        _k("surface.short_cutoff", "float", None, "m", "random: shortest wavelength of the band", gt=0.0),
+        _k("surface.long_cutoff", "float", None, "m", "random: longest wavelength of the band", gt=0.0),
+        _k("surface.length", "float", 0.2, "m", "random: length generated; the profile repeats beyond it", gt=0.0),
+        _k("surface.seed", "int", None, "", "random: seed of the generated profile", ge=0, auto="seed"),
+        _k("surface.file", "file", None, "", "profile: CSV with header x_m,z_m, or .npy of shape (N, 2), in metres; "
+           "relative to the scenario file (resolved: the absolute path)"),
+        _k("surface.file_sha256", "str", None, "", "SHA-256 of surface.file (given: checked against the file)",
+           auto="SHA-256 of surface.file's bytes (null without a file)"),
+        _k("surface.periodic", "bool", False, "", "profile: repeat the file's profile (otherwise the run must fit "
+           "in it)"),
+        _k("surface.roughness.rms_height", "float", 0.0, "m", "roughness overlaid on any kind: rms height "
+           "(0: none)", ge=0.0),
+        _k("surface.roughness.hurst", "float", 0.8, "", "roughness: Hurst exponent H", gt=0.0, le=1.0),
+        _k("surface.roughness.short_cutoff", "float", 1e-4, "m", "roughness: shortest wavelength of the band",
+           gt=0.0),
+        _k("surface.roughness.long_cutoff", "float", 1e-2, "m", "roughness: longest wavelength of the band", gt=0.0),
+        _k("surface.roughness.length", "float", 0.2, "m", "roughness: length generated; it repeats beyond it",
+           gt=0.0),
+        _k("surface.roughness.seed", "int", None, "", "roughness: seed of its profile", ge=0, auto="seed"),
+        _k("surface.defects", "list", (), "", "defects overlaid on any kind, [{kind, position, width, height}, ...] "
+           "(bump / pit: raised cosine; scratch: V-groove; step: half-cosine rise)", max_items=MAX_ITEMS, items=(
+               _k("kind", "choice", None, "", "the defect's shape", required=True,
+                  choices=("bump", "pit", "step", "scratch")),
+               _k("position", "float", None, "m", "its centre (step: its start) along the travel from the point "
+                  "under the tip at t = 0", required=True),
+               _k("width", "float", None, "m", "its full width (step: the length of its rise)", required=True,
+                  gt=0.0),
+               _k("height", "float", None, "m", "its height (pit, scratch: depth)", required=True, gt=0.0))),
+        # --- platform ----------------------------------------------------------
+        _k("platform.velocity", "float", None, "m/s", "constant drag velocity v", required=True, gt=0.0),
+        _k("platform.mass", "float", 2.0, "kg", "moving platform mass", gt=0.0),
+        _k("platform.servo_stiffness", "float", 2e5, "N/m", "position servo gain of the platform drive", gt=0.0),
+        _k("platform.servo_damping", "float", 1300.0, "N s/m", "velocity gain of the platform drive", ge=0.0),
+        _k("platform.start", "choice", "contact", "", "contact: start once the RFOB replica force has held "
+           "above the threshold; time: start at start_time", choices=("contact", "time")),
+        _k("platform.start_time", "float", 0.5, "s", "start time (time), earliest start (contact)", ge=0.0),
+        _k("platform.contact_force_threshold", "float", 0.2, "N", "RFOB replica force that counts as contact",
+           gt=0.0),
+        _k("platform.contact_hold_time", "float", 0.2, "s", "how long contact must hold before the start", ge=0.0),
+        # --- contact -----------------------------------------------------------
+        _k("contact.model", "choice", None, "", "analytic (compliant sphere on exact profile) or mujoco (hfield)",
+           required=True, choices=_contact.ROUTES),  # blocks/contact.py
+        _k("contact.stiffness", "float", 3e6, "N/m", "analytic contact stiffness", gt=0.0),
+        _k("contact.damping", "float", 150.0, "N s/m", "analytic contact damping", ge=0.0),
+        _k("contact.hfield_resolution", "float", 0.1e-3, "m", "hfield sample spacing along travel (mujoco)",
+           gt=0.0),
+        _k("contact.solref_timeconst", "float", None, "s", "MuJoCo contact solref time constant (mujoco)",
+           gt=0.0, auto="2 * timestep"),
+        _k("contact.solref_dampratio", "float", 1.0, "", "MuJoCo contact solref damping ratio (mujoco)", gt=0.0),
+        # --- physics -----------------------------------------------------------
+        _k("physics.gravity", "float", 9.81, "m/s^2", "gravity magnitude (acts on the replica arm)", ge=0.0),
+        _k("physics.integrator", "choice", "euler", "", "MuJoCo integrator", choices=("euler", "implicitfast")),
+        # --- analysis ----------------------------------------------------------
+        _k("analysis.settle_time", "float", 2.0, "s", "steady window starts this long after the platform start",
+           ge=0.0),
+        _k("analysis.min_peak_frequency", "float", 0.1, "Hz", "spectral peaks are searched above this", ge=0.0),
+        _k("analysis.roughness_cutoff", "float", None, "m", "ISO 16610-21 Gaussian cutoff of the ISO roughness "
+           "parameters (null: the ISO 21920-3 rule from the true surface's RSm; docs/felt-profile.md)", gt=0.0,
+           le=1.0),
+        # --- perception (issue 16, docs/perception.md) ---------------------------
+        _k("perception.thresholds", "file", None, "", "threshold table CSV (docs/perception.md: channel, f_min_hz, "
+           "f_max_hz, threshold, measure, body_site, contactor, force_min_n, force_max_n, source, note); relative to "
+           "the scenario file (resolved: the absolute path); null: the shipped table"),
+        _k("perception.thresholds_sha256", "str", None, "", "SHA-256 of perception.thresholds (given: checked "
+           "against the file)", auto="SHA-256 of perception.thresholds's bytes (null without a file)"),
+        _k("perception.fingertip_radius", "float", 7.0e-3, "m", "radius of the fingertip pad of the second direct "
+           "baseline (its own closing of the surface)", ge=1.0e-3, le=20.0e-3),
+        # --- log ---------------------------------------------------------------
+        _k("log.decimation", "int", 10, "", "control periods per logged sample (1: full 35 us rate)", ge=1),
+        _k("log.mat", "bool", False, "", "also write signals.mat for MATLAB"),
+    )
 
+
+#: Every key (a list kept in place: a law or channel effect registered later adds its keys, `refresh`).
+KEYS: list = list(_keys())
 KEY_BY_PATH = {k.path: k for k in KEYS}
+
+
+def refresh() -> None:
+    """Read the registered laws' and effects' keys again (blocks/declare.py calls it on each registration, so a
+    law declared after this module was imported, a plug-in, brings keys of its own); KEYS and KEY_BY_PATH are
+    updated in place (every module that imported them sees the new keys)."""
+    KEYS[:] = _keys()
+    KEY_BY_PATH.clear()
+    KEY_BY_PATH.update({k.path: k for k in KEYS})
+
+
+_declare.on_register(refresh)
 SECTIONS = ("controller", "channel", "observer", "master", "replica", "operator", "surface", "platform", "contact",
             "physics", "analysis", "perception", "log", "surface.roughness",
             "operator.excitation")  # sub-sections after the sections
