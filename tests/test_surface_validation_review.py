@@ -158,23 +158,30 @@ def test_one_profile_file_size_limit():
 # --------------------------------------------------------------------------- 11. keys of other kinds
 
 
-@pytest.mark.skip(reason="not wired: refusing keys of another kind breaks the schema's round-trip tests "
-                         "(tests/test_surface_schema.py gives every key to any kind); the lead decides")
-def test_keys_of_another_kind_are_refused(tmp_path):
-    e = refused(write(tmp_path, dict(SINE, rms_height=5e-6)), r"surface\.rms_height: .*kind random")
-    assert "surface.roughness.rms_height" in e.message
-    refused(write(tmp_path, dict(SINE, shape="triangle")), r"surface\.shape: .*kind grating")
+def test_keys_of_another_kind_are_warned_about_and_dropped(tmp_path):
+    """The decision (issue 24): a key of another surface kind is a one-line warning naming its kind, not a
+    refusal, and the resolved scenario holds the default instead; defaults and a switched base's keys: no word."""
+    import warnings
+    from hapamp_sim.config.scenario import KeyOfAnotherKind
+    with pytest.warns(KeyOfAnotherKind, match=r"surface\.rms_height: is a key of surface\.kind random.*"
+                                              r"surface\.roughness\.rms_height"):
+        sc = load_scenario(write(tmp_path, dict(SINE, rms_height=5e-6)))
+    assert sc["surface.rms_height"] is None
+    with pytest.warns(KeyOfAnotherKind, match=r"surface\.shape: is a key of surface\.kind grating"):
+        assert load_scenario(write(tmp_path, dict(SINE, shape="triangle")))["surface.shape"] == "square"
     rnd = {"kind": "random", "rms_height": 2e-6, "hurst": 0.8, "short_cutoff": 1e-4, "long_cutoff": 1e-2}
-    refused(write(tmp_path, dict(rnd, amplitude=1e-4)), r"surface\.amplitude: .*not of surface\.kind random")
-    # a schema default changes nothing (a resolved scenario.yaml records them all)
-    load_scenario(write(tmp_path, dict(SINE, length=0.2, shape="square")))
-    # switching the kind by an override leaves the file's keys behind: not the user's mistake
-    load_scenario(PAPER / "sbc_surface1.yaml", overrides=SHORT + ["surface.kind=random",
-                                                         "surface.rms_height=2e-6", "surface.hurst=0.8",
-                                                         "surface.short_cutoff=1e-4",
-                                                         "surface.long_cutoff=1e-2"])
+    with pytest.warns(KeyOfAnotherKind, match=r"surface\.amplitude: .*not of random"):
+        load_scenario(write(tmp_path, dict(rnd, amplitude=1e-4)))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", KeyOfAnotherKind)
+        # a schema default changes nothing (a resolved scenario.yaml records them all)
+        load_scenario(write(tmp_path, dict(SINE, length=0.2, shape="square")))
+        # switching the kind by an override leaves the file's keys behind: not the user's mistake
+        load_scenario(PAPER / "sbc_surface1.yaml", overrides=SHORT + [
+            "surface.kind=random", "surface.rms_height=2e-6", "surface.hurst=0.8", "surface.short_cutoff=1e-4",
+            "surface.long_cutoff=1e-2"])
     # but a foreign key given as an override, the kind not switched, is
-    with pytest.raises(ScenarioError, match=r"surface\.rms_height"):
+    with pytest.warns(KeyOfAnotherKind, match=r"surface\.rms_height"):
         load_scenario(PAPER / "sbc_surface1.yaml", overrides=SHORT + ["surface.rms_height=5e-6"])
 
 
