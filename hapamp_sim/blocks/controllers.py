@@ -147,9 +147,6 @@ def _law_forms(lp, which: str):
     return side.linear(lp)
 
 
-LOCAL = ("x", "v", "f")
-
-
 def linear_steps(p: ControllerParams, theta0=0.0, count_m="m.enc_in", count_r="r.enc_in"):
     """controller_step as linear steps (blocks/linear_form.Step), walking WIRING. Reads the signals count_m
     (m) and count_r (rad), the true positions the encoders quantise; gives `m.x, m.v, m.f, m.fdis, m.a, m.i`
@@ -176,10 +173,10 @@ def linear_steps(p: ControllerParams, theta0=0.0, count_m="m.enc_in", count_r="r
         elif stage == "encode":
             enc, payload = forms[who][0], sides[who].payload
             if enc is None:
-                sent[who] = {e: f"{who}.{e}" for e in LOCAL}
+                sent[who] = {e: f"{who}.{e}" for e in dcl.LOCAL}
             else:
                 sent[who] = {e: f"{who}.pay.{e}" for e in payload}
-                steps.append(Step(enc, f"enc_{who}.", {e: f"{who}.{e}" for e in LOCAL}, sent[who]))
+                steps.append(Step(enc, f"enc_{who}.", {e: f"{who}.{e}" for e in dcl.LOCAL}, sent[who]))
         elif stage == "channel":
             src, dst = who[0], who[1]
             payload = tuple(sent[src])
@@ -195,7 +192,7 @@ def linear_steps(p: ControllerParams, theta0=0.0, count_m="m.enc_in", count_r="r
                 signals = {e: outs["out_" + e] for e in payload}
             delivered[dst] = signals
         elif stage == "decode":
-            ins = {f"{e}_loc": f"{who}.{e}" for e in LOCAL}
+            ins = {f"{e}_loc": f"{who}.{e}" for e in dcl.LOCAL}
             ins.update({f"{e}_rem": s for e, s in delivered[who].items()})
             steps.append(Step(forms[who][1], f"law_{who}.", ins, {"a": f"{who}.a"}))
     return steps

@@ -53,6 +53,10 @@ class Param(NamedTuple):
     le: Optional[float] = None
 
 
+#: The local signals a law's steps get, in order: encoder position x (m), velocity v (m/s), RFOB force f (N).
+LOCAL = ("x", "v", "f")
+
+
 class Side(NamedTuple):
     """One side of a law. type: its parameter NamedTuple class (its own: it selects encode and decode);
     make(d): that tuple from the resolved nested scenario; encode, decode: the steps (module docstring);
@@ -64,7 +68,7 @@ class Side(NamedTuple):
     make: Callable
     encode: Callable
     decode: Callable
-    payload: tuple = ("x", "v", "f")
+    payload: tuple = LOCAL
     state_size: int = 0
     signals: tuple = ()
     linear: Optional[Callable] = None
@@ -155,18 +159,9 @@ def _declared(registry: dict, what: str) -> dict:
     return {name: (p, f"{what} {', '.join(who)}") for name, (p, who) in out.items()}
 
 
-def _keys_of(registry: dict) -> dict:
-    """name -> Param of every key the registry's declarations own, in first-declaration order."""
-    out: dict = {}
-    for decl in registry.values():
-        for k in decl.keys:
-            out.setdefault(k.name, k)
-    return out
-
-
 def law_keys() -> dict:
     """name -> Param of every registered law's keys (under `controller.`), in first-declaration order."""
-    return _keys_of(LAWS)
+    return {name: p for name, (p, _) in _declared(LAWS, "law").items()}
 
 
 def owners(name: str) -> tuple:
@@ -183,14 +178,15 @@ def law(decl: Law) -> Law:
         raise DeclarationError(f"a law named {decl.name!r} is already registered")
     if not decl.name.isidentifier():
         raise DeclarationError(f"law name {decl.name!r} is not an identifier")
+    for which, side in (("master", decl.master), ("replica", decl.replica)):
+        if not isinstance(side, Side):
+            raise DeclarationError(f"law {decl.name}: {which} must be a Side")
     _check_params(f"law {decl.name}", decl.keys, _declared(LAWS, "law"))
     if decl.master.type is decl.replica.type and (decl.master.encode is not decl.replica.encode
                                                   or decl.master.decode is not decl.replica.decode):
         raise DeclarationError(f"law {decl.name}: both sides share the parameter class "
                                f"{decl.master.type.__name__} but not their steps (give each side its own class)")
     for which, side in (("master", decl.master), ("replica", decl.replica)):
-        if not isinstance(side, Side):
-            raise DeclarationError(f"law {decl.name}: {which} must be a Side")
         if encode.table.get(side.type, side.encode) is not side.encode:
             raise DeclarationError(f"law {decl.name}: {which} parameter class {side.type.__name__} is another "
                                    "block's")
@@ -239,4 +235,4 @@ def unregister(name: str) -> None:
 
 def effect_keys() -> dict:
     """name -> Param of every registered effect's item fields, in first-declaration order."""
-    return _keys_of(EFFECTS)
+    return {name: p for name, (p, _) in _declared(EFFECTS, "effect").items()}

@@ -42,8 +42,7 @@ SBC_INVERSE = Param("sbc_inverse", "choice", "exact", "",
                     "exact: inverse of S_2 computed in code; as_printed: eqs. (15)(16) as printed "
                     "(1/mu replica force term)", choices=SBC_INVERSES)
 
-#: The payload entries of the built-in laws, and the inputs of their decode forms (local, then remote).
-PAYLOAD = ("x", "v", "f")
+#: The inputs of the built-in laws' decode forms: the local (x, v, f), then the remote payload's.
 LAW_INPUTS = ("x_loc", "v_loc", "f_loc", "x_rem", "v_rem", "f_rem")
 
 
