@@ -124,7 +124,10 @@ def axis_sense(ap, s, count):
 @jitable
 def axis_reaction(ap, s, theta, v):
     """Step 4: the RFOB's reaction force estimate f (N) with the configured f_error model; updates s."""
-    ferr = f_error_model(v, math.cos(theta) if ap.rotary else 0.0, ap.visc, ap.coul, ap.grav)
+    # LLVM computes the cosine on both axes and selects: theta * rotary (1 or 0: theta itself, or 0) makes the
+    # linear axis's cos(0), libm's short path, not a full cosine of the master's position thrown away
+    c = math.cos(theta * ap.rotary)
+    ferr = f_error_model(v, c if ap.rotary else 0.0, ap.visc, ap.coul, ap.grav)
     return observer_step(s, AX_RFOB, s[AX_I], v, ferr, ap.mn, ap.kn, ap.g_r, ap.rfob_a, ap.rfob_b)
 
 

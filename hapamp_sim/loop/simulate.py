@@ -292,6 +292,11 @@ def closed_loop(mh, dh, mj, p, state, noise, out, k0, k1):
     if k0 == 0:
         s_op[opr.OP_XBAR] = qpos[a.qadr_m]  # the hand's mean starts where the master does
     row = (k0 + lp.decimation - 1) // lp.decimation  # the logged periods before k0: 0, dec, 2 dec, ...
+    k_log = row * lp.decimation  # the next logged period (a counter: no integer division a period)
+    # the log's rows and the laws' states, taken out of their tuples once: a lookup in the loop is a new
+    # reference, counted up and down around each use
+    rows_co, rows_smp, rows_m, rows_r = lg.outputs, lg.sampled, lg.law_m, lg.law_r
+    law_m, law_r = cs[ctl.CS_LAW_M], cs[ctl.CS_LAW_R]
     s_th = 0.0
     for k in range(k0, k1):
         t = k * lp.period
@@ -323,7 +328,7 @@ def closed_loop(mh, dh, mj, p, state, noise, out, k0, k1):
         ctrl[a.act_r] = u_r
         # 4. experiment sequencer (on what the rig knows: the RFOB estimate)
         v_ref = sequencer_step(lp, s_sq, t, co[ctl.CO_F_R])
-        logging = k % lp.decimation == 0
+        logging = k == k_log
         # 5. physics
         for j in range(lp.n_sub):
             ts = t + j * lp.h
@@ -355,17 +360,18 @@ def closed_loop(mh, dh, mj, p, state, noise, out, k0, k1):
                 smp[S_F_CONTACT], smp[S_F_R_TRUE] = plt.sensor_contact(sensordata, a.sens_adr, s_th)
         # 6. log: each block's declared outputs into their rows (layout.py, LogParams)
         if logging:
-            write_rows(log, lg.outputs, co, row)
-            write_rows(log, lg.sampled, smp, row)
-            write_rows(log, lg.law_m, cs[ctl.CS_LAW_M], row)
-            write_rows(log, lg.law_r, cs[ctl.CS_LAW_R], row)
+            write_rows(log, rows_co, co, row)
+            write_rows(log, rows_smp, smp, row)
+            write_rows(log, rows_m, law_m, row)
+            write_rows(log, rows_r, law_r, row)
             t_log[row] = t
             row += 1
+            k_log += lp.decimation
     status[ST_T_START] = s_sq[seq.SQ_T_START]
     return row
 
 
-@jitable(refcount=False)
+@jitable(refcount=False, inline=True)
 def write_rows(log, rows, values, row):
     """log[rows[j], row] = values[j] for each of rows (values may be longer: a state's first slots)."""
     for j in range(rows.shape[0]):
