@@ -77,11 +77,20 @@ def _guard(out, kind: str, reads=(), sc=None, args=None, option: str = "--out") 
 
 # --- commands --------------------------------------------------------------
 
+def _degenerate_lines(sc, where) -> None:
+    """The warnings for values that run but measure nothing (config.degenerate), one line each on stderr."""
+    from .config.degenerate import degenerate_warnings
+    for line in degenerate_warnings(sc.flat):
+        print(f"warning: {where}: {line}", file=sys.stderr)
+
+
 def _cmd_validate(args) -> int:
     sc = _load(args)
     if args.resolved:
         sys.stdout.write(sc.to_yaml())
     print(f"ok: {args.scenario} ({sc.name})", file=sys.stderr if args.resolved else sys.stdout)
+    sys.stdout.flush()
+    _degenerate_lines(sc, args.scenario)
     return 0
 
 
@@ -133,6 +142,7 @@ def _cmd_run(args) -> int:
     note = importlib.import_module("hapamp_sim.config.scenario").long_run_note(sc.flat)
     if note:
         print(note, file=sys.stderr)
+    _degenerate_lines(sc, args.scenario)
     if args.out is None:  # runs/<name>-<timestamp>, relative as before: the guard checks it all the same
         out = _default_out(sc.name)
         _guard(out, "folder", sc=sc, args=args)

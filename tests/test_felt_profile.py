@@ -358,11 +358,11 @@ def test_felt_profile_is_minus_the_master_over_s_x_less_its_trend():
     import hapamp_sim as hs
     from hapamp_sim.blocks import envelope
     sc = hs.load_scenario("scenarios/surfaces/fabricated_surface1.yaml",
-                          overrides={"duration": 12.0, "controller.position_scale": 2.0})
+                          overrides={"duration": 14.0, "controller.position_scale": 2.0})
     d = sc.data
     prof = envelope.run_profile(d)
     v, s_x = d["platform"]["velocity"], 2.0
-    t = np.arange(0.0, 12.0, 1e-3)
+    t = np.arange(0.0, 14.0, 1e-3)  # a 60 mm window: surface 1's 25 mm cutoff fits (2 lc = 50 mm)
     xp = v * t
     loc = np.interp(xp, prof["x"], prof["locus_minus_radius"])
     xm = -s_x * loc + 3e-4 + 2e-5 * t

@@ -156,10 +156,25 @@ def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
             raise err("duration",
                       f"{f['duration']!r} s is shorter than the settle window plus two surface periods: "
                       f"platform.start_time + analysis.settle_time + 2 * wavelength / velocity = "
-                      f"{start:g} + {settle:g} + 2 * {lam / v:.4g} s; the minimum duration is {need:.4g} s")
+                      f"{start:g} + {settle:g} + 2 * {lam / v:.4g} s; the minimum duration is {need:.4g} s"
+                      + _unit_hint(f, lam, v))
     elif f["duration"] <= start + settle:
         raise err("duration", f"{f['duration']!r} s leaves no steady window: it must exceed "
                               f"platform.start_time + analysis.settle_time = {start + settle:.4g} s")
+
+
+def _unit_hint(f: Mapping, period: float, v: float) -> str:
+    """A hint for a unit slip where the surface period is longer than the platform's whole travel in the run
+    (v * duration): the lengths are in metres, the velocity in m/s (surface.wavelength = 10 meant as mm)."""
+    travel = v * f["duration"]
+    if not period > travel:
+        return ""
+    lam = f.get("surface.wavelength")
+    if lam is not None and lam == period:
+        return (f" (surface.wavelength = {lam!r} m is longer than the platform's travel in the run, "
+                f"platform.velocity * duration = {travel:.4g} m: the key is in metres; {lam!r} mm is {lam * 1e-3:g})")
+    return (f" (the surface period {period:.4g} m is longer than the platform's travel in the run, "
+            f"platform.velocity * duration = {travel:.4g} m: lengths are in metres, platform.velocity in m/s)")
 
 
 def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:

@@ -57,7 +57,8 @@ def reach_checks(f: Mapping[str, Any], err: Callable[[str, str], ScenarioError])
                 else f"{side}.encoder_resolution"
             raise err(key, f"{side}.encoder_resolution = {res!r} {unit}/count is coarser than the axis's whole "
                            f"travel ({side}.travel_limit = {lim!r} {unit}): the encoder would read only 0 or one "
-                           f"count")
+                           f"count (the key is in {unit}/count; the default is "
+                           f"{KEY_BY_PATH[f'{side}.encoder_resolution'].default:.4g})")
 
     hold = f["master.current_limit"] * f["master.force_constant"] + f["master.coulomb_friction"]
     how = (f"master.current_limit * master.force_constant + master.coulomb_friction = {hold:.6g} N")

@@ -352,10 +352,10 @@ def figure_psd(signals: Signals, scenario_data: Mapping, path, summary=None, pro
         return _no_window(fig, path, "PSD")
     g, tr = sp["grid"], sp["transfer"]
     v = float(metrics.get(scenario_data, "platform.velocity"))
-    nper = max(8, g["x"].size // spatial.WELCH_SEGMENTS)
-    q, spec_h = spatial._segments(g["height"], nper, g["dx"])
+    nper, how = tr.get("nper", max(8, g["x"].size // spatial.WELCH_SEGMENTS)), tr.get("detrend", "linear")
+    q, spec_h = spatial._segments(g["height"], nper, g["dx"], how)  # the transfer's segments (its resolution)
     psd_h = np.mean(np.abs(spec_h) ** 2, axis=0)
-    psd_c = np.mean(np.abs(spatial._segments(g["envelope"], nper, g["dx"])[1]) ** 2, axis=0)  # the closing
+    psd_c = np.mean(np.abs(spatial._segments(g["envelope"], nper, g["dx"], how)[1]) ** 2, axis=0)  # the closing
     fig.subplots_adjust(left=0.11, right=0.97, bottom=0.09, top=0.88, hspace=0.12)
     ax = fig.add_subplot(2, 1, 1)
     ax2 = fig.add_subplot(2, 1, 2, sharex=ax)

@@ -40,7 +40,7 @@ import numpy as np
 
 from . import iso
 
-__all__ = ["analyse", "unavailable", "SIGNALS", "felt_grid", "lag", "select_cutoff", "transfer", "bandwidth", "detect_defects",
+__all__ = ["analyse", "unavailable", "SIGNALS", "felt_grid", "lag", "select_cutoff", "cutoff_choice", "needed_duration", "transfer", "bandwidth", "detect_defects",
            "periodic_residual", "match_defects", "rice_false_alarms", "template_rate", "band_limited", "tip_limit_per_m", "COHERENCE_MIN"]
 
 #: Coherence at or above which a bin has content (spec section 8).
@@ -136,32 +136,74 @@ def lag(reference, response, dx: float, max_lag: float) -> float:
 
 # --------------------------------------------------------------------------- ISO parameters
 def select_cutoff(z, dx: float) -> float:
-    """ISO 21920-3's cutoff (iso.default_cutoff of RSm), iterated from the longest series cutoff z holds.
+    """ISO 21920-3's cutoff (m) for heights z on spacing dx (m): :func:`cutoff_choice`'s cutoff, NaN when the
+    rule's cutoff does not fit the window (never a shorter one in its place)."""
+    return cutoff_choice(z, dx)[0]
+
+
+def cutoff_choice(z, dx: float):
+    """(lc, wanted, why): ISO 21920-3's cutoff (iso.default_cutoff of RSm), iterated from the longest series
+    cutoff z holds.
 
     From the longest cutoff lc the window holds (2 lc <= window): RSm there selects the next cutoff, until
-    the selection repeats (at most 4 steps; between two alternating ones, the longer). Where RSm is undefined
-    at that longest cutoff (elements narrower than its width discrimination, 1 % of lc), the series is
-    searched upward instead: the first lc with lc >= 2.5 RSm(lc). NaN when nothing fits."""
+    the selection repeats (at most 4 steps; between two alternating ones, the longer, which satisfies
+    lc >= 2.5 RSm(lc)). Where RSm is undefined at that longest cutoff (elements narrower than its width
+    discrimination, 1 % of lc), the series is searched upward instead: the first lc with lc >= 2.5 RSm(lc).
+
+    lc is NaN (never a shorter cutoff in its place: that would keep part of the texture out of the roughness
+    profile) when the rule selects a cutoff the window cannot hold (``wanted``: that cutoff, m), when no
+    series cutoff fits (``wanted`` NaN), or when no cutoff satisfies the rule; ``why`` then says which
+    (None with a number). A selection that steps DOWN to a cutoff where RSm is undefined keeps the longer one,
+    which satisfies lc >= 2.5 RSm(lc) (the rule's condition, though not its smallest cutoff)."""
     window = len(z) * dx
     fits = [lc for lc in iso.CUTOFFS_M if 2.0 * lc <= window]
     if not fits:
-        return math.nan
+        return math.nan, math.nan, (f"the window ({window * 1e3:.4g} mm) is shorter than the shortest series "
+                                    f"cutoff's run-in, run-out and one section ({2 * iso.CUTOFFS_M[0] * 1e3:g} mm)")
     lc = fits[-1]
-    seen = []
+    seen: List[float] = []
+    rsm_of: Dict[float, Optional[float]] = {}
     for _ in range(4):
-        rsm = iso.parameters(z, dx, lc)["RSm"]
+        rsm = rsm_of[lc] = iso.parameters(z, dx, lc)["RSm"]
         nxt = iso.default_cutoff(rsm) if rsm is not None else math.nan
         if not math.isfinite(nxt):
             if not seen:
-                return _cutoff_upward(z, dx, fits)
-            return seen[-1]
+                up = _cutoff_upward(z, dx, fits)
+                return up, math.nan, (None if math.isfinite(up) else
+                                      "no series cutoff lc the window holds has lc >= 2.5 RSm(lc)")
+            if lc not in fits:  # the rule asks for a cutoff longer than the window holds
+                return math.nan, lc, (f"RSm {_mm(rsm_of[seen[-1]])} mm at the {_mm(seen[-1])} mm cutoff selects "
+                                      f"{_mm(lc)} mm, which needs a window of {_mm(2 * lc)} mm; the window holds "
+                                      f"{window * 1e3:.4g} mm")
+            if lc < seen[-1]:  # stepped down to where RSm is undefined: the longer one meets lc >= 2.5 RSm(lc)
+                return seen[-1], math.nan, None
+            return math.nan, math.nan, (f"RSm {_mm(rsm_of[seen[-1]])} mm at the {_mm(seen[-1])} mm cutoff selects "
+                                        f"{_mm(lc)} mm, where RSm is undefined (fewer than two profile elements)")
         if nxt == lc:
-            return lc
+            return lc, math.nan, None
         if nxt in seen:  # alternating between two: the longer is the safer (the roughness passes)
-            return max(lc, nxt)
+            return max(lc, nxt), math.nan, None
         seen.append(lc)
         lc = nxt
-    return lc
+    if lc not in fits:
+        return math.nan, lc, (f"the selection ends at {_mm(lc)} mm, which needs a window of {_mm(2 * lc)} mm; "
+                              f"the window holds {window * 1e3:.4g} mm")
+    rsm = iso.parameters(z, dx, lc)["RSm"]
+    if rsm is not None and lc >= 2.5 * rsm * (1.0 - 1e-12):
+        return lc, math.nan, None
+    return math.nan, math.nan, f"the ISO 21920-3 selection does not settle in 4 steps (last {_mm(lc)} mm)"
+
+
+def _mm(v) -> str:
+    return "n/a" if v is None or not math.isfinite(v) else f"{v * 1e3:.4g}"
+
+
+def needed_duration(cutoff: float, t_start: float, v: float) -> float:
+    """Shortest run duration (s, rounded up to 0.1 s with at least 0.05 s to spare) whose steady window from
+    t_start (s) at platform velocity v (m/s) holds the cutoff's run-in, run-out and one section, 2 lc (m)."""
+    if not (math.isfinite(cutoff) and v > 0 and math.isfinite(t_start)):
+        return math.nan
+    return math.ceil((t_start + 2.0 * cutoff / v) * 10.0 + 0.5) / 10.0
 
 
 def _cutoff_upward(z, dx, fits):
@@ -172,15 +214,66 @@ def _cutoff_upward(z, dx, fits):
     return math.nan
 
 
+def _surface_cutoff(profile: Mapping, sf, fallback: float) -> float:
+    """The cutoff (m) the ISO rule would select on this surface where the steady window holds too little: the
+    rule on the true height over the run's whole travel (the profile's nodes), else default_cutoff of the
+    surface period (a sine's RSm is its wavelength), else `fallback` (what the window's selection asked for);
+    a hint for the message, never a value the parameters are computed with."""
+    px = np.asarray(profile.get("x", ()), dtype=float)
+    if px.size > 16:
+        lc = select_cutoff(np.asarray(profile["height"], dtype=float), float(profile["spacing"]))
+        if math.isfinite(lc):
+            return lc
+    period = float(getattr(sf, "period", math.nan))
+    lc = iso.default_cutoff(period) if math.isfinite(period) else math.nan
+    return lc if math.isfinite(lc) else fallback
+
+
 # --------------------------------------------------------------------------- transfer
-def transfer(envelope, felt, dx: float, v: float, segments: int = WELCH_SEGMENTS) -> Dict[str, np.ndarray]:
+def welch_segment(n: int, dx: float, period: float = math.nan, longest: float = math.nan):
+    """(nper samples, detrend, why) of the Welch segments for a window of n samples on spacing dx (m), chosen
+    from the surface's content (why: None, or what the window cannot give):
+
+    - periodic (period, m): k whole periods, k = max(1, floor(window / (WELCH_SEGMENTS period))) (the
+      N // WELCH_SEGMENTS rule rounded down to whole periods): the surface's lines fall exactly on bins k, 2k ...
+      (a line on a bin leaks, through the periodic Hann window, into its two neighbours only), and each
+      segment loses only its mean ('constant' detrend: a whole-period sine has zero mean, whereas a linear
+      detrend takes 24 / (4 pi^2 k^2) of its power, 61 % for one period); needs two periods;
+    - random with a longest wavelength of interest (longest, m, the roughness's long cutoff): segments at
+      least that long, so the first bin resolves it (q_1 = 1 / L <= 1 / longest), else N // WELCH_SEGMENTS;
+      at most N // 3 (five half-overlapping averages, the fewest the coherence of a bin without content
+      stays below 0.9 in: P = 0.1^(K - 1)); why says when that cap leaves the longest wavelength unresolved;
+    - neither: N // WELCH_SEGMENTS, linear detrend (scipy.signal.welch(detrend='linear')).
+    """
+    base = max(8, n // WELCH_SEGMENTS)
+    window = n * dx
+    if math.isfinite(period) and period > 0 and window >= 2.0 * period:
+        k = max(1, int(math.floor(window / (WELCH_SEGMENTS * period) * (1.0 + 1e-9))))
+        return max(8, int(round(k * period / dx))), "constant", None
+    if math.isfinite(longest) and longest > 0:
+        want = int(math.ceil(longest / dx * (1.0 - 1e-9)))
+        cap = max(8, n // 3)
+        if want <= base:
+            return base, "linear", None
+        if want <= cap:
+            return want, "linear", None
+        return cap, "linear", (f"the window ({window * 1e3:.4g} mm) is too short for segments of the longest "
+                               f"wavelength {longest * 1e3:.4g} mm with 5 averages (needs {3 * longest * 1e3:.4g} mm)")
+    return base, "linear", None
+
+
+def transfer(envelope, felt, dx: float, v: float, segments: int = WELCH_SEGMENTS, nper: Optional[int] = None,
+             detrend: str = "linear") -> Dict[str, np.ndarray]:
     """Welch H1 transfer felt / envelope and coherence (see the module docstring).
 
-    Returns {q (cycles/m), f (Hz, v q), gain |H|, phase (rad), coherence, psd_envelope, psd_felt (m^2 m)}.
+    Segments of nper samples (default N // segments; welch_segment chooses them from the content), each
+    detrended ('linear' or 'constant'). Returns {q (cycles/m), f (Hz, v q), gain |H|, phase (rad), coherence,
+    psd_envelope, psd_felt (m^2 m), nper, detrend}.
     """
-    nper = max(8, len(envelope) // segments)
-    q, spec_c = _segments(envelope, nper, dx)
-    _, spec_f = _segments(felt, nper, dx)
+    if nper is None:
+        nper = max(8, len(envelope) // segments)
+    q, spec_c = _segments(envelope, nper, dx, detrend)
+    _, spec_f = _segments(felt, nper, dx, detrend)
     pcc = np.mean(np.abs(spec_c) ** 2, axis=0)
     pff = np.mean(np.abs(spec_f) ** 2, axis=0)
     pcf = np.mean(np.conj(spec_c) * spec_f, axis=0)
@@ -189,19 +282,20 @@ def transfer(envelope, felt, dx: float, v: float, segments: int = WELCH_SEGMENTS
         coh = np.abs(pcf) ** 2 / (pcc * pff)
     coh = np.where(np.isfinite(coh), coh, 0.0)
     return {"q": q, "f": q * v, "gain": np.abs(h), "phase": np.angle(h), "coherence": coh,
-            "psd_envelope": pcc, "psd_felt": pff}
+            "psd_envelope": pcc, "psd_felt": pff, "nper": int(nper), "detrend": detrend}
 
 
-def _segments(z, nper: int, dx: float):
-    """Welch's segments of z (half overlap, each linearly detrended, periodic Hann window): (q, their rfft),
-    scaled so that mean |X|^2 is the one-sided PSD (m^2 m), as scipy.signal.welch(detrend='linear') gives."""
+def _segments(z, nper: int, dx: float, detrend: str = "linear"):
+    """Welch's segments of z (half overlap, each detrended: 'linear' or 'constant', periodic Hann window):
+    (q, their rfft), scaled so that mean |X|^2 is the one-sided PSD (m^2 m), as scipy.signal.welch gives."""
     z = np.asarray(z, float)
     step = nper // 2
     starts = np.arange(0, z.size - nper + 1, step)
     seg = np.stack([z[i:i + nper] for i in starts])
     s = np.arange(nper) - 0.5 * (nper - 1)
     seg = seg - seg.mean(axis=1, keepdims=True)
-    seg -= np.outer(seg @ s / (s @ s), s)
+    if detrend == "linear":
+        seg -= np.outer(seg @ s / (s @ s), s)
     win = 0.5 - 0.5 * np.cos(2.0 * np.pi * np.arange(nper) / nper)
     spec = np.fft.rfft(seg * win, axis=1)
     scale = np.full(spec.shape[1], 2.0 * dx / np.sum(win * win))
@@ -339,7 +433,8 @@ def detect_defects(x, r, dx: float, w_min: float, w_max: float, floor: float = 0
     those with |a_W| / sigma_W >= snr and |a_W| >= floor; defects are taken greedily, largest |a_W| first,
     skipping a candidate whose support (W) overlaps one already taken (the template's side lobes). Each: {position (m, the template centre,
     parabola-refined), width (m, W: the full width of a raised-cosine bump; a V-groove of width W reads about
-    W), height (m, a_W, signed: + up), snr (|a_W| / sigma_W)}, largest |height| first.
+    W), height (m, a_W, signed: + up), snr (|a_W| / sigma_W), height_sigma (m, sigma_W: the estimate's
+    1-sigma noise, the texture's and the sensor's under this template)}, largest |height| first.
     """
     x = np.asarray(x, float)
     r = np.asarray(r, float)
@@ -389,11 +484,43 @@ def detect_defects(x, r, dx: float, w_min: float, w_max: float, floor: float = 0
             if den < 0:
                 frac = float(np.clip(0.5 * (y0 - y2) / den, -0.5, 0.5))
         found.append({"position": float(x[j] + frac * dx), "width": wd, "height": float(est[i, j]),
-                      "snr": float(score[i, j])})
+                      "snr": float(score[i, j]), "height_sigma": float(abs(est[i, j]) / score[i, j])})
         lo, hi = np.searchsorted(x, [x[j] - wd, x[j] + wd])
         best[lo:hi] = 0.0
     found.sort(key=lambda d: -abs(d["height"]))
     return found
+
+
+def filter_noise(r, dx: float, width: float) -> float:
+    """Robust spread (m) of the matched filter's output at template width `width` (m) over the residual r: the
+    1-sigma noise a defect of that width is read against (detect_defects' sigma_W); NaN when r is too short."""
+    r = np.asarray(r, float)
+    n = r.size
+    m = int(math.floor(width / dx))
+    if m < 1 or n <= 2 * m + 16:
+        return math.nan
+    s = np.arange(-m, m + 1) * dx
+    b = np.where(np.abs(s) < 0.5 * width, 0.5 * (1.0 + np.cos(2.0 * np.pi * s / width)), 0.0)
+    t = b - b.mean()
+    c = np.convolve(r, t[::-1], mode="valid") / float(np.dot(b, t))
+    return _robust_sigma(c)
+
+
+def periods_needed(height: float, sigma: float, periods: float, snr: float = DEFECT_SNR, most: float = 200.0):
+    """Surface periods (a window length) at which a defect of this height (m) would read `snr` sigma, from the
+    noise sigma (m) measured over a window of `periods` periods: the periodic model (a least-squares fold
+    over N periods) takes 1/N of a defect with it and adds its own noise sigma_0 / sqrt(N) to the residual, so
+    the defect reads |H| (1 - 1/N) against sigma_0 sqrt(1 + 1/N); sigma_0 = sigma / sqrt(1 + 1/periods).
+    NaN where even `most` periods do not reach it (or the inputs are not finite)."""
+    if not (math.isfinite(height) and sigma > 0 and periods > 1):
+        return math.nan
+    s0 = sigma / math.sqrt(1.0 + 1.0 / periods)
+    n = max(periods, 1.5)
+    while n <= most:
+        if abs(height) * (1.0 - 1.0 / n) >= snr * s0 * math.sqrt(1.0 + 1.0 / n):
+            return n
+        n += 0.25
+    return math.nan
 
 
 def match_defects(detected: List[Dict[str, Any]], truth, x_lo: float, x_hi: float, radius: float):
@@ -481,22 +608,47 @@ def analyse(signals, scenario_data: Mapping, profile: Mapping, t_start: float) -
     shift = d_lag if math.isfinite(d_lag) else 0.0
 
     given = (d.get("analysis") or {}).get("roughness_cutoff")
-    lc = float(given) if given is not None else select_cutoff(g["height"], dx)
+    if given is not None:
+        lc, wanted, why_lc = float(given), math.nan, None
+        if 2.0 * lc > x.size * dx:
+            wanted, why_lc = lc, (f"analysis.roughness_cutoff = {_mm(lc)} mm needs a window of {_mm(2 * lc)} mm; "
+                                  f"the window holds {x.size * dx * 1e3:.4g} mm")
+    else:
+        lc, wanted, why_lc = cutoff_choice(g["height"], dx)
+        if not math.isfinite(lc):
+            # RSm read through a too-short cutoff is biased (surface 1 at 8 mm: 10.35 mm, selecting 80 mm): the
+            # rule on the run's whole travel, or the period's, says what a longer window would select
+            wanted = _surface_cutoff(profile, sf, wanted)
     out["cutoff_m"] = lc
     reasons = []
+    if why_lc is not None:
+        t_need = needed_duration(wanted, t_start, v)
+        if math.isfinite(t_need):
+            reasons.append(f"no ISO parameters: the {_mm(wanted)} mm cutoff this surface needs takes a window of "
+                           f"{_mm(2 * wanted)} mm (run-in, one section, run-out) and the steady window holds "
+                           f"{x.size * dx * 1e3:.4g} mm: run at least {t_need:.4g} s (`duration`; the steady window "
+                           f"starts at {t_start:.4g} s) or set a shorter `analysis.roughness_cutoff` ({why_lc})")
+        else:
+            reasons.append(f"no ISO parameters: {why_lc}")
     for name, z in zip(names, (g["height"], g["envelope"], g["felt"])):
-        params, why = _iso_block(z, dx, lc) if math.isfinite(lc) else \
-            ({p: None for p in iso.PARAMETER_NAMES}, "no ISO cutoff fits the window (the shortest series "
-             f"cutoff needs {2 * iso.CUTOFFS_M[0] * 1e3:g} mm)")
+        params, why = _iso_block(z, dx, lc) if math.isfinite(lc) else ({p: None for p in iso.PARAMETER_NAMES}, None)
         out["iso"][name] = params
-        if why and name == "surface" or (why and not reasons):
+        if why_lc is None and (why and name == "surface" or (why and not reasons)):
             reasons.append(f"{name}: {why}")
     out["reason"] = "; ".join(reasons) if reasons else None
 
     # one component: a sinusoid (or flat), whatever defects are overlaid (they add no band of content)
     single = (sf.kind == surf.HARMONICS and len(sf.amplitudes) == 1) or \
         (d["surface"]["kind"] in ("sinusoid", "flat") and surface_overlays.roughness_of(d) is None)
-    tr = transfer(g["locus"], g["felt"], dx, v)  # the loop's input: the tip centre (module docstring)
+    rough = surface_overlays.roughness_of(d) if "surface" in d else None
+    longest = float(rough["long_cutoff"]) if rough else \
+        float(d["surface"].get("long_cutoff", math.nan)) if d["surface"].get("kind") == "random" else math.nan
+    nper, how, why_seg = welch_segment(x.size, dx, period, longest)
+    # the loop's input: the tip centre (module docstring); a whole-period segment loses only its mean, so
+    # both profiles lose their line over the window first
+    loc, felt_d = (g["locus"], g["felt"]) if how == "linear" else (_detrend(x, g["locus"]), _detrend(x, g["felt"]))
+    tr = transfer(loc, felt_d, dx, v, nper=nper, detrend=how)
+    tr["reason"] = why_seg
     out["transfer"] = tr
     if single:
         out["reproduction_reason"] = "a single-component surface: the transfer is known at one frequency only"
@@ -520,4 +672,53 @@ def analyse(signals, scenario_data: Mapping, profile: Mapping, t_start: float) -
     out["defects"] = found
     out["defects_truth"] = match_defects(found, surface_overlays.defects_of(d), float(x[0]) - shift,
                                          float(x[-1]) - shift, radius)
+    n_per = (x[-1] - x[0]) / period if math.isfinite(period) and period > 0 else math.nan
+    for t in out["defects_truth"]:
+        t["reason"] = _truth_reason(t, res, dx, n_per, period, float(x[0]) - shift, float(x[-1]) - shift,
+                                    t_start, v, float(d.get("duration", math.nan)), w_max, radius)
     return out
+
+
+def _truth_reason(t, res, dx, n_per, period, x_lo, x_hi, t_start, v, duration, w_max, radius) -> Optional[str]:
+    """Why a true defect has no detected match (None when it has one): outside the window (with the duration
+    that covers it), wider than the templates, or too small against the texture's noise at its width (with the
+    run length at which it would read DEFECT_SNR sigma, periods_needed)."""
+    if t.get("detected") is not None:
+        return None
+    lo, hi = (t["position"], t["position"] + t["width"]) if t["kind"] == "step" else \
+        (t["position"] - 0.5 * t["width"], t["position"] + 0.5 * t["width"])
+    if not t.get("covered"):
+        if lo < x_lo:
+            return (f"window too short: the defect starts at {lo * 1e3:.4g} mm, before the steady window's "
+                    f"{x_lo * 1e3:.4g} mm (a shorter `analysis.settle_time` or a later position covers it)")
+        need = math.ceil((duration + (hi - x_hi) / v) * 10.0 + 0.5) / 10.0 if v > 0 else math.nan
+        return (f"window too short: the defect ends at {hi * 1e3:.4g} mm, after the steady window's end "
+                f"{x_hi * 1e3:.4g} mm: run at least {need:.4g} s (`duration`)")
+    if t["width"] > 1.19 * w_max:  # the widest template 2^(1/4) short of it
+        return (f"wider ({t['width'] * 1e3:.4g} mm) than the widest template {w_max * 1e3:.4g} mm (a quarter "
+                "period, a tenth of the window, at most 10 mm)")
+    sig = filter_noise(res, dx, max(t["width"], radius))
+    if not math.isfinite(sig) or sig <= 0:
+        return None
+    snr = abs(t["height"]) / sig
+    text = (f"not found: its {abs(t['height']) * 1e6:.3g} um is {snr:.2g} sigma of the matched filter's noise "
+            f"at its width ({sig * 1e6:.3g} um, the texture's roughness and the periodic model's), the threshold "
+            f"is {DEFECT_SNR:g}")
+    if not (math.isfinite(n_per) and v > 0):
+        return text
+    s_inf = abs(t["height"]) / (sig / math.sqrt(1.0 + 1.0 / n_per))  # its reading on a long window
+    if s_inf >= DEFECT_SNR + 1.0:  # clearly above the noise on a longer window: how long
+        n = periods_needed(t["height"], sig, n_per)
+        if math.isfinite(n) and n > n_per:
+            need = math.ceil((t_start + n * period / v) * 10.0 + 0.5) / 10.0
+            text += (f"; window too short: the steady window holds {n_per:.3g} periods and the periodic model "
+                     f"takes 1/N of a defect with it: about {n:.3g} periods would read it, run at least "
+                     f"{need:.4g} s (`duration`)")
+    elif s_inf > DEFECT_SNR - 1.0:  # within the estimate's own 1 sigma of the threshold at any length
+        need = math.ceil((t_start + 10.0 * period / v) * 10.0 + 0.5) / 10.0
+        text += (f"; marginal on this texture: on a long window it would read {s_inf:.2g} +- 1 sigma against the "
+                 f"threshold {DEFECT_SNR:g}, found or not by the roughness under it; 10 periods (run at least "
+                 f"{need:.4g} s, `duration`) keep the periodic model's share of it under 10 %")
+    else:
+        text += f"; below this texture's noise at any window length ({s_inf:.2g} sigma on a long window)"
+    return text

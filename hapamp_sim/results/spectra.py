@@ -167,8 +167,19 @@ def dtft(x, fs: float, f: float) -> complex:
     return dtft_fn(x, fs)(f)
 
 
+#: A spectral peak needs this many cycles over the window (the summary's rule for the surface period too):
+#: one cycle is a drift the linear detrend leaves in the first bin, not a line.
+MIN_PEAK_CYCLES = 2.0
+
+
+def lowest_peak_frequency(n: int, fs: float) -> float:
+    """The lowest frequency (Hz) find_peak reports in a window of n samples at fs (Hz): MIN_PEAK_CYCLES / T,
+    T = n / fs the window's length."""
+    return MIN_PEAK_CYCLES * float(fs) / max(int(n), 1)
+
+
 def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
-    """Largest spectral peak at or above ``fmin`` (Hz), refined between bins.
+    """Largest spectral peak at or above ``fmin`` (Hz) and MIN_PEAK_CYCLES / T, refined between bins.
 
     The peak bin is the largest local maximum of :func:`amplitude_spectrum`
     at f >= fmin (a rising skirt of a component below fmin is not a peak; if
@@ -184,7 +195,10 @@ def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
     prepared = prepare(x)
     freqs, amps = prepared_spectrum(*prepared, fs, 1, fast=True)  # a finer grid is as good for the search
     df = freqs[1] - freqs[0]
-    usable = np.flatnonzero((freqs >= fmin) & (np.arange(freqs.size) >= 1))
+    # a component with fewer than MIN_PEAK_CYCLES cycles in the window is not told from a drift (the linear
+    # detrend leaves its curvature in the lowest bins): no peak below MIN_PEAK_CYCLES / T
+    f_low = max(float(fmin), lowest_peak_frequency(np.asarray(x).size, fs))
+    usable = np.flatnonzero((freqs >= f_low * (1.0 - 1e-12)) & (np.arange(freqs.size) >= 1))
     if usable.size == 0:
         raise ValueError(f"no spectral bin at or above fmin = {fmin} Hz (Nyquist = {freqs[-1]} Hz)")
     k_all = usable[usable < freqs.size - 1]
@@ -203,7 +217,7 @@ def find_peak(x, fs: float, fmin: float = 0.1) -> Tuple[float, float]:
 
     at = dtft_fn(x, fs, prepared)
     del prepared, amps
-    lo = max(f0 - 0.5 * df, freqs[max(k - 1, 0)])
+    lo = max(f0 - 0.5 * df, freqs[max(k - 1, 0)], f_low - 0.5 * df)
     hi = min(f0 + 0.5 * df, freqs[min(k + 1, freqs.size - 1)])
     return golden_max(at, lo, hi, 1e-7 * df)
 
