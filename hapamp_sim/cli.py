@@ -182,15 +182,49 @@ def _cmd_run(args) -> int:
     out_dir = getattr(result, "out_dir", None) or out
     print(f"wrote {out_dir}")
     summary = getattr(result, "summary", None) or {}
-    from .results.metrics import cli_fields, get  # the registered metrics marked cli, in declaration order
+    for line in _summary_lines(summary, sc.data):
+        print(line)
+    return 0
 
+
+def _summary_lines(summary, scenario_data) -> list:
+    """`hapamp run`'s console summary: this run's verdicts first (results.verdicts), then the registered cli
+    metrics in declaration order, each with its unit, a null one with the reason summary.json holds."""
+    from .results.metrics import cli_fields, get, registered
+    from .results.verdicts import verdict_lines
+    from .results.analysis import to_jsonable
+
+    summary = to_jsonable(summary)  # NaN -> None, as summary.json holds it
+    lines = ["  " + line for line in verdict_lines(summary, scenario_data)]
+    units = {m.key: m.unit for m in registered()}
+    said: dict = {}  # a reason printed once; later keys with the same one point to it
     for key in cli_fields():
         v = get(summary, key)
         if v is None:
-            continue
-        text = f"{v:.6g}" if isinstance(v, float) else str(v)
-        print(f"  {key:<36s} {text}")
-    return 0
+            why = _null_reason(summary, key)
+            text = f"n/a ({why})" if why not in said else f"n/a (as {said[why]})"
+            said.setdefault(why, key)
+        elif isinstance(v, bool):
+            text = "yes" if v else "no"
+        elif isinstance(v, float):
+            text = f"{v:.4g}" + (f" {units.get(key)}" if units.get(key) else "")
+        else:
+            text = str(v)
+        lines.append(f"  {key:<36s} {text}")
+    return lines
+
+
+def _null_reason(summary, key: str) -> str:
+    """Why a summary value is null, from the reason key summary.json holds for its group."""
+    from .results.metrics import get
+    for prefix, reason in (("reproduction.", "reproduction.reason"), ("perception.", "perception.reason"),
+                           ("amplification.", "amplification.reason"), ("surface.iso", "spatial.reason"),
+                           ("felt.iso", "spatial.reason"), ("envelope.iso", "spatial.reason")):
+        if key.startswith(prefix) and get(summary, reason):
+            return str(get(summary, reason))
+    if get(summary, "surface_frequency_hz") is None:
+        return f"the surface ({get(summary, 'surface_kind')}) has no characteristic frequency"
+    return "not defined for this run (see summary.json)"
 
 
 def _write_atomic(path: Path, text: str) -> None:

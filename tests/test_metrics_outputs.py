@@ -165,12 +165,20 @@ _MAIN_SUMMARY_FIELDS = (
 
 
 def _main_cli_lines(summary):
+    """The old fields' console lines, as issue 30 prints them: 4 significant digits and the registry's unit
+    (yes/no for a flag); a null one (skipped here) says n/a with its reason (test_null_cli_lines_say_why)."""
+    units = {m.key: m.unit for m in metrics.registered()}
     lines = []
     for key in _MAIN_SUMMARY_FIELDS:
         v = metrics.get(summary, key)
-        if v is None:
+        if v is None or (isinstance(v, float) and not math.isfinite(v)):
             continue
-        text = f"{v:.6g}" if isinstance(v, float) else str(v)
+        if isinstance(v, bool):
+            text = "yes" if v else "no"
+        elif isinstance(v, float):
+            text = f"{v:.4g}" + (f" {units[key]}" if units[key] else "")
+        else:
+            text = str(v)
         lines.append(f"  {key:<36s} {text}")
     return lines
 
@@ -280,8 +288,7 @@ def test_summary_report_cli_and_batch_as_before(tmp_path, case, flat):
     assert _is_subsequence(_main_report_rows(expected, scen), metrics.report_rows(summary, scen))
     md = report_md.write_report_md(tmp_path, summary, scen).read_text()
     _assert_old_table(md, _main_report_rows(expected, scen))
-    lines = [f"  {k:<36s} {metrics.get(summary, k):.6g}" if isinstance(metrics.get(summary, k), float)
-             else f"  {k:<36s} {metrics.get(summary, k)}" for k in metrics.cli_fields()]
+    lines = cli._summary_lines(summary, scen)
     assert _is_subsequence(_main_cli_lines(expected), lines), lines
 
 
@@ -303,10 +310,13 @@ def test_write_report_md_unchanged_around_the_table(tmp_path):
     head = (f"# Run report: {scen['name']} (sbc controller)\n\nSurface: sinusoid, analysis window "
             f"{_main_fmt(summary['window_start'], 's')} + {_main_fmt(summary['window_duration_s'], 's')} "
             f"({summary['window_samples']} samples). Positions are encoder readings, forces RFOB estimates, as "
-            "in the paper.\n\nPaper, Section V: Fig. 11: both reproduced: x_m = 3 x_r, f_m = -3 f_r (phase 180 "
-            "deg), peak at the surface frequency.\n\n| quantity | this run | paper / target |\n| --- | --- | --- |\n")
-    assert md.startswith(head)
-    rows = md[len(head):].split("\n\n", 1)
+            "in the paper.\n\n## What this run shows\n\n")
+    assert md.startswith(head)  # issue 30: the run's verdicts open the report, the paper's claim follows them
+    paper = ("\nPaper, Section V (what the paper claims, not what this run shows): Fig. 11: both reproduced: x_m = "
+             "3 x_r, f_m = -3 f_r (phase 180 deg), peak at the surface frequency.\n\n| quantity | this run | "
+             "paper / target |\n| --- | --- | --- |\n")
+    assert paper in md and md.index(paper) > len(head)
+    rows = md[md.index(paper) + len(paper):].split("\n\n", 1)
     assert rows[1].startswith("## (a) Position response\n")
     _assert_old_table(md, _main_report_rows(_main_summarize(sig, scen), scen))
 

@@ -249,7 +249,8 @@ def _peaks(side: str, quantity: str, sig: str, unit: str, claim: Claim = "", fig
     shows the first non-empty one)."""
     row = f"{side} {quantity} peak"
     metric(f"{side}.{quantity}.peak_frequency_hz", label=f"{row} frequency", unit="Hz",
-           doc=f"frequency of the largest spectral peak of {sig} (at or above analysis.min_peak_frequency)",
+           doc=f"frequency of the largest spectral peak of {sig} (at or above analysis.min_peak_frequency and 2 "
+           "cycles of the window, 2 / T: one cycle is a drift)",
            claim=claim, figure=figure, report=row, signals=(sig,), **freq)(lambda run: run.peak(sig)[0])
     metric(f"{side}.{quantity}.peak_amplitude", label=f"{row} amplitude", unit=unit,
            doc=f"amplitude of that peak of {sig}", claim=amplitude_claim, report=row, report_sep=", ",
@@ -395,11 +396,14 @@ def _spatial(run):
 metric("roughness_cutoff_m", label="roughness cutoff", unit="m",
        doc="the ISO 16610-21 Gaussian cutoff used for every ISO parameter below: `analysis.roughness_cutoff`, "
            "or the smallest of 0.08 ... 80 mm at least 2.5 RSm of the true surface (ISO 21920-3's rule, "
-           "extended past 8 mm); null when none fits the window",
+           "extended past 8 mm); null (never a shorter cutoff in its place) when the cutoff the rule selects does "
+           "not fit the window (2 lc: run-in, one section, run-out), when none fits or the surface is flat: "
+           "spatial.reason then gives the duration that fits it",
        )(lambda run: _spatial(run)["cutoff_m"])
 metric("spatial.reason", label="why ISO parameters are null", unit="",
-       doc="null, or why some ISO parameters are null (e.g. the window is shorter than the filter's run-in, "
-           "run-out and one cutoff, or the log lacks x_platform)")(lambda run: _spatial(run)["reason"])
+       doc="null, or why some ISO parameters are null; 'no ISO parameters: ...' when no cutoff can be used, with "
+           "the cutoff this surface needs and the `duration` that holds it (e.g. 'run at least 12.6 s ... for the 25 "
+           "mm cutoff'), or the log lacks x_platform")(lambda run: _spatial(run)["reason"])
 _ISO_UNITS = {"Ra": "m", "Rq": "m", "Rsk": "", "Rku": "", "Rz": "m", "RSm": "m", "Rdq": "m/m"}
 _ISO_DOC = {"Ra": "arithmetic mean height", "Rq": "root mean square height", "Rsk": "skewness",
             "Rku": "kurtosis", "Rz": "maximum height (mean over the sections)", "RSm": "mean profile element width",
@@ -415,7 +419,8 @@ metric("reproduction.bandwidth_hz", label="reproduction bandwidth (measured)", u
        cli=True)(lambda run: _spatial(run)["bandwidth_hz"])
 metric("reproduction.bandwidth_per_m", label="reproduction bandwidth, spatial", unit="1/m",
        doc="highest spatial frequency (cycles/m) up to which abs(felt / tip-centre locus L - R) stays within +-3 dB of 1 at "
-           "every frequency where the coherence is >= 0.9 (Welch estimate); null for a single-component "
+           "every frequency where the coherence is >= 0.9 (Welch estimate, segments of whole surface periods, or "
+           "of at least the roughness's long cutoff: spatial.welch_segment); null for a single-component "
            "surface", )(lambda run: _spatial(run)["bandwidth_per_m"])
 metric("reproduction.limited_by", label="what ends the reproduction bandwidth", unit="",
        doc="`gain`: the next coherent frequency leaves +-3 dB; `content`: no coherent frequency is left "
@@ -428,12 +433,16 @@ metric("reproduction.reason", label="why the reproduction bandwidth is null", un
        doc="null, or why the reproduction bandwidth is null", )(lambda run: _spatial(run)["reproduction_reason"])
 metric("defects.detected", label="defects found in the felt profile", unit="",
        doc="list of {position (m, corrected by the lag), width (m), height (m, signed, + up), snr (matched-filter "
-           "output over its robust spread), true_index (the matched entry of defects.truth, or null)}, largest abs(height) first; results.csv holds it as JSON",
+           "output over its robust spread), height_sigma (m, that spread: the height's 1-sigma noise), true_index "
+           "(the matched entry of defects.truth, or null)}, largest abs(height) first; results.csv holds it as JSON",
        )(lambda run: _spatial(run)["defects"])
 metric("defects.truth", label="the true defects and what was found of them", unit="",
        doc="list, one per `surface.defects` entry: {kind, position, width, height (signed), covered (false: "
            "outside the steady window, not covered), detected (index into defects.detected or null), "
-           "position_error (m), height_error (relative)}; results.csv holds it as JSON",
+           "position_error (m), height_error (relative), reason (null when found; else why not: outside the "
+           "window with the `duration` that covers it, wider than the templates, or its height in sigma of the "
+           "matched filter's noise with the run length that would read it, 'window too short', or 'marginal')}; "
+           "results.csv holds it as JSON",
        )(lambda run: _spatial(run)["defects_truth"])
 metric("defects.count", label="defects found", unit="", doc="len(defects.detected)",
        )(lambda run: len(_spatial(run)["defects"]))

@@ -58,6 +58,12 @@ def perception_line(summary: Mapping) -> list:
     return [line + "\n"]
 
 
+def _height(dd: Mapping) -> str:
+    """A found defect's height with its 1-sigma noise (height_sigma; absent in runs made before it)."""
+    h, sig = dd.get("height"), dd.get("height_sigma")
+    return metrics.fmt(h, "um", 1e6) if not finite(sig) else f"{h * 1e6:.3g} +- {sig * 1e6:.2g} um (1 sigma)"
+
+
 def felt_report_lines(summary: Mapping) -> list:
     """report.md's section on what the hand feels: the ISO table (rows Ra ... Rdq; columns true, envelope,
     felt), the reproduction bandwidth next to the linear model's, and the defects table."""
@@ -92,15 +98,34 @@ def felt_report_lines(summary: Mapping) -> list:
             dd = found[k] if isinstance(k, int) and k < len(found) else None
             where = ("not covered (outside the steady window)" if not t.get("covered")
                      else metrics.fmt(dd["position"], "mm", 1e3) if dd else "not found")
+            if dd is None and t.get("reason"):
+                where += f": {t['reason']}"
             lines.append(f"| {t['kind']} | {metrics.fmt(t['position'], 'mm', 1e3)} | "
                          f"{metrics.fmt(t['width'], 'mm', 1e3)} | {metrics.fmt(t['height'], 'um', 1e6)} | {where} | "
-                         + (f"{metrics.fmt(dd['width'], 'mm', 1e3)} | {metrics.fmt(dd['height'], 'um', 1e6)} |"
-                            if dd else "- | - |"))
+                         + (f"{metrics.fmt(dd['width'], 'mm', 1e3)} | {_height(dd)} |" if dd else "- | - |"))
         for dd in found:
             if dd.get("true_index") is None:
                 lines.append(f"| (found only) | - | - | - | {metrics.fmt(dd['position'], 'mm', 1e3)} | "
-                             f"{metrics.fmt(dd['width'], 'mm', 1e3)} | {metrics.fmt(dd['height'], 'um', 1e6)} |")
+                             f"{metrics.fmt(dd['width'], 'mm', 1e3)} | {_height(dd)} |")
         lines.append("")
+    return lines
+
+
+def verdict_report_lines(summary: Mapping, scenario_data: Mapping) -> list:
+    """report.md's opening section (results.verdicts): what this run cannot show, first, then each claim it is
+    checked on with this run's number and verdict, the paper's claim beside it."""
+    from .verdicts import run_verdicts
+    v = run_verdicts(summary, scenario_data)
+    lines = ["## What this run shows", ""]
+    for c in v["conditions"]:
+        lines += [("**Degenerate run**: " if c["degenerate"] else "**Note**: ") + c["text"] + ".", ""]
+    if v["claims"]:
+        lines += ["| claim | this run | verdict | why | paper |", "| --- | --- | --- | --- | --- |"]
+        lines += [f"| {c['claim']} | {c['value']} | **{c['verdict']}** | {c['reason']} | {c['paper']} |"
+                  for c in v["claims"]]
+        lines.append("")
+    else:
+        lines += ["No claim of the paper is checked on this law.", ""]
     return lines
 
 
@@ -145,7 +170,9 @@ def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
         f"{metrics.fmt(g('window_duration_s'), 's')} ({g('window_samples')} samples). "
         "Positions are encoder readings, forces RFOB estimates, as in the paper.",
         "",
-        f"Paper, Section V: {_PAPER_CLAIMS.get(kind, 'no claim (not one of the paper laws)')}.",
+        *verdict_report_lines(summary, scenario_data),
+        f"Paper, Section V (what the paper claims, not what this run shows): "
+        f"{_PAPER_CLAIMS.get(kind, 'no claim (not one of the paper laws)')}.",
         "",
         *_plugin_lines(scenario_data),
         *[w + "\n" for w in bandwidth_warnings(summary)],

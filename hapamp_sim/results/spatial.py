@@ -613,6 +613,8 @@ def analyse(signals, scenario_data: Mapping, profile: Mapping, t_start: float) -
         if 2.0 * lc > x.size * dx:
             wanted, why_lc = lc, (f"analysis.roughness_cutoff = {_mm(lc)} mm needs a window of {_mm(2 * lc)} mm; "
                                   f"the window holds {x.size * dx * 1e3:.4g} mm")
+    elif not np.ptp(g["height"]) > 0.0:  # a flat surface has no roughness profile, at any cutoff
+        lc, wanted, why_lc = math.nan, math.nan, "the true surface is flat over the window"
     else:
         lc, wanted, why_lc = cutoff_choice(g["height"], dx)
         if not math.isfinite(lc):
