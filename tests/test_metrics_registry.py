@@ -116,7 +116,7 @@ def test_toy_in_cli_summary(tmp_path, capsys, toy):
     printed = capsys.readouterr().out.splitlines()
     value = window_mean(Signals.from_npz(out / "signals.npz"), "f_contact")
     assert json.loads((out / "summary.json").read_text())["toy"]["mean_contact_force"] == value
-    assert printed[-1] == f"  {TOY:<36s} {value:.6g}"  # last: declared last
+    assert printed[-1] == f"  {TOY:<36s} {value:.4g} N"  # last: declared last; 4 digits and its unit (issue 30)
     assert 0.5 < value < 1.5  # about the replica force reference, 0.8 N
 
 

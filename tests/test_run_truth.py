@@ -294,3 +294,16 @@ def test_console_lines_carry_units_and_say_why_a_value_is_null():
     ph = [ln for ln in lines if ln.strip().startswith("force_phase_deg")]
     assert ph[0].endswith(" deg")
     assert not any(ln.rstrip().endswith((" nan", " None")) for ln in lines)
+
+
+def test_too_few_welch_averages_give_no_bandwidth_but_the_duration_that_does():
+    """fabricated_surface1 (roughness on a 10 mm sine) on a 2.5-period window (2 .. 7 s: 25 mm): one-period
+    half-overlapping segments give (25 - 10) / 5 + 1 = 4 averages < 5: no bandwidth, and the reason asks for
+    5 averages, 3 periods of travel: 2 s + 30 mm / v = 8 s (+0.05, rounded up: 8.1 s); the 10 s window (40 mm:
+    7 averages) reads one."""
+    short = _ideal_analysis("fabricated_surface1", 7.0)
+    assert math.isnan(short["bandwidth_per_m"])
+    assert "window too short for the coherence" in short["reproduction_reason"]
+    assert "run at least 8.1 s" in short["reproduction_reason"]
+    ok = _ideal_analysis("fabricated_surface1", 10.0)
+    assert "window too short for the coherence" not in (ok["reproduction_reason"] or "")

@@ -51,6 +51,9 @@ GAIN_BAND_DB = 3.0
 WELCH_SEGMENTS = 8
 #: The largest lag searched (m) (and at most 0.45 of the surface period, a quarter of the window).
 MAX_LAG = 2e-3
+#: The fewest Welch averages the reproduction bandwidth is read from: the coherence of a bin without content
+#: exceeds 0.9 with probability 0.1^(K - 1) (independent segments), 1e-4 at K = 5.
+MIN_AVERAGES = 5
 #: Matched-filter detection threshold (robust standard deviations of the filter output). NOT a controlled
 #: false-alarm rate: by Rice's formula (rice_false_alarms) the outputs of the 10 widths of a 47 mm window
 #: (R .. 2.5 mm) cross +-3.5 sigma about 4 times per window on a Gaussian texture (union bound; 0.65 at 4,
@@ -227,6 +230,11 @@ def _surface_cutoff(profile: Mapping, sf, fallback: float) -> float:
     period = float(getattr(sf, "period", math.nan))
     lc = iso.default_cutoff(period) if math.isfinite(period) else math.nan
     return lc if math.isfinite(lc) else fallback
+
+
+def _n_segments(n: int, nper: int) -> int:
+    """Welch segments of nper samples, half overlap, in n samples (as _segments cuts them)."""
+    return 0 if n < nper else (n - nper) // (nper // 2) + 1
 
 
 # --------------------------------------------------------------------------- transfer
@@ -654,6 +662,12 @@ def analyse(signals, scenario_data: Mapping, profile: Mapping, t_start: float) -
     out["transfer"] = tr
     if single:
         out["reproduction_reason"] = "a single-component surface: the transfer is known at one frequency only"
+    elif _n_segments(x.size, nper) < MIN_AVERAGES:
+        need = math.ceil((t_start + 0.5 * (MIN_AVERAGES + 1) * nper * dx / v) * 10.0 + 0.5) / 10.0
+        out["reproduction_reason"] = (
+            f"window too short for the coherence: {_n_segments(x.size, nper)} Welch segments of "
+            f"{nper * dx * 1e3:.4g} mm, at least {MIN_AVERAGES} are needed (a bin without content then stays "
+            f"under 0.9 but with probability 0.1^(K - 1)): run at least {need:.4g} s (`duration`)")
     else:
         qb, why = bandwidth(tr)
         out["bandwidth_per_m"], out["bandwidth_hz"] = qb, qb * v
@@ -697,8 +711,14 @@ def _truth_reason(t, res, dx, n_per, period, x_lo, x_hi, t_start, v, duration, w
         return (f"window too short: the defect ends at {hi * 1e3:.4g} mm, after the steady window's end "
                 f"{x_hi * 1e3:.4g} mm: run at least {need:.4g} s (`duration`)")
     if t["width"] > 1.19 * w_max:  # the widest template 2^(1/4) short of it
-        return (f"wider ({t['width'] * 1e3:.4g} mm) than the widest template {w_max * 1e3:.4g} mm (a quarter "
+        text = (f"wider ({t['width'] * 1e3:.4g} mm) than the widest template {w_max * 1e3:.4g} mm (a quarter "
                 "period, a tenth of the window, at most 10 mm)")
+        window_bound = 0.1 * (x_hi - x_lo)
+        if math.isclose(w_max, window_bound, rel_tol=1e-9) and t["width"] <= min(10e-3, 0.25 * period if math.isfinite(period) else 10e-3) \
+                and v > 0:
+            need = math.ceil((t_start + 10.0 * t["width"] / v) * 10.0 + 0.5) / 10.0
+            text += f"; window too short: run at least {need:.4g} s (`duration`)"
+        return text
     sig = filter_noise(res, dx, max(t["width"], radius))
     if not math.isfinite(sig) or sig <= 0:
         return None
