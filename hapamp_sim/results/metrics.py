@@ -439,7 +439,9 @@ metric("defects.detected", label="defects found in the felt profile", unit="",
 metric("defects.truth", label="the true defects and what was found of them", unit="",
        doc="list, one per `surface.defects` entry: {kind, position, width, height (signed), covered (false: "
            "outside the steady window, not covered), detected (index into defects.detected or null), "
-           "position_error (m), height_error (relative), reason (null when found; else why not: outside the "
+           "position_error (m), height_error (relative), reason (null when found on a window of at least 10 "
+           "periods; found on fewer: the periodic model's share 1/N of its height and the duration for 10; not "
+           "found: why: outside the "
            "window with the `duration` that covers it, wider than the templates, or its height in sigma of the "
            "matched filter's noise with the run length that would read it, 'window too short', or 'marginal')}; "
            "results.csv holds it as JSON",

@@ -54,6 +54,8 @@ MAX_LAG = 2e-3
 #: The fewest Welch averages the reproduction bandwidth is read from: the coherence of a bin without content
 #: exceeds 0.9 with probability 0.1^(K - 1) (independent segments), 1e-4 at K = 5.
 MIN_AVERAGES = 5
+#: The periodic model's share 1/N of a defect's height accepted without a note (defects.truth reason): 10 %.
+HEIGHT_BIAS_MAX = 0.1
 #: Matched-filter detection threshold (robust standard deviations of the filter output). NOT a controlled
 #: false-alarm rate: by Rice's formula (rice_false_alarms) the outputs of the 10 widths of a 47 mm window
 #: (R .. 2.5 mm) cross +-3.5 sigma about 4 times per window on a Gaussian texture (union bound; 0.65 at 4,
@@ -700,6 +702,11 @@ def _truth_reason(t, res, dx, n_per, period, x_lo, x_hi, t_start, v, duration, w
     that covers it), wider than the templates, or too small against the texture's noise at its width (with the
     run length at which it would read DEFECT_SNR sigma, periods_needed)."""
     if t.get("detected") is not None:
+        if math.isfinite(n_per) and n_per < 1.0 / HEIGHT_BIAS_MAX and v > 0:
+            need = math.ceil((t_start + period / HEIGHT_BIAS_MAX / v) * 10.0 + 0.5) / 10.0
+            return (f"found; window too short for its height within {100 * HEIGHT_BIAS_MAX:g} %: the periodic model "
+                    f"over {n_per:.3g} periods takes up to 1/N = {100 / n_per:.2g} % of a defect with it; "
+                    f"{1.0 / HEIGHT_BIAS_MAX:g} periods: run at least {need:.4g} s (`duration`)")
         return None
     lo, hi = (t["position"], t["position"] + t["width"]) if t["kind"] == "step" else \
         (t["position"] - 0.5 * t["width"], t["position"] + 0.5 * t["width"])

@@ -6,7 +6,7 @@ open with it, the paper's claim beside it, never in its place.
 - ``conditions``: what makes the run say less than it seems, FIRST: contact lost for more than
   CONTACT_LOST_MAX of the steady window, the values that run but measure nothing (config.degenerate: a texture
   below one encoder count, a replica that saturates, a velocity the tip cannot follow), a window too short for
-  a metric (the ISO parameters, a defect); each one line;
+  a metric (the ISO parameters, a defect: every true defect's reason); each one line;
 - ``claims``: one per claim of the paper's Section V for this law (Figs. 9-11): {claim, paper, value (this
   run's number, with its unit), verdict (HELD, NOT_HELD or CANNOT_SAY), reason}.
 
@@ -69,7 +69,7 @@ def conditions(summary: Mapping, scenario_data: Mapping) -> List[Dict[str, Any]]
                     why[len("no ISO parameters: "):]})
     for t in g("defects.truth") or []:
         r = t.get("reason") if isinstance(t, Mapping) else None
-        if isinstance(r, str) and "window too short" in r:
+        if isinstance(r, str):  # not found (why, with the run length that would), or found with a biased height
             out.append({"degenerate": False, "text": f"the {t.get('kind')} at "
                         f"{metrics.fmt(t.get('position'), 'mm', 1e3)}: {r}"})
     return out
