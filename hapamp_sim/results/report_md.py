@@ -98,8 +98,10 @@ def felt_report_lines(summary: Mapping) -> list:
             dd = found[k] if isinstance(k, int) and k < len(found) else None
             where = ("not covered (outside the steady window)" if not t.get("covered")
                      else metrics.fmt(dd["position"], "mm", 1e3) if dd else "not found")
-            if t.get("reason"):
-                where += f" ({t['reason']})" if dd is not None else f": {t['reason']}"
+            why = t.get("reason")
+            if why:
+                where = (f"{where} ({why})" if dd is not None else why if why.startswith("not found")
+                         else f"{where}: {why}")
             lines.append(f"| {t['kind']} | {metrics.fmt(t['position'], 'mm', 1e3)} | "
                          f"{metrics.fmt(t['width'], 'mm', 1e3)} | {metrics.fmt(t['height'], 'um', 1e6)} | {where} | "
                          + (f"{metrics.fmt(dd['width'], 'mm', 1e3)} | {_height(dd)} |" if dd else "- | - |"))
