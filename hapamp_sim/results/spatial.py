@@ -17,6 +17,8 @@ Over the steady window of a run, on a uniform grid of platform position x (m):
 - ISO 21920-2 parameters (results.iso) of all three with ONE cutoff: ``analysis.roughness_cutoff``, or the
   ISO 21920-3 rule (iso.default_cutoff) from the true surface's RSm, found by iteration: RSm at the longest
   series cutoff the window holds, then at the cutoff it selects, until the selection repeats (at most 4);
+  never a shorter cutoff in place of one the window cannot hold (2 lc: run-in, section, run-out): then all
+  null, and the reason gives the duration t_steady + 2 lc / v that holds it (cutoff_choice, needed_duration);
 - the reproduction transfer H(q) = P_CF(q) / P_CC(q), C here the tip centre's locus L - R, not the closing:
   the closing is the surface the tip touches in SURFACE coordinates, the contact point lying
   R h' / sqrt(1 + h'^2) from the centre on a slope h'; the master follows the centre. Against the closing a
@@ -24,12 +26,17 @@ Over the steady window of a run, on a uniform grid of platform position x (m):
   cuts the gain by J0(2 pi q R h'_max) and the coherence with it (fabricated_surface1: 0.69 at 10 Hz,
   J0 = 0.68; the "bandwidth" fell to 5.9 Hz, 'content') although the loop reproduces the centre's motion
   to 40 Hz (coherence 1.0). Welch H1 estimate, as scipy.signal.csd / welch compute it: Hann
-  segments of N // WELCH_SEGMENTS samples, half overlap, linear detrend per segment) and the coherence
+  segments chosen from the content (welch_segment: whole surface periods with a constant detrend, so the
+  lines fall on bins; for a random surface at least its long cutoff; else N // WELCH_SEGMENTS with a linear
+  detrend), half overlap, at least MIN_AVERAGES of them for a bandwidth) and the coherence
   |P_CF|^2 / (P_CC P_FF), against q (cycles/m) and f = v q (Hz); the reproduction bandwidth is the highest
   bin q_b such that every bin from the first up to q_b where the coherence is >= 0.9 (where the envelope has
   content) has |H| within +-3 dB of 1 (``limited_by``: 'gain' when a coherent bin above q_b leaves the band,
   'content' when no coherent bin is left above it); null for a single-component surface;
-- defects (detect_defects): a matched filter on the residual of the felt profile from a periodic model.
+- defects (detect_defects): a matched filter on the residual of the felt profile from a periodic model;
+  each found one with its 1-sigma height noise, each true one not found (or found on fewer than 10 periods)
+  with why (a least-squares fold over N periods takes 1/N of a defect: it reads |H| (1 - 1/N) against
+  sigma_0 sqrt(1 + 1/N); periods_needed) and the run length that would read it.
 """
 from __future__ import annotations
 
