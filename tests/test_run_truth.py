@@ -30,8 +30,20 @@ def test_a_cutoff_the_window_cannot_hold_is_null_not_a_shorter_one():
         return 3e-4 * np.sin(2 * np.pi * x / 10e-3)
     lc, wanted, why = spatial.cutoff_choice(sine(37e-3), DX)
     assert math.isnan(lc) and math.isnan(spatial.select_cutoff(sine(37e-3), DX))
-    assert wanted == 25e-3 and "25 mm" in why and "50 mm" in why
+    assert "25 mm" in why and "50 mm" in why
+    # RSm was read at 8 mm, whose mean line passes exp(-pi (alpha 8 / 10)^2) = 64 % of the 10 mm sine: not
+    # trusted to name the cutoff a longer window selects (the analysis asks the surface instead)
+    assert iso.transmission(10e-3, 8e-3) == pytest.approx(math.exp(-math.pi * (iso.ALPHA * 0.8) ** 2))
+    assert iso.transmission(10e-3, 8e-3) > spatial.RSM_TRUST and math.isnan(wanted)
     assert spatial.select_cutoff(sine(60e-3), DX) == 25e-3
+
+
+def test_a_trusted_selection_names_the_longer_cutoff_it_needs():
+    """A 10.1 mm sine on a 100 mm window: RSm at 25 mm is 10.1 mm (the 25 mm mean line passes 1.3 % of it,
+    trusted), 2.5 x 10.1 = 25.25 mm selects 80 mm, which needs 160 mm: NaN, wanted 80 mm."""
+    x = np.arange(int(100e-3 / DX)) * DX
+    lc, wanted, why = spatial.cutoff_choice(3e-4 * np.sin(2 * np.pi * x / 10.1e-3), DX)
+    assert math.isnan(lc) and wanted == 80e-3 and "160 mm" in why
 
 
 def test_needed_duration_holds_two_cutoffs_of_travel():

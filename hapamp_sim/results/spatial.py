@@ -163,7 +163,8 @@ def cutoff_choice(z, dx: float):
     discrimination, 1 % of lc), the series is searched upward instead: the first lc with lc >= 2.5 RSm(lc).
 
     lc is NaN (never a shorter cutoff in its place: that would keep part of the texture out of the roughness
-    profile) when the rule selects a cutoff the window cannot hold (``wanted``: that cutoff, m), when no
+    profile) when the rule selects a cutoff the window cannot hold (``wanted``: that cutoff, m; NaN where the RSm
+    that selected it was read through a cutoff passing more than RSM_TRUST of its wavelength), when no
     series cutoff fits (``wanted`` NaN), or when no cutoff satisfies the rule; ``why`` then says which
     (None with a number). A selection that steps DOWN to a cutoff where RSm is undefined keeps the longer one,
     which satisfies lc >= 2.5 RSm(lc) (the rule's condition, though not its smallest cutoff)."""
@@ -184,9 +185,13 @@ def cutoff_choice(z, dx: float):
                 return up, math.nan, (None if math.isfinite(up) else
                                       "no series cutoff lc the window holds has lc >= 2.5 RSm(lc)")
             if lc not in fits:  # the rule asks for a cutoff longer than the window holds
-                return math.nan, lc, (f"RSm {_mm(rsm_of[seen[-1]])} mm at the {_mm(seen[-1])} mm cutoff selects "
-                                      f"{_mm(lc)} mm, which needs a window of {_mm(2 * lc)} mm; the window holds "
-                                      f"{window * 1e3:.4g} mm")
+                rsm_prev = rsm_of[seen[-1]]
+                # RSm read through a filter taking much of the texture at RSm does not say what a longer
+                # window would select: no `wanted` then (the caller asks the surface)
+                trusted = iso.transmission(rsm_prev, seen[-1]) <= RSM_TRUST
+                return math.nan, (lc if trusted else math.nan), (
+                    f"RSm {_mm(rsm_prev)} mm at the {_mm(seen[-1])} mm cutoff selects {_mm(lc)} mm, which needs a "
+                    f"window of {_mm(2 * lc)} mm; the window holds {window * 1e3:.4g} mm")
             if lc < seen[-1]:  # stepped down to where RSm is undefined: the longer one meets lc >= 2.5 RSm(lc)
                 return seen[-1], math.nan, None
             return math.nan, math.nan, (f"RSm {_mm(rsm_of[seen[-1]])} mm at the {_mm(seen[-1])} mm cutoff selects "
@@ -204,6 +209,12 @@ def cutoff_choice(z, dx: float):
     if rsm is not None and lc >= 2.5 * rsm * (1.0 - 1e-12):
         return lc, math.nan, None
     return math.nan, math.nan, f"the ISO 21920-3 selection does not settle in 4 steps (last {_mm(lc)} mm)"
+
+
+#: RSm measured at a cutoff whose mean line passes more than this share of a sine of wavelength RSm
+#: (iso.transmission: 0.64 for 10 mm at 8 mm, 0.013 at 25 mm) is not trusted to say which cutoff a longer
+#: window would select (cutoff_choice's `wanted` is then NaN).
+RSM_TRUST = 0.1
 
 
 def _mm(v) -> str:
@@ -634,7 +645,7 @@ def analyse(signals, scenario_data: Mapping, profile: Mapping, t_start: float) -
         lc, wanted, why_lc = math.nan, math.nan, "the true surface is flat over the window"
     else:
         lc, wanted, why_lc = cutoff_choice(g["height"], dx)
-        if not math.isfinite(lc):
+        if not math.isfinite(lc) and not math.isfinite(wanted):
             # RSm read through a too-short cutoff is biased (surface 1 at 8 mm: 10.35 mm, selecting 80 mm): the
             # rule on the run's whole travel, or the period's, says what a longer window would select
             wanted = _surface_cutoff(profile, sf, wanted)
