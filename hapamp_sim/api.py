@@ -189,6 +189,8 @@ def run(scenario, out=None, overwrite=False, engine: str = "auto", figures: bool
         if scenario["plugins"]:  # the folder keeps a copy of each plug-in, and its scenario.yaml names the copies
             from .config.plugins import folder_yaml
             text, plugin_files = folder_yaml(scenario)
+        from .results import labels  # the keys that make this run differ from its file, for the figures' titles
+        text = labels.with_comment(text, labels.changes(scenario))
         out_dir = Path(report.write_run(Path(out), text, signals, summary, plugins=plugin_files,
                                         write_mat=bool(scenario.data["log"]["mat"]), overwrite=overwrite,
                                         figures=figures, profile=cache.get(("profile",)),

@@ -405,6 +405,8 @@ def _cmd_stability(args) -> int:
     if chk:
         print(f"  checks {chk['run']}: {chk['agree']} agree, {chk['disagree']} disagree, "
               f"{chk['undecided']} undecided (stable side {chk['stable_side']}, unstable side {chk['unstable_side']})")
+        # which phase each run failed in: the contact loop's instability or the approach's (checks.MARKERS)
+        print("  simulated: " + ", ".join(f"{n} {what}" for what, n in chk.get("outcomes", {}).items()))
     return 0
 
 

@@ -30,11 +30,17 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
     A column's points that share the values of the other swept keys are joined by a line (one
     line per combination, legend when there are few). Failed cases are red crosses on the x
     axis. Numeric keys spanning a factor of 50 or more get a log axis; others (choices,
-    booleans) are categorical. Returns None when there is no swept key.
+    booleans) are categorical; a list-valued key (surface.defects ...) by its length or short
+    form (_summarise). A key with fewer than two values over the cases gets no column (nothing is
+    swept along it), nor one that moves one-to-one with an earlier key. The figure is at most
+    MAX_WIDTH_IN x MAX_HEIGHT_IN inches (at 100 dpi: a normal screen), its panels narrowed to fit;
+    x axes carry the keys' units (the schema's). Returns None when there is no swept key.
     """
     if not swept_keys:
         return None
-    swept_keys = _independent_keys(rows, swept_keys)
+    rows = [{**r, **{k: _summarise(r.get(k)) for k in swept_keys}} for r in rows]
+    swept_keys = [k for k in _independent_keys(rows, swept_keys)
+                  if len({str(_fmt(r.get(k))) for r in rows if r.get(k) is not None}) > 1] or list(swept_keys[:1])
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
@@ -48,9 +54,13 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
                if any(_is_number(r.get(m.key)) and (not m.batch_nonzero or r.get(m.key)) for r in ok)]
     metrics = metrics or [(m.key, m.axis_label) for m in panels[:1]]
     nr, nc = len(metrics), len(swept_keys)
-    fig = Figure(figsize=(3.6 * nc + 0.9, 2.0 * nr + 1.0), dpi=100)
+    width, height = min(3.6 * nc + 0.9, MAX_WIDTH_IN), min(2.0 * nr + 1.4, MAX_HEIGHT_IN)
+    fig = Figure(figsize=(width, height), dpi=100)
     FigureCanvasAgg(fig)
     axes = fig.subplots(nr, nc, squeeze=False, sharex="col")
+    from matplotlib.ticker import FuncFormatter, MaxNLocator
+    panel_w = (width - 1.05) / nc  # inches a panel has
+    _all_cats: List[str] = []
     for j, key in enumerate(swept_keys):
         values = [r.get(key) for r in rows]
         numeric = all(_is_number(v) for v in values if v is not None) and any(v is not None for v in values)
@@ -63,6 +73,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
             for v in values:
                 if str(v) not in cats:
                     cats.append(str(v))
+            _all_cats.extend(cats)
             log = False
 
         def xpos(v):
@@ -104,11 +115,15 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
             if log:
                 ax.set_xscale("log")
             elif cats is None:
-                ax.ticklabel_format(axis="x", useOffset=False)
+                ax.xaxis.set_major_locator(MaxNLocator(nbins=max(3, int(panel_w / 0.55)), min_n_ticks=2))
+                # the values themselves (3 digits): an offset or a "1e-6" multiplier would sit on the label
+                ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:.3g}"))
             ax.ticklabel_format(axis="y", useOffset=False)
             if cats is not None:
                 ax.set_xticks(range(len(cats)))
-                ax.set_xticklabels(cats, rotation=20 if max(len(c) for c in cats) > 6 else 0)
+                long_cats = max(len(c) for c in cats) > 6 or len(cats) * 0.5 > panel_w
+                ax.set_xticklabels([c if len(c) <= 14 else c[:13] + "~" for c in cats],
+                                   rotation=35 if long_cats else 0, ha="right" if long_cats else "center")
                 ax.set_xlim(-0.5, len(cats) - 0.5)
             lo, hi = ax.get_ylim()
             floor = 0.01 * max(abs(lo), abs(hi))  # a flat metric reads flat, not as a trend in the 5th digit
@@ -118,15 +133,17 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
             if j == 0:
                 ax.set_ylabel(label, fontsize=8)
             if i == nr - 1:
-                ax.set_xlabel(key)
+                ax.set_xlabel(_axis_label(key), fontsize=8)
             ax.tick_params(labelsize=7)
             ax.grid(True, alpha=0.3)
         handles, labels = axes[0][j].get_legend_handles_labels()
         if labels:
             axes[0][j].legend(fontsize=6, loc="best", framealpha=0.6)
     fig.suptitle((title or "sweep") + "   (dashed: target; red x: failed case)", fontsize=10)
-    fig.subplots_adjust(left=0.09 if nc > 1 else 0.2, right=0.98, bottom=0.9 / (2.0 * nr + 1.0),
-                        top=1 - 0.45 / (2.0 * nr + 1.0), wspace=0.3, hspace=0.15)
+    # room below for the x labels (rotated categories need more), to the left for the y labels
+    bottom_in = 1.1 if any(len(str(c)) > 6 for c in _all_cats) else 0.7
+    fig.subplots_adjust(left=0.9 / width, right=1 - 0.15 / width, bottom=bottom_in / height,
+                        top=1 - 0.5 / height, wspace=0.35, hspace=0.15)
     path = Path(path)
     write_atomic(path, lambda tmp: fig.savefig(tmp, format="png"))
     return path
@@ -145,6 +162,31 @@ def _independent_keys(rows: Sequence[Dict[str, Any]], keys: Sequence[str]) -> Li
         else:
             kept.append(k)
     return kept
+
+
+#: sweep.png's largest size (inches, at 100 dpi): readable on a normal screen without scrolling.
+MAX_WIDTH_IN, MAX_HEIGHT_IN = 16.0, 12.0
+
+
+def _summarise(v: Any) -> Any:
+    """A list or mapping value (surface.defects, surface.components ...) as one short category: its values
+    when short, else its length ('3 items'); anything else as it is."""
+    if isinstance(v, (list, tuple)):
+        text = "[" + ", ".join(str(_fmt(x)) for x in v) + "]"
+        return text if len(text) <= 14 else f"{len(v)} item" + ("s" if len(v) != 1 else "")
+    if isinstance(v, dict):
+        return f"{len(v)} keys"
+    return v
+
+
+def _axis_label(key: str) -> str:
+    """The key with its unit (the schema's; none for a plug-in's or an unknown key)."""
+    try:
+        from ..config.schema import KEY_BY_PATH
+        unit = getattr(KEY_BY_PATH.get(key), "unit", "") or ""
+    except ImportError:
+        unit = ""
+    return f"{key} [{unit}]" if unit else key
 
 
 _COLORS = ("C0", "C1", "C2", "C4", "C5", "C6", "C8", "C9", "C7")  # no red: red crosses are failed cases

@@ -131,7 +131,9 @@ def _bode(ax_m, ax_p, f, z, fd, zp, good, label, unit):
     ax_p.set_xlabel("frequency (Hz)")
 
 
-def figures(r, folder) -> None:
+def figures(r, folder, title: str = "") -> None:
+    """figures/hybrid.png and figures/felt_impedance.png; title: the run's line (labels.title: the scenario's
+    name and its changes), first in each figure's title."""
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -142,7 +144,8 @@ def figures(r, folder) -> None:
         col, row = k % 2, 2 * (k // 2)
         _bode(axes[row, col], axes[row + 1, col], f, r.H[:, i, j], fd, dn["H"][:, i, j], good, n, UNITS[n])
     axes[0, 0].legend(fontsize=8)
-    fig.suptitle("hybrid matrix [F_h; -V_e] = H [V_h; F_e] (bad bin: coherence < 0.99 or distortion >= -40 dB)")
+    fig.suptitle((title + "\n" if title else "") + "hybrid matrix [F_h; -V_e] = H [V_h; F_e] "
+                 "(bad bin: coherence < 0.99 or distortion >= -40 dB)", fontsize=10)
     fig.tight_layout()
     fig.savefig(Path(folder) / "hybrid.png", dpi=110)
     plt.close(fig)
@@ -155,14 +158,18 @@ def figures(r, folder) -> None:
     ax[2].semilogx(fd, ratio_p, "-", color="C0")
     ax[2].semilogx(f[good], ratio[good], "o", color="C1", ms=4)
     ax[2].semilogx(f[~good], ratio[~good], "o", mfc="none", color="C3", ms=5)
-    ax[2].axhspan(-3, 3, color="0.9")
+    ax[2].axhspan(-3, 3, color="0.9", label="+-3 dB: transparent")
     ax[2].set_ylabel("|Z_t / ideal| (dB)")
+    ax[2].legend(fontsize=8, loc="best")
     ax[3].semilogx(fd, dn["margin"], "-", color="C0")
     ax[3].semilogx(f[good], r.margin[good], "o", color="C1", ms=4)
     ax[3].semilogx(f[~good], r.margin[~good], "o", mfc="none", color="C3", ms=5)
     ax[3].axhline(0, color="k", lw=0.8)
     ax[3].set_ylabel("Llewellyn margin eta - 1")
     ax[3].set_xlabel("frequency (Hz)")
+    ax[3].set_ylabel("Llewellyn margin eta - 1 (-)")
+    fig.suptitle((title + "\n" if title else "") + "felt impedance Z_t against the ideal (beta / s_x) Z_e, "
+                 "and Llewellyn's margin (> 0: absolutely stable)", fontsize=10)
     fig.tight_layout()
     fig.savefig(Path(folder) / "felt_impedance.png", dpi=110)
     plt.close(fig)
@@ -187,15 +194,25 @@ def write_frf(out, scenario, overwrite=False, **options):
         (tmp / "frf.json").write_text(json.dumps(doc, indent=1, allow_nan=False) + "\n")
         save_npz(r, tmp / "frf.npz")
         (tmp / FIGURES).mkdir()
-        figures(r, tmp / FIGURES)
+        from ..results import labels
+        figures(r, tmp / FIGURES, labels.title("hapamp frf", scenario.name, scenario["controller.kind"],
+                                                labels.describe(labels.changes(scenario))))
 
     return runfolder.publish(out, fill, overwrite, FRF), doc
 
 
+def _band_text(b, none: str) -> str:
+    """A band [lo, hi] (Hz) as '0.5 to 40 Hz'; for None, 'none' and why (none: the condition no bin met)."""
+    return f"none ({none})" if b is None else f"{b[0]:.3g} to {b[1]:.3g} Hz"
+
+
 def summary_lines(doc):
+    """The console lines of `hapamp frf`: numbers to 3 significant digits with their units, a word for none."""
     lm = doc["llewellyn_min"]
     good = sum(doc["good"])
+    at = ("no good bin" if lm["value"] is None
+          else f"{lm['value']:.3g} at {lm['frequency_hz']:.3g} Hz")
     return [f"lines: {len(doc['frequency_hz'])} ({good} good: coherence >= 0.99, distortion < -40 dB)",
-            f"transparent (|Z_t / ideal| within 3 dB, good bins): {doc['transparent_band_hz']}",
-            f"Llewellyn holds (good bins): {doc['llewellyn_band_hz']}; min margin {lm['value']} at {lm['frequency_hz']} Hz",
+            f"transparent (|Z_t / ideal| within 3 dB, good bins): {_band_text(doc['transparent_band_hz'], 'no good bin within 3 dB')}",
+            f"Llewellyn holds (good bins): {_band_text(doc['llewellyn_band_hz'], 'at no good bin')}; min margin (eta - 1) {at}",
             f"wall time: {doc['experiment']['wall_time_s']['total']:.3g} s"]

@@ -261,6 +261,8 @@ class LoopResult:
 # status vector written by closed_loop
 ST_CODE, ST_TIME, ST_VALUE, ST_T_START = 0, 1, 2, 3
 ST_SIZE = 4
+#: A divergence's error line names its phase: this, or how long after the platform start it came.
+BEFORE_START = "before the platform start: in the approach"
 CODE_OK, CODE_X_M, CODE_THETA, CODE_XDD_M, CODE_XDD_R = 0, 1, 2, 3, 4
 #: The largest finite float64: |v| <= FLOAT_MAX is false for inf and nan alike.
 FLOAT_MAX = 1.7976931348623157e308
@@ -421,7 +423,13 @@ def finish(setup: LoopSetup, data, log, t_log, status) -> LoopResult:
     if code != CODE_OK:
         limit = {CODE_X_M: setup.lp.xlim_m, CODE_THETA: setup.lp.thlim}.get(code)  # a reference: not finite
         err = SimulationDiverged(float(status[ST_TIME]), _DIVERGED[code], float(status[ST_VALUE]), limit)
-        err.args = (err.args[0] + said,)
+        # which phase: the linear model's contact loop holds after the platform start, the approach before it
+        # (`hapamp stability --check` tells the two apart by this)
+        t_start = float(status[ST_T_START])
+        err.t_platform_start = t_start
+        phase = (f" ({float(status[ST_TIME]) - t_start:.3g} s after the platform start)" if math.isfinite(t_start)
+                 and t_start <= float(status[ST_TIME]) else f" ({BEFORE_START})")
+        err.args = (err.args[0] + phase + said,)
         raise err
     for warning, what in _MUJOCO_WARNINGS:
         count = int(data.warning[warning].number)

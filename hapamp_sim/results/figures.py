@@ -21,7 +21,7 @@ from typing import Callable, Mapping, NamedTuple, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import analysis, metrics, runfolder, spectra
+from . import analysis, labels, metrics, runfolder, spectra
 from ..blocks import envelope, surface
 from ..errors import ScenarioError
 from ..exits import why
@@ -95,10 +95,18 @@ def _steady(signals: Signals) -> Optional[Signals]:
     return w if len(w) >= analysis.MIN_WINDOW_SAMPLES else None
 
 
-def _title(signals: Signals, scenario_data: Mapping, what: str) -> str:
+def _title(signals: Signals, scenario_data: Mapping, what: str, changed: Optional[str] = None) -> str:
+    """'<what>: <name> (<kind> controller)', then 'with <the run's changes>' (labels.title) when it has any."""
     kind = metrics.get(scenario_data, "controller.kind", signals.meta.get("controller", "?"))
     name = metrics.get(scenario_data, "name", signals.meta.get("scenario", "?"))
-    return f"{what}: {kind} controller, scenario {name}"
+    return labels.title(what, name, kind, changed)
+
+
+def _top(fig, title: str, extra_in: float = 0.0) -> float:
+    """The top margin (a fraction) that leaves room for `title`'s lines (~0.2 in each at 12 pt) and extra_in
+    inches more (a secondary axis): a fixed fraction clips a second title line."""
+    lines = title.count("\n") + 1
+    return 1.0 - (0.15 + 0.21 * lines + extra_in) / fig.get_figheight()
 
 
 def _mark_times(ax, signals: Signals):
@@ -144,11 +152,13 @@ def _save(fig: "Figure", path):
 
 
 # --------------------------------------------------------------------------- figures
-def _time_figure(signals: Signals, scenario_data: Mapping, sig: Signals, curves, ylabel: str, title: str, path):
+def _time_figure(signals: Signals, scenario_data: Mapping, sig: Signals, curves, ylabel: str, title: str, path,
+                 changed: Optional[str] = None):
     """One time-response panel: `curves` are (values, label) drawn over sig.t, the paper's two-curve layout."""
     Figure = _mpl()[0]
     fig = Figure(figsize=(8, 4.2))
-    fig.subplots_adjust(**_MARGINS)
+    title = _title(signals, scenario_data, title, changed)
+    fig.subplots_adjust(**{**_MARGINS, "top": _top(fig, title)})
     ax = fig.add_subplot(1, 1, 1)
     _mark_times(ax, signals)
     for (values, label), color, alpha in zip(curves, ("C0", "C1"), (1.0, 0.85)):
@@ -156,37 +166,66 @@ def _time_figure(signals: Signals, scenario_data: Mapping, sig: Signals, curves,
     ax.set_xlim(sig.t[0], sig.t[-1])
     ax.set_xlabel("time [s]")
     ax.set_ylabel(ylabel)
-    ax.set_title(_title(signals, scenario_data, title))
+    ax.set_title(title, fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(loc="best", fontsize=8)
     return _save(fig, path)
 
 
-def figure_position(signals: Signals, scenario_data: Mapping, path, summary=None) -> Path:
+def figure_position(signals: Signals, scenario_data: Mapping, path, summary=None, changed=None) -> Path:
     """Position response (paper Figs. 9-11 a): x_m and s_x x_r (encoders, mm) vs time (s).
 
     ``scenario_data`` gives controller.kind, controller.position_scale (s_x)
-    and name. Writes a PNG at ``path`` and returns it.
+    and name; ``changed``: the run's changes for the title (results/labels.py). Writes a PNG at ``path`` and
+    returns it.
     """
     s_x = float(metrics.get(scenario_data, "controller.position_scale", signals.meta.get("position_scale", 1.0)))
     sig = _plot_range(signals)
     x_m = _pick(sig, "x_m_enc", "x_m")
     x_r = _pick(sig, "x_r_enc", "x_r")
     curves = ((1e3 * x_m, r"$x_m$"), (1e3 * s_x * x_r, _position_label(scenario_data, signals)))
-    return _time_figure(signals, scenario_data, sig, curves, "position [mm]", "(a) position response", path)
+    return _time_figure(signals, scenario_data, sig, curves, "position [mm]", "(a) position response", path,
+                        changed)
 
 
-def figure_force(signals: Signals, scenario_data: Mapping, path, summary=None) -> Path:
+def figure_force(signals: Signals, scenario_data: Mapping, path, summary=None, changed=None) -> Path:
     """Force response (paper Figs. 9-11 b): f_m and -beta f_r (RFOB estimates, N) vs time (s)."""
     beta = float(metrics.get(scenario_data, "controller.force_scale", signals.meta.get("beta", 1.0)))
     sig = _plot_range(signals)
     curves = ((sig["f_m"], r"$f_m$ (RFOB)"), (-beta * sig["f_r"], rf"$-\beta\,f_r$ ($\beta$ = {beta:g}, RFOB)"))
-    return _time_figure(signals, scenario_data, sig, curves, "force [N]", "(b) force response", path)
+    return _time_figure(signals, scenario_data, sig, curves, "force [N]", "(b) force response", path, changed)
 
 
-def _fft_xmax(f_surf: float, fs: float) -> float:
+#: The share of a spectrum's power (above the lowest peak frequency) that the FFT axis covers.
+CONTENT_POWER = 0.99
+#: An FFT axis spanning more than this ratio (top / lowest peak frequency) is logarithmic: broadband content
+#: (a random surface: 0.5-50 Hz) reads on it; a sinusoid's 0-5 Hz stays linear, as the paper draws it.
+LOG_SPAN = 100.0
+
+
+def _fft_xmax(f_surf: float, fs: float, spectra_=(), fmin: float = 0.0, f_content: float = math.nan) -> float:
+    """The FFT axis' top (Hz): 5 Hz or 5 surface frequencies (the paper's view of a sinusoid), widened to cover
+    the content: the frequency below which CONTENT_POWER of each (freqs, amps) in spectra_ lies above fmin
+    (the drift below it left out), and f_content (a random surface's v / short_cutoff); at most Nyquist."""
     top = max(5.0, 5.0 * f_surf) if math.isfinite(f_surf) else 5.0
+    for freqs, amps in spectra_:
+        keep = freqs >= fmin
+        power = np.cumsum(np.asarray(amps)[keep] ** 2)
+        if power.size and power[-1] > 0:
+            top = max(top, 1.1 * float(freqs[keep][np.searchsorted(power, CONTENT_POWER * power[-1])]))
+    if math.isfinite(f_content):
+        top = max(top, 1.1 * f_content)
     return min(top, 0.5 * fs)
+
+
+def _content_frequency(scenario_data: Mapping) -> float:
+    """The highest frequency (Hz) the surface declares: v / surface.short_cutoff of a random surface; NaN for
+    the others (their spectra say it: _fft_xmax)."""
+    v = metrics.get(scenario_data, "platform.velocity")
+    lc = metrics.get(scenario_data, "surface.short_cutoff")
+    if metrics.get(scenario_data, "surface.kind") == "random" and finite(v) and finite(lc) and lc > 0:
+        return float(v) / float(lc)
+    return math.nan
 
 
 def _surface_frequency(scenario_data: Mapping) -> float:
@@ -206,14 +245,14 @@ def _plot_oversample(n: int) -> int:
     return max(1, min(PLOT_OVERSAMPLE, PLOT_FFT_MAX // max(n, 1)))
 
 
-def figure_fft(signals: Signals, scenario_data: Mapping, path, summary=None) -> Path:
+def figure_fft(signals: Signals, scenario_data: Mapping, path, summary=None, changed=None) -> Path:
     """Master-side spectra (paper Figs. 9-11 c): amplitude of x_m (mm) and f_m (N) vs frequency (Hz).
 
     Spectra are those of :func:`spectra.amplitude_spectrum` over the steady
     window (the whole record, noted in the title, when there is none), drawn
     on a grid PLOT_OVERSAMPLE times finer than the FFT bins (display only); the
     surface frequency v / lambda is a dashed line and each refined peak
-    (:func:`spectra.find_peak`) is marked.
+    (:func:`spectra.find_peak`) is marked. The frequency axis covers the content (_fft_xmax).
     """
     w = _steady(signals)
     note = ""
@@ -224,14 +263,15 @@ def figure_fft(signals: Signals, scenario_data: Mapping, path, summary=None) -> 
     f_surf = _surface_frequency(scenario_data)
     Figure = _mpl()[0]
     fig = Figure(figsize=(8, 5.6))
-    fig.subplots_adjust(hspace=0.25, **_MARGINS)
+    title = _title(signals, scenario_data, "(c) master-side FFT", changed) + note
+    fig.subplots_adjust(hspace=0.25, **{**_MARGINS, "top": _top(fig, title)})
     axes = [fig.add_subplot(2, 1, 1)]
     axes.append(fig.add_subplot(2, 1, 2, sharex=axes[0]))
     series = [(1e3 * _pick(w, "x_m_enc", "x_m"), "master position $x_m$", "amplitude [mm]", "mm", "C0"),
               (np.asarray(w["f_m"]), "master force $f_m$ (RFOB)", "amplitude [N]", "N", "C3")]
-    xmax = _fft_xmax(f_surf, fs)
-    for ax, (x, label, ylabel, unit, color) in zip(axes, series):
-        freqs, amps = spectra.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True)
+    spec = [spectra.amplitude_spectrum(x, fs, _plot_oversample(len(x)), fast_length=True) for x, *_ in series]
+    xmax = _fft_xmax(f_surf, fs, spec, fmin, _content_frequency(scenario_data))
+    for ax, (x, label, ylabel, unit, color), (freqs, amps) in zip(axes, series, spec):
         keep = freqs <= xmax * 1.05
         ax.plot(freqs[keep], amps[keep], color=color, lw=1.2, label=label)
         try:
@@ -245,9 +285,13 @@ def figure_fft(signals: Signals, scenario_data: Mapping, path, summary=None) -> 
         ax.grid(True, alpha=0.3)
         ax.legend(loc="upper right", fontsize=8)
         ax.set_ylim(bottom=0)
-    axes[0].set_xlim(0, xmax)
+    if xmax / max(fmin, 1e-9) > LOG_SPAN:
+        axes[0].set_xscale("log")
+        axes[0].set_xlim(fmin, xmax)
+    else:
+        axes[0].set_xlim(0, xmax)
     axes[1].set_xlabel("frequency [Hz]")
-    axes[0].set_title(_title(signals, scenario_data, "(c) master-side FFT") + note)
+    axes[0].set_title(title, fontsize=10)
     return _save(fig, path)
 
 
@@ -274,7 +318,7 @@ def _no_window(fig: "Figure", path, what: str):
 
 
 def figure_profile(signals: Signals, scenario_data: Mapping, path, summary=None, profile=None,
-                   spatial_result=None):
+                   spatial_result=None, changed=None):
     """The true surface, the tip envelope and the felt profile (um) over platform position (mm), with a zoom
     panel on each defect (true ones in the window, and found ones that match none), docs/felt-profile.md.
 
@@ -292,22 +336,27 @@ def figure_profile(signals: Signals, scenario_data: Mapping, path, summary=None,
     zooms = [t for t in sp["defects_truth"] if t["covered"]]
     zooms += [dd for dd in sp["defects"] if dd.get("true_index") is None]
     zooms = zooms[:4]
-    fig.subplots_adjust(left=0.09, right=0.97, bottom=0.09, top=0.93, hspace=0.35, wspace=0.3)
+    title = _title(signals, scenario_data, "felt profile", changed)
+    if math.isfinite(sp["lag_m"]):
+        title = title.replace("\n", f" (lag {1e6 * sp['lag_m']:.3g} um)\n", 1) if "\n" in title \
+            else title + f" (lag {1e6 * sp['lag_m']:.3g} um)"
+    # the legend sits in a strip above the plot (one row): inside, wherever it goes, it covers a crest
+    fig.subplots_adjust(left=0.09, right=0.97, bottom=0.09, top=_top(fig, title, 0.3), hspace=0.45, wspace=0.3)
     grid = fig.add_gridspec(2 if zooms else 1, max(1, len(zooms)))
     ax = fig.add_subplot(grid[0, :])
     curves = ((g["height"], "true surface", "0.55", 1.6), (env, "tip envelope", "C0", 1.0),
               (felt, r"felt $-(x_m - \mathrm{trend})/s_x$", "C3", 0.8))
     for z, label, color, lw in curves:
         ax.plot(*_decimate(1e3 * x, 1e6 * z), color=color, lw=lw, label=label)
-    for dd in sp["defects"]:
-        ax.axvline(1e3 * dd["position"], color="C2", ls=":", lw=1.0)
+    for i, dd in enumerate(sp["defects"]):
+        ax.axvline(1e3 * dd["position"], color="C2", ls=":", lw=1.0, label="defect found" if i == 0 else None)
     ax.set_xlim(1e3 * x[0], 1e3 * x[-1])
     ax.set_xlabel("platform position x [mm]")
     ax.set_ylabel("height [um]")
-    ax.set_title(_title(signals, scenario_data, "felt profile") + f" (lag {1e6 * sp['lag_m']:.3g} um)"
-                 if math.isfinite(sp["lag_m"]) else _title(signals, scenario_data, "felt profile"))
+    ax.set_title(title, fontsize=10, pad=22)
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="lower left", bbox_to_anchor=(0.0, 1.0), ncol=4, fontsize=8, frameon=False,
+              borderaxespad=0.1)
     shift = sp["lag_m"] if math.isfinite(sp["lag_m"]) else 0.0
     period = float(surface.params(scenario_data).period)
     radius = float(profile["tip_radius"]) if profile is not None else 0.5e-3
@@ -326,25 +375,34 @@ def figure_profile(signals: Signals, scenario_data: Mapping, path, summary=None,
         for z, (_, label, color, lw) in zip(resid[:2], curves[:2]):
             zx.plot(1e3 * xs, 1e6 * z[sel], color=color, lw=lw)
         zx.plot(1e3 * (xs - shift), 1e6 * resid[2][sel], color="C3", lw=0.8)
-        zx.axvline(1e3 * dd["position"], color="0.3", ls="--", lw=0.8)
+        zx.axvline(1e3 * dd["position"], color="0.3", ls="--", lw=0.8, label="true position" if i == 0 else None)
         for found in sp["defects"]:
             if abs(found["position"] - dd["position"]) <= half:
-                zx.axvline(1e3 * found["position"], color="C2", ls=":", lw=1.2)
+                zx.axvline(1e3 * found["position"], color="C2", ls=":", lw=1.2,
+                           label="found (lag-corrected)" if i == 0 else None)
+        if i == 0:
+            zx.legend(loc="upper left", fontsize=6, framealpha=0.6)
         if i == 0:
             zx.set_ylabel("less periodic model [um]", fontsize=8)
         what = dd.get("kind", "found")
         zx.set_title(f"{what} at {1e3 * dd['position']:.2f} mm", fontsize=8)
-        zx.set_xlabel("x [mm]", fontsize=8)
+        zx.set_xlabel("platform position x [mm]", fontsize=8)
         zx.tick_params(labelsize=7)
         zx.grid(True, alpha=0.3)
     return _save(fig, path)
 
 
-def figure_psd(signals: Signals, scenario_data: Mapping, path, summary=None, profile=None, spatial_result=None):
+def figure_psd(signals: Signals, scenario_data: Mapping, path, summary=None, profile=None, spatial_result=None,
+               changed=None):
     """PSDs (m^2 m, Welch) of the true surface, the envelope and the felt profile over spatial frequency
     (cycles/m, temporal frequency at the drag velocity on the top axis), and the reproduction gain and
     coherence; marked: the tip-radius limit q = 1 / (2 pi sqrt(R A)) at A = sqrt(2) Rq of the true
-    surface, the measured reproduction bandwidth, and the linear model's amplification bandwidth / v."""
+    surface, the measured reproduction bandwidth, and the linear model's amplification bandwidth / v.
+
+    The true surface's and the envelope's PSDs are taken on the transfer's own segments (the q grid of
+    spatial.analyse's transfer), so all three curves are what the computation resolved; a periodic surface's
+    fundamental 1/period is marked and the q axis covers it, with a note where it lies below the first bin
+    (the segments are shorter than one period: what is drawn there is leakage, not content)."""
     from . import spatial
     sp = _spatial_of(signals, scenario_data, profile, spatial_result)
     fig = _mpl()[0](figsize=(8, 6.4))
@@ -352,11 +410,14 @@ def figure_psd(signals: Signals, scenario_data: Mapping, path, summary=None, pro
         return _no_window(fig, path, "PSD")
     g, tr = sp["grid"], sp["transfer"]
     v = float(metrics.get(scenario_data, "platform.velocity"))
-    nper = max(8, g["x"].size // spatial.WELCH_SEGMENTS)
+    q_tr = np.asarray(tr["q"])
+    nper = int(round(1.0 / (g["dx"] * q_tr[1]))) if q_tr.size > 1 and q_tr[1] > 0 else \
+        max(8, g["x"].size // spatial.WELCH_SEGMENTS)
     q, spec_h = spatial._segments(g["height"], nper, g["dx"])
     psd_h = np.mean(np.abs(spec_h) ** 2, axis=0)
     psd_c = np.mean(np.abs(spatial._segments(g["envelope"], nper, g["dx"])[1]) ** 2, axis=0)  # the closing
-    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.09, top=0.88, hspace=0.12)
+    title = _title(signals, scenario_data, "PSD", changed)
+    fig.subplots_adjust(left=0.11, right=0.97, bottom=0.09, top=_top(fig, title, 0.55), hspace=0.12)
     ax = fig.add_subplot(2, 1, 1)
     ax2 = fig.add_subplot(2, 1, 2, sharex=ax)
     k = q > 0
@@ -378,10 +439,24 @@ def figure_psd(signals: Signals, scenario_data: Mapping, path, summary=None, pro
     bw_lin = metrics.get(summary or {}, "amplification.bandwidth_hz")
     if finite(bw_lin):
         marks.append((bw_lin / v, "linear model bandwidth / v", "C4", ":"))
+    q_lo = float(q[k][0])
+    try:
+        period = float(surface.params(scenario_data).period)
+    except (KeyError, TypeError, ValueError, ArithmeticError):
+        period = math.nan
+    q_line = 1.0 / period if finite(period) and period > 0 else math.nan
+    if finite(q_line):
+        marks.append((q_line, f"surface fundamental 1/period = {q_line:.4g} cycles/m", "k", (0, (1, 3))))
+        q_lo = min(q_lo, q_line / 1.5)  # the axis covers the line, resolved or not
     for axis in (ax, ax2):
         for qm, label, color, ls in marks:
-            if finite(qm) and q[k][0] <= qm <= q[-1]:
+            if finite(qm) and q_lo <= qm <= q[-1]:
                 axis.axvline(qm, color=color, ls=ls, lw=1.0, label=label if axis is ax else None)
+    if finite(q_line) and q_line < 0.999 * float(q[k][0]):
+        ax.text(0.99, 0.97, f"the fundamental lies below the first resolved bin ({float(q[k][0]):.4g} cycles/m):\n"
+                f"segments of {nper * g['dx'] * 1e3:.3g} mm < one period; left of the bins there is no estimate",
+                transform=ax.transAxes, ha="right", va="top", fontsize=7, color="C3")
+    ax.set_xlim(q_lo, float(q[-1]))
     ax.set_ylabel("PSD [m$^2$ m]")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="lower left", fontsize=7)
@@ -395,7 +470,7 @@ def figure_psd(signals: Signals, scenario_data: Mapping, path, summary=None, pro
     ax2.legend(loc="upper left", fontsize=7)
     top = ax.secondary_xaxis("top", functions=(lambda qq: qq * v, lambda ff: ff / v))
     top.set_xlabel(f"temporal frequency f = v q [Hz] at v = {1e3 * v:g} mm/s")
-    ax.set_title(_title(signals, scenario_data, "PSD"), fontsize=9, pad=28)
+    ax.set_title(title, fontsize=9, pad=6)  # placed above the top axis (matplotlib moves it there)
     return _save(fig, path)
 
 
@@ -406,7 +481,8 @@ class RunFigure(NamedTuple):
     heading: str     #: report.md section heading
     alt: str         #: the image's alt text in report.md
     draw: Callable   #: draw(signals, scenario_data, path, summary=None, **context): writes the PNG at path
-    context: Tuple[str, ...] = ()  #: what it reuses of the run's analysis when given (profile, spatial_result)
+    context: Tuple[str, ...] = ()  #: what it takes when given: the run's analysis (profile, spatial_result),
+    #: the run's changes for its title (changed: results/labels.py)
     cost: float = 1.0  #: its drawing time relative to the others (to share them between processes: forked)
 
 
@@ -424,20 +500,23 @@ def _module_function(name: str) -> Callable:
 # cost: seconds to draw each for the paper run, warm, on a 2-core VM (benchmarks/bench_run.py's figure stages)
 RUN_FIGURES = [
     RunFigure("position.png", "(a) Position response", "position response", _module_function("figure_position"),
-              cost=0.25),
-    RunFigure("force.png", "(b) Force response", "force response", _module_function("figure_force"), cost=0.2),
-    RunFigure("fft.png", "(c) Master-side FFT", "master-side FFT", _module_function("figure_fft"), cost=0.33),
+              ("changed",), cost=0.25),
+    RunFigure("force.png", "(b) Force response", "force response", _module_function("figure_force"),
+              ("changed",), cost=0.2),
+    RunFigure("fft.png", "(c) Master-side FFT", "master-side FFT", _module_function("figure_fft"),
+              ("changed",), cost=0.33),
     RunFigure("profile.png", "(d) Felt profile", "felt profile", _module_function("figure_profile"),
-              ("profile", "spatial_result"), cost=0.2),
+              ("profile", "spatial_result", "changed"), cost=0.2),
     RunFigure("psd.png", "(e) Spatial PSD and reproduction", "PSD", _module_function("figure_psd"),
-              ("profile", "spatial_result"), cost=0.5),
+              ("profile", "spatial_result", "changed"), cost=0.5),
 ]
 
 
 def draw_figures(out_dir, signals: Signals, scenario_data: Mapping, summary: Optional[Mapping] = None,
                  processes: int = 1, **context) -> list:
     """Draw every RUN_FIGURES entry into out_dir/figures/ (made); returns the paths written. context: the run's
-    analysis results a figure may reuse instead of recomputing them (profile, spatial_result; None: computed).
+    analysis results a figure may reuse instead of recomputing them (profile, spatial_result; None: computed),
+    and `changed`, the run's changes from its scenario file for the titles (labels.describe; None: none).
     processes: 2 shares the figures with a forked child where results.forked.available() (the same files:
     the child is this process); 1 draws them all here."""
     from . import forked
@@ -493,8 +572,11 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
     Each run folder must hold signals.npz, scenario.yaml and summary.json
     (as :func:`write_run` writes them); its spectrum is taken over its steady
     window (summary ``window_start``, else ``meta['t_steady_start']``). The
-    legend gives scenario names and peak frequencies. Raises ScenarioError
-    naming the folder when one is missing or incomplete.
+    legend gives each run's name, the keys whose values differ between the
+    runs (their resolved scenario.yaml files; labels.differing), else what
+    its scenario.yaml records it changed (labels.read_comment), else its
+    folder name, and its peak frequency. Raises ScenarioError naming the
+    folder when one is missing or incomplete.
     """
     run_dirs = list(run_dirs)
     if not run_dirs:
@@ -504,6 +586,7 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
     if out_path.is_dir():
         raise ScenarioError(out_path, None, "--out is a folder; give a file name such as fig12.png")
     runs = [(Path(d), *runfolder.read_run(d)) for d in run_dirs]
+    names = _compare_labels(runs)
     Figure = _mpl()[0]
     fig = Figure(figsize=(8, 4.5))
     fig.subplots_adjust(**_MARGINS)
@@ -511,7 +594,7 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
     xmax = 0.0
     for i, (d, sig, scen, summ) in enumerate(runs):
         try:
-            xmax = max(xmax, _compare_one(ax, i, d, sig, scen, summ))
+            xmax = max(xmax, _compare_one(ax, i, d, sig, scen, summ, names[i]))
         except (KeyError, ValueError, TypeError, IndexError, AttributeError) as exc:  # a malformed record
             raise ScenarioError(d, None, f"cannot be compared: {why(exc)}") from None
     ax.set_xlim(0, xmax)
@@ -527,7 +610,33 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
         raise ScenarioError(out_path, None, f"cannot write the figure: {exc.strerror or why(exc)}") from None
 
 
-def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping) -> float:
+def _compare_labels(runs) -> list:
+    """Each compared run's legend name: its scenario name and the keys that differ between the runs (values
+    as labels.fmt_value, at most labels.MAX_SHOWN); a run whose keys are all the same as another's adds what
+    its scenario.yaml records it changed, and then its folder name, so no two labels are equal."""
+    from ..dotted import flatten
+    flat = [flatten(scen) for _, _, scen, _ in runs]
+    keys = labels.differing(flat)
+    out = []
+    for (d, _, scen, summ), f in zip(runs, flat):
+        name = str(summ.get("scenario") or metrics.get(scen, "name", d.name))
+        diff = labels.describe({k: f.get(k) for k in keys})
+        out.append(name + (f" [{diff}]" if diff else ""))
+    for i, (d, _, _, _) in enumerate(runs):
+        if out.count(out[i]) > 1:
+            try:
+                said = labels.read_comment((d / "scenario.yaml").read_text(encoding="utf-8"))
+            except OSError:
+                said = ""
+            if said:
+                out[i] += f" [{said}]"
+    for i, (d, _, _, _) in enumerate(runs):
+        if out.count(out[i]) > 1:
+            out[i] += f" ({d.name})"
+    return out
+
+
+def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping, name: str) -> float:
     """Draw one run's master position spectrum on ax; returns its x-axis extent (Hz)."""
     t0 = summ.get("window_start")
     if not finite(t0):
@@ -544,7 +653,6 @@ def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping
         fp, ap_mm = spectra.find_peak(x, fs, float(metrics.get(scen, "analysis.min_peak_frequency", 0.1)))
     else:
         ap_mm = 1e3 * float(ap) if finite(ap) else math.nan
-    name = summ.get("scenario") or metrics.get(scen, "name", d.name)
     color = f"C{i % 10}"
     x_hi = _fft_xmax(_surface_frequency(scen), fs)
     keep = freqs <= x_hi * 1.05

@@ -28,7 +28,7 @@ import json
 from pathlib import Path
 from typing import Mapping, Optional
 
-from . import analysis, runfolder
+from . import analysis, labels, runfolder
 from ..blocks import envelope
 from ..errors import ScenarioError
 from ..exits import why
@@ -73,11 +73,13 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     name: text} of the plug-ins the run used, written into plugins/ (the scenario YAML names them there).
 
     Figures are drawn from ``runfolder.load_yaml_text(scenario_yaml_text)``, i.e. from
-    the same resolved scenario that is stored.
+    the same resolved scenario that is stored; their titles add the changes its comment line records
+    (results/labels.py, written by api.run).
     """
     out = Path(out_dir).absolute()
     runfolder.check_target(out, overwrite)
     scenario_data = runfolder.load_yaml_text(scenario_yaml_text)
+    changed = labels.read_comment(scenario_yaml_text) or None
 
     def fill(tmp: Path) -> None:
         (tmp / "scenario.yaml").write_text(scenario_yaml_text)
@@ -94,7 +96,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
             signals.to_mat(tmp / "signals.mat")
         if figures:
             draw_figures(tmp, signals, scenario_data, summary, processes=figure_processes, profile=profile,
-                         spatial_result=spatial_result)
+                         spatial_result=spatial_result, changed=changed)
         write_report_md(tmp, summary, scenario_data)
 
     return runfolder.publish(out, fill, overwrite)
@@ -114,11 +116,15 @@ def redraw(run_dir, processes: int = 1) -> list:
     if problem is not None:
         raise ScenarioError(run_dir, None, f"not a complete hapamp run folder: {problem}")
     signals, scenario_data, summary = runfolder.read_run(run_dir)
+    try:
+        changed = labels.read_comment((run_dir / "scenario.yaml").read_text(encoding="utf-8")) or None
+    except (OSError, UnicodeDecodeError):  # read_run has read it: a file gone meanwhile draws plain titles
+        changed = None
     paths = []
 
     def fill(tmp: Path) -> None:
         try:
-            paths.extend(draw_figures(tmp, signals, scenario_data, summary, processes=processes))
+            paths.extend(draw_figures(tmp, signals, scenario_data, summary, processes=processes, changed=changed))
             write_report_md(tmp, summary, scenario_data)  # links what tmp/figures holds: the same files
         except (KeyError, TypeError, ValueError, AttributeError, IndexError, ArithmeticError) as exc:
             # the folder's files passed read_run's checks by type but not what the drawing needs of them

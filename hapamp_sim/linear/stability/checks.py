@@ -16,6 +16,18 @@ from .maps import METRICS
 #: stability.json reports the agreement under both this threshold and "any loss" (> 0).
 CONTACT_LOST_MAX = 0.01
 
+#: What a check's run shows (phase_of), its map marker and legend text, in the legend's order. The linear model
+#: is local to sustained contact (its contact loop) and to the approach (its approach loop); a run fails in
+#: one of the two, and which one says which loop the simulation contradicts or confirms.
+MARKERS = {
+    "held": ("o", "held (contact kept in the window)"),
+    "contact lost": ("^", "unstable in contact: contact lost in the window"),
+    "diverged in contact": ("x", "unstable in contact: diverged after the platform start"),
+    "no start": ("s", "the approach failed: contact never held (no platform start in time)"),
+    "diverged in the approach": ("D", "the approach failed: diverged before the start"),
+    "undecided": ("*", "invalid or failed run"),
+}
+
 
 def stable_grid(rows, n1: int, n2: int):
     """(n1, n2) int array: 1 stable, 0 unstable, -1 invalid."""
@@ -85,9 +97,38 @@ def outcome(rec: Mapping[str, Any], lost_max: float = CONTACT_LOST_MAX) -> str:
     if kind == "invalid":
         return "invalid"
     err = str(rec.get("error") or "")
-    if kind == "simulation" and ("contact" in err or "never started" in err):
+    if kind == "simulation" and ("contact" in err or "never started" in err or "after the run ends" in err):
+        # "after the run ends": the steady window (settle_time after the platform start) would begin after
+        # the last sample, so the platform started late: the contact took most of the run to hold
         return "contact lost"
     return "failed"
+
+
+def phase(rec: Mapping[str, Any], lost_max: float = CONTACT_LOST_MAX) -> Optional[str]:
+    """Where a batch row's run failed: "contact" (contact lost in the steady window, or diverged after the
+    platform start), "approach" (the platform never started, or started too late for a window, or diverged
+    before it started: loop/simulate.py BEFORE_START), None for a held, invalid or other failed run."""
+    sim = outcome(rec, lost_max)
+    err = str(rec.get("error") or "")
+    if sim == "diverged":
+        from ...loop.simulate import BEFORE_START
+        return "approach" if BEFORE_START in err else "contact"
+    if sim == "contact lost":
+        return "contact" if rec.get("status") == "ok" else "approach"
+    return None
+
+
+def phase_of(check: Mapping[str, Any]) -> str:
+    """A checks.csv row's MARKERS key: held, contact lost, diverged in contact, no start, diverged in the
+    approach or undecided."""
+    sim, where = check.get("simulated"), check.get("phase")
+    if sim == "held":
+        return "held"
+    if sim == "contact lost":
+        return "no start" if where == "approach" else "contact lost"
+    if sim == "diverged":
+        return "diverged in the approach" if where == "approach" else "diverged in contact"
+    return "undecided"
 
 
 def run_checks(scenario_path: str, overrides: Sequence[str], overlays: Sequence[str], axes: Sequence[Axis],
@@ -130,7 +171,7 @@ def run_checks(scenario_path: str, overrides: Sequence[str], overlays: Sequence[
         strict = outcome(rec, 0.0)
         agree_any = None if strict in ("invalid", "failed") else (pred == (strict == "held"))
         checks.append({**{k: p[k] for k in keys}, "predicted_stable": pred,
-                       **{m: p.get(m) for m in METRICS}, "simulated": sim, "agree": agree,
+                       **{m: p.get(m) for m in METRICS}, "simulated": sim, "phase": phase(rec), "agree": agree,
                        "simulated_any_loss": strict, "agree_any_loss": agree_any,
                        "contact_lost_fraction": get(rec, "contact_lost_fraction"),
                        "case": rec.get("case"), "error": rec.get("error")})

@@ -10,8 +10,10 @@ from .grid import Axis
 def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks=(), loop: str = "contact") -> None:
     """figures/map.png: one loop's metric over the grid (the contact loop's by default; spectral_radius drawn
     as largest_other_modulus, the neutral modes left out), the `stable` boundary of both loops (black),
-    invalid points grey, the checks marked (circle held, x diverged, triangle contact lost; green agrees, red
-    does not)."""
+    invalid points grey, the checks marked (checks.MARKERS: held, unstable in contact, the approach failed;
+    green agrees, red does not, grey undecided: an invalid or failed run), every line and marker in the legend
+    below the map; the axes carry the keys' units (the schema's). title: its first line (the scenario and its
+    changes: results/labels.title); the metric and loop are added here."""
     import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -25,7 +27,11 @@ def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks
         if r["valid"] and r.get(col) is not None:
             val[r["i"], r["j"]] = r[col]
     g = stable_grid(rows, n1, n2)
-    fig = Figure(figsize=(7.5, 5.8))
+    from matplotlib.lines import Line2D
+
+    from ...results.labels import axis_label
+    from .checks import MARKERS, phase_of
+    fig = Figure(figsize=(7.5, 6.8))
     FigureCanvasAgg(fig)
     ax = fig.add_subplot(1, 1, 1)
     shown = val.copy()
@@ -60,19 +66,39 @@ def map_figure(rows, axes: Sequence[Axis], metric: str, title: str, path, checks
     contact_line = bool(np.nanmin(gc) == 0 and np.nanmax(gc) == 1) if np.isfinite(gc).any() else False
     if contact_line:
         ax.contour(x, y, gc.T, levels=[0.5], colors="0.3", linewidths=1.2, linestyles="--")
-    marks = {"held": "o", "diverged": "x", "contact lost": "^"}
     k0, k1 = axes[0].keys[0], axes[1].keys[0]
+    seen = []
     for c in checks:
         col = "limegreen" if c["agree"] else ("red" if c["agree"] is False else "0.5")
-        ax.plot(c[k0], c[k1], marks.get(c["simulated"], "s"), color=col, ms=8, mew=2, mfc="none")
+        what = phase_of(c)
+        seen.append(what)
+        ax.plot(c[k0], c[k1], MARKERS[what][0], color=col, ms=8, mew=2, mfc="none")
     if axes[0].log:
         ax.set_xscale("log")
     if axes[1].log:
         ax.set_yscale("log")
-    ax.set_xlabel(axes[0].label)
-    ax.set_ylabel(axes[1].label)
-    ax.set_title(title + f" ({loop} loop)\nblack: predicted stability boundary (both loops stable)" + (
-        " (dashed: the contact loop alone)" if contact_line else "") + (
-        "; checks: o held, x diverged, ^ contact lost (green agrees)" if checks else ""), fontsize=9)
-    fig.subplots_adjust(left=0.12, right=0.98, bottom=0.1, top=0.88)
+    ax.set_xlabel(axis_label(axes[0].keys))
+    ax.set_ylabel(axis_label(axes[1].keys))
+    ax.set_title(title + f"\n{metric} ({loop} loop)", fontsize=9)
+    handles = [Line2D([], [], color="k", lw=1.8, label="predicted stability boundary (both loops stable)")]
+    if contact_line:
+        handles.append(Line2D([], [], color="0.3", lw=1.2, ls="--", label="the contact loop alone"))
+    if (g == -1).any():
+        handles.append(Line2D([], [], color="0.75", marker="s", ls="", ms=8, label="invalid point"))
+    for what in MARKERS:  # in MARKERS' order, those the map shows
+        if what in seen:
+            handles.append(Line2D([], [], color="0.2", marker=MARKERS[what][0], ls="", mfc="none", mew=2, ms=7,
+                                  label=f"check: {MARKERS[what][1]}"))
+    if checks:
+        handles += [Line2D([], [], color=c, marker="o", ls="", mfc="none", mew=2, ms=7, label=t) for c, t in
+                    (("limegreen", "check agrees with the prediction"), ("red", "check disagrees"))
+                    if any((k["agree"] is True) == (c == "limegreen") and k["agree"] is not None for k in checks)]
+        if any(k["agree"] is None for k in checks):
+            handles.append(Line2D([], [], color="0.5", marker="o", ls="", mfc="none", mew=2, ms=7,
+                                  label="undecided: the check run was invalid or failed (not counted)"))
+    fig.legend(handles=handles, loc="lower center", ncol=2, fontsize=7, frameon=False)
+    rows_in = 0.18 * ((len(handles) + 1) // 2)  # the legend's height below the axis label
+    top_in = 0.2 + 0.17 * (title.count("\n") + 2)
+    fig.subplots_adjust(left=0.13, right=0.98, bottom=(0.55 + rows_in) / fig.get_figheight(),
+                        top=1 - top_in / fig.get_figheight())
     fig.savefig(path, dpi=110, format="png")

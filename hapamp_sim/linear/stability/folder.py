@@ -10,7 +10,8 @@ from pathlib import Path
 from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 from ...results.runfolder import FIGURES, MARKER, Layout
-from .checks import CONTACT_LOST_MAX, pick_checks, run_checks
+from ...results.labels import changes, describe, title
+from .checks import CONTACT_LOST_MAX, MARKERS, phase_of, pick_checks, run_checks
 from .figure import map_figure
 from .grid import Axis, GridError
 from .maps import LOOPS, METRICS, compute_map
@@ -102,7 +103,8 @@ def write_stability(out: Path, scenario, scenario_path: str, axes: Sequence[Axis
             if picks:
                 checks = run_checks(scenario_path, overrides, overlays, axes, picks, tmp / "checks", workers,
                                     engine, staging=tmp, plugins=plugins, progress=progress)
-                cols = [k for ax in axes for k in ax.keys] + ["predicted_stable", *METRICS, "simulated", "agree",
+                cols = [k for ax in axes for k in ax.keys] + ["predicted_stable", *METRICS, "simulated", "phase",
+                                                              "agree",
                                                               "contact_lost_fraction", "simulated_any_loss",
                                                               "agree_any_loss", "case", "error"]
                 (tmp / "checks.csv").write_text(csv_text(checks, cols))
@@ -114,9 +116,13 @@ def write_stability(out: Path, scenario, scenario_path: str, axes: Sequence[Axis
                              "agree_any_loss": sum(c["agree_any_loss"] is True for c in checks),
                              "disagree_any_loss": sum(c["agree_any_loss"] is False for c in checks),
                              "stable_side": sum(c["predicted_stable"] for c in checks),
-                             "unstable_side": sum(not c["predicted_stable"] for c in checks)}
+                             "unstable_side": sum(not c["predicted_stable"] for c in checks),
+                             # which phase each run failed in (checks.MARKERS): in contact or in the approach
+                             "outcomes": {w: [phase_of(c) for c in checks].count(w) for w in MARKERS
+                                          if w in [phase_of(c) for c in checks]}}
         (tmp / FIGURES).mkdir()
-        map_figure(rows, axes, metric, f"{scenario.name}: {metric}", tmp / FIGURES / "map.png", checks, loop)
+        map_figure(rows, axes, metric, title("stability map", scenario.name, None, describe(changes(scenario))),
+                   tmp / FIGURES / "map.png", checks, loop)
         (tmp / "stability.json").write_text(json.dumps(to_jsonable(doc), indent=2, allow_nan=False) + "\n")
 
     return runfolder.publish(out, fill, overwrite, STABILITY), doc
