@@ -339,6 +339,12 @@ def _read(folder):
     return runfolder.read_run(folder)
 
 
+def _changed(folder):
+    """The run's changes its scenario.yaml records (results/labels.py): the titles hapamp run drew."""
+    from hapamp_sim.results import labels
+    return labels.read_comment((Path(folder) / "scenario.yaml").read_text())
+
+
 def _pngs(folder: Path) -> dict:
     return {p.name: p.read_bytes() for p in sorted((folder / runfolder.FIGURES).glob("*.png"))}
 
@@ -348,7 +354,7 @@ def test_figures_on_two_processes_are_the_files_one_process_draws(two_runs, tmp_
     """`hapamp run` (two_runs: cli.main) shares the figures with a forked child; one process draws the same bytes."""
     with_f = two_runs[0]
     signals, data, summary = _read(with_f)
-    figs.draw_figures(tmp_path, signals, data, summary, processes=1)
+    figs.draw_figures(tmp_path, signals, data, summary, processes=1, changed=_changed(with_f))
     assert _pngs(tmp_path) == _pngs(with_f) and len(_pngs(tmp_path)) == len(figs.RUN_FIGURES)
 
 
@@ -368,7 +374,7 @@ def test_a_child_that_fails_leaves_its_share_to_the_parent(two_runs, tmp_path, m
         return real(signals_, data_, path, *a, **k)
 
     monkeypatch.setattr(figs, "figure_fft", fft_fails_in_the_child)
-    figs.draw_figures(tmp_path, signals, data, summary, processes=2)
+    figs.draw_figures(tmp_path, signals, data, summary, processes=2, changed=_changed(two_runs[0]))
     assert _pngs(tmp_path) == _pngs(two_runs[0])
 
 

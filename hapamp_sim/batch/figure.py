@@ -33,7 +33,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
     booleans) are categorical; a list-valued key (surface.defects ...) by its length or short
     form (_summarise). A key with fewer than two values over the cases gets no column (nothing is
     swept along it), nor one that moves one-to-one with an earlier key. The figure is at most
-    MAX_WIDTH_IN x MAX_HEIGHT_IN inches (at 100 dpi: a normal screen), its panels narrowed to fit;
+    MAX_WIDTH_IN wide (at 100 dpi: a normal screen), its panels narrowed to fit, 2 in a metric row;
     x axes carry the keys' units (the schema's). Returns None when there is no swept key.
     """
     if not swept_keys:
@@ -54,7 +54,7 @@ def sweep_figure(rows: Sequence[Dict[str, Any]], swept_keys: Sequence[str], path
                if any(_is_number(r.get(m.key)) and (not m.batch_nonzero or r.get(m.key)) for r in ok)]
     metrics = metrics or [(m.key, m.axis_label) for m in panels[:1]]
     nr, nc = len(metrics), len(swept_keys)
-    width, height = min(3.6 * nc + 0.9, MAX_WIDTH_IN), min(2.0 * nr + 1.4, MAX_HEIGHT_IN)
+    width, height = min(3.6 * nc + 0.9, MAX_WIDTH_IN), 2.0 * nr + 1.4  # a row per metric: 2 in each
     fig = Figure(figsize=(width, height), dpi=100)
     FigureCanvasAgg(fig)
     axes = fig.subplots(nr, nc, squeeze=False, sharex="col")
@@ -164,8 +164,8 @@ def _independent_keys(rows: Sequence[Dict[str, Any]], keys: Sequence[str]) -> Li
     return kept
 
 
-#: sweep.png's largest size (inches, at 100 dpi): readable on a normal screen without scrolling.
-MAX_WIDTH_IN, MAX_HEIGHT_IN = 16.0, 12.0
+#: sweep.png's largest width (inches, at 100 dpi: 1600 px, a normal screen's); columns narrow to fit.
+MAX_WIDTH_IN = 16.0
 
 
 def _summarise(v: Any) -> Any:
