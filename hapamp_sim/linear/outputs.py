@@ -188,8 +188,9 @@ def linear_doc(loop, values: Mapping[str, Any], analysis: Mapping[str, Any]) -> 
 
 
 # --------------------------------------------------------------------------- the Bode figure
-def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], path) -> None:
-    """figures/bode.png: magnitude and phase of X_m/X_r and F_m/F_r, targets and frequencies marked."""
+def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], path, changed: str = "") -> None:
+    """figures/bode.png: magnitude and phase of X_m/X_r and F_m/F_r, targets and frequencies marked; changed:
+    the scenario's changes from its file for the title (results/labels.describe)."""
     import numpy as np
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
@@ -210,7 +211,7 @@ def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], pa
         mag.loglog(f, np.abs(h), color="C0")
         mag.axhline(target, color="k", ls="--", lw=0.8, label=f"{'s_x' if col == 0 else 'beta'} = {target:g}")
         for k in (10 ** (-3 / 20), 10 ** (3 / 20)):
-            mag.axhline(target * k, color="0.6", ls=":", lw=0.8)
+            mag.axhline(target * k, color="0.6", ls=":", lw=0.8, label="+-3 dB" if k > 1 else None)
         deg = np.mod(np.degrees(np.angle(h)), 360.0)
         if col == 0:
             deg = np.where(deg > 180.0, deg - 360.0, deg)
@@ -218,7 +219,8 @@ def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], pa
         ph.axhline(phase_ref, color="k", ls="--", lw=0.8)
         if col == 1:
             for d in (160.0, 200.0):
-                ph.axhline(d, color="0.6", ls=":", lw=0.8)
+                ph.axhline(d, color="0.6", ls=":", lw=0.8, label="180 +- 20 deg" if d > 180 else None)
+            ph.legend(fontsize=7, loc="best")
         for ax in (mag, ph):
             if math.isfinite(f_s):
                 ax.axvline(f_s, color="C3", lw=1.0, label=f"surface {f_s:.3g} Hz" if ax is mag else None)
@@ -229,12 +231,17 @@ def bode_figure(loop, values: Mapping[str, Any], analysis: Mapping[str, Any], pa
             ax.minorticks_off()  # log axes' minor ticks: most of the drawing time, little information
         bw = amp.get(bw_key)
         mag.set_title(f"{name}: bandwidth {bw:.3g} Hz" if isinstance(bw, (int, float)) else name, fontsize=10)
-        mag.set_ylabel("magnitude")
+        mag.set_ylabel("magnitude (-)")
         ph.set_ylabel("phase (deg)")
         ph.set_xlabel("frequency (Hz)")
         mag.legend(fontsize=7, loc="best")
-    fig.suptitle(f"{values['name']}: linear loop ({'stable' if analysis.get('stable') else 'UNSTABLE'})")
-    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.09, top=0.9, wspace=0.28, hspace=0.12)
+    from ..results.labels import title
+    head = title("linear loop", values["name"], values.get("controller.kind"), changed)
+    head = head.replace("\n", f" ({'stable' if analysis.get('stable') else 'UNSTABLE'})\n", 1) if "\n" in head \
+        else head + f" ({'stable' if analysis.get('stable') else 'UNSTABLE'})"
+    fig.suptitle(head, fontsize=11)
+    fig.subplots_adjust(left=0.09, right=0.98, bottom=0.09, top=1 - (0.6 + 0.2 * head.count("\n")) / 6.5,
+                        wspace=0.28, hspace=0.12)
     fig.savefig(path, dpi=100, format="png")
 
 
@@ -269,7 +276,8 @@ def write_linear(out, scenario, overwrite: bool = False) -> Tuple[Path, Dict[str
         (tmp / "linear.json").write_text(json.dumps(doc, indent=2, allow_nan=False) + "\n")
         save_npz(loop, tmp / "linear.npz")
         (tmp / FIGURES).mkdir()
-        bode_figure(loop, values, analysis, tmp / FIGURES / "bode.png")
+        from ..results.labels import changes, describe
+        bode_figure(loop, values, analysis, tmp / FIGURES / "bode.png", describe(changes(scenario)))
 
     return runfolder.publish(out, fill, overwrite, LINEAR), doc
 
