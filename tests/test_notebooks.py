@@ -59,13 +59,18 @@ def kernel_dir(tmp_path_factory):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=[p.stem for p in NOTEBOOKS])
-def test_notebook_runs_without_error(path, monkeypatch, kernel_dir):
+def test_notebook_runs_without_error(path, monkeypatch, kernel_dir, tmp_path):
     if path.name in REQUIRES:
         module, how = REQUIRES[path.name]
         pytest.importorskip(module, reason=f"{path.name} needs {module} ({how})")
     for key, value in FAST_ENV.items():
         monkeypatch.setenv(key, value)  # the kernel inherits this environment
     monkeypatch.setenv("JUPYTER_PATH", str(kernel_dir) + os.pathsep + os.environ.get("JUPYTER_PATH", ""))
+    # the kernel's own temporary folder: what the notebook leaves there is its alone (another process's
+    # hapamp-nb* folders in the shared /tmp are not)
+    kernel_tmp = tmp_path / "kernel-tmp"
+    kernel_tmp.mkdir()
+    monkeypatch.setenv("TMPDIR", str(kernel_tmp))
     nb = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(nb, timeout=600, kernel_name=KERNEL,
                                      resources={"metadata": {"path": str(path.parent)}})
@@ -75,6 +80,10 @@ def test_notebook_runs_without_error(path, monkeypatch, kernel_dir):
         pytest.fail(f"{path.name}: a cell failed:\n{e}", pytrace=False)
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
     assert not errors, f"{path.name}: {errors[0].ename}: {errors[0].evalue}"
+    # the run folders it made (tempfile.mkdtemp) are gone once the kernel has exited (client.execute shuts it
+    # down gracefully, so the notebook's atexit cleanup runs)
+    left = sorted(p.name for p in kernel_tmp.iterdir() if p.name.startswith("hapamp-nb"))
+    assert not left, f"{path.name} left {left} in its temporary folder"
     # Every notebook shows figures inline (the point of running it).
     images = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs
               if o.output_type in ("display_data", "execute_result") and "image/png" in o.get("data", {})]
