@@ -465,7 +465,7 @@ def figure_psd(signals: Signals, scenario_data: Mapping, path, summary=None, pro
     ax2.axhspan(10 ** (-3 / 20), 10 ** (3 / 20), color="C2", alpha=0.1, label="+-3 dB")
     ax2.set_ylim(0, 2)
     ax2.set_xlabel("spatial frequency q [cycles/m]")
-    ax2.set_ylabel("gain, coherence")
+    ax2.set_ylabel("gain, coherence (-)")
     ax2.grid(True, which="both", alpha=0.3)
     ax2.legend(loc="upper left", fontsize=7)
     top = ax.secondary_xaxis("top", functions=(lambda qq: qq * v, lambda ff: ff / v))
