@@ -430,7 +430,9 @@ def test_a_non_finite_reference_stops_the_run_at_once_on_both_engines(tmp_path, 
     sc = load_scenario(tmp_path / "s.yaml", overrides={"duration": 7})
     for engine in _engines():
         with pytest.raises(SimulationDiverged, match=r"diverged at t = 0\.000000 s: xdd_m_ref \(master acceleration "
-                                                     rf"reference, m/s\^2\) = {value} \(controller\.kind {name}, a "
+                                                     rf"reference, m/s\^2\) = {value} "
+                                                     r"\(before the platform start: in the approach\) "
+                                                     rf"\(controller\.kind {name}, a "
                                                      "plug-in law from "):
             engines.run_loop(simulate.prepare(sc), engine)
 

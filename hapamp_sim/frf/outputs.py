@@ -212,7 +212,9 @@ def summary_lines(doc):
     good = sum(doc["good"])
     at = ("no good bin" if lm["value"] is None
           else f"{lm['value']:.3g} at {lm['frequency_hz']:.3g} Hz")
+    transparent = _band_text(doc["transparent_band_hz"], "no good bin within 3 dB")
+    holds = _band_text(doc["llewellyn_band_hz"], "at no good bin")
     return [f"lines: {len(doc['frequency_hz'])} ({good} good: coherence >= 0.99, distortion < -40 dB)",
-            f"transparent (|Z_t / ideal| within 3 dB, good bins): {_band_text(doc['transparent_band_hz'], 'no good bin within 3 dB')}",
-            f"Llewellyn holds (good bins): {_band_text(doc['llewellyn_band_hz'], 'at no good bin')}; min margin (eta - 1) {at}",
+            f"transparent (|Z_t / ideal| within 3 dB, good bins): {transparent}",
+            f"Llewellyn holds (good bins): {holds}; min margin (eta - 1) {at}",
             f"wall time: {doc['experiment']['wall_time_s']['total']:.3g} s"]
