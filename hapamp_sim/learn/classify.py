@@ -428,15 +428,17 @@ def confusion_figure(result: Mapping[str, Any], path=None, title: str = ""):
     ax.set_yticks(range(n), labels, fontsize=8)
     ax.set_xlabel("predicted")
     ax.set_ylabel("true")
-    ax.set_title(title or f"accuracy {result['accuracy']:.3f} +- {result['accuracy_std']:.3f} "
-                          f"(chance {result['chance_level']:.3f}, p = {result['p_value']:.3g})", fontsize=9)
+    head = f"{title}\n" if title else ""  # what was classified: the batch (write_classify)
+    ax.set_title(head + f"accuracy {result['accuracy']:.3f} +- {result['accuracy_std']:.3f} "
+                 f"(chance {result['chance_level']:.3f}, p = {result['p_value']:.3g})", fontsize=9)
     fig.colorbar(im, ax=ax, fraction=0.046, label="fraction of the true class")
     return _finish(plt, fig, path)
 
 
-def accuracy_figure(results: List[Dict[str, Any]], by: Sequence[str], path=None):
+def accuracy_figure(results: List[Dict[str, Any]], by: Sequence[str], path=None, title: str = ""):
     """Accuracy (with the per-fold spread) against the first `by` key's values, one line per value of the
-    second; the chance level dashed. The x axis is categorical (the values in order)."""
+    second; the chance level dashed. The x axis is categorical (the values in order), labelled with the key's
+    unit; title: what was classified (the batch)."""
     plt = _pyplot(path)
 
     xs = sorted({r["by"][by[0]] for r in results}, key=lambda v: (isinstance(v, str), v))
@@ -453,8 +455,11 @@ def accuracy_figure(results: List[Dict[str, Any]], by: Sequence[str], path=None)
     chance = max((r["chance_level"] for r in results if r["chance_level"] is not None), default=0.0)
     ax.axhline(chance, ls="--", color="grey", label=f"chance {chance:.2f}")
     ax.set_xticks(range(len(xs)), [f"{x:g}" if isinstance(x, float) else str(x) for x in xs])
-    ax.set_xlabel(by[0])
-    ax.set_ylabel("cross-validated accuracy")
+    from ..results.labels import axis_label
+    ax.set_xlabel(axis_label([by[0]]))
+    ax.set_ylabel("cross-validated accuracy (fraction)")
+    if title:
+        ax.set_title(title, fontsize=9)
     ax.set_ylim(0.0, 1.05)
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
@@ -519,8 +524,9 @@ def write_classify(out, ds: Dataset, doc: Mapping[str, Any], overwrite: bool = F
             for c, yy, g, row in zip(ds.cases, ds.y, ds.groups, ds.X):
                 w.writerow([c, yy, g] + [repr(float(x)) for x in row])
         (tmp / FIGURES).mkdir()
-        confusion_figure(doc, tmp / FIGURES / "confusion.png")
+        what = f"batch {Path(str(doc.get('batch', ''))).name}: label {doc.get('label')}"
+        confusion_figure(doc, tmp / FIGURES / "confusion.png", title=what)
         if doc.get("by"):
-            accuracy_figure(doc["by"], doc["by_keys"], tmp / FIGURES / "accuracy.png")
+            accuracy_figure(doc["by"], doc["by_keys"], tmp / FIGURES / "accuracy.png", title=what)
 
     return runfolder.publish(out, fill, overwrite, lay)
