@@ -337,9 +337,9 @@ def figure_profile(signals: Signals, scenario_data: Mapping, path, summary=None,
     zooms += [dd for dd in sp["defects"] if dd.get("true_index") is None]
     zooms = zooms[:4]
     title = _title(signals, scenario_data, "felt profile", changed)
-    if math.isfinite(sp["lag_m"]):
-        title = title.replace("\n", f" (lag {1e6 * sp['lag_m']:.3g} um)\n", 1) if "\n" in title \
-            else title + f" (lag {1e6 * sp['lag_m']:.3g} um)"
+    if math.isfinite(sp["lag_m"]):  # on the first line, after the run's name
+        head, nl, rest = title.partition("\n")
+        title = head + f" (lag {1e6 * sp['lag_m']:.3g} um)" + nl + rest
     # the legend sits in a strip above the plot (one row): inside, wherever it goes, it covers a crest
     fig.subplots_adjust(left=0.09, right=0.97, bottom=0.09, top=_top(fig, title, 0.3), hspace=0.45, wspace=0.3)
     grid = fig.add_gridspec(2 if zooms else 1, max(1, len(zooms)))
