@@ -53,7 +53,7 @@ def fmt_value(v: Any) -> str:
         return f"{v:.4g}"
     if isinstance(v, (list, tuple)):
         text = "[" + ", ".join(fmt_value(x) for x in v) + "]"
-        return text if len(text) <= 24 else f"[{len(v)} items]"
+        return text if len(text) <= 24 else f"[{len(v)} item{'s' if len(v) != 1 else ''}]"
     if isinstance(v, Mapping):
         return "{" + f"{len(v)} keys" + "}"
     text = str(v)
