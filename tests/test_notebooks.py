@@ -80,8 +80,8 @@ def test_notebook_runs_without_error(path, monkeypatch, kernel_dir, tmp_path):
         pytest.fail(f"{path.name}: a cell failed:\n{e}", pytrace=False)
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
     assert not errors, f"{path.name}: {errors[0].ename}: {errors[0].evalue}"
-    # the run folders it made (tempfile.mkdtemp) are gone once the kernel has exited (client.execute shuts it
-    # down gracefully, so the notebook's atexit cleanup runs)
+    # the run folders it made (tempfile.mkdtemp) are gone when it has run: its last cell removes them (an
+    # atexit hook alone is not enough: notebook 06's batch pool kept the kernel from exiting in time)
     left = sorted(p.name for p in kernel_tmp.iterdir() if p.name.startswith("hapamp-nb"))
     assert not left, f"{path.name} left {left} in its temporary folder"
     # Every notebook shows figures inline (the point of running it).
