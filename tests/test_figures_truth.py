@@ -141,6 +141,10 @@ def test_compare_labels_tell_runs_of_one_scenario_apart(tmp_path):
     assert names == ["sbc_surface1 [controller.position_scale=3]", "sbc_surface1 [controller.position_scale=5]"]
     same = figures._compare_labels([run(3.0), run(3.0)])  # nothing differs: the folder names do
     assert len(set(same)) == 2
+    other = (tmp_path / "r2", None, {"name": "sbc_surface2", "controller": {"position_scale": 9.0}},
+             {"scenario": "sbc_surface2"})
+    mixed = figures._compare_labels([run(3.0), run(5.0), other])  # another scenario: its name is enough
+    assert mixed[2] == "sbc_surface2" and mixed[:2] == names
 
 
 def test_sweep_figure_only_swept_keys_bounded_with_units(tmp_path):

@@ -597,13 +597,18 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
             xmax = max(xmax, _compare_one(ax, i, d, sig, scen, summ, names[i]))
         except (KeyError, ValueError, TypeError, IndexError, AttributeError) as exc:  # a malformed record
             raise ScenarioError(d, None, f"cannot be compared: {why(exc)}") from None
-    ax.set_xlim(0, xmax)
+    fmin = min(float(metrics.get(s, "analysis.min_peak_frequency", 0.1)) for _, _, s, _ in runs)
+    if xmax / max(fmin, 1e-9) > LOG_SPAN:  # broadband content, as figure_fft draws it
+        ax.set_xscale("log")
+        ax.set_xlim(fmin, xmax)
+    else:
+        ax.set_xlim(0, xmax)
     ax.set_ylim(bottom=0)
     ax.set_xlabel("frequency [Hz]")
     ax.set_ylabel("master position amplitude [mm]")
     ax.set_title("Master position FFT of several runs (paper Fig. 12)")
     ax.grid(True, alpha=0.3)
-    ax.legend(loc="upper right", fontsize=8)
+    ax.legend(loc="best", fontsize=8)
     try:
         return _save_atomic(fig, out_path, fmt)
     except OSError as exc:
@@ -611,17 +616,20 @@ def compare_figure(run_dirs: Sequence, out_path) -> Path:
 
 
 def _compare_labels(runs) -> list:
-    """Each compared run's legend name: its scenario name and the keys that differ between the runs (values
-    as labels.fmt_value, at most labels.MAX_SHOWN); a run whose keys are all the same as another's adds what
-    its scenario.yaml records it changed, and then its folder name, so no two labels are equal."""
+    """Each compared run's legend name: its scenario name, and for runs that share a name the keys whose
+    values differ between them (labels.differing over their scenario.yaml files, values as labels.fmt_value,
+    at most COMPARE_KEYS); runs with equal keys add what their scenario.yaml records they changed, then their
+    folder name, so no two labels are equal. Runs of different scenarios are told apart by name alone."""
     from ..dotted import flatten
     flat = [flatten(scen) for _, _, scen, _ in runs]
-    keys = labels.differing(flat)
+    names = [str(summ.get("scenario") or metrics.get(scen, "name", d.name)) for d, _, scen, summ in runs]
     out = []
-    for (d, _, scen, summ), f in zip(runs, flat):
-        name = str(summ.get("scenario") or metrics.get(scen, "name", d.name))
-        diff = labels.describe({k: f.get(k) for k in keys})
-        out.append(name + (f" [{diff}]" if diff else ""))
+    for i, name in enumerate(names):
+        group = [f for f, n in zip(flat, names) if n == name]
+        keys = labels.differing(group) if len(group) > 1 else []
+        shown = ", ".join(f"{k}={labels.fmt_value(flat[i].get(k))}" for k in keys[:COMPARE_KEYS])
+        shown += f" (+{len(keys) - COMPARE_KEYS} more)" if len(keys) > COMPARE_KEYS else ""
+        out.append(name + (f" [{shown}]" if shown else ""))
     for i, (d, _, _, _) in enumerate(runs):
         if out.count(out[i]) > 1:
             try:
@@ -634,6 +642,10 @@ def _compare_labels(runs) -> list:
         if out.count(out[i]) > 1:
             out[i] += f" ({d.name})"
     return out
+
+
+#: At most this many differing keys in a compare label (a legend entry is read at a glance).
+COMPARE_KEYS = 3
 
 
 def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping, name: str) -> float:
@@ -654,7 +666,8 @@ def _compare_one(ax, i: int, d: Path, sig: Signals, scen: Mapping, summ: Mapping
     else:
         ap_mm = 1e3 * float(ap) if finite(ap) else math.nan
     color = f"C{i % 10}"
-    x_hi = _fft_xmax(_surface_frequency(scen), fs)
+    fmin = float(metrics.get(scen, "analysis.min_peak_frequency", 0.1))
+    x_hi = _fft_xmax(_surface_frequency(scen), fs, [(freqs, amps)], fmin, _content_frequency(scen))
     keep = freqs <= x_hi * 1.05
     ax.plot(freqs[keep], amps[keep], color=color, lw=1.2, label=f"{name}: peak {fp:.3f} Hz")
     if math.isfinite(ap_mm):
