@@ -71,7 +71,6 @@ def test_changes_are_the_overrides_and_nothing_derived(short_run):
                        "controller.position_scale": 5.0}
     assert labels.changes(load_scenario(SBC)) == {}  # the file alone differs from itself in nothing
     text = labels.with_comment(sc.to_yaml(), changed)
-    assert load_scenario  # the comment keeps the file loadable to the same values
     assert runfolder.load_yaml_text(text) == runfolder.load_yaml_text(sc.to_yaml())
     assert labels.read_comment(text) == labels.describe(changed)
     assert "controller.position_scale=5" in labels.read_comment(text)
