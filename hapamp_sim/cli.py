@@ -5,6 +5,7 @@
     hapamp model SCENARIO.yaml [--set K=V ...] --out model.xml
     hapamp compare RUN_DIR RUN_DIR ... --out FILE.png
     hapamp keys [--update README.md]
+    hapamp record RUN_DIR --out FILE.npz | hapamp record --from-csv FILE.csv --rig RIG.yaml --out FILE.npz
     hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run] [--replace]
     hapamp render SCENARIO.yaml --out FILE.png|.mp4|.gif [--time T | --start T0 --stop T1] [--set K=V ...]
     hapamp view SCENARIO.yaml [--set K=V ...]
@@ -266,6 +267,34 @@ def _cmd_report(args) -> int:
     from .results.forked import default_processes
     for p in report.redraw(Path(args.run_dir), processes=default_processes()):
         print(f"wrote {p}")
+    return 0
+
+
+def _cmd_record(args) -> int:
+    """`hapamp record RUN_DIR --out FILE.npz` or `hapamp record --from-csv FILE.csv --rig RIG.yaml --out
+    FILE.npz`: a recording (hapamp_sim/recording.py, docs/contract.md "Recordings"), every check made first."""
+    if (args.run_dir is None) == (args.from_csv is None):
+        raise _UsageError("record: give either RUN_DIR or --from-csv FILE.csv (with --rig RIG.yaml)")
+    if args.from_csv is not None and args.rig is None:
+        raise _UsageError(f"{args.from_csv}: --from-csv needs --rig RIG.yaml (the rig constants; docs/contract.md)")
+    if args.rig is not None and args.from_csv is None:
+        raise _UsageError(f"{args.rig}: --rig goes with --from-csv")
+    if not str(args.out).lower().endswith(".npz"):
+        raise _UsageError(f"{args.out}: --out names the recording to write, a .npz file")
+    reads = ([("run folder", args.run_dir)] if args.run_dir else
+             [("lab CSV", args.from_csv), ("rig file", args.rig)])
+    out = _guard(args.out, "file", reads=reads)
+    if not out.parent.is_dir():
+        raise _UsageError(f"{args.out}: folder {out.parent} does not exist")
+    from . import recording
+
+    rec = (recording.from_run(args.run_dir) if args.run_dir is not None
+           else recording.from_csv(args.from_csv, args.rig))
+    try:
+        rec.write(out)
+    except OSError as e:
+        raise _UsageError(f"{out}: cannot write: {e.strerror or e}") from None
+    print(f"wrote {out}: {rec.describe()}")
     return 0
 
 
@@ -547,6 +576,14 @@ def _parser() -> argparse.ArgumentParser:
                                        "run without figures)")
     sp.add_argument("run_dir", metavar="RUN_DIR", help="a complete run folder (hapamp run, or DIR/cases/<id>)")
     sp.set_defaults(func=_cmd_report)
+
+    sp = sub.add_parser("record", help="write a replica recording (.npz) from a run folder logged every control "
+                                       "period, or from a lab CSV and a rig file (docs/replay.md)")
+    sp.add_argument("run_dir", metavar="RUN_DIR", nargs="?", help="a complete run folder with log.decimation 1")
+    sp.add_argument("--from-csv", metavar="FILE.csv", help="a lab CSV: t_s,count_r,i_r_ref_A[,x_r_m,f_r_N]")
+    sp.add_argument("--rig", metavar="RIG.yaml", help="the lab rig's constants (with --from-csv)")
+    sp.add_argument("--out", metavar="FILE.npz", required=True, help="recording to write")
+    sp.set_defaults(func=_cmd_record)
 
     from . import batch  # light: the workers import the physics
 

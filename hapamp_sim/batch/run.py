@@ -148,8 +148,8 @@ def run_batch(sweep: Union[str, Path, Sweep], out: Union[str, Path, None], worke
 
 def sweep_reads(sw: Sweep, overlays=()) -> List[tuple]:
     """What a batch reads, for the output guard: (what, path) of the sweep file, its base, the overlays, the
-    base's plug-in files and every surface.file and perception.thresholds the base, set, grid or cases name
-    (relative to the base file, as a case resolves them)."""
+    base's plug-in files and every surface.file, perception.thresholds and replica.recording the base, set,
+    grid or cases name (relative to the base file, as a case resolves them)."""
     from ..config.named_files import abs_file
 
     reads: List[tuple] = [("sweep file", sw.file), ("sweep's base scenario", str(sw.base))]
@@ -161,7 +161,7 @@ def sweep_reads(sw: Sweep, overlays=()) -> List[tuple]:
     entries = [{k: v for k, (v, _) in sw._base_items.items()}, dict(sw.set), *(dict(c) for c in sw.cases)]
     entries += [dict(ch) for _, choices in sw.grid for ch in choices]
     for e in entries:
-        for key in ("surface.file", "perception.thresholds"):
+        for key in ("surface.file", "perception.thresholds", "replica.recording"):
             v = e.get(key)
             if isinstance(v, str) and v:
                 try:

@@ -33,6 +33,7 @@ from . import axis as ax
 from . import channel as chn
 from . import declare as dcl
 from . import law_linearise as lz
+from . import recorded as rcd
 from .axis import AxisParams
 from .channel import ChannelParams
 from ..jit import jitable
@@ -61,13 +62,14 @@ SIGNALS = (
 
 class ControllerParams(NamedTuple):
     """The controller's blocks: master and replica AxisParams, each side's law parameters (the chosen law's
-    Side types), the ChannelParams."""
+    Side types), the ChannelParams, the recorded replica (blocks/recorded.py; OFF unless a replay)."""
 
     master: AxisParams
     replica: AxisParams
     law_m: tuple
     law_r: tuple
     channel: ChannelParams
+    replay: rcd.RecordedParams = rcd.OFF
 
 
 def law_of(d) -> dcl.Law:
@@ -81,7 +83,8 @@ def make_params(d, channel: ChannelParams = None) -> ControllerParams:
     lw = law_of(d)
     return ControllerParams(master=ax.make_params(d, "master"), replica=ax.make_params(d, "replica"),
                             law_m=lw.master.make(d), law_r=lw.replica.make(d),
-                            channel=channel if channel is not None else chn.make_params(d))
+                            channel=channel if channel is not None else chn.make_params(d),
+                            replay=rcd.make_params(d))
 
 
 def side_of(lp) -> dcl.Side:
@@ -110,6 +113,7 @@ def controller_step(p, cs, k, count_m, count_r, out):
     p: ControllerParams; cs: initial_state(p)'s tuple (updated in place); k: period index (the channel's
     clock); count_m, count_r: encoder counts; out: output array (CO_SIZE) written in place.
     """
+    count_r = rcd.replica_count(p.replay, k, count_r)  # a replay: the recorded count
     x_m, v_m, fdis_m, f_m = ax.axis_observe(p.master, cs[CS_AXIS_M], count_m)
     x_r, v_r, fdis_r, f_r = ax.axis_observe(p.replica, cs[CS_AXIS_R], count_r)
     pay_m = cs[CS_PAY_M]
@@ -122,6 +126,7 @@ def controller_step(p, cs, k, count_m, count_r, out):
     a_r = dcl.decode(p.law_r, cs[CS_LAW_R], (x_r, v_r, f_r), pay_m)
     i_m = ax.axis_current(p.master, cs[CS_AXIS_M], a_m, fdis_m)
     i_r = ax.axis_current(p.replica, cs[CS_AXIS_R], a_r, fdis_r)
+    i_r = rcd.replica_current(p.replay, cs[CS_AXIS_R], k, i_r)  # a replay: the recorded current
     out[CO_X_M] = x_m
     out[CO_X_R] = x_r
     out[CO_V_M] = v_m

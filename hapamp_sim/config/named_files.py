@@ -117,3 +117,52 @@ def record_thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err
         raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
                        "file is not the one recorded (set it to null to accept the file as it is)")
     values[sha] = digest
+
+
+def record_recording_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
+    """replica.recording (issue 28): with replica.source recording, read and check the recording now (its errors
+    name the file and the column), record its SHA-256 (checked against a given one), take its rig constants
+    as the replica's keys (a key the user gave must agree) and check that it covers the duration."""
+    key, sha = "replica.recording", "replica.recording_sha256"
+    path = values.get(key)
+    if values.get("replica.source") != "recording":
+        if path is not None:
+            raise err(key, "given, but replica.source is model (set replica.source: recording to replay it)")
+        if sha in given:
+            raise err(sha, "given without replica.recording (it records the recording file's SHA-256)")
+        return
+    if path is None:
+        raise err(key, "required for replica.source recording (a .npz file of `hapamp record`)")
+    from .. import recording
+
+    try:
+        rec = recording.load_cached(path)
+        with open(path, "rb") as fh:  # load bounded the size
+            digest = hashlib.sha256(fh.read(recording.MAX_FILE_BYTES + 1)).hexdigest()
+        rec = recording.load_cached(path, digest)  # the bytes of that digest are the recording checked
+    except recording.RecordingError as e:
+        raise err(key, str(e)) from None
+    except OSError as e:
+        raise err(key, f"{path}: cannot read: {e.strerror or e}") from None
+    if sha in given and given[sha].lower() != digest:
+        raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
+                       "file is not the one recorded (set it to null to accept the file as it is)")
+    values[sha] = digest
+    for k, v in rec.rig.items():
+        if k == "control_period":
+            continue  # another control period resamples the recording (recording.Recording.resampled)
+        dotted = f"replica.{k}"
+        if dotted in given and float(given[dotted]) != v:
+            raise err(dotted, f"{given[dotted]!r} in the scenario, but the recording {path} was made with {v!r}: "
+                              "leave the key out (a replay takes the recording's rig constants)")
+        values[dotted] = v
+    for true, nominal in (("replica.mass", "replica.nominal_mass"),
+                          ("replica.force_constant", "replica.nominal_force_constant")):
+        if true not in given:  # auto keys: derived from the nominal values, now the recording's
+            values[true] = values[nominal]
+    period = values["control_period"]
+    n = round(values["duration"] / period)
+    covered = rec.steps_covered(period)
+    if n > covered:
+        raise err("duration", f"{values['duration']!r} s is longer than the recording {path} "
+                              f"({covered} control periods of {period:.6g} s = {covered * period:.6g} s)")

@@ -215,6 +215,15 @@ def _keys() -> Tuple[Key, ...]:
         _k("replica.tip_radius", "float", _surface.TIP_RADIUS_DEFAULT, "m", "read-head sphere radius", gt=0.0),
         _k("replica.initial_gap", "float", 1e-3, "m", "tip-to-surface gap at t = 0", ge=0.0),
         _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
+        _k("replica.source", "choice", "model", "", "model: the simulated replica and its law; recording: a replay, "
+           "the replica axis reads replica.recording's encoder counts and current references (docs/replay.md)",
+           choices=("model", "recording")),
+        _k("replica.recording", "file", None, "", "recording: the .npz file of `hapamp record` (docs/contract.md, "
+           "Recordings); its rig constants set the replica's encoder_resolution, arm_radius, nominal_mass, "
+           "nominal_force_constant, current_limit and model_* keys; relative to the scenario file (resolved: the "
+           "absolute path)"),
+        _k("replica.recording_sha256", "str", None, "", "SHA-256 of replica.recording (given: checked against the "
+           "file)", auto="SHA-256 of replica.recording's bytes (null without a recording)"),
         # --- operator ----------------------------------------------------------
         _k("operator.model", "choice", "impedance", "", "impedance: F_op - K_h (x_m - xbar_m) - B_h xd_m; "
            "constant_force: F_op only", choices=_operator.MODELS),

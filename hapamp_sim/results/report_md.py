@@ -119,6 +119,27 @@ def _plugin_lines(scenario_data) -> list:
     return [f"Plug-ins: {files}.", ""]
 
 
+def replay_lines(scenario_data) -> list:
+    """A replay's line (issue 28, docs/replay.md): what it replays, from which file, how it was resampled, and
+    what it cannot show; empty for a run whose replica was simulated."""
+    r = (scenario_data or {}).get("replica") or {}
+    if r.get("source") != "recording":
+        return []
+    path, sha = r.get("recording"), str(r.get("recording_sha256"))
+    what, method = f"`{path}`", "?"
+    try:
+        from .. import recording
+        rec = recording.load_cached(path, r.get("recording_sha256"))
+        what = f"{rec.describe()} (`{path}`)"
+        _, _, method = rec.resampled(float(scenario_data["control_period"]), 2)
+    except Exception:  # noqa: BLE001 - the recording moved or changed since the run: say which one it was
+        what += " (not readable now)"
+    return [f"**Replay**: the replica side is a recording, not simulated: {what}, SHA-256 {sha[:12]}...; "
+            f"resampling: {method}. The replica's observers ran on its encoder counts and current references "
+            "and its law's payload crossed the channel to the simulated master, hand and law. The loop is open "
+            "at the channel: the recorded replica never felt this master (docs/replay.md).", ""]
+
+
 def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
     """Write ``out_dir/report.md``: a table of the summary numbers and the figures found in out_dir/figures.
 
@@ -147,6 +168,7 @@ def write_report_md(out_dir, summary: Mapping, scenario_data: Mapping) -> Path:
         "",
         f"Paper, Section V: {_PAPER_CLAIMS.get(kind, 'no claim (not one of the paper laws)')}.",
         "",
+        *replay_lines(scenario_data),
         *_plugin_lines(scenario_data),
         *[w + "\n" for w in bandwidth_warnings(summary)],
         *perception_line(summary),
