@@ -279,11 +279,11 @@ def _cmd_record(args) -> int:
         raise _UsageError(f"{args.from_csv}: --from-csv needs --rig RIG.yaml (the rig constants; docs/contract.md)")
     if args.rig is not None and args.from_csv is None:
         raise _UsageError(f"{args.rig}: --rig goes with --from-csv")
-    if not str(args.out).lower().endswith(".npz"):
-        raise _UsageError(f"{args.out}: --out names the recording to write, a .npz file")
     reads = ([("run folder", args.run_dir)] if args.run_dir else
              [("lab CSV", args.from_csv), ("rig file", args.rig)])
     out = _guard(args.out, "file", reads=reads)
+    if not str(args.out).lower().endswith(".npz"):
+        raise _UsageError(f"{args.out}: --out names the recording to write, a .npz file")
     if not out.parent.is_dir():
         raise _UsageError(f"{args.out}: folder {out.parent} does not exist")
     from . import recording

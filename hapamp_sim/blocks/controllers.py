@@ -62,14 +62,14 @@ SIGNALS = (
 
 class ControllerParams(NamedTuple):
     """The controller's blocks: master and replica AxisParams, each side's law parameters (the chosen law's
-    Side types), the ChannelParams, the recorded replica (blocks/recorded.py; OFF unless a replay)."""
+    Side types), the ChannelParams, the recorded replica (blocks/recorded.py; off unless a replay)."""
 
     master: AxisParams
     replica: AxisParams
     law_m: tuple
     law_r: tuple
     channel: ChannelParams
-    replay: rcd.RecordedParams = rcd.OFF
+    replay: rcd.RecordedParams
 
 
 def law_of(d) -> dcl.Law:

@@ -21,8 +21,6 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-import numpy as np
-
 from ..jit import jitable
 from .axis import AX_I
 
@@ -35,15 +33,18 @@ class RecordedParams(NamedTuple):
     current: object
 
 
-#: The block off: no recording (the arrays are empty; the kernel's types are the same either way).
-OFF = RecordedParams(on=0, count=np.zeros(0), current=np.zeros(0))
+def off() -> RecordedParams:
+    """The block off: no recording (empty arrays: the kernel's types are the same either way)."""
+    import numpy as np
+    return RecordedParams(on=0, count=np.zeros(0), current=np.zeros(0))
 
 
 def make_params(d) -> RecordedParams:
-    """RecordedParams of a resolved scenario dict: its recording resampled to the control period, or OFF."""
+    """RecordedParams of a resolved scenario dict: its recording resampled to the control period, or off()."""
     r = d["replica"]
     if r.get("source", "model") != "recording":
-        return OFF
+        return off()
+    import numpy as np
     from .. import recording
     rec = recording.load_cached(r["recording"], r.get("recording_sha256"))
     n = int(round(d["duration"] / d["control_period"]))
