@@ -58,7 +58,19 @@ MAX_FOLDS = 1000
 MAX_PERMUTATIONS = 100_000
 
 
-def _load(args):
+def _load(args, replay: bool = True):
+    """The scenario of args (--set, --overlay, --plugin applied); replay False: a replay
+    (`replica.source: recording`) is refused, exit 2 (the command studies the loop around a simulated replica)."""
+    sc = _load_scenario(args)
+    if not replay and sc["replica.source"] == "recording":
+        from .errors import ScenarioError
+        raise ScenarioError(args.scenario, "replica.source", f"recording: `hapamp {args.command}` closes the loop "
+                            "through a simulated replica, which a replay does not have (the loop is open at the "
+                            "channel: docs/replay.md); set replica.source: model")
+    return sc
+
+
+def _load_scenario(args):
     from .config.scenario import load_scenario  # light: PyYAML and the schema only
 
     return load_scenario(args.scenario, overrides=args.set or None, overlays=getattr(args, "overlay", None) or (),
@@ -199,7 +211,7 @@ def _write_atomic(path: Path, text: str) -> None:
 
 
 def _cmd_identify(args) -> int:
-    sc = _load(args)  # checked before simulating
+    sc = _load(args, replay=False)  # checked before simulating
     _guard(args.out, "file", sc=sc, args=args)
     out = Path(args.out)
     if out.is_dir():
@@ -374,7 +386,7 @@ def _write_folder(out: Path, layout, write, errors=(FileExistsError,)):
 
 def _cmd_linear(args) -> int:
     """`hapamp linear`: the linearised loop's folder (hapamp_sim.linear.outputs), as `run` writes its own."""
-    sc = _load(args)
+    sc = _load(args, replay=False)
     lin_out = importlib.import_module("hapamp_sim.linear.outputs")
     out = _guard(args.out if args.out is not None else _default_out(f"{_safe_name(sc.name)}-linear"), "folder",
                  sc=sc, args=args)
@@ -387,7 +399,7 @@ def _cmd_linear(args) -> int:
 
 def _cmd_frf(args) -> int:
     """`hapamp frf`: the two identification experiments, the hybrid matrix, Z_t, Llewellyn (hapamp_sim.frf)."""
-    sc = _load(args)
+    sc = _load(args, replay=False)
     out = _guard(args.out, "folder", sc=sc, args=args)
     exp = importlib.import_module("hapamp_sim.frf.experiment")
     outs = importlib.import_module("hapamp_sim.frf.outputs")
@@ -409,7 +421,7 @@ def _cmd_frf(args) -> int:
 def _cmd_stability(args) -> int:
     """`hapamp stability`: a metric of the linear loop over a 2-D grid (hapamp_sim.linear.stability)."""
     stab = importlib.import_module("hapamp_sim.linear.stability")
-    sc = _load(args)  # first: its plug-ins' keys are grid keys too
+    sc = _load(args, replay=False)  # first: its plug-ins' keys are grid keys too
     out = _guard(args.out, "folder", sc=sc, args=args)
     try:
         axes = [stab.parse_grid(g) for g in args.grid]
@@ -442,7 +454,7 @@ def _cmd_perceive(args) -> int:
     hapamp_sim.perceive), written as a folder the way `linear` writes its own."""
     if not 1e-6 <= args.rtol < 1.0:  # finer than the margins' own noise is only more simulations
         raise _UsageError(f"--rtol: must be in [1e-06, 1), got {args.rtol!r}")
-    sc = _load(args)
+    sc = _load(args, replay=False)
     out = _guard(args.out if args.out is not None else _default_out(f"{_safe_name(sc.name)}-perceive"), "folder",
                  sc=sc, args=args)
     perceive = importlib.import_module("hapamp_sim.perceive")

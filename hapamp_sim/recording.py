@@ -311,41 +311,51 @@ def rig_of(d: Mapping) -> Dict[str, float]:
 
 
 def from_run(run_dir) -> Recording:
-    """The recording of a run folder logged every control period (`log.decimation: 1`): count_r from x_r_enc
-    (exactly: x_r_enc = r (c res), checked), i_r_ref, x_r and f_r_true as logged."""
+    """The recording of a run folder logged every control period (`log.decimation: 1`): from_signals of its
+    signals.npz and scenario.yaml (RecordingError naming the folder otherwise)."""
     from .results.runfolder import read_run
     run_dir = os.fspath(run_dir)
     signals, scenario, summary = read_run(run_dir)
+    return from_signals(signals, scenario, run_dir, {"run_dir": os.path.abspath(run_dir),
+                                                     "engine": summary.get("engine")})
+
+
+def from_signals(signals, scenario: Mapping, where: str = "<run>", provenance: Optional[Mapping] = None) -> Recording:
+    """The recording of a run's Signals and its resolved scenario dict (nested), logged every control period:
+    count_r from x_r_enc (exactly: x_r_enc = r (c res), checked), i_r_ref, x_r and f_r_true as logged.
+    where: the run's name in error messages; provenance: added to the recording's."""
     dec = (scenario.get("log") or {}).get("decimation")
     if dec != 1:
-        raise RecordingError(run_dir, None, f"log.decimation is {dec}: a recording needs every control period; "
-                                            "run the scenario again with --set log.decimation=1")
+        raise RecordingError(where, None, f"log.decimation is {dec}: a recording needs every control period; "
+                                          "run the scenario again with --set log.decimation=1")
     try:
-        rig = _check_rig(run_dir, rig_of(scenario), "scenario.yaml")
+        rig = _check_rig(where, rig_of(scenario), "scenario.yaml")
     except (KeyError, TypeError) as e:
-        raise RecordingError(run_dir, None, f"scenario.yaml lacks the rig constant {e}") from None
+        raise RecordingError(where, None, f"scenario.yaml lacks the rig constant {e}") from None
     for c in ("x_r_enc", "i_r_ref", "x_r", "f_r_true"):
         if c not in signals:
-            raise RecordingError(run_dir, c, "not in signals.npz")
+            raise RecordingError(where, c, "not in signals.npz")
     x_enc = np.asarray(signals["x_r_enc"], dtype=np.float64)
     res, r = rig["encoder_resolution"], rig["arm_radius"]
     count = np.rint(x_enc / r / res)
     if not np.array_equal(r * (count * res), x_enc):
         i = int(np.argmax(r * (count * res) != x_enc))
-        raise RecordingError(run_dir, "x_r_enc", f"sample {i} ({x_enc[i]!r} m) is not a whole number of counts "
-                                                 f"of {res!r} rad at r = {r!r} m")
+        raise RecordingError(where, "x_r_enc", f"sample {i} ({x_enc[i]!r} m) is not a whole number of counts "
+                                               f"of {res!r} rad at r = {r!r} m")
     t = np.arange(len(x_enc)) * rig["control_period"]
     if not np.allclose(t, signals.t, rtol=0, atol=1e-9 * rig["control_period"] * len(t)):
-        raise RecordingError(run_dir, "t", "signals.npz's t is not k control_period")
+        raise RecordingError(where, "t", "signals.npz's t is not k control_period")
     cols = {"t": t, "count_r": count, "i_r_ref": np.array(signals["i_r_ref"], dtype=np.float64),
             "x_r": np.array(signals["x_r"], dtype=np.float64),
             "f_r_true": np.array(signals["f_r_true"], dtype=np.float64)}
-    _check_columns(run_dir, cols)
-    prov = {"source": "run", "run_dir": os.path.abspath(run_dir), "scenario": scenario.get("name"),
+    _check_columns(where, cols)
+    prov = {"source": "run", "scenario": scenario.get("name"),
             "controller": (scenario.get("controller") or {}).get("kind"), "seed": scenario.get("seed"),
+            "position_scale": (scenario.get("controller") or {}).get("position_scale"),
+            "force_scale": (scenario.get("controller") or {}).get("force_scale"),
             "contact_model": (scenario.get("contact") or {}).get("model"),
-            "surface_kind": (scenario.get("surface") or {}).get("kind"),
-            "engine": summary.get("engine"), "package_version": _version()}
+            "surface_kind": (scenario.get("surface") or {}).get("kind"), "package_version": _version(),
+            **(provenance or {})}
     return Recording(cols, rig, prov)
 
 

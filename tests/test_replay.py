@@ -236,3 +236,15 @@ def test_a_decimated_run_is_refused_with_the_hint(tmp_path, capsys):
               "--set log.decimation=1")
     one_error(capsys, ["record", "--out", tmp_path / "r.npz"], "either RUN_DIR or --from-csv")
     one_error(capsys, ["record", tmp_path / "run", "--out", tmp_path / "run" / "r.npz"], "lies inside")
+
+
+@pytest.mark.parametrize("cmd", ["identify", "linear", "frf", "stability", "perceive"])
+def test_commands_that_close_the_loop_refuse_a_replay(recorded, tmp_path, capsys, cmd):
+    tmp, _ = recorded
+    argv = [cmd, "scenarios/paper/sbc_surface1.yaml", "--set", "replica.source=recording", "--set",
+            f"replica.recording={tmp / 'rec.npz'}"]
+    for k, v in SHORT.items():
+        argv += ["--set", f"{k.replace('__', '.')}={v}"]
+    argv += {"identify": ["--out", tmp_path / "o.yaml"], "stability": ["--grid", "controller.kp=1:2:2", "--grid",
+             "controller.kd=1:2:2", "--out", tmp_path / "o"]}.get(cmd, ["--out", tmp_path / "o"])
+    one_error(capsys, argv, "replica.source", f"hapamp {cmd}", "open at the channel")
