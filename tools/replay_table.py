@@ -4,8 +4,10 @@
 
 For each paper scenario: run it at its own scales (s_x = beta = 3) logged every control period, make its
 recording (recording.from_signals, as `hapamp record` does), then at s_x = beta = 1, 3, 5 both re-simulate the
-whole rig and replay the recording to the master; print the realised position and force scales and phases and
-the amplified perception margin of each, and whether the s = 3 replay (a self-replay) is bit for bit the run.
+whole rig and replay the recording to the master; print the re-simulation's realised position and force scales
+and amplified perception margin, the replay's differences from them (scales relative, phases in degrees, margin in
+dB), the rms differences of the master's felt signals and of the replica's true position and force between the two (the replay's replica is the
+s = 3 session: it never felt the new master), and whether the s = 3 replay (a self-replay) is bit for bit the run.
 """
 from __future__ import annotations
 
@@ -34,9 +36,20 @@ def main(argv=None) -> int:
     from hapamp_sim import recording
     from hapamp_sim.results.metrics import get
 
-    rows = ["| scenario | s_x = beta | run | position scale | position phase (deg) | force scale | "
-            "force phase (deg) | amplified margin (dB) |", "| --- | --- | --- | --- | --- | --- | --- | --- |"]
+    rows = ["| scenario | s_x = beta | position scale | replay - re-sim | force scale | replay - re-sim | "
+            "phase x, f: replay - re-sim (deg) | amplified margin (dB) | replay - re-sim (dB) | master x_m_enc, f_m: "
+            "rms(replay - re-sim) | replica x_r, f_r_true: rms(replay - re-sim) |",
+            "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     checks = []
+
+    def rel(a, b):
+        return f"{(a - b) / abs(b):+.2e}" if a is not None and b else "n/a"
+
+    def dif(a, b, fmt="{:+.2e}"):
+        return fmt.format(a - b) if a is not None and b is not None else "n/a"
+
+    def rms(a, b):
+        return float(np.sqrt(np.mean((np.asarray(a) - np.asarray(b)) ** 2)))
     with tempfile.TemporaryDirectory() as tmp:
         for f in FILES:
             base = {"log.decimation": 1}
@@ -55,10 +68,17 @@ def main(argv=None) -> int:
                 if s == 3.0:
                     same = all(np.array_equal(rep.signals[n], orig.signals[n]) for n in orig.signals.names)
                     checks.append(f"{Path(f).stem}: self-replay bit for bit: {same}")
-                for what, r in (("re-simulation", full), ("replay", rep)):
-                    vals = [get(r.summary, k) for k in KEYS]
-                    rows.append(f"| {Path(f).stem} | {s:g} | {what} | " + " | ".join(
-                        "n/a" if v is None else f"{v:.4g}" for v in vals) + " |")
+                a = {k: get(rep.summary, k) for k in KEYS}
+                b = {k: get(full.summary, k) for k in KEYS}
+                rows.append(
+                    f"| {Path(f).stem} | {s:g} | {b[KEYS[0]]:.4g} | {rel(a[KEYS[0]], b[KEYS[0]])} | {b[KEYS[2]]:.4g} | "
+                    f"{rel(a[KEYS[2]], b[KEYS[2]])} | {dif(a[KEYS[1]], b[KEYS[1]], '{:+.3f}')}, "
+                    f"{dif(a[KEYS[3]], b[KEYS[3]], '{:+.3f}')} | {b[KEYS[4]]:.3f} | "
+                    f"{dif(a[KEYS[4]], b[KEYS[4]], '{:+.3f}')} | "
+                    f"{rms(rep.signals['x_m_enc'], full.signals['x_m_enc']) * 1e6:.3g} um, "
+                    f"{rms(rep.signals['f_m'], full.signals['f_m']) * 1e3:.3g} mN | "
+                    f"{rms(rep.signals['x_r'], full.signals['x_r']) * 1e6:.3g} um, "
+                    f"{rms(rep.signals['f_r_true'], full.signals['f_r_true']) * 1e3:.3g} mN |")
             print(f"{f}: {time.perf_counter() - t0:.1f} s", file=sys.stderr)
     text = "\n".join(rows) + "\n\n" + "\n".join(checks) + "\n"
     print(text)

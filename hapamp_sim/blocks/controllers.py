@@ -13,6 +13,8 @@ The wiring (`WIRING`), one control period k (`controller_step`), in this order:
     (master -> replica, then replica -> master; an empty chain delivers this period's payload);
  4. decode, each side's law: (x, v, f), the delivered remote payload and its state -> xdd_m_ref, xdd_r_ref;
  5. current, each axis: I_ref = clip((M_n xdd_ref + F_dis) / K_fn) (axis_current).
+A replay (`replica.source: recording`, blocks/recorded.py) replaces the replica's count before step 1 and its
+current reference after step 5 with the recording's (off: both pass through unchanged).
 `linear_steps` walks the same WIRING with the blocks' linear forms, so the linear model composes the very
 blocks in the very order the kernel calls them.
 
