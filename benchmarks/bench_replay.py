@@ -26,15 +26,18 @@ import numpy as np
 REPO = Path(__file__).resolve().parents[1]
 
 MASTER_ONLY = """<mujoco><option timestep="{h}" integrator="implicitfast"/>
-<worldbody><body><joint type="slide" axis="1 0 0"/><geom type="box" size=".02 .02 .02" mass="{m}"/></body>
-</worldbody><actuator><motor joint="0" gear="1"/></actuator></mujoco>"""
+<worldbody><body><joint name="x" type="slide" axis="1 0 0"/><geom type="box" size=".02 .02 .02" mass="{m}"/></body>
+</worldbody><actuator><motor joint="x" gear="1"/></actuator></mujoco>"""
 
 
 def _bare(model, n: int) -> float:
+    """Seconds per mj_step, MuJoCo's profiling timers off as the loops run (loop/mjtimer.py)."""
+    from hapamp_sim.loop import mjtimer
     data = mujoco.MjData(model)
-    t0 = time.perf_counter()
-    mujoco.mj_step(model, data, nstep=n)
-    return (time.perf_counter() - t0) / n
+    with mjtimer.off():
+        t0 = time.perf_counter()
+        mujoco.mj_step(model, data, nstep=n)
+        return (time.perf_counter() - t0) / n
 
 
 def main(argv=None) -> int:

@@ -191,6 +191,7 @@ def run(scenario, out=None, overwrite=False, engine: str = "auto", figures: bool
             text, plugin_files = folder_yaml(scenario)
         out_dir = Path(report.write_run(Path(out), text, signals, summary, plugins=plugin_files,
                                         write_mat=bool(scenario.data["log"]["mat"]), overwrite=overwrite,
+                                        write_recording=bool(scenario.data["log"]["recording"]),
                                         figures=figures, profile=cache.get(("profile",)),
                                         spatial_result=cache.get(("spatial",)),
                                         figure_processes=figure_processes))

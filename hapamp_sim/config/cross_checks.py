@@ -35,6 +35,9 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
         raise err("control_period", f"must be an integer multiple of timestep: control_period = {dt!r} s, "
                                     f"timestep = {h!r} s, ratio {ratio:.12g}")
     size_checks(f, err)
+    if f["log.recording"] and f["log.decimation"] != 1:
+        raise err("log.recording", f"needs every control period logged: set log.decimation: 1 (it is "
+                                   f"{f['log.decimation']})")
     channel.check(f, err)  # each effect's parameters from its item (a delay of whole control periods)
 
     surface_checks.check_profile(f, err)  # the tip follows the profile; enough surface periods

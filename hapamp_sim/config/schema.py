@@ -342,6 +342,8 @@ def _keys() -> Tuple[Key, ...]:
         # --- log ---------------------------------------------------------------
         _k("log.decimation", "int", 10, "", "control periods per logged sample (1: full 35 us rate)", ge=1),
         _k("log.mat", "bool", False, "", "also write signals.mat for MATLAB"),
+        _k("log.recording", "bool", False, "", "also write recording.npz, the replica recording of the run "
+           "(docs/replay.md; as `hapamp record RUN_DIR` writes it); needs log.decimation 1"),
     )
 
 

@@ -51,7 +51,8 @@ def _dump_json(obj, path: Path) -> None:
 def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mapping,
               write_mat: bool = False, overwrite: bool = False, figures: bool = True,
               profile: Optional[Mapping] = None, spatial_result: Optional[Mapping] = None,
-              figure_processes: int = 1, plugins: Optional[Mapping[str, str]] = None) -> Path:
+              figure_processes: int = 1, plugins: Optional[Mapping[str, str]] = None,
+              write_recording: bool = False) -> Path:
     """Write a complete run folder at ``out_dir``, atomically; return its path.
 
     The files are drawn and formatted here and written into the staging folder that
@@ -71,6 +72,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     analysis' results/spatial.analyse of this run, so the felt-profile figures reuse it. figure_processes: as
     draw_figures' processes (2: the figures shared with a forked child, `hapamp run`'s choice). plugins: {file
     name: text} of the plug-ins the run used, written into plugins/ (the scenario YAML names them there).
+    write_recording: also recording.npz, the replica recording of the run (`log.recording`; hapamp_sim/recording.py).
 
     Figures are drawn from ``runfolder.load_yaml_text(scenario_yaml_text)``, i.e. from
     the same resolved scenario that is stored.
@@ -92,6 +94,10 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
         envelope.write_run_profile(tmp / "surface.npz", scenario_data, profile=profile)
         if write_mat:
             signals.to_mat(tmp / "signals.mat")
+        if write_recording:
+            from ..recording import from_signals
+            from_signals(signals, scenario_data, str(out), {"run_dir": str(out), "engine": summary.get("engine")}
+                         ).write(tmp / "recording.npz")
         if figures:
             draw_figures(tmp, signals, scenario_data, summary, processes=figure_processes, profile=profile,
                          spatial_result=spatial_result)

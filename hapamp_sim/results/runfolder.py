@@ -49,7 +49,7 @@ FORMAT = 1
 #: Everything a run writes at the top of its folder, and in figures/.
 SUMMARY = "summary.json"
 RUN_FILES = frozenset({MARKER, "scenario.yaml", SUMMARY, "versions.json", "signals.npz", "signals.mat",
-                       "report.md", "surface.npz"})
+                       "report.md", "surface.npz", "recording.npz"})
 FIGURES = "figures"
 FIGURE_FILES = frozenset({"position.png", "force.png", "fft.png", "profile.png", "psd.png"})
 REQUIRED = (MARKER, "scenario.yaml", SUMMARY, "signals.npz")
