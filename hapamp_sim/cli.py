@@ -5,6 +5,7 @@
     hapamp model SCENARIO.yaml [--set K=V ...] --out model.xml
     hapamp compare RUN_DIR RUN_DIR ... --out FILE.png
     hapamp keys [--update README.md]
+    hapamp export RUN_DIR --out FILE.csv|FILE.wav [--rate HZ]
     hapamp record RUN_DIR --out FILE.npz | hapamp record --from-csv FILE.csv --rig RIG.yaml --out FILE.npz
     hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run] [--replace]
     hapamp render SCENARIO.yaml --out FILE.png|.mp4|.gif [--time T | --start T0 --stop T1] [--set K=V ...]
@@ -310,6 +311,33 @@ def _cmd_record(args) -> int:
     return 0
 
 
+def _cmd_export(args) -> int:
+    """`hapamp export RUN_DIR --out FILE.csv|FILE.wav [--rate HZ]`: the felt signals (x_m, f_h) for playback
+    (results/export.py)."""
+    suffix = Path(args.out).suffix.lower()
+    out = _guard(args.out, "file", reads=[("run folder", args.run_dir)])
+    if suffix not in (".csv", ".wav"):
+        raise _UsageError(f"{args.out}: --out must be a .csv or a .wav file")
+    if not out.parent.is_dir():
+        raise _UsageError(f"{args.out}: folder {out.parent} does not exist")
+    if args.rate is not None and suffix != ".wav":
+        raise _UsageError(f"{args.out}: --rate goes with a .wav --out (the CSV keeps the log's own rate)")
+    from .results.runfolder import read_run
+    from .results import export
+
+    signals, _, _ = read_run(args.run_dir)
+    if suffix == ".csv":
+        export.write_csv(signals, out)
+        print(f"wrote {out}: t_s, x_m_m, f_h_N at the log's rate ({1.0 / signals.sample_period:.6g} Hz)")
+        return 0
+    info = export.write_wav(signals, out, args.rate or export.DEFAULT_RATE)
+    print(f"wrote {out}: 2 channels (float32), {info['rate_hz']} Hz (true rate {info['true_rate_hz']:.6f} Hz, "
+          f"resample_poly up {info['up']} down {info['down']}); channel 1 = (x_m - {info['x_m_mean_m']:.6g} m) / "
+          f"{info['x_m_full_scale_m']:.6g} m, channel 2 = (f_h - {info['f_h_mean_N']:.6g} N) / "
+          f"{info['f_h_full_scale_N']:.6g} N")
+    return 0
+
+
 def _cmd_keys(args) -> int:
     from .config.plugins import load
     from .config.schema import markdown_table
@@ -596,6 +624,14 @@ def _parser() -> argparse.ArgumentParser:
     sp.add_argument("--rig", metavar="RIG.yaml", help="the lab rig's constants (with --from-csv)")
     sp.add_argument("--out", metavar="FILE.npz", required=True, help="recording to write")
     sp.set_defaults(func=_cmd_record)
+
+    sp = sub.add_parser("export", help="write a run's felt signals (master position, hand force) as CSV, or as "
+                                       "a WAV at an audio rate for a vibrotactile device (docs/replay.md)")
+    sp.add_argument("run_dir", metavar="RUN_DIR", help="a complete run folder")
+    sp.add_argument("--out", metavar="FILE.csv|FILE.wav", required=True, help="file to write")
+    sp.add_argument("--rate", type=number(1000.0, 192000.0, unit="Hz"), default=None,
+                    help="WAV sample rate in Hz (default 44100)")
+    sp.set_defaults(func=_cmd_export)
 
     from . import batch  # light: the workers import the physics
 

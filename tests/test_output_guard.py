@@ -129,6 +129,7 @@ COMMANDS = {
     "compare": (FILE, ".png", lambda d, o: ["compare", str(d / "R1"), str(d / "R2"), "--out", o]),
     "classify": (FOLDER, "", lambda d, o: ["classify", str(d / "B"), "--out", o]),
     "record": (FILE, ".npz", lambda d, o: ["record", str(d / "R1"), "--out", o]),
+    "export": (FILE, ".wav", lambda d, o: ["export", str(d / "R1"), "--out", o]),
     "keys --update": (FILE, ".md", lambda d, o: ["keys", "--plugin", str(d / "extra.py"), "--update", o]),
 }
 SCENARIO_COMMANDS = ("run", "model", "identify", "linear", "stability", "frf", "perceive", "render", "batch")

@@ -248,3 +248,46 @@ def test_commands_that_close_the_loop_refuse_a_replay(recorded, tmp_path, capsys
     argv += {"identify": ["--out", tmp_path / "o.yaml"], "stability": ["--grid", "controller.kp=1:2:2", "--grid",
              "controller.kd=1:2:2", "--out", tmp_path / "o"]}.get(cmd, ["--out", tmp_path / "o"])
     one_error(capsys, argv, "replica.source", f"hapamp {cmd}", "open at the channel")
+
+
+def test_a_run_writes_its_own_recording_with_log_recording(recorded, tmp_path, capsys):
+    """log.recording: the folder's recording.npz holds the columns `hapamp record` writes from the folder."""
+    tmp, _ = recorded
+    sc = make_scenario(**SHORT, replica__position_noise=2e-6, seed=3, log__recording=True)
+    api.run(sc, out=str(tmp_path / "run"), figures=False)
+    own, made = recording.load(tmp_path / "run" / "recording.npz"), recording.load(tmp / "rec.npz")
+    assert own.rig == made.rig
+    for c in made.columns:
+        np.testing.assert_array_equal(own.columns[c], made.columns[c], err_msg=c)
+    one_error(capsys, ["validate", "scenarios/paper/sbc_surface1.yaml", "--set", "log.recording=true"],
+              "log.recording", "log.decimation: 1")
+
+
+def test_export_writes_the_felt_signals_as_csv_and_wav(recorded, tmp_path):
+    """CSV: the logged x_m and f_h to the bit. WAV: the 1.67 Hz surface tone of x_m survives resample_poly:
+    its FIR is normalised to unit gain at DC (scipy firwin) and the tone lies 4e-4 of the way to its
+    cutoff (4.4 kHz), so its amplitude is kept within 1e-4 (the edges, where the FIR's transient is, left out)."""
+    from scipy.io import wavfile
+    from hapamp_sim.results import export
+    tmp, res = recorded
+    assert cli.main(["export", str(tmp / "run"), "--out", str(tmp_path / "felt.csv")]) == 0
+    a = np.loadtxt(tmp_path / "felt.csv", delimiter=",", skiprows=1)
+    np.testing.assert_array_equal(a[:, 0], res.signals.t)
+    np.testing.assert_array_equal(a[:, 1], res.signals["x_m"])
+    np.testing.assert_array_equal(a[:, 2], res.signals["f_h"])
+    info = export.write_wav(res.signals, tmp_path / "felt.wav", 8820.0)
+    rate, data = wavfile.read(tmp_path / "felt.wav")
+    assert rate == 8820 and data.dtype == np.float32 and data.shape[1] == 2
+    assert np.max(np.abs(data[:, 0])) == pytest.approx(1.0, abs=1e-6)
+    assert export.rate_error(info) < 1e-4
+    f = res.scenario.data["platform"]["velocity"] / res.scenario.data["surface"]["wavelength"]
+
+    def amp(t, y):
+        keep = (t > 0.6) & (t < 1.6)
+        b = np.column_stack([np.sin(2 * np.pi * f * t[keep]), np.cos(2 * np.pi * f * t[keep]), np.ones(keep.sum()),
+                             t[keep], t[keep] ** 2])
+        c, *_ = np.linalg.lstsq(b, y[keep], rcond=None)
+        return math.hypot(c[0], c[1])
+    tw = np.arange(len(data)) / info["true_rate_hz"]
+    x = res.signals["x_m"]
+    assert amp(tw, data[:, 0] * info["x_m_full_scale_m"]) == pytest.approx(amp(res.signals.t, x), rel=1e-4)
