@@ -147,12 +147,13 @@ class Recording:
 
 # --------------------------------------------------------------------------- checks shared by every route
 
-def _check_columns(path: str, cols: Dict[str, np.ndarray], where=None) -> None:
-    """Shape, finiteness, units and the time base; where(column, i) names sample i (a CSV's line)."""
+def _check_columns(path: str, cols: Dict[str, np.ndarray], where=None,
+                   required: Tuple[str, ...] = ("t", "count_r", "i_r_ref")) -> None:
+    """Shape, finiteness, units (LIMITS) and the time base; where(column, i) names sample i (a CSV's line)."""
     where = where or (lambda c, i: f"sample {i}")
-    for name in ("t", "count_r", "i_r_ref"):
+    for name in required:
         if name not in cols:
-            raise RecordingError(path, name, f"missing (a recording needs {', '.join(c for c, v in COLUMNS.items() if v[1])})")
+            raise RecordingError(path, name, f"missing (a recording needs {', '.join(required)})")
     n = len(cols["t"])
     for name, a in cols.items():
         if a.ndim != 1:
@@ -459,3 +460,81 @@ def from_csv(csv_path, rig_path) -> Recording:
             "csv_sha256": hashlib.sha256(text).hexdigest(), "resampling": method,
             "name": rig_doc.get("name"), "description": rig_doc.get("description"), "package_version": _version()}
     return Recording(cols, rig, prov)
+
+
+# --------------------------------------------------------------------------- a recorded hand (operator.model recorded)
+
+#: A hand force above this (N) is refused as a unit mistake.
+MAX_HAND_FORCE = 1e3
+
+
+def load_hand_force(path, sha256: Optional[str] = None):
+    """(t (s), f_h (N), SHA-256 of the bytes) of a recorded hand force: a CSV with header t_s,f_h_N, or a run's
+    signals.npz (its t and f_h); t from 0, strictly increasing and uniform as a recording's (_check_columns),
+    f_h finite and at most MAX_HAND_FORCE. RecordingError naming the file and the column otherwise."""
+    import csv
+    p = os.fspath(path)
+    low = p.lower()
+    data = _read_bytes(p, sha256)
+    digest = hashlib.sha256(data).hexdigest()
+    if low.endswith(".npz"):
+        try:
+            with np.load(io.BytesIO(data), allow_pickle=False) as z:
+                if "t" not in z.files or "f_h" not in z.files:
+                    raise RecordingError(p, "f_h" if "t" in z.files else "t", "missing (a run's signals.npz holds t "
+                                                                              "and f_h)")
+                t, f = z["t"].astype(np.float64), z["f_h"].astype(np.float64)
+        except RecordingError:
+            raise
+        except Exception as e:  # noqa: BLE001 - the file's fault
+            raise RecordingError(p, None, f"cannot be read as signals.npz ({type(e).__name__}: {str(e)[:120]})") \
+                from None
+        where = None
+    elif low.endswith(".csv"):
+        try:
+            rows = list(csv.reader(io.StringIO(data.decode("utf-8-sig"))))
+        except (UnicodeDecodeError, csv.Error) as e:
+            raise RecordingError(p, None, f"cannot be read as CSV ({type(e).__name__}: {str(e)[:120]})") from None
+        header = [h.strip() for h in rows[0]] if rows else []
+        if header != ["t_s", "f_h_N"]:
+            raise RecordingError(p, None, f"the header is {','.join(header)[:60]!r}; it must be t_s,f_h_N")
+        vals, lines = [], []
+        for lineno, row in enumerate(rows[1:], start=2):
+            if not row or all(not x.strip() for x in row):
+                continue
+            if len(row) != 2:
+                raise RecordingError(p, None, f"line {lineno} has {len(row)} fields; it must have 2 (t_s,f_h_N)")
+            for name, x in zip(header, row):
+                try:
+                    float(x)
+                except ValueError:
+                    raise RecordingError(p, name, f"line {lineno}: {x.strip()[:40]!r} is not a number") from None
+            vals.append((float(row[0]), float(row[1])))
+            lines.append(lineno)
+        a = np.asarray(vals, dtype=np.float64).reshape(-1, 2)
+        t, f = a[:, 0], a[:, 1]
+
+        def where(c, i):
+            return f"line {lines[i]}" if i < len(lines) else f"sample {i}"
+    else:
+        raise RecordingError(p, None, "a recorded hand force is a .csv (t_s,f_h_N) or a run's signals.npz")
+    names = {"t": "t_s", "f_h": "f_h_N"} if where is not None else {"t": "t", "f_h": "f_h"}
+    try:
+        _check_columns(p, {"t": t, "f_h": f}, where, required=("t", "f_h"))
+    except RecordingError as e:  # the file's own column names
+        raise RecordingError(p, names.get(e.column, e.column), e.message) from None
+    if abs(t[0]) > 1e-9:
+        raise RecordingError(p, names["t"], f"starts at {t[0]!r} s; a recorded hand force starts at 0")
+    big = float(np.abs(f).max())
+    if big > MAX_HAND_FORCE:
+        raise RecordingError(p, names["f_h"], f"{big:.6g} N is above {MAX_HAND_FORCE:g} N: newtons?")
+    return t, f, digest
+
+
+def hand_force_table(d: Mapping) -> np.ndarray:
+    """The recorded hand force of a resolved scenario dict at every physics step k h, k = 0 .. n (N): linear
+    interpolation (numpy.interp) of operator.recording."""
+    o = d["operator"]
+    t, f, _ = load_hand_force(o["recording"], o.get("recording_sha256"))
+    n = int(round(d["duration"] / d["timestep"])) + 1
+    return np.interp(np.arange(n + 1) * d["timestep"], t, f)

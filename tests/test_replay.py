@@ -291,3 +291,31 @@ def test_export_writes_the_felt_signals_as_csv_and_wav(recorded, tmp_path):
     tw = np.arange(len(data)) / info["true_rate_hz"]
     x = res.signals["x_m"]
     assert amp(tw, data[:, 0] * info["x_m_full_scale_m"]) == pytest.approx(amp(res.signals.t, x), rel=1e-4)
+
+
+def test_a_recorded_hand_plays_its_force_to_the_bit_at_the_sampled_steps(recorded, tmp_path, capsys):
+    """operator.model recorded: f_h is the recording, linearly interpolated onto each physics step; recorded at
+    the physics step itself (a run's signals.npz, logged every period with n_sub = 1) it is played back exactly,
+    and a constant_force run of the same force (its F_op ramp) gives the same master signals to the bit."""
+    tmp, res = recorded
+    base = dict(SHORT, operator__model="constant_force", operator__force=2.0, operator__ramp_time=0.3)
+    api.run(make_scenario(**base), out=str(tmp_path / "hand"), figures=False)
+    hand = make_scenario(**{**base, "operator__model": "recorded",
+                            "operator__recording": str(tmp_path / "hand" / "signals.npz")})
+    a, _ = api.simulate_scenario(make_scenario(**base))
+    b, _ = api.simulate_scenario(hand)
+    for name in a.names:
+        np.testing.assert_array_equal(b[name], a[name], err_msg=name)
+    t = np.arange(0, 1.8, 1e-3)  # a CSV at 1 kHz: the hand force between its samples is the linear interpolation
+    (tmp_path / "h.csv").write_text("t_s,f_h_N\n" + "".join(f"{float(x)!r},{1.0 + 0.5 * math.sin(7 * x)!r}\n"
+                                                         for x in t))
+    c, _ = api.simulate_scenario(make_scenario(**{**base, "operator__model": "recorded",
+                                                  "operator__recording": str(tmp_path / "h.csv")}))
+    np.testing.assert_allclose(c["f_h"], np.interp(c.t, t, 1.0 + 0.5 * np.sin(7 * t)), rtol=0, atol=1e-12)
+    (tmp_path / "bad.csv").write_text("t_s,f_h_N\n0,1\n1e-3,2e3\n")
+    argv = ["validate", "scenarios/paper/sbc_surface1.yaml", "--set", "operator.model=recorded", "--set"]
+    one_error(capsys, argv + [f"operator.recording={tmp_path / 'bad.csv'}"], "operator.recording",
+              str(tmp_path / "bad.csv"), "column f_h_N", "newtons?")
+    one_error(capsys, argv + [f"operator.recording={tmp_path / 'h.csv'}"], "duration", "longer than the hand")
+    one_error(capsys, argv[:2] + ["--set", f"operator.recording={tmp_path / 'h.csv'}"], "operator.recording",
+              "operator.model is impedance")

@@ -161,7 +161,7 @@ def sweep_reads(sw: Sweep, overlays=()) -> List[tuple]:
     entries = [{k: v for k, (v, _) in sw._base_items.items()}, dict(sw.set), *(dict(c) for c in sw.cases)]
     entries += [dict(ch) for _, choices in sw.grid for ch in choices]
     for e in entries:
-        for key in ("surface.file", "perception.thresholds", "replica.recording"):
+        for key in ("surface.file", "perception.thresholds", "replica.recording", "operator.recording"):
             v = e.get(key)
             if isinstance(v, str) and v:
                 try:

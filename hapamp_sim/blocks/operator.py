@@ -2,6 +2,9 @@
 
 impedance (default):  f_h = F_op(t) - K_h (x_m - xbar_m) - B_h xd_m
 constant_force:       f_h = F_op(t)
+recorded:             f_h = f_rec(t), a recorded hand force (operator.recording: a CSV t_s,f_h_N or a run's
+                      signals.npz), linearly interpolated onto every physics step (recording.hand_force_table) and
+                      played through the excitation's table below (F_op = 0, no impedance, no excitation)
 F_op ramps linearly from 0 to the pressing force over `ramp_time`, plus, with operator.excitation.kind
 multisine, a periodic excitation e(t) (docs/transparency.md), or with kind noise the hand's force noise
 (docs/classification.md, "Force noise"): F_op(t) = ramp(t) + e(t). e is precomputed once
@@ -25,7 +28,7 @@ from typing import NamedTuple
 from ..jit import jitable
 
 #: The operator models (scenario `operator.model`), in the order the docs list them; make_params decodes them.
-MODELS = ("impedance", "constant_force")
+MODELS = ("impedance", "constant_force", "recorded")
 
 #: Logged by the operator.
 SIGNALS = (
@@ -182,6 +185,13 @@ def make_params(d) -> OperatorParams:
         raise ValueError(f"unknown operator model {o['model']!r}")
     import numpy as np
     exc = o.get("excitation") or {"kind": "none"}
+    if o["model"] == "recorded":  # the recorded force through the table from step 0; F_op 0 (resolve checks it)
+        from ..recording import hand_force_table
+        table = hand_force_table(d)
+        return OperatorParams(impedance=0, force=0.0, ramp_time=0.0, stiffness=0.0, damping=0.0,
+                              mean_gain=1.0 - math.exp(-d["timestep"] / o["mean_time_constant"]), exc_on=1,
+                              exc_inv_h=1.0 / d["timestep"], exc_start=0,
+                              exc_table=np.ascontiguousarray(table, float))
     if exc["kind"] in ("multisine", "noise"):
         table, i0 = excitation_table(d)
         on = 1

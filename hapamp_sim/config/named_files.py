@@ -166,3 +166,42 @@ def record_recording_file(values: Dict[str, Any], given: Mapping[str, Any], err)
     if n > covered:
         raise err("duration", f"{values['duration']!r} s is longer than the recording {path} "
                               f"({covered} control periods of {period:.6g} s = {covered * period:.6g} s)")
+
+
+def record_hand_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
+    """operator.recording (issue 28): with operator.model recorded, read and check the hand force now (errors
+    name the file and the column), record its SHA-256 (checked against a given one), check that it covers the
+    duration and that nothing else drives the hand (no excitation)."""
+    key, sha = "operator.recording", "operator.recording_sha256"
+    path = values.get(key)
+    if values.get("operator.model") != "recorded":
+        if path is not None:
+            raise err(key, f"given, but operator.model is {values.get('operator.model')} (set operator.model: "
+                           "recorded to play it)")
+        if sha in given:
+            raise err(sha, "given without operator.recording (it records the hand force file's SHA-256)")
+        return
+    if path is None:
+        raise err(key, "required for operator.model recorded (a CSV t_s,f_h_N or a run's signals.npz)")
+    if values.get("operator.excitation.kind", "none") != "none":
+        raise err("operator.excitation.kind", f"{values['operator.excitation.kind']}: a recorded hand plays its "
+                                              "force as recorded; set none")
+    from .. import recording
+
+    try:
+        t, _, digest = recording.load_hand_force(path)
+    except recording.RecordingError as e:
+        raise err(key, str(e)) from None
+    if sha in given and given[sha].lower() != digest:
+        raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
+                       "file is not the one recorded (set it to null to accept the file as it is)")
+    values[sha] = digest
+    n_sub = round(values["control_period"] / values["timestep"])  # the run's last physics step (simulate.prepare)
+    last = (round(values["duration"] / values["control_period"]) * n_sub - 1) * values["timestep"]
+    if last > float(t[-1]) + 1e-9 * values["duration"]:
+        raise err("duration", f"{values['duration']!r} s is longer than the hand force recording {path} "
+                              f"({float(t[-1]):.6g} s: the run's last physics step is at {last:.6g} s)")
+    from ..blocks.operator import MAX_EXCITATION_TABLE
+    if values["duration"] / values["timestep"] + 1 > MAX_EXCITATION_TABLE:
+        raise err(key, f"a recorded hand over {values['duration']!r} s is more than the {MAX_EXCITATION_TABLE:.0e} "
+                       "physics steps its table may hold")

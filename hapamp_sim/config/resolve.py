@@ -13,7 +13,7 @@ from ..errors import ScenarioError
 from . import plugins
 from .cross_checks import cross_checks
 from .foreign_keys import drop_foreign_keys, law_missing_keys, law_owners
-from .named_files import abs_file, record_recording_file, record_surface_file, record_thresholds_file
+from .named_files import abs_file, record_hand_file, record_recording_file, record_surface_file, record_thresholds_file
 from .schema import KEY_BY_PATH, KEYS
 from .yamlio import coerce_checked, keyed, split_indexed
 
@@ -45,6 +45,7 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
     "perception.thresholds_sha256": lambda f: None,
     # From the recording's bytes, in resolve (its errors name replica.recording); None without one.
     "replica.recording_sha256": lambda f: None,
+    "operator.recording_sha256": lambda f: None,
 }
 
 AUTO_KEYS = tuple(k.path for k in KEYS if k.default is None and not k.required and k.auto)
@@ -109,8 +110,9 @@ def resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
         given["surface.file"] = abs_file(given["surface.file"], file)
     if "perception.thresholds" in given:  # the same rule (issue 16)
         given["perception.thresholds"] = abs_file(given["perception.thresholds"], file)
-    if "replica.recording" in given:  # the same rule (issue 28)
-        given["replica.recording"] = abs_file(given["replica.recording"], file)
+    for key in ("replica.recording", "operator.recording"):  # the same rule (issue 28)
+        if key in given:
+            given[key] = abs_file(given[key], file)
 
     missing = [k.path for k in KEYS if k.required and k.path not in given]
     if missing:
@@ -157,6 +159,7 @@ def resolve(items: Dict[str, Tuple[Any, str]], file: Optional[str],
     record_surface_file(values, given, err)
     record_thresholds_file(values, given, err)
     record_recording_file(values, given, err)  # before cross_checks: a replay's rig constants are the recording's
+    record_hand_file(values, given, err)
 
     cross_checks(values, err)
     return values, given

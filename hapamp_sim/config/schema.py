@@ -226,7 +226,12 @@ def _keys() -> Tuple[Key, ...]:
            "file)", auto="SHA-256 of replica.recording's bytes (null without a recording)"),
         # --- operator ----------------------------------------------------------
         _k("operator.model", "choice", "impedance", "", "impedance: F_op - K_h (x_m - xbar_m) - B_h xd_m; "
-           "constant_force: F_op only", choices=_operator.MODELS),
+           "constant_force: F_op only; recorded: the hand force of operator.recording, as recorded", choices=_operator.MODELS),
+        _k("operator.recording", "file", None, "", "recorded: the hand force to play, a CSV with header t_s,f_h_N "
+           "(uniform sampling from t = 0) or a run's signals.npz (its f_h); linearly interpolated onto each physics "
+           "step; relative to the scenario file (resolved: the absolute path)"),
+        _k("operator.recording_sha256", "str", None, "", "SHA-256 of operator.recording (given: checked against the "
+           "file)", auto="SHA-256 of operator.recording's bytes (null without one)"),
         _k("operator.force", "float", 2.4, "N", "pressing force F_op after the ramp", ge=0.0),
         _k("operator.ramp_time", "float", 0.5, "s", "linear ramp of F_op from 0", ge=0.0),
         _k("operator.stiffness", "float", 300.0, "N/m", "hand stiffness K_h", ge=0.0),

@@ -461,7 +461,7 @@ def _resolve(sweep: Sweep, overrides: Overrides) -> Scenario:
 
 
 #: The scenario keys naming a file whose content the resolved scenario records (KEY_sha256) and a sweep pins.
-PINNED_FILES = ("surface.file", "perception.thresholds", "replica.recording")
+PINNED_FILES = ("surface.file", "perception.thresholds", "replica.recording", "operator.recording")
 
 
 def iter_cases(sweep: Sweep) -> Iterator[Case]:

@@ -50,14 +50,14 @@ Reads = Sequence[Tuple[str, object]]
 
 def scenario_reads(scenario, overlays: Iterable = ()) -> List[Tuple[str, str]]:
     """What a loaded scenario was read from: (what, path) for its file, each overlay, surface.file,
-    perception.thresholds, replica.recording and each plug-in file (the resolved `plugins`, --plugin included)."""
+    perception.thresholds, replica.recording, operator.recording and each plug-in file (the resolved `plugins`, --plugin included)."""
     reads: List[Tuple[str, str]] = []
     if getattr(scenario, "source", None):
         reads.append(("scenario", str(scenario.source)))
     for o in overlays or ():
         reads.append(("overlay", str(o)))
     flat = scenario.flat
-    for key in ("surface.file", "perception.thresholds", "replica.recording"):
+    for key in ("surface.file", "perception.thresholds", "replica.recording", "operator.recording"):
         if isinstance(flat.get(key), str) and flat[key]:
             reads.append((key, flat[key]))
     for it in flat.get("plugins") or ():
