@@ -97,9 +97,10 @@ def test_defaults_filled(minimal):
     optional.add("surface.file_sha256")
     optional.add("perception.thresholds_sha256")  # issue 16: the table's SHA-256, None without a file
     optional.add("replica.recording_sha256")  # issue 28: the recording's SHA-256, None without one
+    optional.add("operator.recording_sha256")  # issue 28: the recorded hand's SHA-256, None without one
     unused = {"surface.rms_height", "surface.hurst", "surface.short_cutoff", "surface.long_cutoff",
               "surface.file", "surface.file_sha256", "perception.thresholds", "perception.thresholds_sha256",
-              "replica.recording", "replica.recording_sha256",
+              "replica.recording", "replica.recording_sha256", "operator.recording", "operator.recording_sha256",
               "analysis.roughness_cutoff"}  # null: the ISO rule from the true surface's RSm (docs/felt-profile.md)
     assert optional == unused | {"surface.amplitude", "surface.wavelength"}  # these two: given here
     assert all((v is None) == (p in unused) for p, v in sc.flat.items())
