@@ -9,7 +9,7 @@ ratios is the figure of merit: this 2-core VM's timing noise is large):
 - the compiled closed loop of its replay (`replica.source: recording`), per control step;
 - bare mj_step of the composed model (master, replica arm, platform) and of a master-only model (one slide
   joint of the master's mass) per step: the physics share a master-only replay could save;
-then end to end (`api.run`, figures off, in memory) of both. Timings are measured here, never asserted by tests.
+then end to end (`api.run`, figures off, in memory) of both, alternated, the fastest of each. Timings are measured here, never asserted by tests.
 """
 from __future__ import annotations
 
@@ -77,9 +77,14 @@ def main(argv=None) -> int:
             ratios.append(got["replay"] / got["full"])
             b_full.append(_bare(full.model, n * full.n_sub) * full.n_sub)
             b_master.append(_bare(m_only, n * full.n_sub) * full.n_sub)
-        t0 = time.perf_counter()
-        rep = hs.run(rp)
-        t_rep_e2e = time.perf_counter() - t0
+        e2e = {"full": [t_full_e2e], "replay": []}  # the first full run also warmed the analysis: alternate
+        for name in ("replay", "full", "replay"):
+            t0 = time.perf_counter()
+            r = hs.run(rp if name == "replay" else sc)
+            e2e[name].append(time.perf_counter() - t0)
+            if name == "replay":
+                rep = r
+        t_full_e2e, t_rep_e2e = min(e2e["full"]), min(e2e["replay"])
         same = all(np.array_equal(rep.signals[s], orig.signals[s]) for s in orig.signals.names)
     us = 1e6
     print(f"scenario {sc.name}: {n} control steps of {sc['control_period'] * us:.3g} us, {args.rounds} rounds")
@@ -88,7 +93,8 @@ def main(argv=None) -> int:
     print(f"replay / full (median of the per-round ratios): {statistics.median(ratios):.3f}")
     print(f"bare mj_step, composed model:    {statistics.median(b_full) * us:.3f} us/step")
     print(f"bare mj_step, master-only model: {statistics.median(b_master) * us:.3f} us/step")
-    print(f"end to end (api.run, in memory, figures off): full {t_full_e2e:.2f} s, replay {t_rep_e2e:.2f} s")
+    print(f"end to end (api.run, in memory, figures off; fastest of 2): full {t_full_e2e:.2f} s, "
+          f"replay {t_rep_e2e:.2f} s")
     print(f"self-replay bit for bit: {same}")
     return 0
 
