@@ -1,4 +1,5 @@
 """Recordings and replays (issue 28): `hapamp record`, `replica.source: recording`, the self-replay check."""
+import json
 import math
 
 import numpy as np
@@ -53,8 +54,9 @@ def test_self_replay_reproduces_every_signal_bit_for_bit_compiled(recorded):
         np.testing.assert_array_equal(rep.signals[name], res.signals[name], err_msg=name)
     text = (out / "report.md").read_text()
     assert "**Replay**" in text and str(tmp / "rec.npz") in text and "open at the channel" in text
-    for key in ("position_scale_realized", "force_scale_realized"):
-        assert rep.summary[key] == res.summary[key]
+    def same(s):  # every analysis runs on the replay and gives the run's numbers (its own time aside)
+        return json.dumps({k: v for k, v in s.items() if k != "wall_time_s"}, sort_keys=True, default=str)
+    assert same(rep.summary) == same(res.summary)
 
 
 def test_self_replay_is_bit_for_bit_on_the_reference_engine_too(recorded):
