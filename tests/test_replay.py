@@ -59,15 +59,21 @@ def test_self_replay_reproduces_every_signal_bit_for_bit_compiled(recorded):
     assert same(rep.summary) == same(res.summary)
 
 
-def test_self_replay_is_bit_for_bit_on_the_reference_engine_too(recorded):
-    """The first 2000 periods (70 ms, through the hand's ramp) on the plain-Python loop, both engines."""
-    tmp, _ = recorded
-    n = 2000
-    orig = simulate.prepare(make_scenario(**SHORT, replica__position_noise=2e-6, seed=3)).with_loop(n_steps=n)
-    rep = simulate.prepare(_replay(tmp / "rec.npz")).with_loop(n_steps=n)
+def test_self_replay_is_bit_for_bit_on_the_reference_engine_too(tmp_path):
+    """The first 3000 periods (105 ms) on the plain-Python loop, the tip on the surface from t = 0 (initial gap 0:
+    the contact force, and the RFOB estimate the payload carries, are in play), both engines."""
+    kw = dict(SHORT, replica__position_noise=2e-6, seed=3, replica__initial_gap=0.0)
+    sig, _ = api.simulate_scenario(make_scenario(**kw))  # the recording, from the compiled engine
+    recording.from_signals(sig, make_scenario(**kw).data).write(tmp_path / "r.npz")
+    n = 3000
+    orig = simulate.prepare(make_scenario(**kw)).with_loop(n_steps=n)
+    rep = simulate.prepare(make_scenario(**kw, replica__source="recording",
+                                         replica__recording=str(tmp_path / "r.npz"))).with_loop(n_steps=n)
     assert rep.cp.replay.on == 1 and orig.cp.replay.on == 0
     a = engines.run_loop(orig, "reference").log
     b = engines.run_loop(rep, "reference").log
+    row = [name for name, _, _ in orig.signals].index("f_contact")
+    assert np.max(a[row]) > 0.1  # in contact (N)
     np.testing.assert_array_equal(a, b)
     if fastloop.available():
         np.testing.assert_array_equal(engines.run_loop(rep, "compiled").log, b)
