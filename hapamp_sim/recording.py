@@ -163,7 +163,7 @@ def _check_columns(path: str, cols: Dict[str, np.ndarray], where=None,
         bad = ~np.isfinite(a)
         if bad.any():
             i = int(np.argmax(bad))
-            raise RecordingError(path, name, f"{where(name, i)} is not finite ({a[i]!r})")
+            raise RecordingError(path, name, f"{where(name, i)} is not finite ({float(a[i])!r})")
         if name in LIMITS:
             lim, hint = LIMITS[name]
             big = float(np.abs(a).max()) if n else 0.0
@@ -176,7 +176,7 @@ def _check_columns(path: str, cols: Dict[str, np.ndarray], where=None,
     dt = np.diff(t)
     if not (dt > 0).all():
         i = int(np.argmax(~(dt > 0))) + 1
-        raise RecordingError(path, "t", f"not strictly increasing at {where('t', i)} ({t[i - 1]!r} then {t[i]!r})")
+        raise RecordingError(path, "t", f"not strictly increasing at {where('t', i)} ({float(t[i - 1])!r} then {float(t[i])!r})")
     mean = (t[-1] - t[0]) / (n - 1)
     off = np.abs(dt - mean)
     if float(off.max()) > SAMPLING_RTOL * mean:
@@ -276,7 +276,7 @@ def load(path, sha256: Optional[str] = None) -> Recording:
     rig = _check_rig(p, header.get("rig") or {})
     t = cols["t"]
     if abs(t[0]) > 1e-6 * rig["control_period"]:
-        raise RecordingError(p, "t", f"starts at {t[0]!r} s; a recording starts at 0")
+        raise RecordingError(p, "t", f"starts at {float(t[0])!r} s; a recording starts at 0")
     mean = (t[-1] - t[0]) / (len(t) - 1)
     if abs(mean - rig["control_period"]) > SAMPLING_RTOL * rig["control_period"]:
         raise RecordingError(p, "t", f"sampled every {mean:.6g} s, but the rig's control_period is "
@@ -341,7 +341,7 @@ def from_signals(signals, scenario: Mapping, where: str = "<run>", provenance: O
     count = np.rint(x_enc / r / res)
     if not np.array_equal(r * (count * res), x_enc):
         i = int(np.argmax(r * (count * res) != x_enc))
-        raise RecordingError(where, "x_r_enc", f"sample {i} ({x_enc[i]!r} m) is not a whole number of counts "
+        raise RecordingError(where, "x_r_enc", f"sample {i} ({float(x_enc[i])!r} m) is not a whole number of counts "
                                                f"of {res!r} rad at r = {r!r} m")
     t = np.arange(len(x_enc)) * rig["control_period"]
     if not np.allclose(t, signals.t, rtol=0, atol=1e-9 * rig["control_period"] * len(t)):
@@ -524,7 +524,7 @@ def load_hand_force(path, sha256: Optional[str] = None):
     except RecordingError as e:  # the file's own column names
         raise RecordingError(p, names.get(e.column, e.column), e.message) from None
     if abs(t[0]) > 1e-9:
-        raise RecordingError(p, names["t"], f"starts at {t[0]!r} s; a recorded hand force starts at 0")
+        raise RecordingError(p, names["t"], f"starts at {float(t[0])!r} s; a recorded hand force starts at 0")
     big = float(np.abs(f).max())
     if big > MAX_HAND_FORCE:
         raise RecordingError(p, names["f_h"], f"{big:.6g} N is above {MAX_HAND_FORCE:g} N: newtons?")
