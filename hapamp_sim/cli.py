@@ -5,6 +5,8 @@
     hapamp model SCENARIO.yaml [--set K=V ...] --out model.xml
     hapamp compare RUN_DIR RUN_DIR ... --out FILE.png
     hapamp keys [--update README.md]
+    hapamp export RUN_DIR --out FILE.csv|FILE.wav [--rate HZ]
+    hapamp record RUN_DIR --out FILE.npz | hapamp record --from-csv FILE.csv --rig RIG.yaml --out FILE.npz
     hapamp batch SWEEP.yaml --out DIR [--workers N] [--scheduler ADDRESS] [--engine E] [--dry-run] [--replace]
     hapamp render SCENARIO.yaml --out FILE.png|.mp4|.gif [--time T | --start T0 --stop T1] [--set K=V ...]
     hapamp view SCENARIO.yaml [--set K=V ...]
@@ -57,7 +59,19 @@ MAX_FOLDS = 1000
 MAX_PERMUTATIONS = 100_000
 
 
-def _load(args):
+def _load(args, replay: bool = True):
+    """The scenario of args (--set, --overlay, --plugin applied); replay False: a replay
+    (`replica.source: recording`) is refused, exit 2 (the command studies the loop around a simulated replica)."""
+    sc = _load_scenario(args)
+    if not replay and sc["replica.source"] == "recording":
+        from .errors import ScenarioError
+        raise ScenarioError(args.scenario, "replica.source", f"recording: `hapamp {args.command}` closes the loop "
+                            "through a simulated replica, which a replay does not have (the loop is open at the "
+                            "channel: docs/replay.md); set replica.source: model")
+    return sc
+
+
+def _load_scenario(args):
     from .config.scenario import load_scenario  # light: PyYAML and the schema only
 
     return load_scenario(args.scenario, overrides=args.set or None, overlays=getattr(args, "overlay", None) or (),
@@ -242,7 +256,7 @@ def _write_atomic(path: Path, text: str) -> None:
 
 
 def _cmd_identify(args) -> int:
-    sc = _load(args)  # checked before simulating
+    sc = _load(args, replay=False)  # checked before simulating
     _guard(args.out, "file", sc=sc, args=args)
     out = Path(args.out)
     if out.is_dir():
@@ -310,6 +324,61 @@ def _cmd_report(args) -> int:
     from .results.forked import default_processes
     for p in report.redraw(Path(args.run_dir), processes=default_processes()):
         print(f"wrote {p}")
+    return 0
+
+
+def _cmd_record(args) -> int:
+    """`hapamp record RUN_DIR --out FILE.npz` or `hapamp record --from-csv FILE.csv --rig RIG.yaml --out
+    FILE.npz`: a recording (hapamp_sim/recording.py, docs/contract.md "Recordings"), every check made first."""
+    if (args.run_dir is None) == (args.from_csv is None):
+        raise _UsageError("record: give either RUN_DIR or --from-csv FILE.csv (with --rig RIG.yaml)")
+    if args.from_csv is not None and args.rig is None:
+        raise _UsageError(f"{args.from_csv}: --from-csv needs --rig RIG.yaml (the rig constants; docs/contract.md)")
+    if args.rig is not None and args.from_csv is None:
+        raise _UsageError(f"{args.rig}: --rig goes with --from-csv")
+    reads = ([("run folder", args.run_dir)] if args.run_dir else
+             [("lab CSV", args.from_csv), ("rig file", args.rig)])
+    out = _guard(args.out, "file", reads=reads)
+    if not str(args.out).lower().endswith(".npz"):
+        raise _UsageError(f"{args.out}: --out names the recording to write, a .npz file")
+    if not out.parent.is_dir():
+        raise _UsageError(f"{args.out}: folder {out.parent} does not exist")
+    from . import recording
+
+    rec = (recording.from_run(args.run_dir) if args.run_dir is not None
+           else recording.from_csv(args.from_csv, args.rig))
+    try:
+        rec.write(out)
+    except OSError as e:
+        raise _UsageError(f"{out}: cannot write: {e.strerror or e}") from None
+    print(f"wrote {out}: {rec.describe()}")
+    return 0
+
+
+def _cmd_export(args) -> int:
+    """`hapamp export RUN_DIR --out FILE.csv|FILE.wav [--rate HZ]`: the felt signals (x_m, f_h) for playback
+    (results/export.py)."""
+    suffix = Path(args.out).suffix.lower()
+    out = _guard(args.out, "file", reads=[("run folder", args.run_dir)])
+    if suffix not in (".csv", ".wav"):
+        raise _UsageError(f"{args.out}: --out must be a .csv or a .wav file")
+    if not out.parent.is_dir():
+        raise _UsageError(f"{args.out}: folder {out.parent} does not exist")
+    if args.rate is not None and suffix != ".wav":
+        raise _UsageError(f"{args.out}: --rate goes with a .wav --out (the CSV keeps the log's own rate)")
+    from .results.runfolder import read_run
+    from .results import export
+
+    signals, _, _ = read_run(args.run_dir)
+    if suffix == ".csv":
+        export.write_csv(signals, out)
+        print(f"wrote {out}: t_s, x_m_m, f_h_N at the log's rate ({1.0 / signals.sample_period:.6g} Hz)")
+        return 0
+    info = export.write_wav(signals, out, args.rate or export.DEFAULT_RATE)
+    print(f"wrote {out}: 2 channels (float32), {info['rate_hz']} Hz (true rate {info['true_rate_hz']:.6f} Hz, "
+          f"resample_poly up {info['up']} down {info['down']}); channel 1 = (x_m - {info['x_m_mean_m']:.6g} m) / "
+          f"{info['x_m_full_scale_m']:.6g} m, channel 2 = (f_h - {info['f_h_mean_N']:.6g} N) / "
+          f"{info['f_h_full_scale_N']:.6g} N")
     return 0
 
 
@@ -389,7 +458,7 @@ def _write_folder(out: Path, layout, write, errors=(FileExistsError,)):
 
 def _cmd_linear(args) -> int:
     """`hapamp linear`: the linearised loop's folder (hapamp_sim.linear.outputs), as `run` writes its own."""
-    sc = _load(args)
+    sc = _load(args, replay=False)
     lin_out = importlib.import_module("hapamp_sim.linear.outputs")
     out = _guard(args.out if args.out is not None else _default_out(f"{_safe_name(sc.name)}-linear"), "folder",
                  sc=sc, args=args)
@@ -402,7 +471,7 @@ def _cmd_linear(args) -> int:
 
 def _cmd_frf(args) -> int:
     """`hapamp frf`: the two identification experiments, the hybrid matrix, Z_t, Llewellyn (hapamp_sim.frf)."""
-    sc = _load(args)
+    sc = _load(args, replay=False)
     out = _guard(args.out, "folder", sc=sc, args=args)
     exp = importlib.import_module("hapamp_sim.frf.experiment")
     outs = importlib.import_module("hapamp_sim.frf.outputs")
@@ -424,7 +493,7 @@ def _cmd_frf(args) -> int:
 def _cmd_stability(args) -> int:
     """`hapamp stability`: a metric of the linear loop over a 2-D grid (hapamp_sim.linear.stability)."""
     stab = importlib.import_module("hapamp_sim.linear.stability")
-    sc = _load(args)  # first: its plug-ins' keys are grid keys too
+    sc = _load(args, replay=False)  # first: its plug-ins' keys are grid keys too
     out = _guard(args.out, "folder", sc=sc, args=args)
     try:
         axes = [stab.parse_grid(g) for g in args.grid]
@@ -459,7 +528,7 @@ def _cmd_perceive(args) -> int:
     hapamp_sim.perceive), written as a folder the way `linear` writes its own."""
     if not 1e-6 <= args.rtol < 1.0:  # finer than the margins' own noise is only more simulations
         raise _UsageError(f"--rtol: must be in [1e-06, 1), got {args.rtol!r}")
-    sc = _load(args)
+    sc = _load(args, replay=False)
     out = _guard(args.out if args.out is not None else _default_out(f"{_safe_name(sc.name)}-perceive"), "folder",
                  sc=sc, args=args)
     perceive = importlib.import_module("hapamp_sim.perceive")
@@ -593,6 +662,22 @@ def _parser() -> argparse.ArgumentParser:
                                        "run without figures)")
     sp.add_argument("run_dir", metavar="RUN_DIR", help="a complete run folder (hapamp run, or DIR/cases/<id>)")
     sp.set_defaults(func=_cmd_report)
+
+    sp = sub.add_parser("record", help="write a replica recording (.npz) from a run folder logged every control "
+                                       "period, or from a lab CSV and a rig file (docs/replay.md)")
+    sp.add_argument("run_dir", metavar="RUN_DIR", nargs="?", help="a complete run folder with log.decimation 1")
+    sp.add_argument("--from-csv", metavar="FILE.csv", help="a lab CSV: t_s,count_r,i_r_ref_A[,x_r_m,f_r_N]")
+    sp.add_argument("--rig", metavar="RIG.yaml", help="the lab rig's constants (with --from-csv)")
+    sp.add_argument("--out", metavar="FILE.npz", required=True, help="recording to write")
+    sp.set_defaults(func=_cmd_record)
+
+    sp = sub.add_parser("export", help="write a run's felt signals (master position, hand force) as CSV, or as "
+                                       "a WAV at an audio rate for a vibrotactile device (docs/replay.md)")
+    sp.add_argument("run_dir", metavar="RUN_DIR", help="a complete run folder")
+    sp.add_argument("--out", metavar="FILE.csv|FILE.wav", required=True, help="file to write")
+    sp.add_argument("--rate", type=number(1000.0, 192000.0, unit="Hz"), default=None,
+                    help="WAV sample rate in Hz (default 44100)")
+    sp.set_defaults(func=_cmd_export)
 
     from . import batch  # light: the workers import the physics
 

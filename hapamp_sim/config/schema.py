@@ -215,9 +215,23 @@ def _keys() -> Tuple[Key, ...]:
         _k("replica.tip_radius", "float", _surface.TIP_RADIUS_DEFAULT, "m", "read-head sphere radius", gt=0.0),
         _k("replica.initial_gap", "float", 1e-3, "m", "tip-to-surface gap at t = 0", ge=0.0),
         _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
+        _k("replica.source", "choice", "model", "", "model: the simulated replica and its law; recording: a replay, "
+           "the replica axis reads replica.recording's encoder counts and current references (docs/replay.md)",
+           choices=("model", "recording")),
+        _k("replica.recording", "file", None, "", "recording: the .npz file of `hapamp record` (docs/contract.md, "
+           "Recordings); its rig constants set the replica's encoder_resolution, arm_radius, nominal_mass, "
+           "nominal_force_constant, current_limit and model_* keys; relative to the scenario file (resolved: the "
+           "absolute path)"),
+        _k("replica.recording_sha256", "str", None, "", "SHA-256 of replica.recording (given: checked against the "
+           "file)", auto="SHA-256 of replica.recording's bytes (null without a recording)"),
         # --- operator ----------------------------------------------------------
         _k("operator.model", "choice", "impedance", "", "impedance: F_op - K_h (x_m - xbar_m) - B_h xd_m; "
-           "constant_force: F_op only", choices=_operator.MODELS),
+           "constant_force: F_op only; recorded: the hand force of operator.recording, as recorded", choices=_operator.MODELS),
+        _k("operator.recording", "file", None, "", "recorded: the hand force to play, a CSV with header t_s,f_h_N "
+           "(uniform sampling from t = 0) or a run's signals.npz (its f_h); linearly interpolated onto each physics "
+           "step; relative to the scenario file (resolved: the absolute path)"),
+        _k("operator.recording_sha256", "str", None, "", "SHA-256 of operator.recording (given: checked against the "
+           "file)", auto="SHA-256 of operator.recording's bytes (null without one)"),
         _k("operator.force", "float", 2.4, "N", "pressing force F_op after the ramp", ge=0.0),
         _k("operator.ramp_time", "float", 0.5, "s", "linear ramp of F_op from 0", ge=0.0),
         _k("operator.stiffness", "float", 300.0, "N/m", "hand stiffness K_h", ge=0.0),
@@ -333,6 +347,8 @@ def _keys() -> Tuple[Key, ...]:
         # --- log ---------------------------------------------------------------
         _k("log.decimation", "int", 10, "", "control periods per logged sample (1: full 35 us rate)", ge=1),
         _k("log.mat", "bool", False, "", "also write signals.mat for MATLAB"),
+        _k("log.recording", "bool", False, "", "also write recording.npz, the replica recording of the run "
+           "(docs/replay.md; as `hapamp record RUN_DIR` writes it); needs log.decimation 1"),
     )
 
 
