@@ -53,7 +53,7 @@ def make_params(d) -> RecordedParams:
                           current=np.ascontiguousarray(current, dtype=np.float64))
 
 
-@jitable
+@jitable(refcount=False)
 def replica_count(rp, k, count):
     """The replica's encoder count of period k: the recording's when replaying, else `count`."""
     if rp.on and k < rp.count.shape[0]:
@@ -61,7 +61,7 @@ def replica_count(rp, k, count):
     return count
 
 
-@jitable
+@jitable(refcount=False)
 def replica_current(rp, s, k, i):
     """The replica's current reference of period k (A): the recording's when replaying (kept in the axis
     state s as the next I_prev), else `i` (axis_current kept it already)."""
