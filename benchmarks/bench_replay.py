@@ -55,7 +55,7 @@ def main(argv=None) -> int:
         orig = hs.run(sc)
         t_full_e2e = time.perf_counter() - t0
         path = Path(tmp) / "rec.npz"
-        recording.from_signals(orig.signals, sc.data, args.scenario).write(path)
+        recording.write(recording.from_signals(orig.signals, sc.data, args.scenario), path)
         rp = sc.with_overrides({"replica.source": "recording", "replica.recording": str(path)})
         full, replay = simulate.prepare(sc), simulate.prepare(rp)
         fastloop.load(full)

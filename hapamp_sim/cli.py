@@ -329,7 +329,7 @@ def _cmd_report(args) -> int:
 
 def _cmd_record(args) -> int:
     """`hapamp record RUN_DIR --out FILE.npz` or `hapamp record --from-csv FILE.csv --rig RIG.yaml --out
-    FILE.npz`: a recording (hapamp_sim/recording.py, docs/contract.md "Recordings"), every check made first."""
+    FILE.npz`: a recording (blocks/recording_file.py, docs/contract.md "Recordings"), every check made first."""
     if (args.run_dir is None) == (args.from_csv is None):
         raise _UsageError("record: give either RUN_DIR or --from-csv FILE.csv (with --rig RIG.yaml)")
     if args.from_csv is not None and args.rig is None:
@@ -348,7 +348,7 @@ def _cmd_record(args) -> int:
     rec = (recording.from_run(args.run_dir) if args.run_dir is not None
            else recording.from_csv(args.from_csv, args.rig))
     try:
-        rec.write(out)
+        recording.write(rec, out)
     except OSError as e:
         raise _UsageError(f"{out}: cannot write: {e.strerror or e}") from None
     print(f"wrote {out}: {rec.describe()}")

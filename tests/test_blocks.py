@@ -52,7 +52,9 @@ def test_every_row_is_filled_from_the_declared_output_of_its_name():
     src = inspect.getsource(simulate.closed_loop)
     written = re.findall(r"smp\[(S_\w+)\](?:, smp\[\w+\])? = ", src) + re.findall(r"smp\[\w+\], smp\[(S_\w+)\] = ", src)
     assert set(written) == set(consts)
-    assert "write_rows(log, lg.outputs, co, row)" in src and "write_rows(log, lg.sampled, smp, row)" in src
+    # the rows are taken out of LogParams once per slice, then each logged period writes from them
+    assert "rows_co, rows_smp, rows_m, rows_r = lg.outputs, lg.sampled, lg.law_m, lg.law_r" in src
+    assert "write_rows(log, rows_co, co, row)" in src and "write_rows(log, rows_smp, smp, row)" in src
 
 
 def test_the_blocks_compiled_into_the_kernel_key_its_cache():

@@ -294,8 +294,8 @@ def test_the_cross_checks_lower_the_surface_once(monkeypatch):
     calls.clear()
     with surface_checks.lowering_once(f):
         g = dict(f, **{"surface.wavelength": 5e-3})
-        assert surface_checks._lowered(g) == real(nest(g)) != surface_checks._lowered(f) == real(nest(f))
-        assert surface_checks._lowered(f) is surface_checks._lowered(f)
+        assert surface_checks.lowered(g) == real(nest(g)) != surface_checks.lowered(f) == real(nest(f))
+        assert surface_checks.lowered(f) is surface_checks.lowered(f)
     assert len(calls) == 2  # g once, f once
     bad = dict(f, duration=0.1)
     with pytest.raises(ScenarioError, match="duration"):

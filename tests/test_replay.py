@@ -64,7 +64,7 @@ def test_self_replay_is_bit_for_bit_on_the_reference_engine_too(tmp_path):
     the contact force, and the RFOB estimate the payload carries, are in play), both engines."""
     kw = dict(SHORT, replica__position_noise=2e-6, seed=3, replica__initial_gap=0.0)
     sig, _ = api.simulate_scenario(make_scenario(**kw))  # the recording, from the compiled engine
-    recording.from_signals(sig, make_scenario(**kw).data).write(tmp_path / "r.npz")
+    recording.write(recording.from_signals(sig, make_scenario(**kw).data), tmp_path / "r.npz")
     n = 3000
     orig = simulate.prepare(make_scenario(**kw)).with_loop(n_steps=n)
     rep = simulate.prepare(make_scenario(**kw, replica__source="recording",
@@ -89,7 +89,7 @@ def test_the_replay_reads_the_recording_and_not_the_model(recorded, tmp_path):
     rec = recording.load(tmp / "rec.npz")
     cols = {k: np.array(v) for k, v in rec.columns.items()}
     cols["count_r"] += 200.0
-    recording.Recording(cols, rec.rig, rec.provenance).write(tmp_path / "s.npz")
+    recording.write(recording.Recording(cols, rec.rig, rec.provenance), tmp_path / "s.npz")
     law = dict(controller__kind="position", controller__replica_force_reference=1.0)
     shifted, _ = api.simulate_scenario(_replay(tmp_path / "s.npz", **law))
     plain, _ = api.simulate_scenario(_replay(tmp / "rec.npz", **law))
@@ -194,7 +194,7 @@ def _bad_npz(tmp_path, good, **change):
             del cols[k]
         else:
             cols[k] = v(cols[k])
-    recording.Recording(cols, rec.rig, rec.provenance).write(tmp_path / "bad.npz")
+    recording.write(recording.Recording(cols, rec.rig, rec.provenance), tmp_path / "bad.npz")
     return tmp_path / "bad.npz"
 
 

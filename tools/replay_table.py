@@ -59,7 +59,7 @@ def main(argv=None) -> int:
             orig = hs.run(hs.load_scenario(PAPER / f, overrides=base))
             rec = recording.from_signals(orig.signals, orig.scenario.data, f)
             path = Path(tmp) / (Path(f).stem + ".npz")
-            rec.write(path)
+            recording.write(rec, path)
             for s in SCALES:
                 scales = {"controller.position_scale": s, "controller.force_scale": s}
                 full = orig if s == 3.0 else hs.run(hs.load_scenario(PAPER / f, overrides={**base, **scales}))

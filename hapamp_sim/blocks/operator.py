@@ -186,7 +186,7 @@ def make_params(d) -> OperatorParams:
     import numpy as np
     exc = o.get("excitation") or {"kind": "none"}
     if o["model"] == "recorded":  # the recorded force through the table from step 0; F_op 0 (resolve checks it)
-        from ..recording import hand_force_table
+        from .recording_file import hand_force_table
         table = hand_force_table(d)
         return OperatorParams(impedance=0, force=0.0, ramp_time=0.0, stiffness=0.0, damping=0.0,
                               mean_gain=1.0 - math.exp(-d["timestep"] / o["mean_time_constant"]), exc_on=1,

@@ -1,6 +1,6 @@
 """The recorded replica: a replay's replica axis reads a recording instead of its own encoder and law.
 
-With `replica.source: recording` (hapamp_sim/recording.py), in control period k the replica axis of
+With `replica.source: recording` (blocks/recording_file.py), in control period k the replica axis of
 controller_step takes
     count_r,k = the recording's count c_k          (instead of floor((theta + n) / res)),
     I_r,k     = the recording's current I_k (A)     (instead of clip((M_n xdd_r_ref + F_dis) / K_fn)),
@@ -45,7 +45,7 @@ def make_params(d) -> RecordedParams:
     if r.get("source", "model") != "recording":
         return off()
     import numpy as np
-    from .. import recording
+    from . import recording_file as recording
     rec = recording.load_cached(r["recording"], r.get("recording_sha256"))
     n = int(round(d["duration"] / d["control_period"]))
     count, current, _ = rec.resampled(d["control_period"], n)

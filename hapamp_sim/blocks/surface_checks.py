@@ -49,7 +49,7 @@ LOOKUP_FRACTION = 0.1
 # --------------------------------------------------------------------------- the scenario's checks (flat values f)
 
 
-def _lowered(f: Mapping) -> Surface:
+def lowered(f: Mapping) -> Surface:
     """The lowered surface of flat {dotted: value} scenario values (lowered once for the mapping f of an enclosing
     `lowering_once(f)`)."""
     slot = getattr(_ONCE, "slot", None)
@@ -65,7 +65,7 @@ _ONCE = threading.local()  # .slot: [f, its Surface or None] inside lowering_onc
 
 @contextmanager
 def lowering_once(f: Mapping):
-    """Within: `_lowered(f)` of this very mapping lowers it once and returns that Surface (an immutable NamedTuple)
+    """Within: `lowered(f)` of this very mapping lowers it once and returns that Surface (an immutable NamedTuple)
     to every check (config/cross_checks.py: its checks read f and never write it; a sweep's case lowered its
     surface three times)."""
     outer = getattr(_ONCE, "slot", None)
@@ -94,7 +94,7 @@ def check_extent(f: Mapping, err: Callable[[str, str], Exception], max_columns: 
     """The mujoco route's hfield sample count over the travel plus the margins (flat values f)."""
     if f["contact.model"] != "mujoco":
         return
-    sp = _lowered(f)
+    sp = lowered(f)
     travel = f["platform.velocity"] * f["duration"]
     pad = margin(sp)
     span = travel + 2.0 * pad
@@ -117,13 +117,13 @@ def hfield_columns(f: Mapping) -> float:
     """Samples of the mujoco route's hfield (0 on the analytic route)."""
     if f["contact.model"] != "mujoco":
         return 0.0
-    span = f["platform.velocity"] * f["duration"] + 2.0 * margin(_lowered(f))
+    span = f["platform.velocity"] * f["duration"] + 2.0 * margin(lowered(f))
     return span / f["contact.hfield_resolution"]
 
 
 def check_profile(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     """The tip can follow the profile (curvature), and the run holds enough surface periods."""
-    sp = _lowered(f)
+    sp = lowered(f)
     radius = f["replica.tip_radius"]
     textured = is_textured(sp)
     base = _base(f) if sp.kind == TABULATED else sp
@@ -180,7 +180,7 @@ def _unit_hint(f: Mapping, period: float, v: float) -> str:
 def check_sampling(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     """The hfield resolves the shortest component, the arm reaches the relief, the kernel's
     sine arguments stay finite."""
-    sp = _lowered(f)
+    sp = lowered(f)
     textured = is_textured(sp)
     base = _base(f) if sp.kind == TABULATED else sp  # the harmonic base, under any overlay
     if f["contact.model"] == "mujoco" and is_textured(base) and base.kind == HARMONICS:
@@ -226,7 +226,7 @@ def check_lookup(f: Mapping, err: Callable[[str, str], Exception]) -> None:
     the contact's penetration F / k (or 10 nm where no force is asked); the tip radius matches the table."""
     if f["contact.model"] != "analytic":
         return
-    sp = _lowered(f)
+    sp = lowered(f)
     if sp.kind != TABULATED:
         return
     pen = lookup_penetration(f)

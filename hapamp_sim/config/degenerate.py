@@ -49,7 +49,7 @@ def degenerate_warnings(f: Mapping[str, Any]) -> List[str]:
 
     out: List[str] = []
     try:
-        sp = surface_checks._lowered(f)
+        sp = surface_checks.lowered(f)
     except Exception:  # noqa: BLE001 - a surface the checks refuse is reported there, not here
         return out
     v = float(f["platform.velocity"])

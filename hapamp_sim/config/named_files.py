@@ -133,7 +133,7 @@ def record_recording_file(values: Dict[str, Any], given: Mapping[str, Any], err)
         return
     if path is None:
         raise err(key, "required for replica.source recording (a .npz file of `hapamp record`)")
-    from .. import recording
+    from ..blocks import recording_file as recording
 
     try:
         rec = recording.load_cached(path)
@@ -186,7 +186,7 @@ def record_hand_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> N
     if values.get("operator.excitation.kind", "none") != "none":
         raise err("operator.excitation.kind", f"{values['operator.excitation.kind']}: a recorded hand plays its "
                                               "force as recorded; set none")
-    from .. import recording
+    from ..blocks import recording_file as recording
 
     try:
         t, _, digest = recording.load_hand_force(path)

@@ -72,7 +72,7 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
     analysis' results/spatial.analyse of this run, so the felt-profile figures reuse it. figure_processes: as
     draw_figures' processes (2: the figures shared with a forked child, `hapamp run`'s choice). plugins: {file
     name: text} of the plug-ins the run used, written into plugins/ (the scenario YAML names them there).
-    write_recording: also recording.npz, the replica recording of the run (`log.recording`; hapamp_sim/recording.py).
+    write_recording: also recording.npz, the replica recording of the run (`log.recording`; blocks/recording_file.py).
 
     Figures are drawn from ``runfolder.load_yaml_text(scenario_yaml_text)``, i.e. from
     the same resolved scenario that is stored; their titles add the changes its comment line records
@@ -97,9 +97,10 @@ def write_run(out_dir, scenario_yaml_text: str, signals: Signals, summary: Mappi
         if write_mat:
             signals.to_mat(tmp / "signals.mat")
         if write_recording:
-            from ..recording import from_signals
-            from_signals(signals, scenario_data, str(out), {"run_dir": str(out), "engine": summary.get("engine")}
-                         ).write(tmp / "recording.npz")
+            from ..blocks.recording_file import from_signals
+            (tmp / "recording.npz").write_bytes(  # the staging folder: published whole with the run
+                from_signals(signals, scenario_data, str(out), {"run_dir": str(out), "engine": summary.get("engine")}
+                             ).to_bytes())
         if figures:
             draw_figures(tmp, signals, scenario_data, summary, processes=figure_processes, profile=profile,
                          spatial_result=spatial_result, changed=changed)

@@ -155,7 +155,7 @@ def replay_lines(scenario_data) -> list:
     path, sha = r.get("recording"), str(r.get("recording_sha256"))
     what, method = f"`{path}`", "?"
     try:
-        from .. import recording
+        from ..blocks import recording_file as recording
         rec = recording.load_cached(path, r.get("recording_sha256"))
         what = f"{rec.describe()} (`{path}`)"
         _, _, method = rec.resampled(float(scenario_data["control_period"]), 2)
