@@ -282,7 +282,10 @@ def _segment(cp, T, counts, iref, xref, vref, first, last, axis, kind, label):
             "identification program (friction or gravity beyond what the motor gives?)")
     L = (n - 1) // 2
     D = n - 1 - L
-    w = np.convolve(np.ones(D), np.ones(L)) / (L * D)  # trapezoid over periods 0 .. n-3
+    # trapezoid over periods 0 .. n-3: ones(D) convolved with ones(L) (L <= D), min(j + 1, L, L + D - 1 - j) in
+    # closed form (the same whole numbers; np.convolve took O(L D), seconds a segment at the 35 us rate)
+    j = np.arange(L + D - 1)
+    w = np.minimum(np.minimum(j + 1, L), L + D - 1 - j).astype(np.float64) / (L * D)
     dv = ((x[n - 1] - x[D]) - (x[L] - x[0])) / (L * T)
     f = kn * float(np.dot(w, i[:n - 2])) - mn * dv / (D * T)
     v = float(np.mean(x[D:D + L] - x[:L])) / (D * T)
