@@ -73,7 +73,7 @@ def module_file(module: str) -> str:
 
 def test_command(module: str) -> str:
     args = " ".join(t for t in CONF["tests"][module] if t not in WITHOUT)
-    return f"{sys.executable} -m pytest -x -q -p no:cacheprovider -m 'not slow' {args}"
+    return f"{sys.executable} -m pytest -n 0 -x -q -p no:cacheprovider -m 'not slow' {args}"
 
 
 def write_config(work: Path, module: str, timeout: float) -> Path:
