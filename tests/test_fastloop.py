@@ -87,6 +87,22 @@ def test_compiled_matches_reference_with_noise_delay_lag_friction_and_errors(rou
     assert not np.array_equal(i_m, i_m_ref)
 
 
+@pytest.mark.parametrize("route", ["analytic", "mujoco"])
+def test_compiled_matches_reference_with_tip_friction(route):
+    """Tip friction (issue 29): the analytic route's Stribeck and viscous parts, the mujoco route's condim-3
+    Coulomb contact; bit for bit, and the friction really acts (the normal force differs from a run without)."""
+    fric = dict(contact__friction=0.3)
+    if route == "analytic":
+        fric.update(contact__friction_static=0.4, contact__friction_viscous=1.0)
+    sc = make_scenario(contact__model=route, **fric, **SHORT)
+    ref, fast = _both(sc)
+    for i, (name, _, _) in enumerate(simulate.SIGNALS):
+        np.testing.assert_array_equal(fast.log[i], ref.log[i], err_msg=name)
+    plain = engines.run_loop(simulate.prepare(make_scenario(contact__model=route, **SHORT)), "compiled")
+    k = simulate.SIGNAL_INDEX["f_contact"]
+    assert not np.array_equal(plain.log[k], fast.log[k])
+
+
 def test_contact_start_and_full_rate_logging_match():
     # The platform starts on contact (~0.52 s), then rides 2 periods of a 3 mm surface: 1.8 s, just above the
     # shortest run the checks accept (settle 0.5 + 2 * 0.6 s), instead of 6.5 s on surface 1 (~8 s of

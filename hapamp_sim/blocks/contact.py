@@ -25,6 +25,17 @@ Penetration is delta = R - d (d: distance from the centre to the curve). The
 compliant law F = k delta + c d(delta)/dt acts along the outward normal and is
 never adhesive (F >= 0). Both bodies get it as generalised forces: the hinge
 (through the tip Jacobian) and, as reaction, the platform slide.
+
+Tip friction (`tip_friction`, off when contact.friction = 0): a regularised Coulomb law with a viscous part
+and an optional Stribeck curve, along the sliding velocity v_t of the contact point in the tangent plane
+(t1 = (n_z, 0, -n_u) along the profile, t2 = y across it), s = |v_t|:
+    F_t = -(mu(s) N / sqrt(s^2 + v_eps^2) + c_v) v_t,
+    mu(s) = mu_k + (mu_s - mu_k) exp(-(s / v_S)^2)                       (Stribeck, Armstrong-Helouvry 1994)
+For s >> v_eps it is Coulomb's mu(s) N opposing the sliding (relative error (v_eps / s)^2 / 2); below v_eps
+it is a stiff viscous law of slope mu_s N / v_eps (stiction as "creep" at |v| ~ v_eps F / (mu_s N)).
+Regularised, not a constraint, because the analytic contact is an explicit force per physics step on a
+servoed platform: a stick constraint would need an implicit solve coupling hinge and platform, which the
+explicit loop does not have; the regularised law's slope is checked against the timestep (`check`).
 """
 from __future__ import annotations
 
@@ -156,6 +167,42 @@ def sphere_contact(cu, cz, vu, vz, radius, sp, stiffness, damping, u_start):
     return _normal_force(nu, nz, pen, u, vu, vz, stiffness, damping)
 
 
+@jitable
+def tip_friction(fn, v1, v2, mu_k, mu_s, v_s, c_v, v_eps):
+    """Friction on the tip (N) along the tangents t1, t2, for normal force fn (N) and the contact point's
+    sliding velocity (v1, v2) (m/s, tip relative to surface); mu_k, mu_s (kinetic, static coefficients),
+    v_s (Stribeck velocity, m/s), c_v (viscous, N s/m), v_eps (regularisation velocity, m/s).
+    Returns (f1, f2): F_t = -(mu(s) fn / sqrt(s^2 + v_eps^2) + c_v) v_t (module docstring)."""
+    s2 = v1 * v1 + v2 * v2
+    mu = mu_k
+    if mu_s != mu_k:
+        mu = mu_k + (mu_s - mu_k) * math.exp(-s2 / (v_s * v_s))
+    g = mu * fn / math.sqrt(s2 + v_eps * v_eps) + c_v
+    return -g * v1, -g * v2
+
+
+def friction_slope(mu_s, fn, v_eps, c_v):
+    """The regularised friction law's largest slope dF/dv (N s/m) at normal force fn (N): at s = 0, mu_s fn /
+    v_eps + c_v (the Stribeck term only lowers it: its slope is negative)."""
+    return mu_s * fn / v_eps + c_v
+
+
+def friction_linear_form(slope, radius, cos0, lever):
+    """Linear form of the tip friction's hinge torque (plant_forces) about steady sliding at the drag speed V on a
+    locally level surface, with normal force f0: slope = g0 = mu(V) f0 / sqrt(V^2 + v_eps^2) + c_v (N s/m, the
+    law's F / s there), lever = r sin(theta0) + R (m).
+
+    With u = -V t the surface under the tip rises at ds/dt = -V h', so the profile's slope, the friction's path
+    to the hinge, is h' = -s_dot / V: tau_f = -g0 V r cos0 h' = g0 r cos0 s_dot (first order in h'), and the
+    cross-travel sliding v2 = -lever theta_dot adds the damping -g0 lever^2 theta_dot. Inputs theta_dot (rad/s),
+    surface_rate (m/s); output tau (N m on the hinge). Left out: the normal force's change times h' (second
+    order), the Stribeck slope d mu / d s (the platform's speed is held: no first-order change of s along t1).
+    """
+    from .linear_form import static
+    return static(("theta_dot", "surface_rate"), ("tau",),
+                  {("tau", "surface_rate"): slope * radius * cos0, ("tau", "theta_dot"): -slope * lever * lever})
+
+
 def linear_form(stiffness, damping, radius, cos0, sin0, f0):
     """Linear form of the analytic contact (sphere_contact as plant_forces applies it to the hinge) about a
     steady contact at angle theta0 (cos0, sin0) with normal force f0 (N), surface locally level.
@@ -179,6 +226,48 @@ def linear_form(stiffness, damping, radius, cos0, sin0, f0):
     D[("tau", "theta")] = D[("tau", "theta")] + r * sin0 * f0
     D[("f_r_true", "theta")] = D[("f_r_true", "theta")] - sin0 * f0
     return static(("theta", "theta_dot", "surface_height", "surface_rate"), ("fn", "tau", "f_r_true"), D)
+
+
+#: Tip-friction parts the mujoco route does not model (MuJoCo's frictional contact is Coulomb only): refused there.
+MUJOCO_REFUSED = ("contact.friction_static", "contact.friction_viscous")
+
+
+def check_friction(f, err, steady_force) -> None:
+    """Raise err(key, message) for tip friction the route cannot run or the explicit step does not resolve.
+
+    steady_force: the law's steady contact force (N, or None: the resolution check is skipped). The regularised
+    law's slope g = mu_s N / v_eps + c_v (friction_slope) is applied explicitly per physics step h, like the
+    contact's damping, so g h / m < 1 for each body it loads: the platform (m_p; the whole friction along t1)
+    and the hinge through the levers r |n_u| <= r (along t1) and r sin(theta_max) + R (along t2), effective
+    mass J / lever^2 with J = M_r r^2."""
+    mu, mu_s = f["contact.friction"], f["contact.friction_static"]
+    if mu_s < mu:
+        raise err("contact.friction_static", f"{mu_s!r} is below contact.friction = {mu!r}: the static "
+                  f"coefficient must be at least the kinetic one")
+    if f["contact.model"] == "mujoco":
+        if mu_s != mu:
+            raise err("contact.friction_static", f"{mu_s!r} differs from contact.friction = {mu!r}: the mujoco "
+                      f"route's frictional contact is Coulomb only (no Stribeck curve or stiction); use "
+                      f"contact.model analytic")
+        if f["contact.friction_viscous"] > 0.0:
+            raise err("contact.friction_viscous", f"{f['contact.friction_viscous']!r} N s/m: the mujoco route's "
+                      f"frictional contact is Coulomb only (no viscous part); use contact.model analytic")
+        return
+    if steady_force is None or not (mu_s > 0.0 or f["contact.friction_viscous"] > 0.0):
+        return
+    h, v_eps = f["timestep"], f["contact.friction_regularisation"]
+    g = friction_slope(mu_s, steady_force, v_eps, f["contact.friction_viscous"])
+    r, big_r = f["replica.arm_radius"], f["replica.tip_radius"]
+    lever2 = r * r + (r * math.sin(min(f["replica.travel_limit"], 0.5 * math.pi)) + big_r) ** 2
+    m_hinge = f["replica.mass"] * r * r / lever2
+    m = min(f["platform.mass"], m_hinge)
+    if not g * h / m < 1.0:
+        need = mu_s * steady_force / max(m / h - f["contact.friction_viscous"], 1e-300)
+        raise err("contact.friction_regularisation",
+                  f"the explicit tip friction is not resolved by the timestep: its slope (contact.friction_static * "
+                  f"steady force / contact.friction_regularisation + contact.friction_viscous) * timestep / mass = "
+                  f"{g * h / m:.4g} >= 1 (steady force {steady_force:.4g} N, mass {m:.4g} kg); raise "
+                  f"contact.friction_regularisation above {need:.4g} m/s")
 
 
 def check(f, err) -> None:

@@ -227,6 +227,21 @@ def _contact_parameters(tip, surface, c) -> None:
         geom.solimp = list(CONTACT_SOLIMP)
 
 
+def _contact_friction(spec, tip, surface, c) -> None:
+    """Tip friction on the mujoco route: MuJoCo's frictional contact, condim 3 (normal and two tangents) with
+    sliding coefficient contact.friction on both geoms (a contact takes the larger of its geoms' values: the
+    same value leaves it as it is), torsional and rolling 0 (unused at condim 3), and contact.friction_cone's
+    cone (elliptic: |f_t| <= mu f_n, the analytic route's isotropic Coulomb law; pyramidal: four edges
+    n +- mu t_i, so |f_1| + |f_2| <= mu f_n). Both are soft: the friction rows share the contact's solref and
+    regulariser R / impratio (impratio 1, MuJoCo's default), which sets the route's own regularisation
+    (docs/friction.md)."""
+    for geom in (tip, surface):
+        geom.condim = 3
+        geom.friction = [c["friction"], 0.0, 0.0]
+    spec.option.cone = (mujoco.mjtCone.mjCONE_ELLIPTIC if c["friction_cone"] == "elliptic"
+                        else mujoco.mjtCone.mjCONE_PYRAMIDAL)
+
+
 def contact_stiffness(model, info) -> float:
     """Static stiffness of ONE mujoco-route contact (N/m), the softest its solimp allows.
 
@@ -257,6 +272,8 @@ def build(scenario):
         tip.conaffinity = 0
         tip.condim = 1
         _contact_parameters(tip, spec.geom("platform/surface"), d["contact"])
+        if d["contact"]["friction"] > 0.0:
+            _contact_friction(spec, tip, spec.geom("platform/surface"), d["contact"])
         # Net contact force on the tip in the world frame (found + force: 4 values), read by the loop.
         spec.add_sensor(name="tip_contact", type=mujoco.mjtSensor.mjSENS_CONTACT,
                         objtype=mujoco.mjtObj.mjOBJ_GEOM, objname="replica/tip",

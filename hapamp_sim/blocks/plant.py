@@ -14,6 +14,15 @@ Geometry: hinge at (0, pivot_y, pivot_z), arm along +y, axis -x; tip centre
 The tip is at profile coordinate u = -x_p. Replica force quantities are
 tip-equivalent: f_r_true = -tau_contact / r = cos(th) F_z.
 
+Tip friction (contact.friction > 0, analytic route; contact.py's `tip_friction`): the rotation is
+omega = -th_dot x, so the contact point p_c = c - R n (n = (n_u, 0, n_z)) moves at
+(0, -(r sin th + R n_z) th_dot, -r cos th th_dot); relative to the surface (moving at x_p_dot along x) its
+sliding components are v1 = -x_p_dot n_z - v_z n_u along t1 = (n_z, 0, -n_u) and v2 = -(r sin th + R n_z) th_dot
+along t2 = y. The friction F = f1 t1 + f2 t2 at p_c puts
+    tau_f = f1 n_u r cos th - f2 (r sin th + R n_z)    on the hinge,   -f1 n_z on the platform.
+On a slope h' with the tip following it (v_rel . n = 0) and u = -x_p falling, v1 = -v / n_z and f1 = +mu N:
+tau_f = -mu N r cos th h' / sqrt(1 + h'^2), the friction's only way to the encoder (the travel is the hinge axis).
+
 Signals it logs: TRUTH_SIGNALS, CONTACT_SIGNALS, PLATFORM_SIGNALS (their places in the log: loop/layout.py).
 Linear form: `linear_params(d)` and `physics_linear_form(lp)`: one physics step (hand, contact, amplifier lag,
 MuJoCo's Euler step) about the steady contact, composed in plant_forces' and the loop's order; `linear_form(lp)`
@@ -24,7 +33,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from .contact import sphere_contact
+from .contact import sphere_contact, tip_friction
 from ..jit import jitable
 from .operator import hand_force
 from . import surface as surf
@@ -62,7 +71,8 @@ PLATFORM_SIGNALS = (
 class PlantParams(NamedTuple):
     """analytic: 1 if the analytic contact is applied; radius r (m); pivot_z, surface_z (m);
     tip_radius (m); surface: the profile (surface.SurfaceParams); k_c (N/m), c_c (N s/m);
-    servo_damping (N s/m) of the platform drive."""
+    servo_damping (N s/m) of the platform drive; friction: 1 if the analytic route applies tip friction, with
+    mu_k, mu_s, v_s (m/s), c_v (N s/m), v_eps (m/s) (contact.py's tip_friction)."""
 
     analytic: int
     radius: float
@@ -73,6 +83,12 @@ class PlantParams(NamedTuple):
     k_c: float
     c_c: float
     servo_damping: float
+    friction: int
+    mu_k: float
+    mu_s: float
+    v_s: float
+    c_v: float
+    v_eps: float
 
 
 def make_params(d, info) -> PlantParams:
@@ -82,7 +98,16 @@ def make_params(d, info) -> PlantParams:
         surface_z=info.surface_z, tip_radius=info.tip_radius,
         surface=surf.make_params(d),
         k_c=c["stiffness"], c_c=c["damping"], servo_damping=d["platform"]["servo_damping"],
+        friction=1 if c["model"] == "analytic" and friction_on(d) else 0,
+        mu_k=c["friction"], mu_s=c["friction_static"], v_s=c["stribeck_velocity"], c_v=c["friction_viscous"],
+        v_eps=c["friction_regularisation"],
     )
+
+
+def friction_on(d) -> bool:
+    """Whether the scenario (nested dict) asks for tip friction (any of its coefficients non-zero)."""
+    c = d["contact"]
+    return c["friction"] > 0.0 or c["friction_static"] > 0.0 or c["friction_viscous"] > 0.0
 
 
 @jitable(refcount=False, inline=True)
@@ -109,6 +134,14 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, s, out):
         out[PF_Q_P] -= fn * nu
         out[PF_F_CONTACT] = fn
         out[PF_F_R_TRUE] = cth * fz
+        if pp.friction and fn > 0.0:  # module docstring: the contact point's sliding, the friction's torque
+            lever = r * math.sin(th) + pp.tip_radius * nz
+            f1, f2 = tip_friction(fn, -xd_p * nz - vz * nu, -lever * thd, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v,
+                                  pp.v_eps)
+            tau_f = f1 * nu * r * cth - f2 * lever
+            out[PF_TAU_R] += tau_f
+            out[PF_Q_P] -= f1 * nz
+            out[PF_F_R_TRUE] -= tau_f / r
     else:
         out[PF_TAU_R] = 0.0
         out[PF_F_CONTACT] = 0.0
@@ -144,7 +177,9 @@ class PlantLinear(NamedTuple):
     grav_slope (N m/rad, d(gravity torque)/d theta = -M_r g l_c sin theta0); route 0 analytic (k_c N/m,
     c_c N s/m), 1 mujoco (mj_d impedance, mj_k 1/s^2, mj_b 1/s of the reference acceleration, mj_aratio =
     the solver's diagonal approximation of the contact's inverse inertia over the exact one, mj_contacts =
-    how many contact rows MuJoCo's hfield collider makes share the load); operator."""
+    how many contact rows MuJoCo's hfield collider makes share the load); operator; tip friction (both routes,
+    0 when off): fr_g (N s/m, the friction law's F / s at the drag speed, contact.friction_linear_form),
+    fr_lever (m, the cross-travel lever r sin theta0 + R)."""
 
     h: float
     n_sub: int
@@ -170,6 +205,8 @@ class PlantLinear(NamedTuple):
     mj_aratio: float
     mj_contacts: float
     operator: object
+    fr_g: float = 0.0
+    fr_lever: float = 0.0
 
 
 #: Contacts MuJoCo's sphere-hfield collider makes for the tip on the hfield's middle row line between two
@@ -227,7 +264,20 @@ def linear_params(d, contact: bool = True, diag_approx=None) -> PlantLinear:
         route=1 if mujoco else 0, k_c=c["stiffness"] if contact else 0.0, c_c=c["damping"] if contact else 0.0,
         mj_d=d0, mj_k=d0 / (dmax * dmax * tc * tc * dr * dr), mj_b=2.0 / (dmax * tc),
         mj_aratio=a_approx / a_exact, mj_contacts=float(MUJOCO_HFIELD_CONTACTS), operator=opr.make_params(d),
+        fr_g=friction_slope_at_drag(d, f0, mujoco) if contact and friction_on(d) else 0.0,
+        fr_lever=rad * sin0 + r["tip_radius"],
     )
+
+
+def friction_slope_at_drag(d, f0, mujoco) -> float:
+    """g0 = mu(V) f0 / sqrt(V^2 + v_eps^2) + c_v (N s/m): the tip friction's F / s when sliding at the drag
+    speed V with normal force f0 (contact.tip_friction); the mujoco route's own regularisation is far below V
+    (docs/friction.md), so v_eps is 0 there."""
+    c = d["contact"]
+    v = d["platform"]["velocity"]
+    mu = c["friction"] + (c["friction_static"] - c["friction"]) * math.exp(-(v / c["stribeck_velocity"]) ** 2)
+    v_eps = 0.0 if mujoco else c["friction_regularisation"]
+    return mu * f0 / math.sqrt(v * v + v_eps * v_eps) + c["friction_viscous"]
 
 
 def mujoco_diag_approx(model, info) -> float:
@@ -294,7 +344,8 @@ def physics_linear_form(lp):
     at the step's start -> plant_forces (hand force with the mean's update, contact) -> the actuators'
     current (amplifier lag) -> generalised forces -> MuJoCo's Euler step. Inputs PLANT_INPUTS (A, A, m, m/s,
     N), outputs PLANT_OUTPUTS (at the step's start). Gravity enters by its slope about theta0 (MuJoCo's bias
-    force), friction by its viscous part (the joints' damping)."""
+    force), the joints' friction by its viscous part (the joints' damping), the tip friction (when on) by its
+    slope at the drag speed (contact.friction_linear_form: a torque in the surface's rate and a hinge damping)."""
     import numpy as np
     from . import actuators as act
     from . import contact as cnt
@@ -304,6 +355,7 @@ def physics_linear_form(lp):
     jr = euler_joint_form(lp.j_r, lp.d_r, lp.h)
     lag_m, lag_r = act.lag_linear_form(lp.tau_m, lp.h), act.lag_linear_form(lp.tau_r, lp.h)
     mujoco = int(np.max(lp.route)) == 1
+    friction = bool(np.any(np.asarray(lp.fr_g) != 0.0))  # off: the frictionless steps, exactly as before
     steps = [
         Step(jm, "m.", {}, {"q": "x_m", "qd": "v_m"}, "out"),
         Step(jr, "r.", {}, {"q": "theta", "qd": "theta_dot"}, "out"),
@@ -317,17 +369,34 @@ def physics_linear_form(lp):
     ]
     surf_in = {"theta": "theta", "theta_dot": "theta_dot", "surface_height": "surface_height",
                "surface_rate": "surface_rate"}
+    # with friction the normal contact's torque and f_r_true get the friction's (contact.friction_linear_form)
+    tau_n, frt_n = ("tau_n", "f_r_n") if friction else (None, "f_r_true")
+    if friction:
+        fric = [Step(cnt.friction_linear_form(lp.fr_g, lp.radius, lp.cos0, lp.fr_lever), "fric.",
+                     {"theta_dot": "theta_dot", "surface_rate": "surface_rate"}, {"tau": "tau_f"}),
+                Step(static(("t", "tf", "f"), ("tau", "f_r_true"),
+                            {("tau", "t"): 1.0, ("tau", "tf"): 1.0, ("f_r_true", "f"): 1.0,
+                             ("f_r_true", "tf"): -1.0 / lp.radius}), "fsum.",
+                     {"t": "tau_n", "tf": "tau_f", "f": "f_r_n"}, {"tau": "tau_sum", "f_r_true": "f_r_true"})]
     if mujoco:
         steps += [
             Step(static(("i", "theta"), ("f",), {("f", "i"): lp.gear_r, ("f", "theta"): lp.grav_slope}), "fr0.",
                  {"i": "i_r", "theta": "theta"}, {"f": "tau_other"}),
             Step(mujoco_contact_form(lp), "mjc.", dict(surf_in, tau_other="tau_other"),
-                 {"tau": "tau_r", "fn": "fn", "f_r_true": "f_r_true"}),
+                 {"tau": tau_n or "tau_r", "fn": "fn", "f_r_true": frt_n}),
         ]
+        if friction:  # the friction adds to the constraint's total
+            steps += fric + [Step(static(("t",), ("f",), {("f", "t"): 1.0}), "frm.", {"t": "tau_sum"},
+                                  {"f": "tau_r"})]
     else:
         steps += [
             Step(cnt.linear_form(lp.k_c, lp.c_c, lp.radius, lp.cos0, lp.sin0, lp.f0), "contact.", surf_in,
-                 {"fn": "fn", "tau": "tau_c", "f_r_true": "f_r_true"}),
+                 {"fn": "fn", "tau": tau_n or "tau_c", "f_r_true": frt_n}),
+        ]
+        if friction:
+            steps += fric + [Step(static(("t",), ("f",), {("f", "t"): 1.0}), "fc.", {"t": "tau_sum"},
+                                  {"f": "tau_c"})]
+        steps += [
             Step(static(("i", "tau_c", "theta"), ("f",),
                         {("f", "i"): lp.gear_r, ("f", "tau_c"): 1.0, ("f", "theta"): lp.grav_slope}), "fr.",
                  {"i": "i_r", "tau_c": "tau_c", "theta": "theta"}, {"f": "tau_r"}),

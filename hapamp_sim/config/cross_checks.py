@@ -10,7 +10,7 @@ from typing import Any, Callable, Dict
 
 from ..blocks import channel, contact, observers, operator, surface_checks
 from ..errors import ScenarioError
-from .reach_checks import reach_checks
+from .reach_checks import _steady_force, reach_checks
 from .run_bounds import MAX_PHYSICS_STEPS, size_checks
 from .schema import MAX_ITEMS
 
@@ -69,5 +69,6 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
                                           f"inertia about its centre of mass would not be positive)")
 
     contact.check(f, err)  # the explicit analytic contact resolved by the timestep
+    contact.check_friction(f, err, _steady_force(f))  # tip friction: the route's parts, its slope resolved
     operator.check(f, err, MAX_ITEMS)  # the excitation's lines and table
     reach_checks(f, err)  # what the run's first periods need: encoders, the scale's travel, holding forces

@@ -35,6 +35,8 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
                                               * f["replica.com_distance"] / f["replica.arm_radius"]),
     # MuJoCo contact must be stiff at the step's time scale (default 0.02 s sinks the tip ~0.1 mm).
     "contact.solref_timeconst": lambda f: 2.0 * f["timestep"],
+    # Tip friction without a Stribeck curve unless a static coefficient is given.
+    "contact.friction_static": lambda f: f["contact.friction"],
     # A random surface and the roughness overlay draw from the scenario's seed unless given their own.
     "surface.seed": lambda f: f["seed"],
     "surface.roughness.seed": lambda f: f["seed"],

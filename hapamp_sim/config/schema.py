@@ -312,6 +312,20 @@ def _keys() -> Tuple[Key, ...]:
         _k("contact.solref_timeconst", "float", None, "s", "MuJoCo contact solref time constant (mujoco)",
            gt=0.0, auto="2 * timestep"),
         _k("contact.solref_dampratio", "float", 1.0, "", "MuJoCo contact solref damping ratio (mujoco)", gt=0.0),
+        # tip friction (issue 29, docs/friction.md): off at 0; contact.py's tip_friction
+        _k("contact.friction", "float", 0.0, "", "tip friction: kinetic (Coulomb) coefficient mu_k of the tip on "
+           "the surface (0: frictionless)", ge=0.0, le=2.0),
+        _k("contact.friction_static", "float", None, "", "tip friction: static coefficient mu_s >= mu_k, the "
+           "Stribeck curve's value at rest (analytic only)", ge=0.0, le=2.0, auto="contact.friction"),
+        _k("contact.stribeck_velocity", "float", 1e-3, "m/s", "tip friction: Stribeck velocity v_S of "
+           "mu(s) = mu_k + (mu_s - mu_k) exp(-(s / v_S)^2) (analytic only)", gt=0.0, le=1.0),
+        _k("contact.friction_viscous", "float", 0.0, "N s/m", "tip friction: viscous part c_v along the sliding "
+           "velocity (analytic only)", ge=0.0, le=1e4),
+        _k("contact.friction_regularisation", "float", 2e-4, "m/s", "tip friction: regularisation velocity "
+           "v_eps, F = mu N v / sqrt(v^2 + v_eps^2) (analytic only)", gt=0.0, le=1.0),
+        _k("contact.friction_cone", "choice", "elliptic", "", "tip friction on the mujoco route: MuJoCo's "
+           "friction cone (elliptic: |f_t| <= mu f_n; pyramidal: its 4-edge approximation)",
+           choices=("elliptic", "pyramidal")),
         # --- physics -----------------------------------------------------------
         _k("physics.gravity", "float", 9.81, "m/s^2", "gravity magnitude (acts on the replica arm)", ge=0.0),
         _k("physics.integrator", "choice", "euler", "", "MuJoCo integrator", choices=("euler", "implicitfast")),
