@@ -89,11 +89,12 @@ def test_compiled_matches_reference_with_noise_delay_lag_friction_and_errors(rou
 
 @pytest.mark.parametrize("route", ["analytic", "mujoco"])
 def test_compiled_matches_reference_with_tip_friction(route):
-    """Tip friction (issue 29): the analytic route's Stribeck and viscous parts, the mujoco route's condim-3
-    Coulomb contact; bit for bit, and the friction really acts (the normal force differs from a run without)."""
+    """Tip friction (issue 29): the analytic route's Stribeck and viscous parts and lateral compliance, the mujoco
+    route's condim-3 Coulomb contact; bit for bit, and the friction really acts (the normal force differs from a run without)."""
     fric = dict(contact__friction=0.3)
-    if route == "analytic":
-        fric.update(contact__friction_static=0.4, contact__friction_viscous=1.0)
+    if route == "analytic":  # with the tip's lateral compliance, stick-slipping on the Stribeck curve
+        fric.update(contact__friction_static=0.4, contact__friction_viscous=1.0, contact__stribeck_velocity=5e-3,
+                    replica__lateral_stiffness=1.7e5, replica__lateral_damping=2.0)
     sc = make_scenario(contact__model=route, **fric, **SHORT)
     ref, fast = _both(sc)
     for i, (name, _, _) in enumerate(simulate.SIGNALS):

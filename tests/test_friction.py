@@ -265,6 +265,10 @@ def test_routes_agree_on_coulomb_in_the_loop(loop_runs):
     ({"contact.friction": 1.0, "contact.friction_regularisation": 1e-6}, "contact.friction_regularisation",
      "not resolved by the timestep"),
     ({"contact.friction": -0.1}, "contact.friction", ""),
+    ({"contact.model": "mujoco", "replica.lateral_stiffness": 1.7e5}, "replica.lateral_stiffness",
+     "analytic route only"),
+    ({"replica.lateral_stiffness": 1.7e5, "replica.lateral_mass": 1e-4}, "replica.lateral_mass",
+     "not resolved by the timestep"),
     ({"contact.friction_cone": "round"}, "contact.friction_cone", ""),
 ])
 def test_bad_friction_is_one_line(capsys, over, key, needle):
@@ -305,3 +309,97 @@ def test_linear_form_is_the_kernels_slope():
     lin = form.D[0, 1] * s_dot + form.D[0, 0] * thd
     assert form.inputs == ("theta_dot", "surface_rate")
     assert abs(tau_f - lin) <= 2.0 * hp * hp * abs(lin)
+
+
+# --------------------------------------------------------------------------------------------
+# the tip's lateral compliance along the travel, and stick-slip on it
+
+N_SS = 0.75  # N, the paper scenarios' steady normal force
+K_X = 1.7e5  # N/m: docs/friction.md's beam, 3 E I / r^3 for a 5 mm x 10 mm aluminium arm 50 mm long
+
+
+def _lateral(c_x, mu_s=0.4, v_s=5e-3):
+    """The flat surface, friction on a Stribeck curve (mu_k 0.3, mu_s, v_S), the tip on its lateral spring."""
+    from hapamp_sim.blocks import operator as opr
+    d = _scenario(**{"surface.kind": "flat", "surface.amplitude": 0.0, "contact.friction": MU,
+                     "contact.friction_static": mu_s, "contact.stribeck_velocity": v_s,
+                     "replica.lateral_stiffness": K_X, "replica.lateral_damping": c_x}).data
+    return plt.make_params(d, mm.build(d)[2]), opr.make_params(d)
+
+
+def _drag(pp, op, speed, t_end, dxi=1e-8):
+    """plant_forces stepped with the hinge held at the angle that presses N_SS and the platform dragging at
+    `speed` (a float or a function of t), xi started dxi off steady sliding at speed(0). Returns (t, xi - xi0)."""
+    r, R = pp.radius, pp.tip_radius
+    th = math.asin((pp.pivot_z - pp.surface_z - (R - N_SS / pp.k_c)) / r)
+    v_of = speed if callable(speed) else (lambda t: speed)
+    f1, _ = cnt.tip_friction(N_SS, -v_of(0.0), 0.0, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v, pp.v_eps)
+    xi0 = f1 / pp.k_x
+    s = np.zeros(plt.PS_SIZE)
+    s[plt.PS_XI] = xi0 + dxi
+    out = np.zeros(plt.PF_SIZE)
+    n = int(round(t_end / pp.h))
+    xs = np.empty(n)
+    x_p = 0.0
+    for k in range(n):
+        v = v_of(k * pp.h)
+        plt.plant_forces(pp, op, k * pp.h, 0.0, 0.0, th, 0.0, x_p, v, 0.0, v, s, out)
+        assert out[plt.PF_F_CONTACT] == pytest.approx(N_SS, rel=1e-9)  # the hinge held: N constant
+        x_p += v * pp.h
+        xs[k] = s[plt.PS_XI]
+    return np.arange(n) * pp.h, xs - xi0
+
+
+@pytest.mark.parametrize("c_x", [2.0, 8.0, 14.0])
+def test_steady_sliding_is_unstable_where_the_net_damping_is_negative(c_x):
+    """Linear stability of steady sliding on a rate-dependent friction curve (Armstrong-Helouvry, Dupont &
+    Canudas de Wit 1994, Automatica 30(7), sec. 5: the negative-slope instability): a small perturbation of the
+    tip on its spring, m_x xi'' + (c_x + dF/ds) xi' + k_x xi = 0, grows at sigma = -(c_x + dF/ds) / (2 m_x) where
+    the net damping c_x + dF/ds (dF/ds ~ N dmu/dv on the Stribeck curve at the drag speed, here -10.9 N s/m)
+    is negative, and decays where it is positive. Measured: the envelope's log-slope over 0.08 s (16 cycles at
+    200 Hz) against the rate of plant.lateral_step's own linear map (semi-implicit Euler), which differs from the
+    continuous sigma by O(h sigma); tolerance 1 % of sigma + 0.02 1/s (the peaks sampled at 2 pi f h = 0.045 rad
+    from the true ones: 2.5e-4 of the amplitude over the fit's 0.08 s)."""
+    from scipy.signal import find_peaks
+    pp, op = _lateral(c_x)
+    S = -cnt.tip_friction_slope(N_SS, -V, 0.0, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v, pp.v_eps)
+    assert S == pytest.approx(-10.95, abs=0.01)  # N dmu/ds at 5 mm/s = v_S: -2 (mu_s - mu_k) N / (e v_S) ...
+    assert S == pytest.approx(-2 * 0.1 * N_SS * V / 5e-3 ** 2 * math.exp(-1.0), rel=0.01)  # ... + the regularisation
+    sigma = -(c_x + S) / (2.0 * pp.m_x)
+    h, m, k = pp.h, pp.m_x, pp.k_x
+    den = m + h * (c_x + S)
+    lam = np.linalg.eigvals(np.array([[1.0 - h * h * k / den, h * m / den], [-h * k / den, m / den]]))
+    sigma_map = math.log(abs(lam[0])) / h
+    assert sigma_map == pytest.approx(sigma, rel=0.01)
+    t, xs = _drag(pp, op, V, 0.08)
+    pk, _ = find_peaks(np.abs(xs))
+    grow = np.polyfit(t[pk], np.log(np.abs(xs[pk])), 1)[0]
+    assert abs(grow - sigma_map) < 0.01 * abs(sigma_map) + 0.02
+    assert (grow > 0) == (c_x + S < 0)
+
+
+def test_stick_slip_onset_and_persistence_with_the_speed_falling_and_rising():
+    """With stiction (mu_s = 0.4 above mu_k = 0.3 on the Stribeck curve, v_S = 5 mm/s) and light damping
+    (c_x = 2 N s/m), steady sliding is linearly unstable below v_hi = 9.1 mm/s (c_x + dF/ds < 0, test above).
+    Ramping the drag speed over 1 s: falling from 14 to 2 mm/s, stick-slip (the tip's sliding velocity relative
+    to the surface falls below 5 % of the drag speed: the regularised law's stick, a creep of a few v_eps)
+    starts only below v_hi, where a perturbation grows; rising from 2 to 14 mm/s, the stick-slip cycle born at
+    low speed persists past v_hi (the nonlinear limit cycle outlives the linear boundary: Armstrong-Helouvry et
+    al. 1994, sec. 5, the hysteresis of the onset in speed)."""
+    c_x = 2.0
+    pp, op = _lateral(c_x)
+    speeds = np.linspace(1e-3, 20e-3, 2000)
+    net = np.array([c_x - cnt.tip_friction_slope(N_SS, -v, 0.0, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v, pp.v_eps)
+                    for v in speeds])
+    v_hi = speeds[np.nonzero(net < 0)[0].max()]
+    assert 8.5e-3 < v_hi < 9.5e-3
+    t_ramp = 1.0
+    result = {}
+    for name, lo, hi in (("falling", 14e-3, 2e-3), ("rising", 2e-3, 14e-3)):
+        t, xs = _drag(pp, op, lambda t: lo + (hi - lo) * min(t / t_ramp, 1.0), t_ramp, dxi=1e-7)
+        v_drag = lo + (hi - lo) * np.minimum(t / t_ramp, 1.0)
+        stuck = np.abs(np.gradient(xs, t) - v_drag) < 0.05 * v_drag
+        assert stuck.any(), name
+        result[name] = v_drag[np.nonzero(stuck)[0]]
+    assert result["falling"].max() < v_hi  # starts only where the linear criterion says unstable
+    assert result["rising"].max() > 1.2 * v_hi  # and, once there, persists past the linear boundary

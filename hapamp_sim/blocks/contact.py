@@ -181,6 +181,26 @@ def tip_friction(fn, v1, v2, mu_k, mu_s, v_s, c_v, v_eps):
     return -g * v1, -g * v2
 
 
+@jitable
+def tip_friction_slope(fn, v1, v2, mu_k, mu_s, v_s, c_v, v_eps):
+    """d f1 / d v1 (N s/m) of tip_friction (same arguments): for F_t = -G(s) v_t, -G - G'(s) v1^2 / s, with
+    G(s) = mu(s) fn / sqrt(s^2 + v_eps^2) + c_v and G'(s) = fn (mu'(s) / sqrt(s^2 + v_eps^2) - mu(s) s /
+    (s^2 + v_eps^2)^(3/2)), mu'(s) = -2 (mu_s - mu_k) s / v_S^2 exp(-(s / v_S)^2). Positive where the friction
+    falls with speed faster than the regularisation's rise (the Stribeck curve's stick-slip range)."""
+    s2 = v1 * v1 + v2 * v2
+    q = s2 + v_eps * v_eps
+    sq = math.sqrt(q)
+    mu = mu_k
+    dmu = 0.0  # d mu / d s, divided by s
+    if mu_s != mu_k:
+        e = math.exp(-s2 / (v_s * v_s))
+        mu = mu_k + (mu_s - mu_k) * e
+        dmu = -2.0 * (mu_s - mu_k) / (v_s * v_s) * e
+    g = mu * fn / sq + c_v
+    dg_over_s = fn * (dmu / sq - mu / (q * sq))  # G'(s) / s
+    return -g - dg_over_s * v1 * v1
+
+
 def friction_slope(mu_s, fn, v_eps, c_v):
     """The regularised friction law's largest slope dF/dv (N s/m) at normal force fn (N): at s = 0, mu_s fn /
     v_eps + c_v (the Stribeck term only lowers it: its slope is negative)."""
@@ -268,6 +288,31 @@ def check_friction(f, err, steady_force) -> None:
                   f"steady force / contact.friction_regularisation + contact.friction_viscous) * timestep / mass = "
                   f"{g * h / m:.4g} >= 1 (steady force {steady_force:.4g} N, mass {m:.4g} kg); raise "
                   f"contact.friction_regularisation above {need:.4g} m/s")
+
+
+def check_lateral(f, err) -> None:
+    """Raise err(key, message) for a lateral tip compliance (replica.lateral_stiffness > 0) the route cannot run
+    or the step does not resolve. plant.lateral_step is implicit in its damper and the friction's slope, explicit
+    in its spring and in the contact's own force along x (stiffness k n_u^2 <= k, damping c n_u^2 <= c): on the
+    modal mass m_x, sqrt((k_x + k) / m_x) h < 1 and c h / m_x < 1 (|n_u| <= 1), as the hinge's check has them."""
+    if not f["replica.lateral_stiffness"] > 0.0:
+        return
+    if f["contact.model"] == "mujoco":
+        raise err("replica.lateral_stiffness", f"{f['replica.lateral_stiffness']!r} N/m: the tip's lateral "
+                  f"compliance is a degree of freedom of the analytic route only (the mujoco route's tip is fixed "
+                  f"to the arm); use contact.model analytic or 0")
+    h, m = f["timestep"], f["replica.lateral_mass"]
+    k = f["contact.stiffness"] + f["replica.lateral_stiffness"]
+    wh = math.sqrt(k / m) * h
+    if not wh < 1.0:
+        raise err("replica.lateral_mass", f"the tip's lateral mode is not resolved by the timestep: "
+                  f"sqrt((contact.stiffness + replica.lateral_stiffness) / replica.lateral_mass) * timestep = "
+                  f"{wh:.4g} >= 1; raise replica.lateral_mass above {k * h * h:.4g} kg")
+    ch = f["contact.damping"] * h / m
+    if not ch < 1.0:
+        raise err("replica.lateral_mass", f"the explicit contact damping is not resolved on the tip's lateral "
+                  f"mode: contact.damping * timestep / replica.lateral_mass = {ch:.4g} >= 1; raise "
+                  f"replica.lateral_mass above {f['contact.damping'] * h:.4g} kg")
 
 
 def check(f, err) -> None:

@@ -205,7 +205,7 @@ def _configure_surface(platform: mujoco.MjSpec, d) -> None:
     if c["model"] == "mujoco":
         geom.contype = 0
         geom.conaffinity = 1
-        geom.condim = 1  # frictionless: friction along the travel would drag the tip sideways
+        geom.condim = 1  # frictionless unless contact.friction > 0 (build: _contact_friction)
     else:
         geom.contype = 0
         geom.conaffinity = 0

@@ -33,7 +33,7 @@ from __future__ import annotations
 import math
 from typing import NamedTuple
 
-from .contact import sphere_contact, tip_friction
+from .contact import sphere_contact, tip_friction, tip_friction_slope
 from ..jit import jitable
 from .operator import hand_force
 from . import surface as surf
@@ -43,13 +43,16 @@ from .surface_kernel import height
 PF_F_H, PF_TAU_R, PF_Q_P, PF_F_CONTACT, PF_F_R_TRUE = range(5)
 PF_SIZE = 5
 # The plant's state (one float64 array, `initial_state`): the contact search's warm start, the closest
-# point's offset from the tip's profile coordinate (m), kept from step to step (0 at the start).
+# point's offset from the tip's profile coordinate (m), kept from step to step (0 at the start); the tip's
+# lateral deflection along the travel xi (m) and its rate (m/s) (replica.lateral_stiffness > 0; else 0).
 PS_U_OFFSET = 0
-PS_SIZE = 1
+PS_XI = 1
+PS_XI_DOT = 2
+PS_SIZE = 3
 
 
 def initial_state():
-    """The plant's state at the start (PS_SIZE zeros)."""
+    """The plant's state at the start (PS_SIZE zeros: no search offset, the tip undeflected at rest)."""
     import numpy as np
     return np.zeros(PS_SIZE)
 
@@ -72,7 +75,9 @@ class PlantParams(NamedTuple):
     """analytic: 1 if the analytic contact is applied; radius r (m); pivot_z, surface_z (m);
     tip_radius (m); surface: the profile (surface.SurfaceParams); k_c (N/m), c_c (N s/m);
     servo_damping (N s/m) of the platform drive; friction: 1 if the analytic route applies tip friction, with
-    mu_k, mu_s, v_s (m/s), c_v (N s/m), v_eps (m/s) (contact.py's tip_friction)."""
+    mu_k, mu_s, v_s (m/s), c_v (N s/m), v_eps (m/s) (contact.py's tip_friction); lateral: 1 if the tip can
+    deflect along the travel (analytic route), stiffness k_x (N/m), damping c_x (N s/m), modal mass m_x (kg);
+    h: the physics step (s) it is integrated with."""
 
     analytic: int
     radius: float
@@ -89,6 +94,11 @@ class PlantParams(NamedTuple):
     v_s: float
     c_v: float
     v_eps: float
+    lateral: int
+    k_x: float
+    c_x: float
+    m_x: float
+    h: float
 
 
 def make_params(d, info) -> PlantParams:
@@ -101,6 +111,9 @@ def make_params(d, info) -> PlantParams:
         friction=1 if c["model"] == "analytic" and friction_on(d) else 0,
         mu_k=c["friction"], mu_s=c["friction_static"], v_s=c["stribeck_velocity"], c_v=c["friction_viscous"],
         v_eps=c["friction_regularisation"],
+        lateral=1 if c["model"] == "analytic" and d["replica"]["lateral_stiffness"] > 0.0 else 0,
+        k_x=d["replica"]["lateral_stiffness"], c_x=d["replica"]["lateral_damping"],
+        m_x=d["replica"]["lateral_mass"], h=d["timestep"],
     )
 
 
@@ -126,7 +139,11 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, s, out):
         cth = math.cos(th)
         cz = pp.pivot_z - r * math.sin(th) - pp.surface_z
         vz = -r * cth * thd
-        fn, nu, nz, _, u_star = sphere_contact(u, cz, -xd_p, vz, pp.tip_radius, pp.surface, pp.k_c, pp.c_c,
+        vu = -xd_p
+        if pp.lateral:  # the tip deflected along the travel by xi: it reads the profile there, moving with it
+            u = u + s[PS_XI]
+            vu = vu + s[PS_XI_DOT]
+        fn, nu, nz, _, u_star = sphere_contact(u, cz, vu, vz, pp.tip_radius, pp.surface, pp.k_c, pp.c_c,
                                                u + s[PS_U_OFFSET])
         s[PS_U_OFFSET] = u_star - u
         fz = fn * nz
@@ -134,18 +151,44 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, s, out):
         out[PF_Q_P] -= fn * nu
         out[PF_F_CONTACT] = fn
         out[PF_F_R_TRUE] = cth * fz
+        f1 = 0.0
+        dfx = 0.0  # d(force on the tip along x) / d(xi_dot), N s/m
         if pp.friction and fn > 0.0:  # module docstring: the contact point's sliding, the friction's torque
             lever = r * math.sin(th) + pp.tip_radius * nz
-            f1, f2 = tip_friction(fn, -xd_p * nz - vz * nu, -lever * thd, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v,
-                                  pp.v_eps)
+            v1 = vu * nz - vz * nu
+            f1, f2 = tip_friction(fn, v1, -lever * thd, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v, pp.v_eps)
             tau_f = f1 * nu * r * cth - f2 * lever
             out[PF_TAU_R] += tau_f
             out[PF_Q_P] -= f1 * nz
             out[PF_F_R_TRUE] -= tau_f / r
+            if pp.lateral:
+                dfx = nz * nz * tip_friction_slope(fn, v1, -lever * thd, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v,
+                                                   pp.v_eps)
+        if pp.lateral:
+            lateral_step(pp, s, fn * nu + f1 * nz, dfx)
     else:
         out[PF_TAU_R] = 0.0
         out[PF_F_CONTACT] = 0.0
         out[PF_F_R_TRUE] = 0.0
+
+
+@jitable(refcount=False, inline=True)
+def lateral_step(pp, s, fx, dfx):
+    """One physics step of the tip's lateral deflection xi (s[PS_XI], s[PS_XI_DOT], updated in place) under the
+    contact's force along x, fx (N; its slope in xi_dot, dfx N s/m), the spring k_x and the damper c_x:
+        m_x xi'' = fx - k_x xi - c_x xi'.
+    Semi-implicit Euler (velocity first, then position with the new velocity, as MuJoCo's Euler: the spring
+    explicit, so the oscillator keeps its energy, no numerical damping, for omega h < 2), implicit in the damper
+    and in the friction's slope (linearised about xi_dot), so the stiff regularised friction (slope mu_s N /
+    v_eps) needs no step limit on this light degree of freedom:
+        xi_dot' = (m_x xi_dot + h (fx - dfx xi_dot - k_x xi)) / (m_x + h c_x - h dfx),
+        xi' = xi + h xi_dot'."""
+    h = pp.h
+    xi = s[PS_XI]
+    xid = s[PS_XI_DOT]
+    xid = (pp.m_x * xid + h * (fx - dfx * xid - pp.k_x * xi)) / (pp.m_x + h * pp.c_x - h * dfx)
+    s[PS_XI_DOT] = xid
+    s[PS_XI] = xi + h * xid
 
 
 @jitable(refcount=False)
@@ -160,7 +203,9 @@ def sensor_contact(sensordata, adr, th):
 
     The sensor (model.py) reports `found` and then the net contact force in the world frame
     as exerted by its geom1, the tip, on the surface; the force on the tip is its negative.
-    Contacts are frictionless (condim 1), so the magnitude is the normal force.
+    Frictionless (condim 1), the magnitude is the normal force; with tip friction (condim 3) it is the net
+    force's, sqrt(1 + mu^2) N while sliding, and cos(th) F_z stays the hinge torque / r (the friction's force
+    along x is parallel to the hinge axis; docs/friction.md).
     """
     fx = -sensordata[adr + 1]
     fy = -sensordata[adr + 2]

@@ -70,5 +70,6 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
 
     contact.check(f, err)  # the explicit analytic contact resolved by the timestep
     contact.check_friction(f, err, _steady_force(f))  # tip friction: the route's parts, its slope resolved
+    contact.check_lateral(f, err)  # the tip's lateral compliance: analytic only, its contact force resolved
     operator.check(f, err, MAX_ITEMS)  # the excitation's lines and table
     reach_checks(f, err)  # what the run's first periods need: encoders, the scale's travel, holding forces

@@ -37,6 +37,8 @@ _AUTO: Dict[str, Callable[[Dict[str, Any]], Any]] = {
     "contact.solref_timeconst": lambda f: 2.0 * f["timestep"],
     # Tip friction without a Stribeck curve unless a static coefficient is given.
     "contact.friction_static": lambda f: f["contact.friction"],
+    # The lateral mode moves the arm's mass where the hinge inertia puts it (J = M_r r^2: at the tip).
+    "replica.lateral_mass": lambda f: f["replica.mass"],
     # A random surface and the roughness overlay draw from the scenario's seed unless given their own.
     "surface.seed": lambda f: f["seed"],
     "surface.roughness.seed": lambda f: f["seed"],

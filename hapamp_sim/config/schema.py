@@ -214,6 +214,13 @@ def _keys() -> Tuple[Key, ...]:
         _k("replica.position_noise", "float", 0.0, "rad", "rms of white noise added before quantisation", ge=0.0),
         _k("replica.tip_radius", "float", _surface.TIP_RADIUS_DEFAULT, "m", "read-head sphere radius", gt=0.0),
         _k("replica.initial_gap", "float", 1e-3, "m", "tip-to-surface gap at t = 0", ge=0.0),
+        # the arm's bending along the travel (issue 29, docs/friction.md): off at 0; plant.py's lateral_step
+        _k("replica.lateral_stiffness", "float", 0.0, "N/m", "tip's lateral stiffness along the travel (the arm's "
+           "bending, 3 E I / r^3; 0: rigid; analytic only)", ge=0.0, le=1e9),
+        _k("replica.lateral_damping", "float", 0.0, "N s/m", "tip's lateral damping along the travel (analytic "
+           "only)", ge=0.0, le=1e5),
+        _k("replica.lateral_mass", "float", None, "kg", "tip's modal mass along the travel (analytic only)",
+           gt=0.0, le=100.0, auto="replica.mass (the arm's mass at the tip, as J = M_r r^2 takes it)"),
         _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
         # --- operator ----------------------------------------------------------
         _k("operator.model", "choice", "impedance", "", "impedance: F_op - K_h (x_m - xbar_m) - B_h xd_m; "
