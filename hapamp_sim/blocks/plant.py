@@ -88,17 +88,17 @@ class PlantParams(NamedTuple):
     k_c: float
     c_c: float
     servo_damping: float
-    friction: int
-    mu_k: float
-    mu_s: float
-    v_s: float
-    c_v: float
-    v_eps: float
-    lateral: int
-    k_x: float
-    c_x: float
-    m_x: float
-    h: float
+    friction: int = 0  # the defaults: no tip friction, a rigid arm (the fields issue 29 added)
+    mu_k: float = 0.0
+    mu_s: float = 0.0
+    v_s: float = 1.0
+    c_v: float = 0.0
+    v_eps: float = 1.0
+    lateral: int = 0
+    k_x: float = 0.0
+    c_x: float = 0.0
+    m_x: float = 1.0
+    h: float = 0.0
 
 
 def make_params(d, info) -> PlantParams:
@@ -134,16 +134,14 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, s, out):
     out[PF_F_H] = hand_force(op, t, x_m, xd_m, xbar)
     out[PF_Q_P] = pp.servo_damping * v_ref
     u = -x_p
-    if pp.analytic:
+    if pp.analytic and (pp.friction or pp.lateral):  # issue 29's contact: its own function, off the plain path
+        frictional_contact(pp, th, thd, x_p, xd_p, s, out)
+    elif pp.analytic:
         r = pp.radius
         cth = math.cos(th)
         cz = pp.pivot_z - r * math.sin(th) - pp.surface_z
         vz = -r * cth * thd
-        vu = -xd_p
-        if pp.lateral:  # the tip deflected along the travel by xi: it reads the profile there, moving with it
-            u = u + s[PS_XI]
-            vu = vu + s[PS_XI_DOT]
-        fn, nu, nz, _, u_star = sphere_contact(u, cz, vu, vz, pp.tip_radius, pp.surface, pp.k_c, pp.c_c,
+        fn, nu, nz, _, u_star = sphere_contact(u, cz, -xd_p, vz, pp.tip_radius, pp.surface, pp.k_c, pp.c_c,
                                                u + s[PS_U_OFFSET])
         s[PS_U_OFFSET] = u_star - u
         fz = fn * nz
@@ -151,25 +149,48 @@ def plant_forces(pp, op, t, x_m, xd_m, th, thd, x_p, xd_p, xbar, v_ref, s, out):
         out[PF_Q_P] -= fn * nu
         out[PF_F_CONTACT] = fn
         out[PF_F_R_TRUE] = cth * fz
-        f1 = 0.0
-        dfx = 0.0  # d(force on the tip along x) / d(xi_dot), N s/m
-        if pp.friction and fn > 0.0:  # module docstring: the contact point's sliding, the friction's torque
-            lever = r * math.sin(th) + pp.tip_radius * nz
-            v1 = vu * nz - vz * nu
-            f1, f2 = tip_friction(fn, v1, -lever * thd, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v, pp.v_eps)
-            tau_f = f1 * nu * r * cth - f2 * lever
-            out[PF_TAU_R] += tau_f
-            out[PF_Q_P] -= f1 * nz
-            out[PF_F_R_TRUE] -= tau_f / r
-            if pp.lateral:
-                dfx = nz * nz * tip_friction_slope(fn, v1, -lever * thd, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v,
-                                                   pp.v_eps)
-        if pp.lateral:
-            lateral_step(pp, s, fn * nu + f1 * nz, dfx)
     else:
         out[PF_TAU_R] = 0.0
         out[PF_F_CONTACT] = 0.0
         out[PF_F_R_TRUE] = 0.0
+
+
+@jitable(refcount=False)
+def frictional_contact(pp, th, thd, x_p, xd_p, s, out):
+    """plant_forces' analytic contact with tip friction and/or the tip's lateral compliance (module docstring):
+    the same normal contact, then the friction at the contact point and the lateral step. Called only when one
+    is on, so the frictionless rigid path stays as it was, instruction for instruction."""
+    r = pp.radius
+    cth = math.cos(th)
+    cz = pp.pivot_z - r * math.sin(th) - pp.surface_z
+    vz = -r * cth * thd
+    u = -x_p
+    vu = -xd_p
+    if pp.lateral:  # the tip deflected along the travel by xi: it reads the profile there, moving with it
+        u = u + s[PS_XI]
+        vu = vu + s[PS_XI_DOT]
+    fn, nu, nz, _, u_star = sphere_contact(u, cz, vu, vz, pp.tip_radius, pp.surface, pp.k_c, pp.c_c,
+                                           u + s[PS_U_OFFSET])
+    s[PS_U_OFFSET] = u_star - u
+    fz = fn * nz
+    out[PF_TAU_R] = -r * cth * fz
+    out[PF_Q_P] -= fn * nu
+    out[PF_F_CONTACT] = fn
+    out[PF_F_R_TRUE] = cth * fz
+    f1 = 0.0
+    dfx = 0.0  # d(force on the tip along x) / d(xi_dot), N s/m
+    if pp.friction and fn > 0.0:  # the contact point's sliding, the friction's torque
+        lever = r * math.sin(th) + pp.tip_radius * nz
+        v1 = vu * nz - vz * nu
+        f1, f2 = tip_friction(fn, v1, -lever * thd, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v, pp.v_eps)
+        tau_f = f1 * nu * r * cth - f2 * lever
+        out[PF_TAU_R] += tau_f
+        out[PF_Q_P] -= f1 * nz
+        out[PF_F_R_TRUE] -= tau_f / r
+        if pp.lateral:
+            dfx = nz * nz * tip_friction_slope(fn, v1, -lever * thd, pp.mu_k, pp.mu_s, pp.v_s, pp.c_v, pp.v_eps)
+    if pp.lateral:
+        lateral_step(pp, s, fn * nu + f1 * nz, dfx)
 
 
 @jitable(refcount=False, inline=True)
