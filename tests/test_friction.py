@@ -403,3 +403,28 @@ def test_stick_slip_onset_and_persistence_with_the_speed_falling_and_rising():
         result[name] = v_drag[np.nonzero(stuck)[0]]
     assert result["falling"].max() < v_hi  # starts only where the linear criterion says unstable
     assert result["rising"].max() > 1.2 * v_hi  # and, once there, persists past the linear boundary
+
+
+@pytest.mark.parametrize("route", ["analytic", "mujoco"])
+def test_linear_plant_carries_the_friction_torque(route):
+    """physics_linear_form with friction on differs from the frictionless one by the friction's form alone: in the
+    surface rate, f_r_true by -g0 cos0 (-tau_f / r) and the hinge velocity's update by the Euler step's h / (J + h
+    d_r) times g0 r cos0; in theta_dot, the hinge update by -g0 lever^2 times the same. To rounding (1e-12)."""
+    d = _scenario(**{"contact.model": route, "contact.friction": MU}).data
+    diag = None
+    if route == "mujoco":
+        _, model, info = mm.build(d)
+        diag = plt.mujoco_diag_approx(model, info)
+    lp = plt.linear_params(d, diag_approx=diag)
+    assert lp.fr_g > 0.0
+    on, off = plt.physics_linear_form(lp), plt.physics_linear_form(lp._replace(fr_g=0.0))
+    assert on.states == off.states and on.inputs == off.inputs and on.outputs == off.outputs
+    i_s, o_f = on.inputs.index("surface_rate"), on.outputs.index("f_r_true")
+    g0, cos0 = lp.fr_g, lp.cos0
+    assert on.D[o_f, i_s] - off.D[o_f, i_s] == pytest.approx(-g0 * cos0, rel=1e-12)
+    q = on.states.index("r.qd")
+    step = lp.h / (lp.j_r + lp.h * lp.d_r)
+    assert on.B[q, i_s] - off.B[q, i_s] == pytest.approx(step * g0 * lp.radius * cos0, rel=1e-9)
+    lever = lp.fr_lever
+    assert on.A[q, q] - off.A[q, q] == pytest.approx(-step * g0 * lever * lever, rel=1e-9)
+    assert np.count_nonzero(on.A - off.A) == 2  # and nothing else: the hinge's qd' and q' = q + h qd'
