@@ -428,3 +428,29 @@ def test_linear_plant_carries_the_friction_torque(route):
     lever = lp.fr_lever
     assert on.A[q, q] - off.A[q, q] == pytest.approx(-step * g0 * lever * lever, rel=1e-9)
     assert np.count_nonzero(on.A - off.A) == 2  # and nothing else: the hinge's qd' and q' = q + h qd'
+
+
+def test_a_deflected_tip_reads_the_profile_where_it_is():
+    """With the tip deflected by xi along the travel (moving at xi_dot), the contact is the undeflected one's with
+    the platform at x_p - xi (moving at x_p_dot - xi_dot): the tip reads the profile at u = xi - x_p. Friction
+    off, so only the geometry is compared: normal force, hinge torque and platform force to rounding (1e-9)."""
+    from hapamp_sim.blocks import operator as opr
+    d = _scenario(**{"replica.lateral_stiffness": K_X}).data
+    info = mm.build(d)[2]
+    pp, op = plt.make_params(d, info), opr.make_params(d)
+    rigid = pp._replace(lateral=0)
+    xi, xid = 0.4e-3, 2e-3
+    for x_p in (1.0e-3, 2.5e-3, 6.0e-3):  # on the sinusoid's flanks: the height and slope differ with u
+        h = height_derivatives(pp.surface, xi - x_p)[0]  # the tip centre 1 um into the profile under it
+        th = math.asin((pp.pivot_z - pp.surface_z - (h + pp.tip_radius - 1e-6)) / pp.radius)
+        s = np.zeros(plt.PS_SIZE)
+        s[plt.PS_XI], s[plt.PS_XI_DOT] = xi, xid
+        out = np.zeros(plt.PF_SIZE)
+        plt.plant_forces(pp, op, 1.0, 0.0, 0.0, th, 0.0, x_p, V, 0.0, V, s, out)
+        ref = np.zeros(plt.PF_SIZE)
+        plt.plant_forces(rigid, op, 1.0, 0.0, 0.0, th, 0.0, x_p - xi, V - xid, 0.0, V, np.zeros(plt.PS_SIZE), ref)
+        assert out[plt.PF_F_CONTACT] > 0.0
+        for k in (plt.PF_F_CONTACT, plt.PF_TAU_R, plt.PF_F_R_TRUE):
+            assert out[k] == pytest.approx(ref[k], rel=1e-9), k
+        assert out[plt.PF_Q_P] - V * pp.servo_damping == pytest.approx(ref[plt.PF_Q_P] - V * pp.servo_damping,
+                                                                        rel=1e-9)
