@@ -73,6 +73,7 @@ def test_analytic_hinge_torque_is_the_closed_form():
     on = plt.make_params(d, setup_info)
     off = plt.make_params(_scenario().data, setup_info)
     assert on.friction == 1 and off.friction == 0
+    assert on.lateral == 0 and off.lateral == 0  # a rigid arm unless replica.lateral_stiffness > 0
     from hapamp_sim.blocks import operator as opr
     op = opr.make_params(d)
     r, R = on.radius, on.tip_radius
@@ -289,6 +290,12 @@ def test_linear_form_is_the_kernels_slope():
     lp = plt.linear_params(d)
     v_eps = d["contact"]["friction_regularisation"]
     assert lp.fr_g == pytest.approx(MU * lp.f0 / math.sqrt(V * V + v_eps * v_eps), rel=1e-15)
+    # with a Stribeck curve and a viscous part: the kernel's own law's F / s at the drag speed
+    strib = {"contact.friction": MU, "contact.friction_static": 0.45, "contact.stribeck_velocity": 4e-3,
+             "contact.friction_viscous": 3.0, "surface.phase": phase}
+    lps = plt.linear_params(_scenario(**strib).data)
+    f1, _ = cnt.tip_friction(lps.f0, -V, 0.0, MU, 0.45, 4e-3, 3.0, v_eps)
+    assert lps.fr_g == pytest.approx(f1 / V, rel=1e-12)
     assert plt.linear_params(_scenario(**{"surface.phase": phase}).data).fr_g == 0.0
     info = mm.build(d)[2]
     on, off = plt.make_params(d, info), plt.make_params(_scenario(**{"surface.phase": phase}).data, info)
@@ -454,3 +461,9 @@ def test_a_deflected_tip_reads_the_profile_where_it_is():
             assert out[k] == pytest.approx(ref[k], rel=1e-9), k
         assert out[plt.PF_Q_P] - V * pp.servo_damping == pytest.approx(ref[plt.PF_Q_P] - V * pp.servo_damping,
                                                                         rel=1e-9)
+        # and the lateral step it took (friction off: the normal force's x part alone loads the spring), the
+        # semi-implicit Euler of plant.lateral_step written out
+        fx = -(ref[plt.PF_Q_P] - V * pp.servo_damping)  # the platform carries -fn n_u
+        xid_new = (pp.m_x * xid + pp.h * (fx - pp.k_x * xi)) / (pp.m_x + pp.h * pp.c_x)
+        assert s[plt.PS_XI_DOT] == pytest.approx(xid_new, rel=1e-9)
+        assert s[plt.PS_XI] == pytest.approx(xi + pp.h * xid_new, rel=1e-12)
