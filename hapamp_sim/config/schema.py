@@ -214,6 +214,13 @@ def _keys() -> Tuple[Key, ...]:
         _k("replica.position_noise", "float", 0.0, "rad", "rms of white noise added before quantisation", ge=0.0),
         _k("replica.tip_radius", "float", _surface.TIP_RADIUS_DEFAULT, "m", "read-head sphere radius", gt=0.0),
         _k("replica.initial_gap", "float", 1e-3, "m", "tip-to-surface gap at t = 0", ge=0.0),
+        # the arm's bending along the travel (issue 29, docs/friction.md): off at 0; plant.py's lateral_step
+        _k("replica.lateral_stiffness", "float", 0.0, "N/m", "tip's lateral stiffness along the travel (the arm's "
+           "bending, 3 E I / r^3; 0: rigid; analytic only)", ge=0.0, le=1e9),
+        _k("replica.lateral_damping", "float", 0.0, "N s/m", "tip's lateral damping along the travel (analytic "
+           "only)", ge=0.0, le=1e5),
+        _k("replica.lateral_mass", "float", None, "kg", "tip's modal mass along the travel (analytic only)",
+           gt=0.0, le=100.0, auto="replica.mass (the arm's mass at the tip, as J = M_r r^2 takes it)"),
         _k("replica.travel_limit", "float", 0.3, "rad", "|theta| beyond this stops the run as diverged", gt=0.0),
         _k("replica.source", "choice", "model", "", "model: the simulated replica and its law; recording: a replay, "
            "the replica axis reads replica.recording's encoder counts and current references (docs/replay.md)",
@@ -326,6 +333,20 @@ def _keys() -> Tuple[Key, ...]:
         _k("contact.solref_timeconst", "float", None, "s", "MuJoCo contact solref time constant (mujoco)",
            gt=0.0, auto="2 * timestep"),
         _k("contact.solref_dampratio", "float", 1.0, "", "MuJoCo contact solref damping ratio (mujoco)", gt=0.0),
+        # tip friction (issue 29, docs/friction.md): off at 0; contact.py's tip_friction
+        _k("contact.friction", "float", 0.0, "", "tip friction: kinetic (Coulomb) coefficient mu_k of the tip on "
+           "the surface (0: frictionless)", ge=0.0, le=2.0),
+        _k("contact.friction_static", "float", None, "", "tip friction: static coefficient mu_s >= mu_k, the "
+           "Stribeck curve's value at rest (analytic only)", ge=0.0, le=2.0, auto="contact.friction"),
+        _k("contact.stribeck_velocity", "float", 1e-3, "m/s", "tip friction: Stribeck velocity v_S of "
+           "mu(s) = mu_k + (mu_s - mu_k) exp(-(s / v_S)^2) (analytic only)", gt=0.0, le=1.0),
+        _k("contact.friction_viscous", "float", 0.0, "N s/m", "tip friction: viscous part c_v along the sliding "
+           "velocity (analytic only)", ge=0.0, le=1e4),
+        _k("contact.friction_regularisation", "float", 2e-4, "m/s", "tip friction: regularisation velocity "
+           "v_eps, F = mu N v / sqrt(v^2 + v_eps^2) (analytic only)", gt=0.0, le=1.0),
+        _k("contact.friction_cone", "choice", "elliptic", "", "tip friction on the mujoco route: MuJoCo's "
+           "friction cone (elliptic: |f_t| <= mu f_n; pyramidal: its 4-edge approximation)",
+           choices=("elliptic", "pyramidal")),
         # --- physics -----------------------------------------------------------
         _k("physics.gravity", "float", 9.81, "m/s^2", "gravity magnitude (acts on the replica arm)", ge=0.0),
         _k("physics.integrator", "choice", "euler", "", "MuJoCo integrator", choices=("euler", "implicitfast")),
