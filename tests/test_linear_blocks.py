@@ -129,6 +129,47 @@ def test_axis_form_is_axis_observe_and_axis_current(d, side):
         close(got[:, j], ref[:, j])
 
 
+def test_axis_form_carries_the_rfob_gravity_slope_at_its_operating_angle(d):
+    """The replica axis with its gravity model, about theta0 = 0.3 rad: counts stepped by dc from theta0 / res
+    change the kernel's f (axis_observe, from rest at theta0) by the composite form's response (linear_steps(theta0): e_th = F_g
+    sin theta0), to second order: the remainder of -F_g cos(theta) past its slope is F_g [cos(theta0) (1 - cos
+    dtheta) + sin(theta0) (sin dtheta - dtheta)] <= F_g cos(theta0) dtheta^2 / 2 at the largest dtheta, and the
+    RFOB's first-order low-pass (unit DC gain, no overshoot) passes no more of it than that, plus rounding. A form
+    built at theta0 = 0 (no slope) misses the whole response."""
+    d = dict(d)
+    d["replica"] = dict(d["replica"], model_gravity_force=0.52, model_viscous_friction=0.0)
+    ap = ax.make_params(d, "replica")
+    th0 = 0.3
+    c0 = round(th0 / ap.res)
+    steps = np.concatenate([np.zeros(50), np.linspace(0.0, 1000.0, 200), np.full(N - 250, 1000.0)])
+
+    def settle(s, c, n):  # hold still at count c: the observers and the pseudo-derivative come to rest there
+        for _ in range(n):
+            x, v, fdis, f = ax.axis_observe(ap, s, c)
+            ax.axis_current(ap, s, 0.0, fdis)
+    rest = ax.initial_state()
+    settle(rest, float(c0), 20000)
+
+    def kernel_f(counts):
+        s = rest.copy()
+        out = []
+        for c in counts:
+            x, v, fdis, f = ax.axis_observe(ap, s, c)
+            ax.axis_current(ap, s, 0.0, fdis)
+            out.append(f)
+        return np.array(out)
+    df = kernel_f(c0 + np.round(steps)) - kernel_f(np.full(N, float(c0)))
+    U = np.column_stack([np.round(steps) * ap.res, np.zeros(N)])
+    form_f = run_form(_axis_composite(ap, c0 * ap.res), U)[:, 3]
+    dth = 1000.0 * ap.res
+    bound = 0.52 * math.cos(th0) * dth ** 2 / 2 + 1e-12
+    err = np.max(np.abs(df - form_f))
+    assert err <= bound, (err, bound)
+    assert np.max(np.abs(df)) > 20 * bound  # the slope's response is what is compared
+    flat = run_form(_axis_composite(ap, 0.0), U)[:, 3]
+    assert np.max(np.abs(df - flat)) > 10 * bound
+
+
 @pytest.mark.parametrize("delay", [0, 1, 3])
 def test_channel_form_delays_by_whole_periods(delay):
     rng = np.random.default_rng(4)
