@@ -86,3 +86,23 @@ def one_error(capsys, argv, *needles):
     for n in needles:
         assert n in lines[0], lines[0]
     return lines[0]
+
+
+class _Window(dict):
+    """A logged window as felt_grid reads it: w.t and w[name]."""
+
+    def __init__(self, t, **sig):
+        super().__init__(sig)
+        self.t = t
+
+
+class LoggedSignals:
+    """A logged run as spatial.analyse and felt_grid read it (signals.window(t_start)), from arrays: for tests that
+    give the master a known motion (e.g. one that follows the tip centre exactly)."""
+
+    def __init__(self, t, **sig):
+        self._w = _Window(t, **sig)
+
+    def window(self, t_start):
+        k = self._w.t >= t_start
+        return _Window(self._w.t[k], **{n: v[k] for n, v in self._w.items()})

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings, strategies as st
 
+from conftest import LoggedSignals
 from hapamp_sim.results import iso, spatial
 
 DX = 5e-6  # m: the tip envelope's spacing on surface 1 (R / 100)
@@ -332,21 +333,6 @@ def test_a_list_valued_key_is_one_json_cell_of_results_csv():
     assert "\n" not in cell
 
 
-class _Window(dict):
-    """A logged window as felt_grid reads it: w.t and w[name]."""
-
-    def __init__(self, t, **sig):
-        super().__init__(sig)
-        self.t = t
-
-
-class _Signals:
-    def __init__(self, t, **sig):
-        self._w = _Window(t, **sig)
-
-    def window(self, t_start):
-        k = self._w.t >= t_start
-        return _Window(self._w.t[k], **{n: v[k] for n, v in self._w.items()})
 
 
 def test_felt_profile_is_minus_the_master_over_s_x_less_its_trend():
@@ -366,7 +352,7 @@ def test_felt_profile_is_minus_the_master_over_s_x_less_its_trend():
     xp = v * t
     loc = np.interp(xp, prof["x"], prof["locus_minus_radius"])
     xm = -s_x * loc + 3e-4 + 2e-5 * t
-    sp = spatial.analyse(_Signals(t, x_platform=xp, x_m=xm), d, prof, 2.0)
+    sp = spatial.analyse(LoggedSignals(t, x_platform=xp, x_m=xm), d, prof, 2.0)
     g = sp["grid"]
     ref = spatial._detrend(g["x"], g["locus"])
     rq = math.sqrt(np.mean(ref ** 2))

@@ -13,7 +13,7 @@ import math
 import numpy as np
 import pytest
 
-from conftest import PAPER, one_error
+from conftest import PAPER, LoggedSignals, one_error
 from hapamp_sim import cli
 from hapamp_sim.results import analysis, iso, report_md, spatial, spectra, verdicts
 
@@ -55,21 +55,6 @@ def test_needed_duration_holds_two_cutoffs_of_travel():
     assert math.isnan(spatial.needed_duration(math.nan, 2.0, 5e-3))
 
 
-class _Window(dict):
-    def __init__(self, t, **sig):
-        super().__init__(sig)
-        self.t = t
-
-
-class _Signals:
-    """A logged run as felt_grid reads it: a master that follows the tip centre exactly (-s_x (L - R))."""
-
-    def __init__(self, t, **sig):
-        self._w = _Window(t, **sig)
-
-    def window(self, t_start):
-        k = self._w.t >= t_start
-        return _Window(self._w.t[k], **{n: v[k] for n, v in self._w.items()})
 
 
 def _ideal_analysis(name, duration, t_start=2.0):
@@ -82,7 +67,7 @@ def _ideal_analysis(name, duration, t_start=2.0):
     t = np.arange(0.0, duration, 1e-3)
     xp = v * t
     xm = -s_x * np.interp(xp, prof["x"], prof["locus_minus_radius"])
-    return spatial.analyse(_Signals(t, x_platform=xp, x_m=xm), d, prof, t_start)
+    return spatial.analyse(LoggedSignals(t, x_platform=xp, x_m=xm), d, prof, t_start)
 
 
 def test_a_short_run_of_surface_1_says_how_long_to_run_and_a_long_one_computes():
@@ -138,7 +123,7 @@ def test_an_uncovered_defect_says_what_covers_it():
     t = np.arange(0.0, 10.0, 1e-3)
     xp = np.interp(t, [0.0, d["platform"]["start_time"], 10.0], [0.0, 0.0, 5e-3 * (10.0 - d["platform"]["start_time"])])
     xm = -3.0 * np.interp(xp, prof["x"], prof["locus_minus_radius"])
-    sp = spatial.analyse(_Signals(t, x_platform=xp, x_m=xm), d, prof, 2.0)
+    sp = spatial.analyse(LoggedSignals(t, x_platform=xp, x_m=xm), d, prof, 2.0)
     early, late = sp["defects_truth"]
     assert not early["covered"] and "before the steady window" in early["reason"]
     assert not late["covered"] and "window too short" in late["reason"] and "run at least" in late["reason"]
