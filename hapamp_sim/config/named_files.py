@@ -78,17 +78,20 @@ def _sha256_cached(path: str, size: int, mtime_ns: int, ino: int) -> str:
     return _SHA_CACHE[key]
 
 
+def _pin(values: Dict[str, Any], given: Mapping[str, Any], key: str, sha: str, path: str, digest: str, err) -> None:
+    """Record the file's SHA-256 under `sha`; a value the scenario gave for it must be the file's."""
+    if sha in given and given[sha].lower() != digest:
+        raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
+                       "file is not the one recorded (set it to null to accept the file as it is)")
+    values[sha] = digest
+
+
 def record_surface_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
     """surface.file: record its SHA-256 (checked against a given one); a given SHA-256 without a file is
     refused."""
     sha = "surface.file_sha256"
     if values["surface.file"] is not None:
-        digest = file_sha256(values["surface.file"], err)
-        if sha in given and given[sha].lower() != digest:
-            raise err(sha, f"the scenario records {given[sha][:80]!r}, but surface.file ({values['surface.file']}) "
-                           f"has SHA-256 {digest}: the file is not the one recorded (set it to null to accept "
-                           "the file as it is)")
-        values[sha] = digest
+        _pin(values, given, "surface.file", sha, values["surface.file"], file_sha256(values["surface.file"], err), err)
     elif sha in given:
         raise err(sha, "given without surface.file (it records the profile file's SHA-256)")
 
@@ -113,10 +116,7 @@ def record_thresholds_file(values: Dict[str, Any], given: Mapping[str, Any], err
         raise err(key, str(e).removeprefix(f"{key}: ")) from None
     except OSError as e:
         raise err(key, f"{path}: cannot read: {e.strerror or e}") from None
-    if sha in given and given[sha].lower() != digest:
-        raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
-                       "file is not the one recorded (set it to null to accept the file as it is)")
-    values[sha] = digest
+    _pin(values, given, key, sha, path, digest, err)
 
 
 def record_recording_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> None:
@@ -144,10 +144,7 @@ def record_recording_file(values: Dict[str, Any], given: Mapping[str, Any], err)
         raise err(key, str(e)) from None
     except OSError as e:
         raise err(key, f"{path}: cannot read: {e.strerror or e}") from None
-    if sha in given and given[sha].lower() != digest:
-        raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
-                       "file is not the one recorded (set it to null to accept the file as it is)")
-    values[sha] = digest
+    _pin(values, given, key, sha, path, digest, err)
     for k, v in rec.rig.items():
         if k == "control_period":
             continue  # another control period resamples the recording (recording.Recording.resampled)
@@ -192,10 +189,7 @@ def record_hand_file(values: Dict[str, Any], given: Mapping[str, Any], err) -> N
         t, _, digest = recording.load_hand_force(path)
     except recording.RecordingError as e:
         raise err(key, str(e)) from None
-    if sha in given and given[sha].lower() != digest:
-        raise err(sha, f"the scenario records {given[sha][:80]!r}, but {key} ({path}) has SHA-256 {digest}: the "
-                       "file is not the one recorded (set it to null to accept the file as it is)")
-    values[sha] = digest
+    _pin(values, given, key, sha, path, digest, err)
     n_sub = round(values["control_period"] / values["timestep"])  # the run's last physics step (simulate.prepare)
     last = (round(values["duration"] / values["control_period"]) * n_sub - 1) * values["timestep"]
     if last > float(t[-1]) + 1e-9 * values["duration"]:
