@@ -115,7 +115,8 @@ def test_identify_cli_refuses_an_axis_that_cannot_follow(tmp_path, capsys, sets)
     scen.write_text(MINIMAL_YAML)
     out = tmp_path / "m.yaml"
     args = [x for s in sets for x in ("--set", s)]
-    assert main(["identify", str(scen), *args, "--out", str(out)]) == 1
+    # --quiet: a loaded machine makes the rig's run long enough for progress lines (not what is checked here)
+    assert main(["identify", str(scen), *args, "--out", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err.strip()
     assert len(err.splitlines()) == 1 and "master sweep" in err and "limit" in err, err
     assert not out.exists() and list(tmp_path.iterdir()) == [scen]

@@ -277,7 +277,8 @@ def build_batch(points, operating_point: str = "contact") -> LinearLoop:
     cps = [p[0] for p in ps]
     cp = ctl.ControllerParams(master=_stack([c.master for c in cps]), replica=_stack([c.replica for c in cps]),
                               law_m=_stack([c.law_m for c in cps]), law_r=_stack([c.law_r for c in cps]),
-                              channel=cps[0].channel)  # the chains are part of the structure: one for all
+                              channel=cps[0].channel,  # the chains are part of the structure: one for all
+                              replay=cps[0].replay)  # off: the linear model refuses a replay (resolution)
     pl = _stack([p[3] for p in ps])
     operating = {q: tuple(np.array(u) for u in zip(*(p[4][q] for p in ps))) for q in ("m", "r")}  # (N,) each
     return _loop(cp, ps[0][1], ps[0][2], pl, operating, dts.pop(), st)
