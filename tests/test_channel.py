@@ -53,8 +53,8 @@ def test_a_bad_delay_is_refused_naming_its_dotted_key(value, message):
 
 
 def test_an_unknown_effect_and_a_missing_item_are_refused_by_name():
-    with pytest.raises(ScenarioError, match=r"channel.master_to_replica\[0\].kind: must be one of delay"):
-        load_scenario(SBC, overrides={"channel.master_to_replica": [{"kind": "jitter"}]})
+    with pytest.raises(ScenarioError, match=r"channel.master_to_replica\[0\].kind: must be one of delay \| jitter \| loss"):
+        load_scenario(SBC, overrides={"channel.master_to_replica": [{"kind": "corrupt"}]})
     with pytest.raises(ScenarioError, match=r"channel.replica_to_master\[0\].delay: no item 0"):
         load_scenario(SBC, overrides=["channel.replica_to_master[0].delay=0.001"])
 

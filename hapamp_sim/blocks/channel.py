@@ -13,23 +13,22 @@ Effects here:
   slot (k + 1) mod (d + 1), is delivered (zeros before anything arrived: the rest payload, as every joint
   starts at qpos = 0 and at rest). delay 0 is the ideal channel. State (d + 1) n floats for n payload entries.
   Linear form: a pure delay z^-d of each entry, d shift states per entry.
+- `jitter` and `loss` (blocks/netem.py): a random, bounded variable delay with the receiver's reorder and fill
+  policies, and Bernoulli or Gilbert-Elliott loss; seeded from the scenario's seed, no linear form.
 
 Params: `ChannelParams(mr, rm)`, each direction's tuple of effect parameter tuples; state: a tuple of one
 array per effect. Logs no signals.
 """
 from __future__ import annotations
 
-import math
-import numbers
 from typing import NamedTuple
 
-from .declare import EFFECTS, Effect, Param, effect
+from .channel_keys import DELAY_KEY, PERIOD_RTOL, ItemError, whole_periods  # noqa: F401  (re-exported)
+from .declare import EFFECTS, Effect, effect
 
 SIGNALS = ()
 #: scenario keys of the two directions' chains, as (direction, key)
 DIRECTIONS = (("mr", "channel.master_to_replica"), ("rm", "channel.replica_to_master"))
-#: a delay within this relative distance of a whole number of control periods counts as that number
-PERIOD_RTOL = 1e-9
 
 
 class ChannelParams(NamedTuple):
@@ -43,19 +42,6 @@ class Delay(NamedTuple):
     """periods: the delay in whole control periods (>= 0)."""
 
     periods: int
-
-
-def whole_periods(delay, period: float) -> int:
-    """A delay (s) as a whole number of control periods, or ValueError naming the two nearest valid delays."""
-    if isinstance(delay, bool) or not isinstance(delay, numbers.Real) or not math.isfinite(delay) or delay < 0:
-        raise ValueError(f"must be a finite number of seconds >= 0, got {delay!r}")
-    n = delay / period
-    k = round(n)
-    if abs(n - k) <= PERIOD_RTOL * max(1.0, abs(n)):
-        return int(k)
-    lo = math.floor(n)
-    raise ValueError(f"{delay:.9g} s is not a whole number of control periods ({period:.9g} s): the nearest are "
-                     f"{lo * period:.9g} s ({lo} periods) and {(lo + 1) * period:.9g} s ({lo + 1} periods)")
 
 
 def delay_transmit(e, s, k, buf):
@@ -96,8 +82,7 @@ DELAY = effect(Effect(
     type=Delay, transmit=delay_transmit, linear=delay_linear,
     make=lambda item, d: Delay(periods=whole_periods(item["delay"], d["control_period"])),
     state_size=lambda e, n: (e.periods + 1) * n if e.periods else 0,
-    keys=(Param("delay", "float", 0.0, "s", "delay: the constant delay, a whole number of control periods",
-                ge=0.0, le=60.0),)))
+    keys=(DELAY_KEY,)))
 
 
 def identity(payload):
@@ -106,32 +91,39 @@ def identity(payload):
     return form((), payload, tuple("out_" + u for u in payload), D={("out_" + u, u): 1.0 for u in payload})
 
 
-def make_chain(items, d) -> tuple:
+def with_stream(item, direction: int, index: int) -> dict:
+    """The item as its effect's make gets it: its fields and `stream` = (direction: 0 master -> replica, 1
+    replica -> master; index: its place in the chain), which names the effect's random stream (netem.py)."""
+    return {**dict(item), "stream": (direction, index)}
+
+
+def make_chain(items, d, direction: int = 0) -> tuple:
     """One direction's chain of effect parameter tuples from its resolved items (mappings with `kind`)."""
-    return tuple(EFFECTS[it["kind"]].make(it, d) for it in items)
+    return tuple(EFFECTS[it["kind"]].make(with_stream(it, direction, i), d) for i, it in enumerate(items))
 
 
 def make_params(d) -> ChannelParams:
     """ChannelParams of a resolved nested scenario (its `channel` section; ideal when it has none)."""
     c = d.get("channel") or {}
-    return ChannelParams(mr=make_chain(c.get("master_to_replica", ()), d),
-                         rm=make_chain(c.get("replica_to_master", ()), d))
+    return ChannelParams(mr=make_chain(c.get("master_to_replica", ()), d, 0),
+                         rm=make_chain(c.get("replica_to_master", ()), d, 1))
 
 
 def check(f, err) -> None:
     """Each chain item of flat scenario values f makes its effect's parameters (a delay of no whole number of
     periods is refused here, before anything simulates): raise err(dotted key, message)."""
     d = None
-    for _, key in DIRECTIONS:
+    for di, (_, key) in enumerate(DIRECTIONS):
         for i, item in enumerate(f.get(key) or ()):
             decl = EFFECTS[item["kind"]]
             if d is None:
                 from ..dotted import nest
                 d = nest(f)
             try:
-                decl.make(item, d)
+                decl.make(with_stream(item, di, i), d)
             except ValueError as e:
-                where = f"{key}[{i}]" + (f".{decl.keys[0].name}" if len(decl.keys) == 1 else "")
+                field = getattr(e, "field", None) or (decl.keys[0].name if len(decl.keys) == 1 else None)
+                where = f"{key}[{i}]" + (f".{field}" if field else "")
                 raise err(where, f"{decl.name}: {e}") from None
 
 
@@ -149,6 +141,12 @@ def initial_state(chain, n_payload: int) -> tuple:
     return tuple(np.zeros(effect_of(e).state_size(e, n_payload)) for e in chain)
 
 
+def structure_of(chain) -> tuple:
+    """A hashable stand-in of a chain for the linear model's structure key: each effect with a linear form as
+    it is, one without (its parameters may hold arrays of draws; the model refuses it anyway) by its name."""
+    return tuple(e if effect_of(e).linear is not None else effect_of(e).name for e in chain)
+
+
 def linear_forms(chain, payload):
     """(name, LinearForm) of each effect of a chain in order, or ValueError naming one without a linear form;
     an empty chain: the ideal channel's identity."""
@@ -161,3 +159,6 @@ def linear_forms(chain, payload):
             raise ValueError(f"the channel effect {decl.name!r} declares no linear form")
         out.append((decl.name, decl.linear(e, payload)))
     return out
+
+
+from . import netem as _netem  # noqa: E402,F401  (registers jitter and loss, after delay)

@@ -107,7 +107,8 @@ class Law(NamedTuple):
 
 class Effect(NamedTuple):
     """A channel effect: name (an item's `kind`), doc, its parameter NamedTuple class `type`, make(item, d)
-    -> that tuple (item: the chain item's resolved fields, d: the resolved nested scenario), transmit (the
+    -> that tuple (item: the chain item's resolved fields plus `stream` = (direction 0/1, index in the chain),
+    which names a random effect's own stream; d: the resolved nested scenario), transmit (the
     step), state_size(e, n) -> float64 slots for a payload of n floats, keys (Param: the item's fields),
     linear(e, payload) -> LinearForm or None."""
 

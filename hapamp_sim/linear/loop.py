@@ -208,7 +208,8 @@ def _structure(d, operating_point="contact"):
     chains = chn.make_params(d)
     return {"operating_point": operating_point, "controller.kind": d["controller"]["kind"],
             "controller.sbc_inverse": d["controller"].get("sbc_inverse"),
-            "channel.master_to_replica": chains.mr, "channel.replica_to_master": chains.rm,
+            "channel.master_to_replica": chn.structure_of(chains.mr),
+            "channel.replica_to_master": chn.structure_of(chains.rm),
             "controller.computation_delay": bool(d["controller"]["computation_delay"]),
             "master.lag": d["master"]["amplifier_time_constant"] > 0,
             "replica.lag": d["replica"]["amplifier_time_constant"] > 0,
