@@ -264,3 +264,71 @@ def test_both_engines_agree_bit_for_bit_with_jitter_and_loss_on():
     assert np.isfinite(ref).all() and not np.array_equal(ref, ideal)
     if fastloop.available():
         np.testing.assert_array_equal(engines.run_loop(setup, "compiled").log, ref)
+
+
+# --- what each period delivered ------------------------------------------------------------------------------
+
+def _chain_transmit(chain, n):
+    """The chain's transmit steps on a payload carrying the sequence number + 1 (0: zeros delivered)."""
+    from hapamp_sim.blocks import declare
+    states = channel.initial_state(chain, 1)
+    out = np.empty(n)
+    for k in range(n):
+        buf = np.array([k + 1.0])
+        for e, s in zip(chain, states):
+            declare.transmit.table[type(e)](e, s, k, buf)
+        out[k] = buf[0]
+    return out.astype(np.int64) - 1
+
+
+@pytest.mark.parametrize("drop, zero", [(1, 0), (1, 1), (0, 0), (0, 1)])
+def test_delivered_follows_the_transmit_steps_through_a_chain(drop, zero):
+    """The vectorised route (netem.delivered, from the draws) and the transmit steps agree period by period
+    on chains of every effect and policy: [delay, jitter, loss] and [loss, jitter]."""
+    n = 4000
+    d = _d(n=n)
+    jit = netem.make_jitter({"delay": 6 * T, "jitter": 4 * T, "distribution": "normal", "bound": 5 * T,
+                             "reorder": ("deliver", "drop")[drop], "fill": ("hold", "zero")[zero],
+                             "stream": (0, 1)}, d)
+    loss = netem.make_loss({"model": "gilbert_elliott", "p": 0.05, "r": 0.3, "loss_bad": 0.9, "loss_good": 0.02,
+                            "fill": ("hold", "zero")[1 - zero], "stream": (0, 2)}, d)
+    for chain in ((channel.Delay(3), jit, loss), (loss, jit)):
+        np.testing.assert_array_equal(netem.delivered(chain, n), _chain_transmit(chain, n))
+
+
+def test_delivery_of_the_hand_made_sequence_and_of_a_constant_delay():
+    e = netem.Jitter(lo=0, hi=3, delays=np.array([3, 1, 1, 3, 0, 2, 1, 1]), drop=1, zero=0)
+    seq = netem.delivered((e,), 9)
+    np.testing.assert_array_equal(seq, [-1, -1, 1, 2, 4, 4, 4, 6, 7])
+    got = netem.delivery(seq, T)
+    np.testing.assert_array_equal(got["lost"], [1, 1, 0, 0, 0, 1, 1, 0, 0])
+    np.testing.assert_allclose(got["age_s"][2:] / T, [1, 1, 0, 1, 2, 1, 1])
+    # from the first delivery (period 2) on: 2 of 7 periods brought nothing new, in one burst of 2
+    assert got["loss_rate"] == pytest.approx(2 / 7) and got["longest_burst"] == 2
+    assert got["max_delay_s"] == pytest.approx(2 * T) and got["mean_delay_s"] == pytest.approx(7 / 7 * T)
+    c = netem.delivery(netem.delivered((channel.Delay(200),), 1000), T)
+    assert c["mean_delay_s"] == pytest.approx(200 * T, rel=1e-12) and c["max_delay_s"] == pytest.approx(200 * T)
+    assert c["loss_rate"] == 0.0
+    assert c["longest_burst"] == 0 and np.isnan(c["age_s"][:200]).all()
+
+
+def test_delivery_summary_of_uniform_jitter_and_simple_gilbert_loss():
+    """[jitter (drop, hold), simple Gilbert loss (hold)]: the mean delivered age of the jitter alone is
+    sum_a P(age > a) of the freshest-packet law (SE: the ages' spread over sqrt(N / 7) as above); with the
+    loss behind it a period brings nothing new when lost, or when no fresher packet arrived, so the realised
+    loss rate is at least the chain's p / (p + r) minus 4 of its SE, and the longest burst is at least the
+    longest run of the loss flags alone."""
+    e = _jitter(delay=5 * T, jitter=3 * T)
+    pmf = {j: 1 / 6 for j in range(-2, 3)} | {-3: 1 / 12, 3: 1 / 12}
+    p_late = lambda i: sum(q for j, q in pmf.items() if 5 + j > i)  # noqa: E731
+    surv = [math.prod(p_late(i) for i in range(a + 1)) for a in range(0, 9)]  # P(age > a)
+    mean_age = sum(surv)
+    var_age = sum((2 * a + 1) * s for a, s in enumerate(surv)) - mean_age ** 2
+    alone = netem.delivery(netem.delivered((e,), N), T)
+    assert abs(alone["mean_delay_s"] / T - mean_age) <= 4 * math.sqrt(var_age / (N / 7))
+    assert alone["max_delay_s"] == pytest.approx(8 * T)
+    p, r = 0.01, 0.2
+    loss = _loss(model="gilbert_elliott", p=p, r=r)
+    both = netem.delivery(netem.delivered((e, loss), N), T)
+    assert both["loss_rate"] >= p / (p + r) - 4 * _chain_se(p, r, 1.0, 0.0, N)
+    assert both["longest_burst"] >= _runs(loss.lost).max()

@@ -249,3 +249,71 @@ JITTER = effect(Effect(
 LOSS = effect(Effect(
     name="loss", doc="packet loss (netem `loss random` / `loss gemodel`), a lost sample held or zero-filled",
     type=Loss, transmit=loss_transmit, make=make_loss, state_size=lambda e, n: n, keys=LOSS_KEYS))
+
+
+# --- what each period delivered (Python, after or beside a run) -----------------------------------------------
+
+def delivered(chain, n: int):
+    """The sequence number (the sending period) of the sample each of periods 0..n-1 receives through a
+    chain of built-in effects (delay, jitter, loss), -1 where it receives zeros (nothing arrived yet, or
+    zero-fill). Vectorised from the effects' draws, an independent route to their transmit steps (which give
+    the same when the payload is the sequence number: tests/test_netem.py). ValueError for another effect."""
+    import numpy as np
+    from .channel import Delay, effect_of
+    k = np.arange(n)
+    seq = k.copy()
+
+    def carried(idx):  # the input's sample at the periods idx (-1: none)
+        return np.where(idx >= 0, seq[np.maximum(idx, 0)], -1)
+
+    def last_true(cond):  # the latest period <= k where cond held (-1: none)
+        return np.maximum.accumulate(np.where(cond, k, -1))
+
+    for e in chain:
+        if isinstance(e, Delay):
+            seq = carried(k - e.periods)
+        elif isinstance(e, Jitter):
+            arrive = k + e.delays[k % e.delays.shape[0]]
+            at = np.full(n, -1)
+            ok = arrive < n
+            np.maximum.at(at, arrive[ok], k[ok])  # the newest packet arriving at each period
+            if e.drop:
+                newest = np.maximum.accumulate(at)  # the newest arrived by each period
+                fresh = newest > np.concatenate(([-1], newest[:-1]))
+                seq = carried(np.where(fresh | (e.zero == 0), newest, -1))
+            else:
+                fresh = at >= 0
+                held = np.maximum.accumulate(np.where(fresh, k, -1))  # the last period with an arrival
+                src = np.where(held >= 0, at[np.maximum(held, 0)], -1)
+                seq = carried(np.where(fresh, at, -1 if e.zero else src))
+        elif isinstance(e, Loss):
+            kept = e.lost[k % e.lost.shape[0]] == 0
+            seq = carried(np.where(kept, k, -1 if e.zero else last_true(kept)))
+        else:
+            raise ValueError(f"the channel effect {effect_of(e).name!r} is not one delivered() follows")
+    return seq
+
+
+def delivery(seq, period: float) -> dict:
+    """Per period and in summary, what a chain delivered (seq: `delivered`'s sequence numbers):
+    age_s: the delivered sample's age k - seq (s; NaN where zeros are delivered);
+    lost: 1 where the period brought no new sample (zeros, or the previous period's sample again: a loss, a
+    late or a dropped packet);
+    and, from the first period that delivered a sample on: mean_delay_s, max_delay_s (of the delivered
+    samples' ages), loss_rate (the mean of lost), longest_burst (the longest run of lost, periods)."""
+    import numpy as np
+    n = seq.shape[0]
+    k = np.arange(n)
+    age = np.where(seq >= 0, (k - seq) * period, np.nan)
+    lost = ((seq < 0) | (seq == np.concatenate(([-2], seq[:-1])))).astype(np.uint8)
+    got = np.flatnonzero(seq >= 0)
+    out = {"age_s": age, "lost": lost, "mean_delay_s": math.nan, "max_delay_s": math.nan,
+           "loss_rate": math.nan, "longest_burst": 0}
+    if got.size:
+        tail = lost[got[0]:]
+        x = np.concatenate(([0], tail.astype(np.int8), [0]))
+        edges = np.flatnonzero(np.diff(x))
+        out.update(mean_delay_s=float(np.nanmean(age)), max_delay_s=float(np.nanmax(age)),
+                   loss_rate=float(tail.mean()),
+                   longest_burst=int((edges[1::2] - edges[0::2]).max()) if edges.size else 0)
+    return out
