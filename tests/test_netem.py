@@ -332,3 +332,22 @@ def test_delivery_summary_of_uniform_jitter_and_simple_gilbert_loss():
     both = netem.delivery(netem.delivered((e, loss), N), T)
     assert both["loss_rate"] >= p / (p + r) - 4 * _chain_se(p, r, 1.0, 0.0, N)
     assert both["longest_burst"] >= _runs(loss.lost).max()
+
+
+def test_the_summarys_channel_keys_are_the_delivery_of_each_chain():
+    """summary.json's channel.* keys (results/metrics.py) are netem.delivery of the scenario's chains over the
+    whole run, and null (NaN) for the ideal channel."""
+    from types import SimpleNamespace
+
+    from hapamp_sim.results import metrics
+    sc = _scenario()
+    by_key = {m.key: m for m in metrics.registered()}
+    run = SimpleNamespace(scenario=sc.data, _cache={})
+    n = int(round(sc["duration"] / T))
+    chains = channel.make_params(sc.data)
+    for name, chain in (("master_to_replica", chains.mr), ("replica_to_master", chains.rm)):
+        want = netem.delivery(netem.delivered(chain, n), T)
+        for f in ("mean_delay_s", "max_delay_s", "loss_rate", "longest_burst"):
+            assert by_key[f"channel.{name}.{f}"].compute(run) == want[f]
+    ideal = SimpleNamespace(scenario=load_scenario(SBC).data, _cache={})
+    assert math.isnan(by_key["channel.master_to_replica.loss_rate"].compute(ideal))

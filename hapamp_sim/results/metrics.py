@@ -509,6 +509,38 @@ metric("perception.reason", label="why perception margins are null", unit="",
                                if _perception(run)[c]["verdict"]["reason"]) or None)
 
 
+def _channel_delivery(run, direction):
+    """netem.delivery of one direction's chain over the whole run (every period, from the draws), or None
+    for the ideal channel or a chain with an effect delivered() does not follow (a plug-in's)."""
+    key = ("channel", direction)
+    if key not in run._cache:
+        run._cache[key] = None
+        d = run.scenario
+        if (d.get("channel") or {}).get({"mr": "master_to_replica", "rm": "replica_to_master"}[direction]):
+            from ..blocks import channel, netem
+            chain = getattr(channel.make_params(d), direction)
+            try:
+                seq = netem.delivered(chain, int(round(d["duration"] / d["control_period"])))
+            except ValueError:  # an effect it does not follow
+                return None
+            run._cache[key] = netem.delivery(seq, d["control_period"])
+    return run._cache[key]
+
+
+for _dir, _name, _what in (("mr", "master_to_replica", "master -> replica"),
+                           ("rm", "replica_to_master", "replica -> master")):
+    for _field, _label, _unit, _doc in (
+            ("mean_delay_s", "mean delay", "s", "mean age of the delivered samples"),
+            ("max_delay_s", "max delay", "s", "largest age of a delivered sample"),
+            ("loss_rate", "loss rate", "", "share of periods that brought no new sample (lost, late, dropped)"),
+            ("longest_burst", "longest burst", "periods", "longest run of periods without a new sample")):
+        metric(f"channel.{_name}.{_field}", label=f"channel {_what}: {_label}", unit=_unit,
+               doc=f"{_doc}, {_what}, every control period from the first delivery on (docs/network.md); null "
+                   "for the ideal channel or a plug-in effect",
+               )(lambda run, _d=_dir, _f=_field: (lambda r: math.nan if r is None else r[_f])(
+                   _channel_delivery(run, _d)))
+
+
 @metric("versions", label="versions", unit="", doc="`package`, `mujoco`, `numpy`, `scipy`, `matplotlib`, "
         "`python`: the versions that made the run")
 def _versions(run):
