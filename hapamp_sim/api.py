@@ -61,7 +61,31 @@ def signals_from_loop(setup: simulate.LoopSetup, res: simulate.LoopResult, engin
         "position_scale": d["controller"]["position_scale"],
         "engine": engine,
     }
+    _channel_signals(setup, len(res.t), data, units, desc)
     return Signals(res.t, data, units, descriptions=desc, meta=meta, copy=False)
+
+
+def _channel_signals(setup: simulate.LoopSetup, n_log: int, data: dict, units: dict, desc: dict) -> None:
+    """Add each side's delivered-sample age and lost flag (blocks/netem.py `delivery`) at the logged periods,
+    for a non-empty chain of built-in effects: names after the receiving side (`channel_age_r`: what the
+    replica received through master_to_replica). None for the ideal channel: its signals are as they were."""
+    import numpy as np
+    from .blocks import netem
+    for direction, side, who in (("mr", "r", "replica"), ("rm", "m", "master")):
+        chain = getattr(setup.cp.channel, direction)
+        if not chain:
+            continue
+        try:
+            seq = netem.delivered(chain, setup.n_steps)
+        except ValueError:  # a plug-in effect: its receiver is not known here
+            continue
+        got = netem.delivery(seq, setup.period)
+        k = np.minimum(np.arange(n_log) * setup.decimation, setup.n_steps - 1)
+        data[f"channel_age_{side}"] = got["age_s"][k]
+        data[f"channel_lost_{side}"] = got["lost"][k].astype(np.float64)
+        units[f"channel_age_{side}"], units[f"channel_lost_{side}"] = "s", ""
+        desc[f"channel_age_{side}"] = f"age of the sample the {who} received (NaN: zeros, nothing yet)"
+        desc[f"channel_lost_{side}"] = f"1 where the {who} received no new sample that period (lost, late, dropped)"
 
 
 def resolve_engine(engine: str = "auto") -> str:

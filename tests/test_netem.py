@@ -351,3 +351,19 @@ def test_the_summarys_channel_keys_are_the_delivery_of_each_chain():
             assert by_key[f"channel.{name}.{f}"].compute(run) == want[f]
     ideal = SimpleNamespace(scenario=load_scenario(SBC).data, _cache={})
     assert math.isnan(by_key["channel.master_to_replica.loss_rate"].compute(ideal))
+
+
+def test_each_side_logs_its_delivered_age_and_lost_flag_only_with_a_chain():
+    """signals.npz gains channel_age_* and channel_lost_* (the receiving side) where a chain is non-empty: the
+    delivery of the chain at the logged periods 0, dec, 2 dec ...; the ideal channel's names are as before."""
+    from hapamp_sim.api import signals_from_loop
+    from hapamp_sim.loop import engines, simulate
+    setup = simulate.prepare(_scenario(**{"log.decimation": 7})).with_loop(n_steps=3000)
+    sig = signals_from_loop(setup, engines.run_loop(setup, "reference"))
+    for direction, side in (("mr", "r"), ("rm", "m")):
+        want = netem.delivery(netem.delivered(getattr(setup.cp.channel, direction), 3000), T)
+        np.testing.assert_array_equal(sig[f"channel_age_{side}"], want["age_s"][::7])
+        np.testing.assert_array_equal(sig[f"channel_lost_{side}"], want["lost"][::7])
+    ideal = simulate.prepare(load_scenario(SBC)).with_loop(n_steps=300)
+    names = signals_from_loop(ideal, engines.run_loop(ideal, "reference")).names
+    assert not any(n.startswith("channel_") for n in names)
