@@ -367,3 +367,15 @@ def test_each_side_logs_its_delivered_age_and_lost_flag_only_with_a_chain():
     ideal = simulate.prepare(load_scenario(SBC)).with_loop(n_steps=300)
     names = signals_from_loop(ideal, engines.run_loop(ideal, "reference")).names
     assert not any(n.startswith("channel_") for n in names)
+
+
+def test_buffers_beyond_the_memory_budget_are_refused_naming_the_largest_item():
+    """32 jitters of 60 +- 59 s (rings of about 119 s of 3-float payloads: 82 MB each) pass 2 GiB with the
+    run's arrays: refused before anything is allocated for the run, naming an item's delay; one of them is
+    accepted (the budget counts, not the existence of a long delay)."""
+    item = {"kind": "jitter", "delay": round(60.0 / T - 1) * T, "jitter": 59.0}
+    with pytest.raises(ScenarioError, match=r"channel\.master_to_replica\[\d+\]\.delay: the channel's buffers "
+                                            r"and draws would take .* GiB .* memory budget is 2 GiB"):
+        load_scenario(SBC, overrides={"channel.master_to_replica": [item] * 16,
+                                      "channel.replica_to_master": [item] * 16})
+    load_scenario(SBC, overrides={"channel.master_to_replica": [item]})

@@ -113,6 +113,7 @@ def check(f, err) -> None:
     """Each chain item of flat scenario values f makes its effect's parameters (a delay of no whole number of
     periods is refused here, before anything simulates): raise err(dotted key, message)."""
     d = None
+    total, largest = 0, (0, None)
     for di, (_, key) in enumerate(DIRECTIONS):
         for i, item in enumerate(f.get(key) or ()):
             decl = EFFECTS[item["kind"]]
@@ -120,11 +121,36 @@ def check(f, err) -> None:
                 from ..dotted import nest
                 d = nest(f)
             try:
-                decl.make(with_stream(item, di, i), d)
+                e = decl.make(with_stream(item, di, i), d)
             except ValueError as e:
                 field = getattr(e, "field", None) or (decl.keys[0].name if len(decl.keys) == 1 else None)
                 where = f"{key}[{i}]" + (f".{field}" if field else "")
                 raise err(where, f"{decl.name}: {e}") from None
+            nb = footprint(e, _payload_size(f, di))
+            total += nb
+            if nb > largest[0]:
+                largest = (nb, f"{key}[{i}]" + (".delay" if "delay" in item else ""))
+    if total:
+        from ..config.run_bounds import MEMORY_BUDGET, run_bytes
+        if total + run_bytes(f) > MEMORY_BUDGET:
+            raise err(largest[1], f"the channel's buffers and draws would take {total / 2**30:.3g} GiB beside the "
+                                  f"run's {run_bytes(f) / 2**30:.3g} GiB, and the memory budget is "
+                                  f"{MEMORY_BUDGET / 2**30:g} GiB; shorten the delay or the duration")
+
+
+def _payload_size(f, direction: int) -> int:
+    """Floats of the payload a direction carries: the sending side's law's payload (3 when unknown)."""
+    from .declare import LAWS
+    law = LAWS.get(f.get("controller.kind"))
+    if law is None:
+        return 3
+    return len((law.master if direction == 0 else law.replica).payload)
+
+
+def footprint(e, n_payload: int) -> int:
+    """Bytes an effect holds in a run: its state (float64) and the arrays among its parameters (draws)."""
+    size = 8 * effect_of(e).state_size(e, n_payload)
+    return size + sum(int(getattr(v, "nbytes", 0)) for v in e if hasattr(v, "nbytes") and hasattr(v, "shape"))
 
 
 def effect_of(e) -> Effect:

@@ -81,6 +81,13 @@ def long_run_note(f: Mapping[str, Any]) -> Optional[str]:
     return note
 
 
+def run_bytes(f) -> int:
+    """Bytes of the run's own arrays: the two sensor noises per control period and the log (flat values f)."""
+    n_steps = round(f["duration"] / f["control_period"])
+    n_log = -(-n_steps // max(int(f["log.decimation"]), 1))
+    return 8 * (2 * n_steps + LOG_ROWS * n_log)
+
+
 def size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> None:
     """Step counts, array sizes and MuJoCo's body limits: what would crash or never end after the build."""
     dt, h, dur = f["control_period"], f["timestep"], f["duration"]
@@ -101,7 +108,7 @@ def size_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -> 
         raise err("log.decimation", f"{dec:.6g} control periods per logged sample is more than the run has "
                                     f"({n_steps}: duration / control_period)")
     n_log = -(-n_steps // dec)
-    nbytes = 8 * (2 * n_steps + LOG_ROWS * n_log)
+    nbytes = run_bytes(f)
     if nbytes > MEMORY_BUDGET:
         key = "duration" if 16 * n_steps > MEMORY_BUDGET // 2 else "log.decimation"
         raise err(key, f"the run's arrays would take {nbytes / 2**30:.3g} GiB ({n_steps} control periods, "
