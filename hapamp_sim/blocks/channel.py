@@ -23,7 +23,7 @@ from __future__ import annotations
 
 from typing import NamedTuple
 
-from .channel_keys import DELAY_KEY, PERIOD_RTOL, ItemError, whole_periods  # noqa: F401  (re-exported)
+from .channel_keys import DELAY_KEY, PERIOD_RTOL, ItemError, effect_of, whole_periods  # noqa: F401  (re-exported)
 from .declare import EFFECTS, Effect, effect
 
 SIGNALS = ()
@@ -111,7 +111,8 @@ def make_params(d) -> ChannelParams:
 
 def check(f, err) -> None:
     """Each chain item of flat scenario values f makes its effect's parameters (a delay of no whole number of
-    periods is refused here, before anything simulates): raise err(dotted key, message)."""
+    periods is refused here, before anything simulates): raise err(dotted key, message). Returns (bytes the
+    chains hold in a run, the dotted key of the largest item): config's memory budget checks them."""
     d = None
     total, largest = 0, (0, None)
     for di, (_, key) in enumerate(DIRECTIONS):
@@ -130,12 +131,7 @@ def check(f, err) -> None:
             total += nb
             if nb > largest[0]:
                 largest = (nb, f"{key}[{i}]" + (".delay" if "delay" in item else ""))
-    if total:
-        from ..config.run_bounds import MEMORY_BUDGET, run_bytes
-        if total + run_bytes(f) > MEMORY_BUDGET:
-            raise err(largest[1], f"the channel's buffers and draws would take {total / 2**30:.3g} GiB beside the "
-                                  f"run's {run_bytes(f) / 2**30:.3g} GiB, and the memory budget is "
-                                  f"{MEMORY_BUDGET / 2**30:g} GiB; shorten the delay or the duration")
+    return total, largest[1]
 
 
 def _payload_size(f, direction: int) -> int:
@@ -151,14 +147,6 @@ def footprint(e, n_payload: int) -> int:
     """Bytes an effect holds in a run: its state (float64) and the arrays among its parameters (draws)."""
     size = 8 * effect_of(e).state_size(e, n_payload)
     return size + sum(int(getattr(v, "nbytes", 0)) for v in e if hasattr(v, "nbytes") and hasattr(v, "shape"))
-
-
-def effect_of(e) -> Effect:
-    """The declaration of an effect parameter tuple."""
-    for decl in EFFECTS.values():
-        if type(e) is decl.type:
-            return decl
-    raise KeyError(f"no channel effect has the parameter class {type(e).__name__}")
 
 
 def initial_state(chain, n_payload: int) -> tuple:

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 import numbers
 
-from .declare import Param
+from .declare import EFFECTS, Effect, Param
 
 #: a delay within this relative distance of a whole number of control periods counts as that number
 PERIOD_RTOL = 1e-9
@@ -34,3 +34,11 @@ def whole_periods(delay, period: float) -> int:
 
 DELAY_KEY = Param("delay", "float", 0.0, "s", "delay, jitter: the constant (jitter: the base) delay, a whole "
                   "number of control periods", ge=0.0, le=60.0)
+
+
+def effect_of(e) -> Effect:
+    """The declaration of an effect parameter tuple."""
+    for decl in EFFECTS.values():
+        if type(e) is decl.type:
+            return decl
+    raise KeyError(f"no channel effect has the parameter class {type(e).__name__}")

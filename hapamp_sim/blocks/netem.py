@@ -45,7 +45,7 @@ from __future__ import annotations
 import math
 from typing import TYPE_CHECKING, NamedTuple
 
-from .channel_keys import DELAY_KEY, ItemError, whole_periods
+from .channel_keys import DELAY_KEY, ItemError, effect_of, whole_periods
 from .declare import Effect, Param, effect
 
 if TYPE_CHECKING:  # numpy is imported where draws are made: the block modules are light at import
@@ -259,7 +259,6 @@ def delivered(chain, n: int):
     zero-fill). Vectorised from the effects' draws, an independent route to their transmit steps (which give
     the same when the payload is the sequence number: tests/test_netem.py). ValueError for another effect."""
     import numpy as np
-    from .channel import Delay, effect_of
     k = np.arange(n)
     seq = k.copy()
 
@@ -270,7 +269,7 @@ def delivered(chain, n: int):
         return np.maximum.accumulate(np.where(cond, k, -1))
 
     for e in chain:
-        if isinstance(e, Delay):
+        if effect_of(e).name == "delay":
             seq = carried(k - e.periods)
         elif isinstance(e, Jitter):
             arrive = k + e.delays[k % e.delays.shape[0]]

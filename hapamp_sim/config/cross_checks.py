@@ -11,7 +11,7 @@ from typing import Any, Callable, Dict
 from ..blocks import channel, contact, observers, operator, surface_checks
 from ..errors import ScenarioError
 from .reach_checks import _steady_force, reach_checks
-from .run_bounds import MAX_PHYSICS_STEPS, size_checks
+from .run_bounds import MAX_PHYSICS_STEPS, MEMORY_BUDGET, run_bytes, size_checks
 from .schema import MAX_ITEMS
 
 
@@ -38,7 +38,11 @@ def _cross_checks(f: Dict[str, Any], err: Callable[[str, str], ScenarioError]) -
     if f["log.recording"] and f["log.decimation"] != 1:
         raise err("log.recording", f"needs every control period logged: set log.decimation: 1 (it is "
                                    f"{f['log.decimation']})")
-    channel.check(f, err)  # each effect's parameters from its item (a delay of whole control periods)
+    held, largest = channel.check(f, err)  # each effect's parameters from its item (a delay of whole periods)
+    if held and held + run_bytes(f) > MEMORY_BUDGET:
+        raise err(largest, f"the channel's buffers and draws would take {held / 2**30:.3g} GiB beside the run's "
+                           f"{run_bytes(f) / 2**30:.3g} GiB, and the memory budget is {MEMORY_BUDGET / 2**30:g} GiB; "
+                           "shorten the delay or the duration")
 
     surface_checks.check_profile(f, err)  # the tip follows the profile; enough surface periods
 
